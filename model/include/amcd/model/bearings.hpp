@@ -1,0 +1,72 @@
+// Magnetic bearing forces and their resolution into rim axes (listing block 4000).
+//
+// Axial segment (TM-80099 eq. 42, as the listing codes it), gap g [ft], current I [A]:
+//   F = K1*[((IBIAS + I)/(XBARO - g))^2 - ((IBIAS - I)/(XBARO + g))^2]      [lb]
+// positive along +g (the upper pole face pulls the rim up as the gap grows).
+// Radial station (eq. 43): FR = KRB*IR + KRM*GR                            [lb]
+// Resolution: T1, T2 (lb ft) about X, Y from the twelve segment forces;
+//   F3 = FA + FB + FC; F2 = (FRA - FRB) cos30;
+//   F1 = (FRA - FRB) sin30 - FRC  (listing)  or  (FRA + FRB) sin30 - FRC  (consistent).
+#pragma once
+
+#include "amcd/model/gaps.hpp"
+
+namespace amcd {
+
+/// Bearing loads on the rim.
+template <class T>
+struct BearingLoads {
+  T torque_x, torque_y;           // T1, T2, lb ft
+  T force_x, force_y, force_z;    // F1, F2, F3, lb
+  std::array<std::array<T, kSegmentsPerStation>, kStations> segment_force;  // FA1..FC4, lb
+  std::array<T, kStations> radial_force;                                    // FRA, FRB, FRC, lb
+};
+
+/// One axial actuator: opposed electromagnets around the rim (eq. 42).
+template <class T, class C>
+T axial_segment_force(const BearingParameters& b, const T& gap, const C& current) {
+  const T upper = (b.bias_current + current) / (b.nominal_gap - gap);  // TEMP1
+  const T lower = (b.bias_current - current) / (b.nominal_gap + gap);  // TEMP2
+  return b.axial_force_constant * (upper * upper - lower * lower);
+}
+
+template <class T, class Current>
+BearingLoads<T> bearing_loads(const PlantParameters& plant, const Gaps<T>& gaps,
+                              const CurrentVector<Current>& current) {
+  const Geometry& g = geometry();
+  const BearingParameters& b = plant.bearing;
+  BearingLoads<T> out;
+  auto& f = out.segment_force;
+  for (int st = 0; st < kStations; ++st)
+    for (int s = 0; s < kSegmentsPerStation; ++s)
+      f[st][s] = axial_segment_force(b, gaps.axial[st][segment_point(s)], current[kIAA + st]);
+  const auto& A = f[0];
+  const auto& B = f[1];
+  const auto& C = f[2];
+  const double rm = plant.rim.radius;
+  out.torque_x = rm * ((A[0] - B[3]) * g.cos15p5 + (A[1] - B[2]) * g.cos24 +
+                       (A[2] - B[1]) * g.cos36 + (A[3] - B[0]) * g.cos44p5 +
+                       (C[2] - C[1]) * g.sin6 + (C[3] - C[0]) * g.sin14p5);
+  out.torque_y = rm * ((C[1] + C[2]) * g.cos6 + (C[0] + C[3]) * g.cos14p5 -
+                       (A[3] + B[0]) * g.sin44p5 - (A[2] + B[1]) * g.sin36 -
+                       (A[1] + B[2]) * g.sin24 - (A[0] + B[3]) * g.sin15p5);
+  const T fa = A[0] + A[1] + A[2] + A[3];
+  const T fb = B[0] + B[1] + B[2] + B[3];
+  const T fc = C[0] + C[1] + C[2] + C[3];
+  out.force_z = fa + fb + fc;
+  for (int st = 0; st < kStations; ++st)
+    out.radial_force[st] =
+        b.radial_current_gain * current[kIRA + st] + b.radial_stiffness * gaps.radial[st];
+  const auto& fr = out.radial_force;
+  if (plant.radial_resolution == RadialResolution::kListing)
+    out.force_x = (fr[0] - fr[1]) * g.sin30 - fr[2];
+  else
+    out.force_x = (fr[0] + fr[1]) * g.sin30 - fr[2];
+  out.force_y = (fr[0] - fr[1]) * g.cos30;
+  if (!plant.bearings_enabled) {
+    out.torque_x = out.torque_y = out.force_x = out.force_y = out.force_z = T(0.0);
+  }
+  return out;
+}
+
+}  // namespace amcd

@@ -1,0 +1,66 @@
+// Discrete PD controller with power-driver and power-supply limits (listing block 3000).
+//   axial error   e = G - SP (station centre gap minus set point), ft
+//   axial command I = -KAA*e - KAR*(e - e_prev)/DELT                        [A]
+//   radial        I = -KRA*GR - KRR*(GR - GR_prev)/DELT                      [A]
+// Power driver: each axial command clipped to [NILIM, PILIM]; station A's hits are
+// counted (CNG at NILIM, CPS at PILIM). Power supply: CR = sum |I| over all six; if
+// CR >= CRLIM every command is scaled by CRLIM/CR and CR = CRLIM.
+#pragma once
+
+#include <cmath>
+
+#include "amcd/model/gaps.hpp"
+#include "amcd/model/parameters.hpp"
+
+namespace amcd {
+
+/// The controller's memory: previous-sample errors (GAACP, GABCP, GACCP, GRAP, GRBP, GRCP), ft.
+struct ControllerMemory {
+  std::array<double, kStations> axial_error{};
+  std::array<double, kStations> radial_gap{};
+};
+
+struct ControllerOutput {
+  CurrentVector<double> current{};  // IAA, IAB, IAC, IRA, IRB, IRC after limits, A
+  double supply_current = 0.0;      // CR, A
+  bool station_a_negative_limit = false;  // IAA hit NILIM (counted in CNG)
+  bool station_a_positive_limit = false;  // IAA hit PILIM (counted in CPS)
+};
+
+/// One controller sample; updates `memory` to this sample's errors.
+inline ControllerOutput controller_sample(const ControllerParameters& c, double sample_period,
+                                          const Gaps<double>& gaps, ControllerMemory& memory) {
+  ControllerOutput out;
+  for (int st = 0; st < kStations; ++st) {
+    const double error = gaps.centre(st) - c.set_point[st];
+    out.current[kIAA + st] = -c.axial_position_gain * error -
+                             c.axial_rate_gain * (error - memory.axial_error[st]) / sample_period;
+    memory.axial_error[st] = error;
+  }
+  for (int st = 0; st < kStations; ++st) {
+    const double gap = gaps.radial[st];
+    out.current[kIRA + st] = -c.radial_position_gain * gap -
+                             c.radial_rate_gain * (gap - memory.radial_gap[st]) / sample_period;
+    memory.radial_gap[st] = gap;
+  }
+  for (int st = 0; st < kStations; ++st) {
+    double& i = out.current[kIAA + st];
+    if (!(i > c.negative_current_limit)) {
+      if (st == 0) out.station_a_negative_limit = true;
+      i = c.negative_current_limit;
+    } else if (!(i < c.positive_current_limit)) {
+      if (st == 0) out.station_a_positive_limit = true;
+      i = c.positive_current_limit;
+    }
+  }
+  double cr = 0.0;
+  for (double i : out.current) cr += std::abs(i);
+  if (!(cr < c.supply_current_limit)) {
+    for (double& i : out.current) i = i * c.supply_current_limit / cr;
+    cr = c.supply_current_limit;
+  }
+  out.supply_current = cr;
+  return out;
+}
+
+}  // namespace amcd

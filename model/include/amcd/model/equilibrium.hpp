@@ -1,0 +1,37 @@
+// Secant-solved axial equilibrium (listing block 1000, statement function FCNY).
+// With the rim level and centred, each station's four segments share its centre gap Z
+// and its PD command I = KAA*(SP - Z) (rate term zero at rest); the station carries a
+// third of the weight, so for the listing's common set point
+//   FCNY(Z) = 12*K1*[((IBIAS + KAA*(SP-Z))/(XBARO-Z))^2 - ((IBIAS - KAA*(SP-Z))/(XBARO+Z))^2] - WEIGHT = 0.
+// Solved by the listing's secant iteration from Z = 0.010 and 0.020 in to |FCNY| <= 1e-10 lb.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "amcd/model/parameters.hpp"
+
+namespace amcd {
+
+class EquilibriumError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// FCNY(Z) for one station's set point, lb (12 segments' force minus the weight).
+double equilibrium_residual(const PlantParameters& plant, const ControllerParameters& controller,
+                            double set_point, double gap);
+
+struct EquilibriumSolution {
+  double gap = 0.0;        // X30, ft (rounded to double)
+  double gap_low = 0.0;    // X30 - gap, ft: the rest of the 16-byte solution
+  double residual = 0.0;   // FCNY at the solution, lb
+  int iterations = 0;
+};
+
+/// The listing's secant solve; throws EquilibriumError if it does not converge.
+EquilibriumSolution solve_equilibrium_gap(const PlantParameters& plant,
+                                          const ControllerParameters& controller,
+                                          double set_point, int max_iterations = 200);
+
+}  // namespace amcd

@@ -1,0 +1,88 @@
+// Bearing geometry of the AMCD laboratory model (seed listing, blocks 2000 and 4000).
+//
+// Three stations A, B, C, 120 deg apart; at each, four axial segments at -14.5, -6,
+// +6, +14.5 deg of arc about the station centre, where the gap sensor sits. The
+// listing writes every point's gap as
+//     gap = RM*(TH1*a + TH2*b) + X3 + warp,
+// with (a, b) the direction cosines below, and its 2/rev axial warp at a point as
+//     WAL*(sin(2 TH3)*cos(w) + cos(2 TH3)*sin(w)),
+// with w twice the point's angle from station A (deg). Point order within a
+// station: segment 1, segment 2, centre (sensor), segment 3, segment 4.
+#pragma once
+
+#include <array>
+#include <cmath>
+
+namespace amcd {
+
+inline constexpr int kStations = 3;           // A, B, C
+inline constexpr int kSegmentsPerStation = 4;  // 1..4
+inline constexpr int kPointsPerStation = 5;    // 4 segments + the centre sensor
+inline constexpr int kCentrePoint = 2;         // index of the sensor in a station's points
+
+/// Index of segment s (0..3) among a station's five points.
+constexpr int segment_point(int segment) { return segment < 2 ? segment : segment + 1; }
+
+/// Trigonometric constants, computed as the listing does: PI = 4*atan(1),
+/// RAD = PI/180, and each constant as COS(angle*RAD) at run time.
+struct Geometry {
+  double pi;
+  double rad;
+  double sin30, cos30;
+  // Gap direction cosines (a for TH1, b for TH2) per station and point.
+  std::array<std::array<double, kPointsPerStation>, kStations> tilt_a{};
+  std::array<std::array<double, kPointsPerStation>, kStations> tilt_b{};
+  // Axial warp phase of each point: cos(w*RAD), sin(w*RAD).
+  std::array<std::array<double, kPointsPerStation>, kStations> warp_cos{};
+  std::array<std::array<double, kPointsPerStation>, kStations> warp_sin{};
+  // Torque resolution constants (block 4000).
+  double cos6, cos14p5, cos15p5, cos24, cos36, cos44p5;
+  double sin6, sin14p5, sin15p5, sin24, sin36, sin44p5;
+  double sqrt3;
+
+  Geometry() {
+    pi = 4.0 * std::atan(1.0);
+    rad = pi / 180.0;
+    auto c = [&](double deg) { return std::cos(deg * rad); };
+    auto s = [&](double deg) { return std::sin(deg * rad); };
+    sin30 = s(30.0);
+    cos30 = c(30.0);
+    cos6 = c(6.0), cos14p5 = c(14.5), cos15p5 = c(15.5), cos24 = c(24.0), cos36 = c(36.0),
+    cos44p5 = c(44.5);
+    sin6 = s(6.0), sin14p5 = s(14.5), sin15p5 = s(15.5), sin24 = s(24.0), sin36 = s(36.0),
+    sin44p5 = s(44.5);
+    sqrt3 = std::sqrt(3.0);
+    // Station A: GAAn = RM*(TH1*cos(q) - TH2*sin(q)), q = 15.5, 24, 30, 36, 44.5 deg.
+    const double qa[5] = {15.5, 24.0, 30.0, 36.0, 44.5};
+    for (int p = 0; p < 5; ++p) tilt_a[0][p] = c(qa[p]), tilt_b[0][p] = -s(qa[p]);
+    // Station B: GABn = RM*(-TH1*cos(q) - TH2*sin(q)), q = 44.5, 36, 30, 24, 15.5 deg.
+    const double qb[5] = {44.5, 36.0, 30.0, 24.0, 15.5};
+    for (int p = 0; p < 5; ++p) tilt_a[1][p] = -c(qb[p]), tilt_b[1][p] = -s(qb[p]);
+    // Station C: GACn = RM*(TH1*sin(q) + TH2*cos(q)), q = -14.5, -6, 0, 6, 14.5 deg;
+    // the listing writes the centre as RM*TH2 (a = 0, b = 1 gives the same bits).
+    const double qc[5] = {14.5, 6.0, 0.0, 6.0, 14.5};
+    const double sc[5] = {-1.0, -1.0, 0.0, 1.0, 1.0};
+    for (int p = 0; p < 5; ++p) {
+      tilt_a[2][p] = p == kCentrePoint ? 0.0 : sc[p] * s(qc[p]);
+      tilt_b[2][p] = p == kCentrePoint ? 1.0 : c(qc[p]);
+    }
+    // 2/rev warp phases (deg): A -29, -12, 0, 12, 29; B 211 .. 269; C 91 .. 149.
+    const double wa[3][5] = {{-29.0, -12.0, 0.0, 12.0, 29.0},
+                             {211.0, 228.0, 240.0, 252.0, 269.0},
+                             {91.0, 108.0, 120.0, 132.0, 149.0}};
+    for (int st = 0; st < 3; ++st)
+      for (int p = 0; p < 5; ++p) {
+        // The listing's station A centre is WAL*SIN(2*TH3): cos 0 = 1, sin 0 = 0 exactly.
+        warp_cos[st][p] = wa[st][p] == 0.0 ? 1.0 : c(wa[st][p]);
+        warp_sin[st][p] = wa[st][p] == 0.0 ? 0.0 : s(wa[st][p]);
+      }
+  }
+};
+
+/// The one shared instance (constants only).
+inline const Geometry& geometry() {
+  static const Geometry instance;
+  return instance;
+}
+
+}  // namespace amcd

@@ -1,0 +1,33 @@
+// Integrators of the plant between controller samples, currents held.
+//   Adams-Bashforth 2 (the listing, block 7000): y += h*(3*f_n - f_{n-1})/2, the first
+//   step using the initial derivatives as f_{-1}.
+//   Classical Runge-Kutta 4: y += h/6*(k1 + 2 k2 + 2 k3 + k4).
+#pragma once
+
+#include "amcd/model/state.hpp"
+
+namespace amcd {
+
+/// AB2 update of y with the current and previous derivatives; the listing's arithmetic order.
+inline void adams_bashforth2_step(StateVector<double>& y, const StateVector<double>& derivative,
+                                  const StateVector<double>& previous_derivative, double h) {
+  for (std::size_t i = 0; i < kStateSize; ++i)
+    y[i] = y[i] + h * (3.0 * derivative[i] - previous_derivative[i]) / 2.0;
+}
+
+/// One RK4 step of y' = f(y) from y, given k1 = f(y). f returns false to abort (touchdown).
+template <class F>
+bool runge_kutta4_step(StateVector<double>& y, const StateVector<double>& k1, double h, F&& f) {
+  StateVector<double> stage, k2, k3, k4;
+  for (std::size_t i = 0; i < kStateSize; ++i) stage[i] = y[i] + 0.5 * h * k1[i];
+  if (!f(stage, k2)) return false;
+  for (std::size_t i = 0; i < kStateSize; ++i) stage[i] = y[i] + 0.5 * h * k2[i];
+  if (!f(stage, k3)) return false;
+  for (std::size_t i = 0; i < kStateSize; ++i) stage[i] = y[i] + h * k3[i];
+  if (!f(stage, k4)) return false;
+  for (std::size_t i = 0; i < kStateSize; ++i)
+    y[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  return true;
+}
+
+}  // namespace amcd

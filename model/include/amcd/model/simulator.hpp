@@ -1,0 +1,87 @@
+// The listing's simulation loop: initialization (equilibrium, initial conditions,
+// cleared statistics), then per controller sample: gaps -> controller -> limits ->
+// bearing forces -> dynamics -> data collection -> print -> integration.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "amcd/model/controller.hpp"
+#include "amcd/model/dynamics.hpp"
+#include "amcd/model/equilibrium.hpp"
+#include "amcd/model/parameters.hpp"
+#include "amcd/model/statistics.hpp"
+
+namespace amcd {
+
+/// Per-sample values for time histories (report units: s, rev/min, in, A, rad).
+struct SampleRecord {
+  double time = 0.0;                  // TIME, s
+  double rpm = 0.0;                   // 30*OMG3/PI, rev/min
+  std::array<double, 3> axial_gap{};  // GAA, GAB, GAC, in
+  std::array<double, 3> radial_gap{}; // GRA, GRB, GRC, in
+  CurrentVector<double> current{};    // IAA, IAB, IAC, IRA, IRB, IRC, A
+  double supply_current = 0.0;        // CR, A
+  double axial_position = 0.0;        // X3, in
+  double tilt_x = 0.0, tilt_y = 0.0;  // TH1, TH2, rad
+};
+
+/// The state the listing dumps at its first print (listing units: ft, slug, lb, A, rad, s).
+struct FirstPrintState {
+  StateVector<double> state{};
+  StateVector<double> derivative{};
+  double torque_x = 0.0, torque_y = 0.0, force_z = 0.0;  // T1, T2, F3
+  std::array<double, 3> station_force{};                 // FA, FB, FC, lb
+  CurrentVector<double> current{};
+};
+
+/// Receives results as they are produced.
+class SimulationObserver {
+ public:
+  virtual ~SimulationObserver() = default;
+  virtual void on_first_print(const FirstPrintState&) {}
+  virtual void on_interval(const IntervalRow&) {}
+  /// Every `history_every`-th sample, the first included; 0 means none.
+  virtual long history_every() const { return 0; }
+  virtual void on_sample(const SampleRecord&) {}
+};
+
+enum class RunStatus {
+  kCompleted,  // RPM reached RPMF (or the duration elapsed)
+  kTouchdown,  // an axial gap reached the touchdown gap: the rim hit a pole face
+  kDiverged,   // the state became non-finite
+};
+
+struct TouchdownEvent {
+  int station = -1;  // 0 A, 1 B, 2 C
+  int point = -1;    // 0..4 (segment 1, segment 2, centre, segment 3, segment 4)
+  double time = 0.0, rpm = 0.0;
+  double gap = 0.0;  // ft
+  std::string describe() const;  // "station A segment 3 (gap +0.1400 in)"
+};
+
+struct SimulationResult {
+  RunStatus status = RunStatus::kCompleted;
+  std::array<double, 3> equilibrium_gap{};  // X30 per station, ft (the listing's X30 is A's)
+  std::vector<IntervalRow> rows;            // every printed interval (plus a partial one at touchdown)
+  bool last_row_partial = false;
+  TouchdownEvent touchdown;
+  long samples = 0;  // controller samples taken
+};
+
+/// Checks a case; returns "" if valid, else a message naming the parameter and its range.
+std::string validate_case(const SimulationCase& c);
+
+/// Runs the listing's simulation. Throws EquilibriumError if there is no equilibrium,
+/// std::invalid_argument if the case is invalid (see validate_case).
+SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer = nullptr);
+
+/// rev/min from the spin rate OMG3 (rad/s), as the listing: RPM = 30*OMG3/PI.
+inline double rpm_from_spin_rate(double omega3) { return 30.0 * omega3 / geometry().pi; }
+
+/// The initial state the listing builds (equilibrium gaps, warp at TH3 = 0, rest).
+/// x30 + x30_low is each station's equilibrium gap (ft) as solve_equilibrium_gap returns it.
+StateVector<double> initial_state(const SimulationCase& c, const std::array<double, 3>& x30,
+                                  const std::array<double, 3>& x30_low);
+
+}  // namespace amcd

@@ -1,0 +1,328 @@
+#include "amcd/model/simulator.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "amcd/model/integrator.hpp"
+
+namespace amcd {
+
+namespace {
+
+const char* const kStationNames[3] = {"A", "B", "C"};
+const char* const kPointNames[5] = {"segment 1", "segment 2", "centre", "segment 3", "segment 4"};
+
+// True when every axial gap is inside (-limit, limit) and finite; else fills the event.
+bool gaps_clear(const Gaps<double>& gaps, double limit, TouchdownEvent& event) {
+  for (int st = 0; st < kStations; ++st)
+    for (int p = 0; p < kPointsPerStation; ++p) {
+      const double g = gaps.axial[st][p];
+      if (!(std::abs(g) < limit)) {
+        event.station = st;
+        event.point = p;
+        event.gap = g;
+        return false;
+      }
+    }
+  for (double g : gaps.radial)
+    if (!std::isfinite(g)) {
+      event.station = -1;
+      event.gap = g;
+      return false;
+    }
+  return true;
+}
+
+bool finite_state(const StateVector<double>& x) {
+  for (double v : x)
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+
+std::string range_message(const char* name, double value, const char* range) {
+  std::ostringstream msg;
+  msg << name << " = " << value << " is out of range: must be " << range;
+  return msg.str();
+}
+
+}  // namespace
+
+std::string TouchdownEvent::describe() const {
+  if (station < 0) return "a radial gap (non-finite)";
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, "station %s %s (axial gap %+.5f in)", kStationNames[station],
+                kPointNames[point], gap * kInchesPerFoot);
+  return buffer;
+}
+
+std::string validate_case(const SimulationCase& c) {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  auto nonnegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  const RunParameters& r = c.run;
+  const PlantParameters& p = c.plant;
+  const ControllerParameters& k = c.controller;
+  if (!positive(r.time_step)) return range_message("dt (s)", r.time_step, "finite and > 0");
+  if (!positive(r.print_interval))
+    return range_message("print-interval (s)", r.print_interval, "finite and > 0");
+  if (r.print_interval < r.time_step)
+    return range_message("print-interval (s)", r.print_interval, ">= dt");
+  if (!std::isfinite(r.rpm_initial)) return range_message("rpm-initial", r.rpm_initial, "finite");
+  if (!std::isfinite(r.rpm_final)) return range_message("rpm-final", r.rpm_final, "finite");
+  if (!nonnegative(r.duration)) return range_message("duration (s)", r.duration, "finite and >= 0");
+  if (r.substeps < 1 || r.substeps > 10000)
+    return range_message("substeps", r.substeps, "an integer in 1..10000");
+  if (!positive(p.rim.mass)) return range_message("mass (slug)", p.rim.mass, "finite and > 0");
+  if (!nonnegative(p.rim.gravity)) return range_message("gravity (ft/s^2)", p.rim.gravity, "finite and >= 0");
+  if (!positive(p.rim.inertia_transverse))
+    return range_message("inertia-transverse (slug ft^2)", p.rim.inertia_transverse, "finite and > 0");
+  if (!positive(p.rim.inertia_polar))
+    return range_message("inertia-polar (slug ft^2)", p.rim.inertia_polar, "finite and > 0");
+  if (!positive(p.rim.radius)) return range_message("rim-radius (in)", p.rim.radius * 12, "finite and > 0");
+  const BearingParameters& b = p.bearing;
+  if (!positive(b.axial_force_constant)) return range_message("k1 (lb ft^2/A^2)", b.axial_force_constant, "finite and > 0");
+  if (!nonnegative(b.bias_current)) return range_message("bias-current (A)", b.bias_current, "finite and >= 0");
+  if (!positive(b.nominal_gap)) return range_message("nominal-gap (in)", b.nominal_gap * 12, "finite and > 0");
+  if (!nonnegative(b.radial_current_gain)) return range_message("krb (lb/A)", b.radial_current_gain, "finite and >= 0");
+  if (!std::isfinite(b.radial_stiffness)) return range_message("krm (lb/ft)", b.radial_stiffness, "finite");
+  if (!nonnegative(k.axial_position_gain)) return range_message("kaa (A/ft)", k.axial_position_gain, "finite and >= 0");
+  if (!nonnegative(k.axial_rate_gain)) return range_message("kar (A*s/ft)", k.axial_rate_gain, "finite and >= 0");
+  if (!nonnegative(k.radial_position_gain)) return range_message("kra (A/ft)", k.radial_position_gain, "finite and >= 0");
+  if (!nonnegative(k.radial_rate_gain)) return range_message("krr (A*s/ft)", k.radial_rate_gain, "finite and >= 0");
+  const char* sp_names[3] = {"set-point-a (in)", "set-point-b (in)", "set-point-c (in)"};
+  for (int st = 0; st < 3; ++st) {
+    const double sp = k.set_point[st];
+    if (!std::isfinite(sp) || !(std::abs(sp) < b.nominal_gap)) {
+      std::ostringstream range;
+      range << "inside the nominal gap, -" << b.nominal_gap * 12 << " < set point < " << b.nominal_gap * 12 << " in";
+      return range_message(sp_names[st], sp * 12, range.str().c_str());
+    }
+  }
+  if (!positive(k.positive_current_limit)) return range_message("pilim (A)", k.positive_current_limit, "finite and > 0");
+  if (!std::isfinite(k.negative_current_limit) || !(k.negative_current_limit < 0.0))
+    return range_message("nilim (A)", k.negative_current_limit, "finite and < 0");
+  if (!positive(k.supply_current_limit)) return range_message("crlim (A)", k.supply_current_limit, "finite and > 0");
+  if (!std::isfinite(p.warp.axial_amplitude)) return range_message("axial-warp (in)", p.warp.axial_amplitude * 12, "finite");
+  if (!std::isfinite(p.warp.radial_amplitude)) return range_message("radial-warp (in)", p.warp.radial_amplitude * 12, "finite");
+  if (!std::isfinite(p.warp.axial_phase)) return range_message("axial-warp-phase (deg)", p.warp.axial_phase, "finite");
+  if (!std::isfinite(p.warp.radial_phase)) return range_message("radial-warp-phase (deg)", p.warp.radial_phase, "finite");
+  if (!std::isfinite(p.spin_torque)) return range_message("spin-torque (lb ft)", p.spin_torque, "finite");
+  if (!positive(r.touchdown_gap) || r.touchdown_gap > b.nominal_gap) {
+    std::ostringstream range;
+    range << "in (0, nominal gap " << b.nominal_gap * 12 << "] in";
+    return range_message("touchdown-gap (in)", r.touchdown_gap * 12, range.str().c_str());
+  }
+  if (r.duration == 0.0) {
+    const bool up = r.rpm_final > r.rpm_initial;
+    if (up && !(p.spin_torque > 0.0))
+      return "rpm-final " + std::to_string(r.rpm_final) + " > rpm-initial " +
+             std::to_string(r.rpm_initial) +
+             " is never reached with spin-torque <= 0: give a positive spin torque or --duration S";
+  }
+  return "";
+}
+
+namespace {
+// a + (hi + lo) rounded once to double, as the listing's REAL = DOUBLE PRECISION sum does.
+double add_extended(double a, double hi, double lo) {
+  return static_cast<double>(static_cast<__float128>(a) + (static_cast<__float128>(hi) + lo));
+}
+}  // namespace
+
+StateVector<double> initial_state(const SimulationCase& c, const std::array<double, 3>& x30,
+                                  const std::array<double, 3>& x30_low) {
+  const Geometry& g = geometry();
+  const PlantParameters& plant = c.plant;
+  const Warp<double> warp = rim_warp(plant.warp, 0.0);  // TH3 = 0
+  const double gaa = add_extended(-warp.axial[0][kCentrePoint], x30[0], x30_low[0]);  // GAA=-WAA+X30
+  const double gab = add_extended(-warp.axial[1][kCentrePoint], x30[1], x30_low[1]);
+  const double gac = add_extended(-warp.axial[2][kCentrePoint], x30[2], x30_low[2]);
+  const double rm = plant.rim.radius;
+  StateVector<double> x{};
+  x[kTH1] = (gaa - gab) / (rm * g.sqrt3);
+  x[kTH2] = (2.0 * gac - (gaa + gab)) / (rm * 3.0);
+  x[kTH3] = 0.0;
+  x[kX1] = 0.0;
+  x[kX2] = 0.0;
+  x[kX3] = (gaa + gab + gac) / 3.0;
+  const double omega3 = c.run.rpm_initial * 2.0 * g.pi / 60.0;  // OMG3 = RPMI*2*PI/60
+  x[kH1] = 0.0;
+  x[kH2] = 0.0;
+  x[kH3] = omega3 * plant.rim.inertia_polar;
+  x[kP1] = x[kP2] = x[kP3] = 0.0;  // P = XDT*M, XDT = 0
+  return x;
+}
+
+SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer) {
+  if (std::string problem = validate_case(c); !problem.empty()) throw std::invalid_argument(problem);
+  const PlantParameters& plant = c.plant;
+  const ControllerParameters& controller = c.controller;
+  const RunParameters& run = c.run;
+  const Geometry& geo = geometry();
+  SimulationResult result;
+
+  // Block 1000: equilibrium per station (the listing's X30 for its common set point).
+  std::array<double, 3> x30_low{};
+  for (int st = 0; st < kStations; ++st) {
+    if (st > 0 && controller.set_point[st] == controller.set_point[0]) {
+      result.equilibrium_gap[st] = result.equilibrium_gap[0];
+      x30_low[st] = x30_low[0];
+    } else {
+      const EquilibriumSolution e = solve_equilibrium_gap(plant, controller, controller.set_point[st]);
+      result.equilibrium_gap[st] = e.gap;
+      x30_low[st] = e.gap_low;
+    }
+  }
+  StateVector<double> x = initial_state(c, result.equilibrium_gap, x30_low);
+
+  ControllerMemory memory;
+  for (int st = 0; st < kStations; ++st)  // GAACP = X30 - SPA ..
+    memory.axial_error[st] = add_extended(-controller.set_point[st], result.equilibrium_gap[st], x30_low[st]);
+  {
+    const Gaps<double> g0 = bearing_gaps(plant, x);
+    memory.radial_gap = g0.radial;  // GRAP = GRA at the initial state
+  }
+  // Initial derivatives (the first AB2 step's "previous" ones): T1 = T2 = 0, P DT = 0.
+  StateVector<double> previous_derivative{};
+  const double omega3_initial = run.rpm_initial * 2.0 * geo.pi / 60.0;
+  previous_derivative[kH1] = 0.0 - 0.0 * x[kH3];
+  previous_derivative[kH2] = 0.0 + 0.0 * x[kH3];
+  previous_derivative[kH3] = plant.spin_torque - 0.0 * x[kH2] + 0.0 * x[kH1];
+  previous_derivative[kTH3] = omega3_initial;
+
+  IntervalStatistics stats;
+  {
+    const auto& e = memory.axial_error;
+    stats.reset(result.equilibrium_gap[0],
+                controller.axial_position_gain * (std::abs(e[0]) + std::abs(e[1]) + std::abs(e[2])),
+                (e[0] + e[1] + e[2]) / 3.0);
+  }
+
+  const double dt = run.time_step;
+  const int substeps = run.substeps;
+  const double h = dt / substeps;
+  const bool by_duration = run.duration > 0.0;
+  const bool spin_down = !by_duration && plant.spin_torque < 0.0 && run.rpm_final < run.rpm_initial;
+  const long history_every = observer ? observer->history_every() : 0;
+  double time = 0.0;
+  double time_print = -dt / 2.0;  // TIMEPR = -DELT/2: the first print is at TIME = 0
+  double rpm = 0.0;
+  bool first_print = true;
+  long sample = 0;
+  CurrentVector<double> held_current{};
+  TouchdownEvent event;
+
+  // Plant derivative with the held currents; false on touchdown or non-finite gaps.
+  auto derivative_at = [&](const StateVector<double>& state, StateVector<double>& out) {
+    const Gaps<double> gaps = bearing_gaps(plant, state);
+    if (!gaps_clear(gaps, run.touchdown_gap, event)) return false;
+    out = momentum_derivatives(plant, state, bearing_loads(plant, gaps, held_current));
+    return true;
+  };
+
+  auto stop = [&](RunStatus status) {
+    result.status = status;
+    event.time = time;
+    event.rpm = rpm_from_spin_rate(x[kH3] / plant.rim.inertia_polar);
+    if (stats.samples() > 0) {  // the partial interval
+      result.rows.push_back(stats.print_and_restart(time, event.rpm));
+      result.last_row_partial = true;
+      if (observer) observer->on_interval(result.rows.back());
+    }
+    result.touchdown = event;
+    result.samples = sample;
+  };
+
+  for (;;) {
+    // Block 2000: warp and gaps.
+    const Gaps<double> gaps = bearing_gaps(plant, x);
+    if (!gaps_clear(gaps, run.touchdown_gap, event)) {
+      stop(finite_state(x) ? RunStatus::kTouchdown : RunStatus::kDiverged);
+      return result;
+    }
+    // Block 3000: controller and limits.
+    const ControllerOutput command = controller_sample(controller, dt, gaps, memory);
+    held_current = command.current;
+    // Blocks 4000, 5000: forces and derivatives.
+    const BearingLoads<double> loads = bearing_loads(plant, gaps, held_current);
+    const StateVector<double> derivative = momentum_derivatives(plant, x, loads);
+    // Block 6000: data collection.
+    stats.collect(gaps.centre(0), command.supply_current, gaps.centre(1), gaps.centre(2),
+                  command.station_a_negative_limit, command.station_a_positive_limit);
+    if (history_every > 0 && sample % history_every == 0) {
+      SampleRecord s;
+      s.time = time;
+      s.rpm = rpm_from_spin_rate(derivative[kTH3]);
+      for (int st = 0; st < 3; ++st) {
+        s.axial_gap[st] = gaps.centre(st) * kInchesPerFoot;
+        s.radial_gap[st] = gaps.radial[st] * kInchesPerFoot;
+      }
+      s.current = held_current;
+      s.supply_current = command.supply_current;
+      s.axial_position = x[kX3] * kInchesPerFoot;
+      s.tilt_x = x[kTH1];
+      s.tilt_y = x[kTH2];
+      observer->on_sample(s);
+    }
+    bool finished = false;
+    if (time >= time_print) {
+      time_print = time_print + run.print_interval;
+      rpm = rpm_from_spin_rate(derivative[kTH3]);
+      if (first_print && observer) {
+        FirstPrintState f;
+        f.state = x;
+        f.derivative = derivative;
+        f.torque_x = loads.torque_x;
+        f.torque_y = loads.torque_y;
+        f.force_z = loads.force_z;
+        for (int st = 0; st < 3; ++st) {
+          const auto& s = loads.segment_force[st];
+          f.station_force[st] = s[0] + s[1] + s[2] + s[3];
+        }
+        f.current = held_current;
+        observer->on_first_print(f);
+      }
+      first_print = false;
+      result.rows.push_back(stats.print_and_restart(time, rpm));
+      if (observer) observer->on_interval(result.rows.back());
+      if (by_duration)
+        finished = time >= run.duration - dt / 2.0;
+      else
+        finished = spin_down ? !(rpm > run.rpm_final) : !(rpm < run.rpm_final);
+    }
+    // Block 7000: integration over one controller sample, currents held.
+    if (run.integrator == Integrator::kAdamsBashforth2) {
+      adams_bashforth2_step(x, derivative, previous_derivative, h);
+      previous_derivative = derivative;
+      for (int j = 1; j < substeps; ++j) {
+        StateVector<double> d;
+        if (!derivative_at(x, d)) {
+          stop(finite_state(x) ? RunStatus::kTouchdown : RunStatus::kDiverged);
+          return result;
+        }
+        adams_bashforth2_step(x, d, previous_derivative, h);
+        previous_derivative = d;
+      }
+    } else {
+      StateVector<double> k1 = derivative;
+      bool ok = true;
+      for (int j = 0; j < substeps && ok; ++j) {
+        if (j > 0) ok = derivative_at(x, k1);
+        ok = ok && runge_kutta4_step(x, k1, h, derivative_at);
+      }
+      if (!ok) {
+        stop(finite_state(x) ? RunStatus::kTouchdown : RunStatus::kDiverged);
+        return result;
+      }
+    }
+    if (x[kTH3] > 360.0 * geo.rad) x[kTH3] = x[kTH3] - 360.0 * geo.rad;
+    time = time + dt;
+    ++sample;
+    if (finished) break;
+  }
+  result.samples = sample;
+  return result;
+}
+
+}  // namespace amcd
