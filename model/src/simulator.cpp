@@ -1,5 +1,6 @@
 #include "amcd/model/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -14,11 +15,19 @@ namespace {
 const char* const kStationNames[3] = {"A", "B", "C"};
 const char* const kPointNames[5] = {"segment 1", "segment 2", "centre", "segment 3", "segment 4"};
 
-// True when every axial gap is inside (-limit, limit) and finite; else fills the event.
-bool gaps_clear(const Gaps<double>& gaps, double limit, TouchdownEvent& event) {
+// True when every axial gap is inside (-limit, limit) and every gap is finite; else fills
+// the event. Fast path: each axial gap is RM*(TH1*a + TH2*b) + X3 + warp with |a|, |b| <= 1
+// and |warp| <= sqrt(2)*|WAL|, so a bound on the state clears all fifteen at once.
+bool gaps_clear(const PlantParameters& plant, const StateVector<double>& x, const Gaps<double>& gaps,
+                double limit, TouchdownEvent& event) {
+  const double bound = std::abs(x[kX3]) + plant.rim.radius * (std::abs(x[kTH1]) + std::abs(x[kTH2])) +
+                       1.5 * std::abs(plant.warp.axial_amplitude) + 0.0 * (x[kX1] + x[kX2]) +
+                       0.0 * gaps.radial[0];
+  if (bound * (1.0 + 1e-12) < limit) return true;  // NaN or Inf anywhere fails this
   for (int st = 0; st < kStations; ++st)
     for (int p = 0; p < kPointsPerStation; ++p) {
-      const double g = gaps.axial[st][p];
+      const double g = p == kCentrePoint ? gaps.axial[st]
+                                         : gaps.segment[st * kSegmentsPerStation + (p < 2 ? p : p - 1)];
       if (!(std::abs(g) < limit)) {
         event.station = st;
         event.point = p;
@@ -28,7 +37,7 @@ bool gaps_clear(const Gaps<double>& gaps, double limit, TouchdownEvent& event) {
     }
   for (double g : gaps.radial)
     if (!std::isfinite(g)) {
-      event.station = -1;
+      event.station = -1;  // a radial gap is non-finite
       event.gap = g;
       return false;
     }
@@ -134,10 +143,11 @@ StateVector<double> initial_state(const SimulationCase& c, const std::array<doub
                                   const std::array<double, 3>& x30_low) {
   const Geometry& g = geometry();
   const PlantParameters& plant = c.plant;
-  const Warp<double> warp = rim_warp(plant.warp, 0.0);  // TH3 = 0
-  const double gaa = add_extended(-warp.axial[0][kCentrePoint], x30[0], x30_low[0]);  // GAA=-WAA+X30
-  const double gab = add_extended(-warp.axial[1][kCentrePoint], x30[1], x30_low[1]);
-  const double gac = add_extended(-warp.axial[2][kCentrePoint], x30[2], x30_low[2]);
+  const std::array<double, 3> warp =
+      axial_warp(plant.warp, warp_phase(plant.warp, 0.0), g.centres);  // WAA, WAB, WAC at TH3 = 0
+  const double gaa = add_extended(-warp[0], x30[0], x30_low[0]);  // GAA = -WAA + X30
+  const double gab = add_extended(-warp[1], x30[1], x30_low[1]);
+  const double gac = add_extended(-warp[2], x30[2], x30_low[2]);
   const double rm = plant.rim.radius;
   StateVector<double> x{};
   x[kTH1] = (gaa - gab) / (rm * g.sqrt3);
@@ -154,6 +164,7 @@ StateVector<double> initial_state(const SimulationCase& c, const std::array<doub
   return x;
 }
 
+__attribute__((target_clones("avx2", "default")))
 SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer) {
   if (std::string problem = validate_case(c); !problem.empty()) throw std::invalid_argument(problem);
   const PlantParameters& plant = c.plant;
@@ -178,10 +189,10 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
 
   ControllerMemory memory;
   for (int st = 0; st < kStations; ++st)  // GAACP = X30 - SPA ..
-    memory.axial_error[st] = add_extended(-controller.set_point[st], result.equilibrium_gap[st], x30_low[st]);
+    memory.previous_error[st] = add_extended(-controller.set_point[st], result.equilibrium_gap[st], x30_low[st]);
   {
     const Gaps<double> g0 = bearing_gaps(plant, x);
-    memory.radial_gap = g0.radial;  // GRAP = GRA at the initial state
+    for (int st = 0; st < kStations; ++st) memory.previous_error[3 + st] = g0.radial[st];  // GRAP = GRA
   }
   // Initial derivatives (the first AB2 step's "previous" ones): T1 = T2 = 0, P DT = 0.
   StateVector<double> previous_derivative{};
@@ -193,7 +204,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
 
   IntervalStatistics stats;
   {
-    const auto& e = memory.axial_error;
+    const auto& e = memory.previous_error;
     stats.reset(result.equilibrium_gap[0],
                 controller.axial_position_gain * (std::abs(e[0]) + std::abs(e[1]) + std::abs(e[2])),
                 (e[0] + e[1] + e[2]) / 3.0);
@@ -216,7 +227,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
   // Plant derivative with the held currents; false on touchdown or non-finite gaps.
   auto derivative_at = [&](const StateVector<double>& state, StateVector<double>& out) {
     const Gaps<double> gaps = bearing_gaps(plant, state);
-    if (!gaps_clear(gaps, run.touchdown_gap, event)) return false;
+    if (!gaps_clear(plant, state, gaps, run.touchdown_gap, event)) return false;
     out = momentum_derivatives(plant, state, bearing_loads(plant, gaps, held_current));
     return true;
   };
@@ -234,10 +245,11 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
     result.samples = sample;
   };
 
+  const double full_turn = 360.0 * geo.rad;
   for (;;) {
     // Block 2000: warp and gaps.
     const Gaps<double> gaps = bearing_gaps(plant, x);
-    if (!gaps_clear(gaps, run.touchdown_gap, event)) {
+    if (!gaps_clear(plant, x, gaps, run.touchdown_gap, event)) {
       stop(finite_state(x) ? RunStatus::kTouchdown : RunStatus::kDiverged);
       return result;
     }
@@ -248,14 +260,14 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
     const BearingLoads<double> loads = bearing_loads(plant, gaps, held_current);
     const StateVector<double> derivative = momentum_derivatives(plant, x, loads);
     // Block 6000: data collection.
-    stats.collect(gaps.centre(0), command.supply_current, gaps.centre(1), gaps.centre(2),
+    stats.collect(gaps.axial[0], command.supply_current, gaps.axial[1], gaps.axial[2],
                   command.station_a_negative_limit, command.station_a_positive_limit);
     if (history_every > 0 && sample % history_every == 0) {
       SampleRecord s;
       s.time = time;
       s.rpm = rpm_from_spin_rate(derivative[kTH3]);
       for (int st = 0; st < 3; ++st) {
-        s.axial_gap[st] = gaps.centre(st) * kInchesPerFoot;
+        s.axial_gap[st] = gaps.axial[st] * kInchesPerFoot;
         s.radial_gap[st] = gaps.radial[st] * kInchesPerFoot;
       }
       s.current = held_current;
@@ -277,7 +289,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
         f.torque_y = loads.torque_y;
         f.force_z = loads.force_z;
         for (int st = 0; st < 3; ++st) {
-          const auto& s = loads.segment_force[st];
+          const double* s = &loads.segment_force[st * kSegmentsPerStation];
           f.station_force[st] = s[0] + s[1] + s[2] + s[3];
         }
         f.current = held_current;
@@ -316,7 +328,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
         return result;
       }
     }
-    if (x[kTH3] > 360.0 * geo.rad) x[kTH3] = x[kTH3] - 360.0 * geo.rad;
+    if (x[kTH3] > full_turn) x[kTH3] = x[kTH3] - full_turn;
     time = time + dt;
     ++sample;
     if (finished) break;

@@ -18,31 +18,32 @@ template <class T>
 struct BearingLoads {
   T torque_x, torque_y;           // T1, T2, lb ft
   T force_x, force_y, force_z;    // F1, F2, F3, lb
-  std::array<std::array<T, kSegmentsPerStation>, kStations> segment_force;  // FA1..FC4, lb
+  std::array<T, kSegments> segment_force;  // FA1..FA4, FB1..FB4, FC1..FC4, lb
   std::array<T, kStations> radial_force;                                    // FRA, FRB, FRC, lb
 };
 
 /// One axial actuator: opposed electromagnets around the rim (eq. 42).
 template <class T, class C>
-T axial_segment_force(const BearingParameters& b, const T& gap, const C& current) {
+AMCD_PHYSICS T axial_segment_force(const BearingParameters& b, const T& gap, const C& current) {
   const T upper = (b.bias_current + current) / (b.nominal_gap - gap);  // TEMP1
   const T lower = (b.bias_current - current) / (b.nominal_gap + gap);  // TEMP2
   return b.axial_force_constant * (upper * upper - lower * lower);
 }
 
 template <class T, class Current>
-BearingLoads<T> bearing_loads(const PlantParameters& plant, const Gaps<T>& gaps,
+AMCD_PHYSICS BearingLoads<T> bearing_loads(const PlantParameters& plant, const Gaps<T>& gaps,
                               const CurrentVector<Current>& current) {
   const Geometry& g = geometry();
   const BearingParameters& b = plant.bearing;
   BearingLoads<T> out;
+  std::array<Current, kSegments> segment_current;
+  for (int i = 0; i < kSegments; ++i) segment_current[i] = current[kIAA + i / kSegmentsPerStation];
   auto& f = out.segment_force;
-  for (int st = 0; st < kStations; ++st)
-    for (int s = 0; s < kSegmentsPerStation; ++s)
-      f[st][s] = axial_segment_force(b, gaps.axial[st][segment_point(s)], current[kIAA + st]);
-  const auto& A = f[0];
-  const auto& B = f[1];
-  const auto& C = f[2];
+  for (int i = 0; i < kSegments; ++i)
+    f[i] = axial_segment_force(b, gaps.segment[i], segment_current[i]);
+  const T* A = &f[0];
+  const T* B = &f[kSegmentsPerStation];
+  const T* C = &f[2 * kSegmentsPerStation];
   const double rm = plant.rim.radius;
   out.torque_x = rm * ((A[0] - B[3]) * g.cos15p5 + (A[1] - B[2]) * g.cos24 +
                        (A[2] - B[1]) * g.cos36 + (A[3] - B[0]) * g.cos44p5 +

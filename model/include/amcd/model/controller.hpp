@@ -16,8 +16,7 @@ namespace amcd {
 
 /// The controller's memory: previous-sample errors (GAACP, GABCP, GACCP, GRAP, GRBP, GRCP), ft.
 struct ControllerMemory {
-  std::array<double, kStations> axial_error{};
-  std::array<double, kStations> radial_gap{};
+  std::array<double, 6> previous_error{};  // GAACP, GABCP, GACCP (axial gap - set point), GRAP, GRBP, GRCP
 };
 
 struct ControllerOutput {
@@ -28,20 +27,22 @@ struct ControllerOutput {
 };
 
 /// One controller sample; updates `memory` to this sample's errors.
-inline ControllerOutput controller_sample(const ControllerParameters& c, double sample_period,
+AMCD_PHYSICS ControllerOutput controller_sample(const ControllerParameters& c, double sample_period,
                                           const Gaps<double>& gaps, ControllerMemory& memory) {
   ControllerOutput out;
-  for (int st = 0; st < kStations; ++st) {
-    const double error = gaps.centre(st) - c.set_point[st];
-    out.current[kIAA + st] = -c.axial_position_gain * error -
-                             c.axial_rate_gain * (error - memory.axial_error[st]) / sample_period;
-    memory.axial_error[st] = error;
-  }
-  for (int st = 0; st < kStations; ++st) {
-    const double gap = gaps.radial[st];
-    out.current[kIRA + st] = -c.radial_position_gain * gap -
-                             c.radial_rate_gain * (gap - memory.radial_gap[st]) / sample_period;
-    memory.radial_gap[st] = gap;
+  // Six channels at once: axial errors GA - SP, radial errors GR - 0 (the same bits as GR).
+  const double measured[6] = {gaps.axial[0], gaps.axial[1], gaps.axial[2],
+                              gaps.radial[0], gaps.radial[1], gaps.radial[2]};
+  const double set_point[6] = {c.set_point[0], c.set_point[1], c.set_point[2], 0.0, 0.0, 0.0};
+  const double position_gain[6] = {c.axial_position_gain, c.axial_position_gain, c.axial_position_gain,
+                                   c.radial_position_gain, c.radial_position_gain, c.radial_position_gain};
+  const double rate_gain[6] = {c.axial_rate_gain, c.axial_rate_gain, c.axial_rate_gain,
+                               c.radial_rate_gain, c.radial_rate_gain, c.radial_rate_gain};
+  double* previous = memory.previous_error.data();
+  for (int k = 0; k < 6; ++k) {
+    const double error = measured[k] - set_point[k];
+    out.current[k] = -position_gain[k] * error - rate_gain[k] * (error - previous[k]) / sample_period;
+    previous[k] = error;
   }
   for (int st = 0; st < kStations; ++st) {
     double& i = out.current[kIAA + st];

@@ -10,16 +10,15 @@
 namespace amcd {
 
 template <class T>
-StateVector<T> momentum_derivatives(const PlantParameters& plant, const StateVector<T>& x,
+AMCD_PHYSICS StateVector<T> momentum_derivatives(const PlantParameters& plant, const StateVector<T>& x,
                                     const BearingLoads<T>& loads) {
   const RimParameters& rim = plant.rim;
   StateVector<T> d;
-  d[kTH1] = x[kH1] / rim.inertia_transverse;  // OMG1
-  d[kTH2] = x[kH2] / rim.inertia_transverse;  // OMG2
-  d[kTH3] = x[kH3] / rim.inertia_polar;       // OMG3
-  d[kX1] = x[kP1] / rim.mass;
-  d[kX2] = x[kP2] / rim.mass;
-  d[kX3] = x[kP3] / rim.mass;
+  // OMG1..3 = H1..3/INA1..3 and X1DT..X3DT = P1..3/M: the state's first six entries
+  // over these, into the derivative's last six (one vector loop).
+  const double denominator[6] = {rim.inertia_transverse, rim.inertia_transverse, rim.inertia_polar,
+                                 rim.mass, rim.mass, rim.mass};
+  for (int i = 0; i < 6; ++i) d[kTH1 + i] = x[kH1 + i] / denominator[i];
   d[kH1] = loads.torque_x - d[kTH2] * x[kH3];
   d[kH2] = loads.torque_y + d[kTH1] * x[kH3];
   d[kH3] = plant.spin_torque - d[kTH1] * x[kH2] + d[kTH2] * x[kH1];
@@ -31,7 +30,7 @@ StateVector<T> momentum_derivatives(const PlantParameters& plant, const StateVec
 
 /// The plant's derivative with the currents held: gaps -> forces -> momentum derivatives.
 template <class T, class C>
-StateVector<T> plant_derivatives(const PlantParameters& plant, const StateVector<T>& x,
+AMCD_PHYSICS StateVector<T> plant_derivatives(const PlantParameters& plant, const StateVector<T>& x,
                                  const CurrentVector<C>& current) {
   const Gaps<T> gaps = bearing_gaps(plant, x);
   return momentum_derivatives(plant, x, bearing_loads(plant, gaps, current));

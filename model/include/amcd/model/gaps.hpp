@@ -13,25 +13,41 @@ namespace amcd {
 
 template <class T>
 struct Gaps {
-  std::array<std::array<T, kPointsPerStation>, kStations> axial;  // ft, see Geometry for order
-  std::array<T, kStations> radial;                                // GRA, GRB, GRC, ft
-  const T& centre(int station) const { return axial[station][kCentrePoint]; }  // GAA, GAB, GAC
+  std::array<T, kSegments> segment;  // GAA1..GAA4, GAB1..GAB4, GAC1..GAC4, ft
+  std::array<T, kStations> axial;    // GAA, GAB, GAC (the sensors at the station centres), ft
+  std::array<T, kStations> radial;   // GRA, GRB, GRC, ft
 };
 
-template <class T>
-Gaps<T> bearing_gaps(const PlantParameters& plant, const StateVector<T>& x) {
-  const Geometry& g = geometry();
-  const Warp<T> warp = rim_warp(plant.warp, x[kTH3]);
+template <class T, int N>
+AMCD_PHYSICS std::array<T, N> axial_gaps(const PlantParameters& plant, const StateVector<T>& x,
+                            const WarpPhase<T>& phase, const AxialPoints<N>& points) {
+  const std::array<T, N> warp = axial_warp(plant.warp, phase, points);
   const double rm = plant.rim.radius;
-  Gaps<T> out;
-  for (int st = 0; st < kStations; ++st)
-    for (int p = 0; p < kPointsPerStation; ++p)
-      out.axial[st][p] =
-          rm * (x[kTH1] * g.tilt_a[st][p] + x[kTH2] * g.tilt_b[st][p]) + x[kX3] + warp.axial[st][p];
-  out.radial[0] = x[kX1] * g.sin30 + x[kX2] * g.cos30 + warp.radial;
-  out.radial[1] = x[kX1] * g.sin30 - x[kX2] * g.cos30 + warp.radial;
-  out.radial[2] = -x[kX1] + warp.radial;
+  std::array<T, N> out;
+  for (int i = 0; i < N; ++i)
+    out[i] = rm * (x[kTH1] * points.tilt_a[i] + x[kTH2] * points.tilt_b[i]) + x[kX3] + warp[i];
   return out;
 }
 
+/// Gaps at state x, with the warp harmonics already evaluated at x's spin angle TH3.
+template <class T>
+AMCD_PHYSICS Gaps<T> bearing_gaps(const PlantParameters& plant, const StateVector<T>& x,
+                     const WarpPhase<T>& phase) {
+  const Geometry& g = geometry();
+  Gaps<T> out;
+  out.segment = axial_gaps(plant, x, phase, g.segments);
+  out.axial = axial_gaps(plant, x, phase, g.centres);
+  out.radial[0] = x[kX1] * g.sin30 + x[kX2] * g.cos30 + phase.radial;
+  out.radial[1] = x[kX1] * g.sin30 - x[kX2] * g.cos30 + phase.radial;
+  out.radial[2] = -x[kX1] + phase.radial;
+  return out;
+}
+
+}  // namespace amcd
+
+namespace amcd {
+template <class T>
+AMCD_PHYSICS Gaps<T> bearing_gaps(const PlantParameters& plant, const StateVector<T>& x) {
+  return bearing_gaps(plant, x, warp_phase(plant.warp, x[kTH3]));
+}
 }  // namespace amcd

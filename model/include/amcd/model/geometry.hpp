@@ -20,8 +20,17 @@ inline constexpr int kSegmentsPerStation = 4;  // 1..4
 inline constexpr int kPointsPerStation = 5;    // 4 segments + the centre sensor
 inline constexpr int kCentrePoint = 2;         // index of the sensor in a station's points
 
+inline constexpr int kSegments = kStations * kSegmentsPerStation;  // 12: A1..A4, B1..B4, C1..C4
+
 /// Index of segment s (0..3) among a station's five points.
 constexpr int segment_point(int segment) { return segment < 2 ? segment : segment + 1; }
+
+/// Gap direction cosines and warp phase of one set of axial points (flat, for vector loops).
+template <int N>
+struct AxialPoints {
+  std::array<double, N> tilt_a{}, tilt_b{};      // gap = RM*(TH1*a + TH2*b) + X3 + warp
+  std::array<double, N> warp_cos{}, warp_sin{};  // cos(w*RAD), sin(w*RAD)
+};
 
 /// Trigonometric constants, computed as the listing does: PI = 4*atan(1),
 /// RAD = PI/180, and each constant as COS(angle*RAD) at run time.
@@ -39,6 +48,8 @@ struct Geometry {
   double cos6, cos14p5, cos15p5, cos24, cos36, cos44p5;
   double sin6, sin14p5, sin15p5, sin24, sin36, sin44p5;
   double sqrt3;
+  AxialPoints<kSegments> segments;  // the twelve actuators, station-major
+  AxialPoints<kStations> centres;   // the three sensors GAA, GAB, GAC
 
   Geometry() {
     pi = 4.0 * std::atan(1.0);
@@ -76,6 +87,17 @@ struct Geometry {
         warp_cos[st][p] = wa[st][p] == 0.0 ? 1.0 : c(wa[st][p]);
         warp_sin[st][p] = wa[st][p] == 0.0 ? 0.0 : s(wa[st][p]);
       }
+    for (int st = 0; st < 3; ++st) {
+      for (int k = 0; k < kSegmentsPerStation; ++k) {
+        const int i = st * kSegmentsPerStation + k;
+        const int p = segment_point(k);
+        segments.tilt_a[i] = tilt_a[st][p], segments.tilt_b[i] = tilt_b[st][p];
+        segments.warp_cos[i] = warp_cos[st][p], segments.warp_sin[i] = warp_sin[st][p];
+      }
+      const int p = kCentrePoint;
+      centres.tilt_a[st] = tilt_a[st][p], centres.tilt_b[st] = tilt_b[st][p];
+      centres.warp_cos[st] = warp_cos[st][p], centres.warp_sin[st] = warp_sin[st][p];
+    }
   }
 };
 

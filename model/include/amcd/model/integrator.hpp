@@ -9,7 +9,7 @@
 namespace amcd {
 
 /// AB2 update of y with the current and previous derivatives; the listing's arithmetic order.
-inline void adams_bashforth2_step(StateVector<double>& y, const StateVector<double>& derivative,
+AMCD_PHYSICS void adams_bashforth2_step(StateVector<double>& y, const StateVector<double>& derivative,
                                   const StateVector<double>& previous_derivative, double h) {
   for (std::size_t i = 0; i < kStateSize; ++i)
     y[i] = y[i] + h * (3.0 * derivative[i] - previous_derivative[i]) / 2.0;

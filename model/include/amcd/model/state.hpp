@@ -9,6 +9,11 @@
 #include <array>
 #include <cstddef>
 
+// The physics functions are small and called once per step; forcing them inline keeps
+// the simulator's step one straight vectorizable block (and lets per-CPU clones of the
+// step include them).
+#define AMCD_PHYSICS inline __attribute__((always_inline))
+
 namespace amcd {
 
 enum StateIndex : std::size_t {

@@ -11,28 +11,31 @@
 
 namespace amcd {
 
+/// The 2/rev harmonic's sin and cos at spin angle TH3, and the 3/rev radial warp.
 template <class T>
-struct Warp {
-  std::array<std::array<T, kPointsPerStation>, kStations> axial;  // ft
-  T radial;                                                       // ft
+struct WarpPhase {
+  T sin2, cos2;  // sin(2 TH3 + phase), cos(2 TH3 + phase)
+  T radial;      // WR, ft
 };
 
 template <class T>
-Warp<T> rim_warp(const WarpParameters& warp, const T& spin_angle) {
+AMCD_PHYSICS WarpPhase<T> warp_phase(const WarpParameters& warp, const T& spin_angle) {
   using std::cos;
   using std::sin;
-  const Geometry& g = geometry();
   T two_theta = 2.0 * spin_angle;
   T three_theta = 3.0 * spin_angle;
   if (warp.axial_phase != 0.0) two_theta += warp.axial_phase;
   if (warp.radial_phase != 0.0) three_theta += warp.radial_phase;
-  const T s2 = sin(two_theta);
-  const T c2 = cos(two_theta);
-  Warp<T> out;
-  for (int st = 0; st < kStations; ++st)
-    for (int p = 0; p < kPointsPerStation; ++p)
-      out.axial[st][p] = warp.axial_amplitude * (s2 * g.warp_cos[st][p] + c2 * g.warp_sin[st][p]);
-  out.radial = warp.radial_amplitude * sin(three_theta);
+  return {sin(two_theta), cos(two_theta), warp.radial_amplitude * sin(three_theta)};
+}
+
+/// Axial warp at points with phases w: WAL*(sin2*cos(w) + cos2*sin(w)), ft.
+template <class T, int N>
+AMCD_PHYSICS std::array<T, N> axial_warp(const WarpParameters& warp, const WarpPhase<T>& phase,
+                            const AxialPoints<N>& points) {
+  std::array<T, N> out;
+  for (int i = 0; i < N; ++i)
+    out[i] = warp.axial_amplitude * (phase.sin2 * points.warp_cos[i] + phase.cos2 * points.warp_sin[i]);
   return out;
 }
 

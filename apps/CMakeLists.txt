@@ -1,0 +1,10 @@
+# Command-line support shared by the subcommands (case options, output files), and `amcd`.
+add_library(amcd_cli
+  src/case_options.cpp
+  src/output_files.cpp
+  src/simulate_command.cpp)
+target_include_directories(amcd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(amcd_cli PUBLIC amcd_model CLI11::CLI11 tomlplusplus::tomlplusplus)
+
+add_executable(amcd src/main.cpp)
+target_link_libraries(amcd PRIVATE amcd_cli)

@@ -1,0 +1,62 @@
+// The case options every subcommand shares: one table of parameters, read from the
+// command line (--name, inches for lengths) and from TOML case files (name with
+// underscores), applied in order: listing defaults, then the file, then the command line.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <toml++/toml.h>
+
+#include "amcd/model/parameters.hpp"
+
+namespace amcd::apps {
+
+/// Bad user input: exits with status 2 and this message.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;   // a bug: please report
+inline constexpr int kExitBadInput = 2;   // bad option, case file, output file, no equilibrium
+inline constexpr int kExitTouchdown = 3;  // the rim hit a pole face or the run diverged
+
+/// Everything `simulate`-style commands read before building a case.
+struct CaseOptions {
+  std::string config_file;
+  std::vector<double> values;           // one per numeric parameter, in table order
+  std::vector<CLI::Option*> options;    // the CLI11 option of each numeric parameter
+  std::string integrator = "ab2";
+  CLI::Option* integrator_option = nullptr;
+  int substeps = 1;
+  CLI::Option* substeps_option = nullptr;
+  bool fix_radial = false;
+  CLI::Option* fix_radial_option = nullptr;
+};
+
+/// Registers the case options (--dt ... --config) on a subcommand.
+void add_case_options(CLI::App& app, CaseOptions& options);
+
+/// Defaults, then --config FILE, then explicit options. Throws InputError.
+SimulationCase build_case(const CaseOptions& options);
+
+/// Applies a TOML table of case keys (as in a case file or a study's [case]) to `c`.
+/// `source` names the file in messages ("FILE:LINE: key ...").
+void apply_case_table(const toml::table& table, const std::string& source, SimulationCase& c);
+
+/// Reads and applies a TOML case file. Throws InputError naming the file and line.
+void apply_case_file(const std::string& path, SimulationCase& c);
+
+/// Names of all keys a case table accepts.
+std::vector<std::string> case_keys();
+
+/// Sets one numeric case parameter by its key (underscore form), value in file units.
+/// Throws InputError with `where` ("--dt" or "file.toml:3: key 'dt'") on a bad value.
+void set_case_parameter(SimulationCase& c, const std::string& key, double value, const std::string& where);
+
+}  // namespace amcd::apps

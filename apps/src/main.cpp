@@ -1,0 +1,47 @@
+// amcd: controller design workbench for the AMCD laboratory model.
+// Exit status: 0 done, 1 internal error, 2 bad input, 3 touchdown (rim hit a pole face).
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <map>
+
+#include <CLI/CLI.hpp>
+
+#include "amcd/apps/case_options.hpp"
+#include "amcd/apps/simulate_command.hpp"
+
+int main(int argc, char** argv) {
+  using namespace amcd::apps;
+  CLI::App app{
+      "amcd: controller design and optimization workbench for NASA's Annular Momentum Control Device (AMCD) "
+      "laboratory model.\nLengths in inches, gains in the listing's units (A/ft, A*s/ft), currents in A, time in s.\n"
+      "Exit status: 0 done, 1 internal error, 2 bad input, 3 touchdown (the rim hit a pole face)."};
+  app.require_subcommand(1);
+  std::map<std::string, std::function<int()>> commands;
+  commands["simulate"] = add_simulate_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "amcd: %s\nRun with --help for the options and their ranges.\n", e.what());
+    return kExitBadInput;
+  }
+  for (CLI::App* sub : app.get_subcommands()) {
+    try {
+      return commands.at(sub->get_name())();
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "amcd %s: %s\n", sub->get_name().c_str(), e.what());
+      return kExitBadInput;
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "amcd %s: %s\n", sub->get_name().c_str(), e.what());
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "amcd %s: internal error: %s\n", sub->get_name().c_str(), e.what());
+      return kExitInternal;
+    }
+  }
+  return kExitInternal;
+}

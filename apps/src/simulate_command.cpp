@@ -1,0 +1,199 @@
+#include "amcd/apps/simulate_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "amcd/apps/case_options.hpp"
+#include "amcd/apps/output_files.hpp"
+#include "amcd/model/simulator.hpp"
+
+namespace amcd::apps {
+
+namespace {
+
+struct SimulateOptions {
+  CaseOptions case_options;
+  std::string csv_file, history_file, report = "seed";
+  long history_every = 1;
+};
+
+/// Streams rows to the files and the report as the simulator produces them.
+class Writer : public SimulationObserver {
+ public:
+  Writer(const SimulateOptions& o, OutputFile* csv, OutputFile* history)
+      : o_(o), csv_(csv), history_(history) {}
+
+  void on_first_print(const FirstPrintState& f) override {
+    if (o_.report != "seed") return;
+    const auto& x = f.state;
+    const auto& d = f.derivative;
+    // The listing's first-print state dump (FORMAT 6010..6070), listing units.
+    std::printf(" H1DT  = %10.3E  H2DT  = %10.3E  H3DT  = %10.3E  P3DT  = %10.3E\n", d[kH1], d[kH2], d[kH3], d[kP3]);
+    std::printf(" H1    = %10.3E  H2    = %10.3E  H3    = %10.3E  P3    = %10.3E\n", x[kH1], x[kH2], x[kH3], x[kP3]);
+    std::printf(" OMG1  = %10.3E  OMG2  = %10.3E  OMG3  = %10.3E  X3DT  = %10.3E\n", d[kTH1], d[kTH2], d[kTH3], d[kX3]);
+    std::printf(" TH1   = %10.3E  TH2   = %10.3E  TH3   = %10.3E  X3    = %10.3E\n", x[kTH1], x[kTH2], x[kTH3], x[kX3]);
+    std::printf(" T1    = %10.3E  T2    = %10.3E  F3    = %10.3E\n", f.torque_x, f.torque_y, f.force_z);
+    std::printf(" FA    = %10.3E  FB    = %10.3E  FC    = %10.3E\n", f.station_force[0], f.station_force[1],
+                f.station_force[2]);
+    std::printf(" IAA   = %10.3E  IAB   = %10.3E  IAC   = %10.3E\n", f.current[0], f.current[1], f.current[2]);
+  }
+
+  void on_interval(const IntervalRow& r) override {
+    if (csv_) {
+      write_interval_row(csv_->get(), r);
+      csv_->flush();
+    }
+    if (history_) history_->flush();
+    if (o_.report == "seed") {
+      std::printf("  TIME  = %10.3f  RPM  = %10.3f\n", r.time, r.rpm);
+      std::printf(" GPBAR = %10.3E  GPRMS = %10.3E  GPL   = %10.3E  GPU   = %10.3E\n", r.gpbar, r.gprms, r.gpl, r.gpu);
+      std::printf(" GPPP  = %10.3E  CRBAR = %10.3E  CRL   = %10.3E  CRU   = %10.3E\n", r.gppp, r.crbar, r.crl, r.cru);
+      std::printf(" CNG   = %10.3f  CPS   = %10.3f  RBL   = %10.3E  RBU   = %10.3E\n", r.cng, r.cps, r.rbl, r.rbu);
+    } else if (o_.report == "table") {
+      if (!table_header_) {
+        std::printf("%10s %9s %10s %10s %10s %10s %8s %8s %6s %6s\n", "TIME s", "RPM", "GPBAR in", "GPRMS in",
+                    "GPPP in", "RBU in", "CRBAR A", "CRU A", "CNG %", "CPS %");
+        table_header_ = true;
+      }
+      std::printf("%10.3f %9.3f %10.3E %10.3E %10.3E %10.3E %8.3f %8.3f %6.2f %6.2f\n", r.time, r.rpm, r.gpbar,
+                  r.gprms, r.gppp, r.rbu, r.crbar, r.cru, r.cng, r.cps);
+    }
+    std::fflush(stdout);
+  }
+
+  long history_every() const override { return history_ ? o_.history_every : 0; }
+
+  void on_sample(const SampleRecord& s) override { write_history_row(history_->get(), s); }
+
+ private:
+  const SimulateOptions& o_;
+  OutputFile* csv_;
+  OutputFile* history_;
+  bool table_header_ = false;
+};
+
+void print_case_header(const SimulationCase& c, const SimulationResult* result) {
+  const RunParameters& r = c.run;
+  std::printf(" AMCD laboratory model: nonlinear simulation (seed listing, appendix A)\n");
+  std::printf(" DELT = %g s  DELTPR = %g s  RPMI = %g  RPMF = %g  WAL = %g in  WRL = %g in\n", r.time_step,
+              r.print_interval, r.rpm_initial, r.rpm_final, c.plant.warp.axial_amplitude * 12,
+              c.plant.warp.radial_amplitude * 12);
+  std::printf(" KAA = %g A/ft  KAR = %g A*s/ft  KRA = %g A/ft  KRR = %g A*s/ft  SPA/SPB/SPC = %g/%g/%g in\n",
+              c.controller.axial_position_gain, c.controller.axial_rate_gain, c.controller.radial_position_gain,
+              c.controller.radial_rate_gain, c.controller.set_point[0] * 12, c.controller.set_point[1] * 12,
+              c.controller.set_point[2] * 12);
+  std::printf(" integrator %s, %d step(s) per sample; radial resolution %s; spin torque T3 = %g lb*ft%s\n",
+              integrator_name(r.integrator), r.substeps,
+              c.plant.radial_resolution == RadialResolution::kListing ? "as listed (FRA-FRB)" : "fixed (FRA+FRB)",
+              c.plant.spin_torque, r.duration > 0 ? (", duration " + std::to_string(r.duration) + " s").c_str() : "");
+  (void)result;
+}
+
+int run_simulate(const SimulateOptions& o) {
+  const SimulationCase c = build_case(o.case_options);
+  if (o.history_every < 1) throw InputError("--history-every " + std::to_string(o.history_every) +
+                                            " is out of range: must be a whole number >= 1");
+  if (o.report != "seed" && o.report != "table" && o.report != "none")
+    throw InputError("--report " + o.report + ": must be seed, table or none");
+  std::unique_ptr<OutputFile> csv, history;
+  if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
+  if (!o.history_file.empty()) history = std::make_unique<OutputFile>(o.history_file, "--history");
+
+  // The equilibrium first: it is what the rest of the run starts from.
+  std::array<double, 3> x30{};
+  for (int st = 0; st < 3; ++st) {
+    try {
+      x30[st] = solve_equilibrium_gap(c.plant, c.controller, c.controller.set_point[st]).gap;
+    } catch (const EquilibriumError& e) {
+      throw InputError(e.what());
+    }
+  }
+  if (o.report != "none") {
+    print_case_header(c, nullptr);
+    std::printf(" equilibrium axial gap X30 = %.6E in", x30[0] * 12);
+    if (x30[1] != x30[0] || x30[2] != x30[0]) std::printf(" (A), %.6E in (B), %.6E in (C)", x30[1] * 12, x30[2] * 12);
+    std::printf("\n");
+  }
+  if (csv) {
+    std::fprintf(csv->get(), "# equilibrium axial gap X30 (in) = %.15e\n", x30[0] * 12);
+    std::fprintf(csv->get(), "# amcd simulate: dt %g s, print interval %g s, rpm %g -> %g, axial warp %g in, "
+                 "radial warp %g in, integrator %s x%d, radial resolution %s\n",
+                 c.run.time_step, c.run.print_interval, c.run.rpm_initial, c.run.rpm_final,
+                 c.plant.warp.axial_amplitude * 12, c.plant.warp.radial_amplitude * 12, integrator_name(c.run.integrator),
+                 c.run.substeps, c.plant.radial_resolution == RadialResolution::kListing ? "listing" : "fixed");
+    std::fprintf(csv->get(), "%s\n", kIntervalCsvHeader);
+    csv->flush();
+  }
+  if (history) {
+    std::fprintf(history->get(), "# amcd simulate time history: s, rev/min, in (gaps, X3), A (currents, CR), rad (TH1, TH2); every %ld sample(s)\n", o.history_every);
+    std::fprintf(history->get(), "%s\n", kHistoryCsvHeader);
+  }
+
+  Writer writer(o, csv.get(), history.get());
+  const auto start = std::chrono::steady_clock::now();
+  const SimulationResult result = simulate(c, &writer);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (csv) csv->flush();
+  if (history) history->flush();
+
+  // Summary: the answer first.
+  const IntervalRow* worst_gppp = nullptr;
+  const IntervalRow* worst_cru = nullptr;
+  double saturation = 0.0;
+  int counted = 0;
+  for (std::size_t i = 1; i < result.rows.size(); ++i) {  // rows after TIME = 0
+    const IntervalRow& r = result.rows[i];
+    if (!worst_gppp || r.gppp > worst_gppp->gppp) worst_gppp = &r;
+    if (!worst_cru || r.cru > worst_cru->cru) worst_cru = &r;
+    saturation += r.cng + r.cps;
+    ++counted;
+  }
+  if (o.report != "none") {
+    std::printf(" ---\n");
+    if (worst_gppp)
+      std::printf(" largest GPPP %.4E in at RPM %.1f; largest CRU %.3f A at RPM %.1f; station A driver at its limit %.3f%% of samples\n",
+                  worst_gppp->gppp, worst_gppp->rpm, worst_cru->cru, worst_cru->rpm, counted ? saturation / counted : 0.0);
+    std::printf(" %zu print intervals, %ld samples in %.3f s (%.1f M samples/s)\n", result.rows.size(), result.samples,
+                seconds, seconds > 0 ? result.samples / seconds / 1e6 : 0.0);
+  }
+  std::fflush(stdout);
+  if (result.status != RunStatus::kCompleted) {
+    const TouchdownEvent& t = result.touchdown;
+    if (result.status == RunStatus::kTouchdown)
+      std::fprintf(stderr,
+                   "amcd simulate: touchdown at TIME = %.6f s, RPM = %.3f: %s reached the touchdown gap %.5f in "
+                   "(a pole face); run stopped",
+                   t.time, t.rpm, t.describe().c_str(), c.run.touchdown_gap * 12);
+    else
+      std::fprintf(stderr, "amcd simulate: the run diverged (non-finite state) at TIME = %.6f s; run stopped", t.time);
+    std::fprintf(stderr, "; %zu interval row(s) written, the last one partial\n", result.rows.size());
+    return kExitTouchdown;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+std::function<int()> add_simulate_command(CLI::App& app) {
+  auto options = std::make_shared<SimulateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate",
+      "Nonlinear simulation of the AMCD lab model (the seed listing): spin-up from --rpm-initial to --rpm-final "
+      "with print-interval statistics of station A's gap and the supply current");
+  add_case_options(*sub, options->case_options);
+  sub->add_option("--csv", options->csv_file,
+                  "write one row per print interval: TIME,RPM,GPBAR,GPRMS,GPL,GPU,GPPP,CRBAR,CRL,CRU,CNG,CPS,RBL,RBU,"
+                  "RBBAR,NP (s, rev/min, in, A, percent)")
+      ->group("Output");
+  sub->add_option("--history", options->history_file,
+                  "write per-sample values: TIME,RPM,GAA..GRC (in),IAA..IRC (A),CR (A),X3 (in),TH1,TH2 (rad)")
+      ->group("Output");
+  sub->add_option("--history-every", options->history_every, "write every N-th sample to --history [default 1]")
+      ->group("Output");
+  sub->add_option("--report", options->report, "stdout report: seed (the listing's printout), table, none [default seed]")
+      ->group("Output");
+  return [options]() { return run_simulate(*options); };
+}
+
+}  // namespace amcd::apps
