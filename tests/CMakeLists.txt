@@ -1,1 +1,20 @@
-
+# GoogleTest suite, one file per source file (model/ and apps/ mirrored).
+add_executable(amcd_tests
+  model/equilibrium_test.cpp
+  model/simulator_test.cpp
+  model/golden_test.cpp
+  model/dynamics_test.cpp
+  model/integrator_test.cpp
+  model/bearings_test.cpp
+  model/controller_test.cpp
+  model/statistics_test.cpp
+  apps/case_options_test.cpp
+  apps/simulate_command_test.cpp)
+target_include_directories(amcd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(amcd_tests PRIVATE amcd_cli GTest::gtest_main)
+target_compile_definitions(amcd_tests PRIVATE
+  AMCD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  AMCD_BINARY="$<TARGET_FILE:amcd>")
+add_dependencies(amcd_tests amcd)
+include(GoogleTest)
+gtest_discover_tests(amcd_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,90 @@
+#include "amcd/apps/case_options.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "test_support.hpp"
+
+namespace amcd::apps {
+namespace {
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = testing::temp_path(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+SimulationCase parse(const std::vector<std::string>& args) {
+  CLI::App app;
+  CaseOptions o;
+  add_case_options(app, o);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  app.parse(reversed);
+  return build_case(o);
+}
+
+TEST(CaseOptions, DefaultsAreTheListings) {
+  const SimulationCase c = parse({});
+  EXPECT_DOUBLE_EQ(c.controller.axial_position_gain, 5.965e3);
+  EXPECT_DOUBLE_EQ(c.controller.radial_position_gain, 351.0 * 12.0);
+  EXPECT_DOUBLE_EQ(c.plant.bearing.nominal_gap, 0.14 / 12.0);
+  EXPECT_DOUBLE_EQ(c.plant.spin_torque, 1.1);
+}
+
+TEST(CaseOptions, LengthsAreInchesOnTheCommandLine) {
+  const SimulationCase c = parse({"--axial-warp", "0.006", "--set-point", "0.03", "--set-point-b", "0.02"});
+  EXPECT_DOUBLE_EQ(c.plant.warp.axial_amplitude, 0.006 / 12);
+  EXPECT_DOUBLE_EQ(c.controller.set_point[0], 0.03 / 12);
+  EXPECT_DOUBLE_EQ(c.controller.set_point[1], 0.02 / 12);
+  EXPECT_DOUBLE_EQ(c.controller.set_point[2], 0.03 / 12);
+}
+
+TEST(CaseOptions, CommandLineOverridesTheCaseFile) {
+  const std::string path = write_file("override.toml",
+                                      "kaa = 7000\nkar = 30.5\nset_point_a = 0.02\nset_point = 0.03\n"
+                                      "integrator = \"rk4\"\nsubsteps = 2\nfix_radial = true\nmass = 1.6\n");
+  const SimulationCase c = parse({"--config", path, "--kaa", "6000"});
+  EXPECT_DOUBLE_EQ(c.controller.axial_position_gain, 6000);  // command line wins
+  EXPECT_DOUBLE_EQ(c.controller.axial_rate_gain, 30.5);      // from the file
+  EXPECT_DOUBLE_EQ(c.controller.set_point[0], 0.02 / 12);    // specific after general, whatever the order
+  EXPECT_DOUBLE_EQ(c.controller.set_point[1], 0.03 / 12);
+  EXPECT_EQ(c.run.integrator, Integrator::kRungeKutta4);
+  EXPECT_EQ(c.run.substeps, 2);
+  EXPECT_EQ(c.plant.radial_resolution, RadialResolution::kConsistent);
+  EXPECT_DOUBLE_EQ(c.plant.rim.mass, 1.6);
+}
+
+void expect_error(const std::string& text, const std::string& fragment) {
+  const std::string path = write_file("bad.toml", text);
+  try {
+    parse({"--config", path});
+    ADD_FAILURE() << "no error for: " << text;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(CaseOptions, CaseFileErrorsNameTheKeyAndLine) {
+  expect_error("kaa = 6000\nbogus = 1\n", ":2: key 'bogus': unknown key");
+  expect_error("dt = \"fast\"\n", ":1: key 'dt': must be a number");
+  expect_error("\n\nkar = -3\n", ":3: key 'kar' = -3 is out of range");
+  expect_error("dt = 0\n", ":1: key 'dt' = 0 is out of range");
+  expect_error("integrator = \"euler\"\n", ":1: key 'integrator'");
+  expect_error("fix_radial = 1\n", ":1: key 'fix_radial': must be a boolean");
+  expect_error("kaa = nan\n", ":1: key 'kaa' = nan is out of range");
+  expect_error("kaa = = 3\n", ":1: malformed TOML");
+  expect_error("set_point = 0.2\n", "set-point-a");  // outside the 0.14 in gap
+}
+
+TEST(CaseOptions, UnreadableCaseFileIsReported) {
+  try {
+    parse({"--config", "/nonexistent/case.toml"});
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/case.toml"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace amcd::apps

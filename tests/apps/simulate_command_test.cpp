@@ -1,0 +1,130 @@
+// `amcd simulate` end to end: the contract's options, outputs and exit statuses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "test_support.hpp"
+
+namespace amcd {
+namespace {
+
+using testing::read_csv;
+using testing::run_amcd;
+using testing::temp_path;
+
+TEST(SimulateCommand, ReproducesGoldenG5ThroughTheCommandLine) {
+  const std::string csv = temp_path("g5.csv");
+  const auto r = run_amcd("simulate --dt 0.001 --print-interval 5 --rpm-initial 100 --rpm-final 400 "
+                          "--axial-warp 0.004 --kaa 8000 --kar 40 --kra 4500 --krr 20 --set-point 0.03 "
+                          "--radial-warp 0.001 --fix-radial --report none --csv " + csv);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto golden = read_csv(testing::data_path("g5_overrides_fixed_radial.csv"));
+  const auto mine = read_csv(csv);
+  ASSERT_EQ(mine.rows.size(), golden.rows.size());
+  for (std::size_t j = 0; j < golden.header.size(); ++j) ASSERT_EQ(mine.header[j], golden.header[j]);
+  for (std::size_t i = 0; i < golden.rows.size(); ++i)
+    for (std::size_t j = 0; j < golden.header.size(); ++j)
+      EXPECT_NEAR(mine.rows[i][j], golden.rows[i][j], 1e-9 * std::abs(golden.rows[i][j]) + 1e-18)
+          << "row " << i << " " << golden.header[j];
+  std::remove(csv.c_str());
+}
+
+TEST(SimulateCommand, ReportShowsTheEquilibriumFirstThenTheListingsPrintout) {
+  const auto r = run_amcd("simulate --dt 0.001 --print-interval 1 --rpm-final 2 --axial-warp 0.005");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto eq = r.out.find("equilibrium axial gap X30 = 1.671501E-02 in");
+  ASSERT_NE(eq, std::string::npos) << r.out;
+  const auto first = r.out.find("TIME  =      0.000  RPM  =      0.000");
+  ASSERT_NE(first, std::string::npos);
+  EXPECT_LT(eq, first);
+  EXPECT_NE(r.out.find("GPPP"), std::string::npos);
+  EXPECT_EQ(r.out.find("nan"), std::string::npos);
+}
+
+TEST(SimulateCommand, HistoryHasTheDocumentedColumnsEveryNSamples) {
+  const std::string hist = temp_path("hist.csv");
+  const auto r = run_amcd("simulate --dt 0.001 --print-interval 1 --rpm-final 1 --report none --history " + hist +
+                          " --history-every 10");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto t = read_csv(hist);
+  const std::vector<std::string> expected = {"TIME", "RPM", "GAA", "GAB", "GAC", "GRA", "GRB", "GRC", "IAA",
+                                             "IAB",  "IAC", "IRA", "IRB", "IRC", "CR",  "X3",  "TH1", "TH2"};
+  EXPECT_EQ(t.header, expected);
+  ASSERT_GT(t.rows.size(), 10u);
+  EXPECT_NEAR(t.rows[1][0] - t.rows[0][0], 0.01, 1e-12);
+  EXPECT_NEAR(t.rows[0][t.column("GAA")], 0.016715, 1e-5);  // inches
+  std::remove(hist.c_str());
+}
+
+TEST(SimulateCommand, TouchdownExitsThreeAndKeepsEveryCompletedIntervalAndThePartialOne) {
+  const std::string csv = temp_path("td.csv");
+  const auto r = run_amcd("simulate --dt 0.001 --print-interval 1 --rpm-final 400 --axial-warp 0.05 --report none "
+                          "--csv " + csv);
+  EXPECT_EQ(r.status, 3);
+  EXPECT_NE(r.err.find("touchdown at TIME ="), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("station"), std::string::npos);
+  EXPECT_NE(r.err.find("RPM ="), std::string::npos);
+  const std::string text = testing::slurp(csv);
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+  EXPECT_EQ(text.find("inf"), std::string::npos);
+  const auto t = read_csv(csv);
+  ASSERT_GT(t.rows.size(), 100u);
+  const auto& last = t.rows.back();
+  const auto& before = t.rows[t.rows.size() - 2];
+  EXPECT_LT(last[t.column("NP")], before[t.column("NP")]);  // the partial interval
+  std::remove(csv.c_str());
+}
+
+struct BadInput {
+  const char* args;
+  const char* fragment;  // the message names the option or file
+};
+
+class SimulateBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(SimulateBadInput, ExitsTwoWithAMessageNamingTheOption) {
+  const auto r = run_amcd(std::string("simulate --report none ") + GetParam().args);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(GetParam().fragment), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("nan\n"), std::string::npos);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Classes, SimulateBadInput,
+    ::testing::Values(BadInput{"--dt abc", "--dt"}, BadInput{"--dt 0", "--dt"}, BadInput{"--dt -0.001", "--dt"},
+                      BadInput{"--print-interval 0", "--print-interval"},
+                      BadInput{"--print-interval -5", "--print-interval"}, BadInput{"--kaa inf", "--kaa"},
+                      BadInput{"--axial-warp nan", "--axial-warp"}, BadInput{"--kar -1", "--kar"},
+                      BadInput{"--krr -2", "--krr"}, BadInput{"--set-point 0.2", "set-point"},
+                      BadInput{"--set-point-c -0.15", "set-point-c"}, BadInput{"--substeps 0", "--substeps"},
+                      BadInput{"--integrator euler", "--integrator"}, BadInput{"--history-every 0", "--history-every"},
+                      BadInput{"--config /nonexistent/case.toml", "/nonexistent/case.toml"},
+                      BadInput{"--csv /nonexistent/dir/out.csv", "--csv /nonexistent/dir/out.csv"},
+                      BadInput{"--history /nonexistent/dir/h.csv", "--history"},
+                      BadInput{"--spin-torque 0", "--duration"},
+                      BadInput{"--kaa 0 --bias-current 0", "did not converge"},
+                      BadInput{"--no-such-option 3", "no-such-option"}),
+    [](const auto& info) { return "case" + std::to_string(info.index); });
+
+TEST(SimulateCommand, MalformedCaseFileNamesTheLine) {
+  const std::string path = temp_path("malformed.toml");
+  std::ofstream(path) << "dt = 0.001\nkaa = [1, \n";
+  const auto r = run_amcd("simulate --config " + path);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(path + ":"), std::string::npos) << r.err;
+  std::remove(path.c_str());
+}
+
+TEST(SimulateCommand, HelpListsTheContractOptions) {
+  const auto r = run_amcd("simulate --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* option : {"--dt", "--print-interval", "--rpm-initial", "--rpm-final", "--axial-warp",
+                             "--radial-warp", "--kaa", "--kar", "--kra", "--krr", "--set-point", "--set-point-a",
+                             "--spin-torque", "--fix-radial", "--integrator", "--substeps", "--duration", "--config",
+                             "--csv", "--history", "--history-every"})
+    EXPECT_NE(r.out.find(option), std::string::npos) << option;
+}
+
+}  // namespace
+}  // namespace amcd

@@ -1,0 +1,138 @@
+// The five golden outputs of the listing (gfortran -fdefault-real-8), every row and column.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "amcd/model/simulator.hpp"
+#include "test_support.hpp"
+
+namespace amcd {
+namespace {
+
+constexpr double kRelative = 1e-9;       // the bound for every cell
+constexpr double kNearZeroShare = 1e-6;  // near-zero cells: |diff| <= 1e-6 * the column's largest |value|
+
+struct GoldenCase {
+  const char* file;
+  double dt, print_interval, rpm_initial, rpm_final, axial_warp_in;
+  bool overrides;  // g5: KAA 8000, KAR 40, KRA 4500, KRR 20, set point 0.03, radial warp 0.001, fix-radial
+};
+
+SimulationCase make_case(const GoldenCase& g) {
+  SimulationCase c;
+  c.run.time_step = g.dt;
+  c.run.print_interval = g.print_interval;
+  c.run.rpm_initial = g.rpm_initial;
+  c.run.rpm_final = g.rpm_final;
+  c.plant.warp.axial_amplitude = g.axial_warp_in / 12.0;
+  if (g.overrides) {
+    c.controller.axial_position_gain = 8000;
+    c.controller.axial_rate_gain = 40;
+    c.controller.radial_position_gain = 4500;
+    c.controller.radial_rate_gain = 20;
+    c.controller.set_point = {0.03 / 12.0, 0.03 / 12.0, 0.03 / 12.0};
+    c.plant.warp.radial_amplitude = 0.001 / 12.0;
+    c.plant.radial_resolution = RadialResolution::kConsistent;
+  }
+  return c;
+}
+
+std::vector<double> as_vector(const IntervalRow& r) {
+  return {r.time, r.rpm, r.gpbar, r.gprms, r.gpl, r.gpu, r.gppp, r.crbar, r.crl, r.cru, r.cng, r.cps, r.rbl, r.rbu};
+}
+
+// Largest relative difference over rows [first, last), near-zero cells measured against the column scale.
+double worst_difference(const testing::Table& golden, const std::vector<IntervalRow>& rows, std::size_t first,
+                        std::size_t last, std::string* where) {
+  std::vector<double> scale(14, 0.0);
+  for (const auto& g : golden.rows)
+    for (int j = 0; j < 14; ++j) scale[j] = std::max(scale[j], std::abs(g[j]));
+  double worst = 0.0;
+  for (std::size_t i = first; i < last; ++i) {
+    const std::vector<double> m = as_vector(rows[i]);
+    for (int j = 0; j < 14; ++j) {
+      const double g = golden.rows[i][j];
+      const double diff = std::abs(m[j] - g);
+      const double relative = diff / std::max(std::abs(g), 1e-300);
+      const double near_zero = diff / (scale[j] > 0 ? scale[j] : 1.0) * (kRelative / kNearZeroShare);
+      const double measure = std::abs(g) < 1e-12 * scale[j] ? near_zero : relative;
+      if (measure > worst) {
+        worst = measure;
+        *where = "row " + std::to_string(i) + " column " + golden.header[j] + ": golden " + std::to_string(g) +
+                 ", simulated " + std::to_string(m[j]);
+      }
+    }
+  }
+  return worst;
+}
+
+class Golden : public ::testing::TestWithParam<GoldenCase> {};
+
+TEST_P(Golden, ReproducesEveryRowAndColumn) {
+  const GoldenCase& g = GetParam();
+  const testing::Table golden = testing::read_csv(testing::data_path(g.file));
+  const SimulationResult result = simulate(make_case(g));
+  ASSERT_EQ(result.status, RunStatus::kCompleted);
+  ASSERT_EQ(result.rows.size(), golden.rows.size());
+  // The first comment line carries X30 in inches.
+  const std::string& x30_line = golden.comments.at(0);
+  const double x30_in = std::stod(x30_line.substr(x30_line.find('=') + 1));
+  EXPECT_NEAR(result.equilibrium_gap[0] * 12.0, x30_in, 1e-15 * x30_in);
+  std::string where;
+  const double worst = worst_difference(golden, result.rows, 0, golden.rows.size(), &where);
+  EXPECT_LE(worst, kRelative) << where;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Listing, Golden,
+    ::testing::Values(GoldenCase{"g1_short_spinup.csv", 0.001, 1, 0, 10, 0.005, false},
+                      GoldenCase{"g2_critical_speed.csv", 0.0005, 10, 0, 1000, 0.005, false},
+                      GoldenCase{"g3_current_limits.csv", 0.0005, 10, 0, 1000, 0.01, false},
+                      GoldenCase{"g5_overrides_fixed_radial.csv", 0.001, 5, 100, 400, 0.004, true}),
+    [](const auto& info) { return std::string(info.param.file).substr(0, 2); });
+
+// g4 crosses the listing's discrete stability boundary near 1015 rpm: rows up to 1030 rpm
+// match to 1e-9, later ones to 20%, and the GPPP jump falls in the same print interval.
+TEST(GoldenG4, MatchesToTheStabilityBoundaryAndJumpsInTheSameInterval) {
+  const GoldenCase g{"g4_discrete_instability.csv", 0.002, 2, 900, 1100, 0.005, false};
+  const testing::Table golden = testing::read_csv(testing::data_path(g.file));
+  const SimulationResult result = simulate(make_case(g));
+  ASSERT_EQ(result.status, RunStatus::kCompleted);
+  ASSERT_EQ(result.rows.size(), golden.rows.size());
+  std::size_t boundary = 0;
+  while (boundary < golden.rows.size() && golden.rows[boundary][1] <= 1030.0) ++boundary;
+  ASSERT_GT(boundary, 50u);
+  std::string where;
+  EXPECT_LE(worst_difference(golden, result.rows, 0, boundary, &where), kRelative) << where;
+  for (std::size_t i = boundary; i < golden.rows.size(); ++i) {
+    const std::vector<double> m = as_vector(result.rows[i]);
+    for (int j = 0; j < 14; ++j) {
+      const double gv = golden.rows[i][j];
+      if (j == 10 || j == 11) {  // CNG, CPS percentages: within 20 percentage points' share of 100
+        EXPECT_NEAR(m[j], gv, 20.0) << "row " << i << " column " << golden.header[j];
+      } else {
+        EXPECT_LE(std::abs(m[j] - gv), 0.2 * std::abs(gv)) << "row " << i << " column " << golden.header[j];
+      }
+    }
+  }
+  auto jump = [](const std::vector<double>& gppp, const std::vector<double>& rpm) {
+    for (std::size_t i = 1; i < gppp.size(); ++i)
+      if (rpm[i] > 1000.0 && gppp[i] > 1.05 * gppp[i - 1]) return i;
+    return gppp.size();
+  };
+  std::vector<double> golden_gppp, golden_rpm, gppp, rpm;
+  for (std::size_t i = 0; i < golden.rows.size(); ++i) {
+    golden_gppp.push_back(golden.rows[i][6]);
+    golden_rpm.push_back(golden.rows[i][1]);
+    gppp.push_back(result.rows[i].gppp);
+    rpm.push_back(result.rows[i].rpm);
+  }
+  const std::size_t golden_jump = jump(golden_gppp, golden_rpm);
+  ASSERT_LT(golden_jump, golden_gppp.size());
+  EXPECT_NEAR(golden_rpm[golden_jump], 1037.0, 3.0);
+  EXPECT_EQ(jump(gppp, rpm), golden_jump);
+}
+
+}  // namespace
+}  // namespace amcd

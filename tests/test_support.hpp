@@ -1,0 +1,92 @@
+// Helpers shared by the tests: CSV tables and running the amcd binary.
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+
+namespace amcd::testing {
+
+struct Table {
+  std::vector<std::string> comments;
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    throw std::runtime_error("no column " + name);
+  }
+};
+
+inline std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  std::string cell;
+  while (std::getline(s, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+inline Table read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  Table t;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      t.comments.push_back(line);
+      continue;
+    }
+    if (t.header.empty()) {
+      t.header = split(line);
+      continue;
+    }
+    std::vector<double> row;
+    for (const auto& cell : split(line)) row.push_back(std::stod(cell));
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+inline std::string data_path(const std::string& name) { return std::string(AMCD_TEST_DATA_DIR) + "/" + name; }
+
+inline std::string temp_path(const std::string& name) {
+  const char* dir = std::getenv("TMPDIR");
+  return std::string(dir ? dir : "/tmp") + "/amcd_test_" + std::to_string(::getpid()) + "_" + name;
+}
+
+struct CommandResult {
+  int status = -1;
+  std::string out, err;
+};
+
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Runs `amcd ARGS`, capturing stdout and stderr; status is the exit code.
+inline CommandResult run_amcd(const std::string& args) {
+  static int counter = 0;
+  const std::string tag = std::to_string(++counter);
+  const std::string out = temp_path("out" + tag), err = temp_path("err" + tag);
+  const std::string command = std::string(AMCD_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const int raw = std::system(command.c_str());
+  CommandResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  return r;
+}
+
+}  // namespace amcd::testing
