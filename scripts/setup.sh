@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs what is missing (Debian packages), configures and builds amcd in build/ (Release).
+# Used by run.sh and test.sh; safe to rerun.
+set -euo pipefail
+top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+packages=(cmake g++ make libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
+          libgtest-dev libbenchmark-dev libnlopt-cxx-dev libceres-dev libsuitesparse-dev gnuplot-nox)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+cmake -S "$top" -B "$top/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$top/build" -j"$(nproc)" >/dev/null
+echo "setup: built $top/build/apps/amcd" >&2
