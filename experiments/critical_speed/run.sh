@@ -23,4 +23,5 @@ for integ in ab2 rk4; do
 done
 
 gnuplot plot.gp
+if command -v python3 >/dev/null; then python3 figures.py; fi
 echo "wrote $here/ab2.csv, $here/rk4.csv, $here/critical_speed.png"
