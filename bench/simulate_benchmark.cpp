@@ -17,21 +17,11 @@ amcd::SimulationCase g2_case() {
   return c;
 }
 
+// state.range(0): 0 AB2 (the listing), 1 RK4.
 void BM_ListingCaseG2(benchmark::State& state) {
-  const amcd::SimulationCase c = g2_case();
-  long samples = 0;
-  for (auto _ : state) {
-    const amcd::SimulationResult r = amcd::simulate(c);
-    benchmark::DoNotOptimize(r.rows.back().gppp);
-    samples += r.samples;
-  }
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
-}
-BENCHMARK(BM_ListingCaseG2)->Unit(benchmark::kMillisecond)->UseRealTime();
-
-void BM_ListingCaseG2Rk4(benchmark::State& state) {
   amcd::SimulationCase c = g2_case();
-  c.run.integrator = amcd::Integrator::kRungeKutta4;
+  if (state.range(0) == 1) c.run.integrator = amcd::Integrator::kRungeKutta4;
+  state.SetLabel(amcd::integrator_name(c.run.integrator));
   long samples = 0;
   for (auto _ : state) {
     const amcd::SimulationResult r = amcd::simulate(c);
@@ -40,7 +30,7 @@ void BM_ListingCaseG2Rk4(benchmark::State& state) {
   }
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_ListingCaseG2Rk4)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ListingCaseG2)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

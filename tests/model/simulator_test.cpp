@@ -25,12 +25,18 @@ TEST(Simulator, FirstPrintIsAtTimeZeroAndTheRunEndsWhenPrintedRpmReachesFinal) {
   for (std::size_t i = 1; i < r.rows.size(); ++i) EXPECT_NEAR(r.rows[i].time - r.rows[i - 1].time, 1.0, 1e-9);
 }
 
-TEST(Simulator, TouchdownStopsTheRunAndKeepsThePartialInterval) {
+// A 0.05 in warp drives the rim into a pole face near 250 rpm.
+SimulationCase touchdown_case() {
   SimulationCase c;
   c.run.time_step = 0.001;
   c.run.print_interval = 1.0;
   c.run.rpm_final = 400;
   c.plant.warp.axial_amplitude = 0.05 / 12;
+  return c;
+}
+
+TEST(Simulator, TouchdownStopsTheRunAndKeepsThePartialInterval) {
+  const SimulationCase c = touchdown_case();
   const SimulationResult r = simulate(c);
   ASSERT_EQ(r.status, RunStatus::kTouchdown);
   EXPECT_TRUE(r.last_row_partial);
@@ -45,11 +51,7 @@ TEST(Simulator, TouchdownStopsTheRunAndKeepsThePartialInterval) {
 }
 
 TEST(Simulator, ClearanceOptionMovesTheTouchdown) {
-  SimulationCase c;
-  c.run.time_step = 0.001;
-  c.run.print_interval = 1.0;
-  c.run.rpm_final = 400;
-  c.plant.warp.axial_amplitude = 0.05 / 12;
+  SimulationCase c = touchdown_case();
   const double full = simulate(c).touchdown.time;
   c.run.touchdown_gap = 0.10 / 12;
   const SimulationResult early = simulate(c);
