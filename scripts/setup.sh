@@ -16,6 +16,11 @@ if ((${#missing[@]})); then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
-cmake -S "$top" -B "$top/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$top/build" -j"$(nproc)" >/dev/null
+log="$top/build/setup.log"
+mkdir -p "$top/build"
+if ! { cmake -S "$top" -B "$top/build" -DCMAKE_BUILD_TYPE=Release && cmake --build "$top/build" -j"$(nproc)"; } >"$log" 2>&1; then
+  tail -n 40 "$log" >&2
+  echo "setup: the build failed; the full log is build/setup.log" >&2
+  exit 1
+fi
 echo "setup: built $top/build/apps/amcd" >&2
