@@ -18,11 +18,56 @@ struct SimulateOptions {
   long history_every = 1;
 };
 
+void print_case_header(const SimulationCase& c) {
+  const RunParameters& r = c.run;
+  std::printf(" AMCD laboratory model: nonlinear simulation (seed listing, appendix A)\n");
+  std::printf(" DELT = %g s  DELTPR = %g s  RPMI = %g  RPMF = %g  WAL = %g in  WRL = %g in\n", r.time_step,
+              r.print_interval, r.rpm_initial, r.rpm_final, c.plant.warp.axial_amplitude * 12,
+              c.plant.warp.radial_amplitude * 12);
+  std::printf(" KAA = %g A/ft  KAR = %g A*s/ft  KRA = %g A/ft  KRR = %g A*s/ft  SPA/SPB/SPC = %g/%g/%g in\n",
+              c.controller.axial_position_gain, c.controller.axial_rate_gain, c.controller.radial_position_gain,
+              c.controller.radial_rate_gain, c.controller.set_point[0] * 12, c.controller.set_point[1] * 12,
+              c.controller.set_point[2] * 12);
+  std::printf(" integrator %s, %d step(s) per sample; radial resolution %s; spin torque T3 = %g lb*ft%s\n",
+              integrator_name(r.integrator), r.substeps,
+              c.plant.radial_resolution == RadialResolution::kListing ? "as listed (FRA-FRB)" : "fixed (FRA+FRB)",
+              c.plant.spin_torque, r.duration > 0 ? (", duration " + std::to_string(r.duration) + " s").c_str() : "");
+}
+
 /// Streams rows to the files and the report as the simulator produces them.
 class Writer : public SimulationObserver {
  public:
-  Writer(const SimulateOptions& o, OutputFile* csv, OutputFile* history)
-      : o_(o), csv_(csv), history_(history) {}
+  Writer(const SimulateOptions& o, const SimulationCase& c, OutputFile* csv, OutputFile* history)
+      : o_(o), c_(c), csv_(csv), history_(history) {}
+
+  // The equilibrium first: it is what the rest of the run starts from. Then the file headers.
+  void on_equilibrium(const std::array<double, 3>& x30) override {
+    if (o_.report != "none") {
+      print_case_header(c_);
+      std::printf(" equilibrium axial gap X30 = %.6E in", x30[0] * 12);
+      if (x30[1] != x30[0] || x30[2] != x30[0])
+        std::printf(" (A), %.6E in (B), %.6E in (C)", x30[1] * 12, x30[2] * 12);
+      std::printf("\n");
+    }
+    if (csv_) {
+      std::fprintf(csv_->get(), "# equilibrium axial gap X30 (in) = %.15e\n", x30[0] * 12);
+      std::fprintf(csv_->get(),
+                   "# amcd simulate: dt %g s, print interval %g s, rpm %g -> %g, axial warp %g in, radial warp %g in, "
+                   "integrator %s x%d, radial resolution %s\n",
+                   c_.run.time_step, c_.run.print_interval, c_.run.rpm_initial, c_.run.rpm_final,
+                   c_.plant.warp.axial_amplitude * 12, c_.plant.warp.radial_amplitude * 12,
+                   integrator_name(c_.run.integrator), c_.run.substeps,
+                   c_.plant.radial_resolution == RadialResolution::kListing ? "listing" : "fixed");
+      std::fprintf(csv_->get(), "%s\n", kIntervalCsvHeader);
+      csv_->flush();
+    }
+    if (history_) {
+      std::fprintf(history_->get(),
+                   "# amcd simulate time history: s, rev/min, in (gaps, X3), A (currents, CR), rad (TH1, TH2); "
+                   "every %ld sample(s)\n%s\n",
+                   o_.history_every, kHistoryCsvHeader);
+    }
+  }
 
   void on_first_print(const FirstPrintState& f) override {
     if (o_.report != "seed") return;
@@ -68,27 +113,11 @@ class Writer : public SimulationObserver {
 
  private:
   const SimulateOptions& o_;
+  const SimulationCase& c_;
   OutputFile* csv_;
   OutputFile* history_;
   bool table_header_ = false;
 };
-
-void print_case_header(const SimulationCase& c, const SimulationResult* result) {
-  const RunParameters& r = c.run;
-  std::printf(" AMCD laboratory model: nonlinear simulation (seed listing, appendix A)\n");
-  std::printf(" DELT = %g s  DELTPR = %g s  RPMI = %g  RPMF = %g  WAL = %g in  WRL = %g in\n", r.time_step,
-              r.print_interval, r.rpm_initial, r.rpm_final, c.plant.warp.axial_amplitude * 12,
-              c.plant.warp.radial_amplitude * 12);
-  std::printf(" KAA = %g A/ft  KAR = %g A*s/ft  KRA = %g A/ft  KRR = %g A*s/ft  SPA/SPB/SPC = %g/%g/%g in\n",
-              c.controller.axial_position_gain, c.controller.axial_rate_gain, c.controller.radial_position_gain,
-              c.controller.radial_rate_gain, c.controller.set_point[0] * 12, c.controller.set_point[1] * 12,
-              c.controller.set_point[2] * 12);
-  std::printf(" integrator %s, %d step(s) per sample; radial resolution %s; spin torque T3 = %g lb*ft%s\n",
-              integrator_name(r.integrator), r.substeps,
-              c.plant.radial_resolution == RadialResolution::kListing ? "as listed (FRA-FRB)" : "fixed (FRA+FRB)",
-              c.plant.spin_torque, r.duration > 0 ? (", duration " + std::to_string(r.duration) + " s").c_str() : "");
-  (void)result;
-}
 
 int run_simulate(const SimulateOptions& o) {
   const SimulationCase c = build_case(o.case_options);
@@ -100,39 +129,14 @@ int run_simulate(const SimulateOptions& o) {
   if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
   if (!o.history_file.empty()) history = std::make_unique<OutputFile>(o.history_file, "--history");
 
-  // The equilibrium first: it is what the rest of the run starts from.
-  std::array<double, 3> x30{};
-  for (int st = 0; st < 3; ++st) {
-    try {
-      x30[st] = solve_equilibrium_gap(c.plant, c.controller, c.controller.set_point[st]).gap;
-    } catch (const EquilibriumError& e) {
-      throw InputError(e.what());
-    }
-  }
-  if (o.report != "none") {
-    print_case_header(c, nullptr);
-    std::printf(" equilibrium axial gap X30 = %.6E in", x30[0] * 12);
-    if (x30[1] != x30[0] || x30[2] != x30[0]) std::printf(" (A), %.6E in (B), %.6E in (C)", x30[1] * 12, x30[2] * 12);
-    std::printf("\n");
-  }
-  if (csv) {
-    std::fprintf(csv->get(), "# equilibrium axial gap X30 (in) = %.15e\n", x30[0] * 12);
-    std::fprintf(csv->get(), "# amcd simulate: dt %g s, print interval %g s, rpm %g -> %g, axial warp %g in, "
-                 "radial warp %g in, integrator %s x%d, radial resolution %s\n",
-                 c.run.time_step, c.run.print_interval, c.run.rpm_initial, c.run.rpm_final,
-                 c.plant.warp.axial_amplitude * 12, c.plant.warp.radial_amplitude * 12, integrator_name(c.run.integrator),
-                 c.run.substeps, c.plant.radial_resolution == RadialResolution::kListing ? "listing" : "fixed");
-    std::fprintf(csv->get(), "%s\n", kIntervalCsvHeader);
-    csv->flush();
-  }
-  if (history) {
-    std::fprintf(history->get(), "# amcd simulate time history: s, rev/min, in (gaps, X3), A (currents, CR), rad (TH1, TH2); every %ld sample(s)\n", o.history_every);
-    std::fprintf(history->get(), "%s\n", kHistoryCsvHeader);
-  }
-
-  Writer writer(o, csv.get(), history.get());
+  Writer writer(o, c, csv.get(), history.get());
   const auto start = std::chrono::steady_clock::now();
-  const SimulationResult result = simulate(c, &writer);
+  SimulationResult result;
+  try {
+    result = simulate(c, &writer);
+  } catch (const EquilibriumError& e) {
+    throw InputError(e.what());
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (csv) csv->flush();
   if (history) history->flush();

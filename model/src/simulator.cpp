@@ -185,6 +185,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
       x30_low[st] = e.gap_low;
     }
   }
+  if (observer) observer->on_equilibrium(result.equilibrium_gap);
   StateVector<double> x = initial_state(c, result.equilibrium_gap, x30_low);
 
   ControllerMemory memory;

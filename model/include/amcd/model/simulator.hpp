@@ -39,6 +39,8 @@ struct FirstPrintState {
 class SimulationObserver {
  public:
   virtual ~SimulationObserver() = default;
+  /// The secant-solved equilibrium gap X30 of each station (ft), before the first sample.
+  virtual void on_equilibrium(const std::array<double, 3>& /*x30*/) {}
   virtual void on_first_print(const FirstPrintState&) {}
   virtual void on_interval(const IntervalRow&) {}
   /// Every `history_every`-th sample, the first included; 0 means none.
