@@ -38,12 +38,6 @@ struct Geometry {
   double pi;
   double rad;
   double sin30, cos30;
-  // Gap direction cosines (a for TH1, b for TH2) per station and point.
-  std::array<std::array<double, kPointsPerStation>, kStations> tilt_a{};
-  std::array<std::array<double, kPointsPerStation>, kStations> tilt_b{};
-  // Axial warp phase of each point: cos(w*RAD), sin(w*RAD).
-  std::array<std::array<double, kPointsPerStation>, kStations> warp_cos{};
-  std::array<std::array<double, kPointsPerStation>, kStations> warp_sin{};
   // Torque resolution constants (block 4000).
   double cos6, cos14p5, cos15p5, cos24, cos36, cos44p5;
   double sin6, sin14p5, sin15p5, sin24, sin36, sin44p5;
@@ -63,6 +57,10 @@ struct Geometry {
     sin6 = s(6.0), sin14p5 = s(14.5), sin15p5 = s(15.5), sin24 = s(24.0), sin36 = s(36.0),
     sin44p5 = s(44.5);
     sqrt3 = std::sqrt(3.0);
+    // Per station and point (built here, kept only in the flat tables below).
+    using PerPoint = std::array<std::array<double, kPointsPerStation>, kStations>;
+    PerPoint tilt_a{}, tilt_b{};      // gap direction cosines: a for TH1, b for TH2
+    PerPoint warp_cos{}, warp_sin{};  // axial warp phase: cos(w*RAD), sin(w*RAD)
     // Station A: GAAn = RM*(TH1*cos(q) - TH2*sin(q)), q = 15.5, 24, 30, 36, 44.5 deg.
     const double qa[5] = {15.5, 24.0, 30.0, 36.0, 44.5};
     for (int p = 0; p < 5; ++p) tilt_a[0][p] = c(qa[p]), tilt_b[0][p] = -s(qa[p]);
