@@ -20,8 +20,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Ceres REQUIRED)
 
 add_subdirectory(model)
+add_subdirectory(linearize)
 add_subdirectory(apps)
 
 if(AMCD_BUILD_TESTS)

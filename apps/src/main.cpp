@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "amcd/apps/case_options.hpp"
+#include "amcd/apps/linearize_command.hpp"
 #include "amcd/apps/simulate_command.hpp"
 
 int main(int argc, char** argv) {
@@ -19,6 +20,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::map<std::string, std::function<int()>> commands;
   commands["simulate"] = add_simulate_command(app);
+  commands["linearize"] = add_linearize_command(app);
+  commands["campbell"] = add_campbell_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

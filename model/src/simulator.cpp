@@ -108,6 +108,15 @@ std::string validate_case(const SimulationCase& c) {
       return range_message(sp_names[st], sp * 12, range.str().c_str());
     }
   }
+  const char* step_names[3] = {"set-point-step-a (in)", "set-point-step-b (in)", "set-point-step-c (in)"};
+  for (int st = 0; st < 3; ++st) {
+    const double stepped = k.set_point[st] + r.set_point_step[st];
+    if (!std::isfinite(r.set_point_step[st]) || !(std::abs(stepped) < b.nominal_gap)) {
+      std::ostringstream range;
+      range << "such that the stepped set point stays inside the nominal gap +-" << b.nominal_gap * 12 << " in";
+      return range_message(step_names[st], r.set_point_step[st] * 12, range.str().c_str());
+    }
+  }
   if (!positive(k.positive_current_limit)) return range_message("pilim (A)", k.positive_current_limit, "finite and > 0");
   if (!std::isfinite(k.negative_current_limit) || !(k.negative_current_limit < 0.0))
     return range_message("nilim (A)", k.negative_current_limit, "finite and < 0");
@@ -211,6 +220,11 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
                 (e[0] + e[1] + e[2]) / 3.0);
   }
 
+  // The optional set-point step takes effect from the first sample on.
+  ControllerParameters stepped_controller = controller;
+  for (int st = 0; st < kStations; ++st)
+    if (run.set_point_step[st] != 0.0) stepped_controller.set_point[st] += run.set_point_step[st];
+
   const double dt = run.time_step;
   const int substeps = run.substeps;
   const double h = dt / substeps;
@@ -255,7 +269,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
       return result;
     }
     // Block 3000: controller and limits.
-    const ControllerOutput command = controller_sample(controller, dt, gaps, memory);
+    const ControllerOutput command = controller_sample(stepped_controller, dt, gaps, memory);
     held_current = command.current;
     // Blocks 4000, 5000: forces and derivatives.
     const BearingLoads<double> loads = bearing_loads(plant, gaps, held_current);

@@ -9,16 +9,18 @@
 namespace amcd {
 
 /// AB2 update of y with the current and previous derivatives; the listing's arithmetic order.
-AMCD_PHYSICS void adams_bashforth2_step(StateVector<double>& y, const StateVector<double>& derivative,
-                                  const StateVector<double>& previous_derivative, double h) {
+/// Templated on the scalar so the linearization can differentiate a step.
+template <class T>
+AMCD_PHYSICS void adams_bashforth2_step(StateVector<T>& y, const StateVector<T>& derivative,
+                                  const StateVector<T>& previous_derivative, double h) {
   for (std::size_t i = 0; i < kStateSize; ++i)
     y[i] = y[i] + h * (3.0 * derivative[i] - previous_derivative[i]) / 2.0;
 }
 
 /// One RK4 step of y' = f(y) from y, given k1 = f(y). f returns false to abort (touchdown).
-template <class F>
-bool runge_kutta4_step(StateVector<double>& y, const StateVector<double>& k1, double h, F&& f) {
-  StateVector<double> stage, k2, k3, k4;
+template <class T, class F>
+bool runge_kutta4_step(StateVector<T>& y, const StateVector<T>& k1, double h, F&& f) {
+  StateVector<T> stage, k2, k3, k4;
   for (std::size_t i = 0; i < kStateSize; ++i) stage[i] = y[i] + 0.5 * h * k1[i];
   if (!f(stage, k2)) return false;
   for (std::size_t i = 0; i < kStateSize; ++i) stage[i] = y[i] + 0.5 * h * k2[i];

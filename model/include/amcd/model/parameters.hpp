@@ -80,6 +80,9 @@ struct RunParameters {
   Integrator integrator = Integrator::kAdamsBashforth2;
   int substeps = 1;               // plant steps per controller sample
   double touchdown_gap = 0.14 / 12.0;  // ft; |axial gap| reaching this is a pole-face contact
+  // Set-point step, ft: added to SPA, SPB, SPC at TIME = 0, after the equilibrium (solved for the
+  // unstepped set points) and the controller memory are set. Not in the listing (0 there).
+  std::array<double, 3> set_point_step{};
 };
 
 /// A complete simulation case.

@@ -1,0 +1,15 @@
+// Pictures for people: a gnuplot script piped to gnuplot (PNG output).
+#pragma once
+
+#include <string>
+
+namespace amcd::apps {
+
+/// Runs gnuplot on `script`. Returns "" on success, else what went wrong (gnuplot missing,
+/// gnuplot's error). A failed plot never loses data: the tables are written first.
+std::string run_gnuplot(const std::string& script);
+
+/// A path quoted for a gnuplot string literal.
+std::string gnuplot_quote(const std::string& path);
+
+}  // namespace amcd::apps

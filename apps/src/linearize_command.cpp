@@ -1,0 +1,496 @@
+#include "amcd/apps/linearize_command.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "amcd/apps/case_options.hpp"
+#include "amcd/apps/output_files.hpp"
+#include "amcd/apps/plot.hpp"
+#include "amcd/linearize/campbell.hpp"
+#include "amcd/linearize/stiffness.hpp"
+#include "amcd/model/equilibrium.hpp"
+
+namespace amcd::apps {
+
+namespace lin = amcd::linearize;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kIn = kInchesPerFoot;
+
+/// ISO 14839-3 zone limits as options (peak |S| ratios).
+struct ZoneOptions {
+  lin::IsoZoneLimits limits;
+  void add(CLI::App& sub) {
+    sub.add_option("--iso-ab", limits.ab, "ISO 14839-3 zone A/B limit of the peak sensitivity |S| [default 3 = 9.5 dB]")
+        ->group("Frequency response");
+    sub.add_option("--iso-bc", limits.bc, "ISO 14839-3 zone B/C limit [default 4 = 12 dB]")->group("Frequency response");
+    sub.add_option("--iso-cd", limits.cd, "ISO 14839-3 zone C/D limit [default 5 = 14 dB]")->group("Frequency response");
+  }
+  void check() const {
+    if (!(std::isfinite(limits.ab) && limits.ab > 1.0 && limits.bc > limits.ab && limits.cd > limits.bc &&
+          std::isfinite(limits.cd)))
+      throw InputError("--iso-ab, --iso-bc, --iso-cd must be finite and increase: 1 < ab < bc < cd (given " +
+                       std::to_string(limits.ab) + ", " + std::to_string(limits.bc) + ", " +
+                       std::to_string(limits.cd) + ")");
+  }
+};
+
+json matrix_json(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (int j = 0; j < m.cols(); ++j) row.push_back(m(i, j) == 0.0 ? 0.0 : m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json modes_json(const lin::ModalAnalysis& a, bool discrete) {
+  json out = json::array();
+  for (const lin::Mode& m : a.modes) {
+    json j{{"label", m.label},
+           {"s", {m.s.real(), m.s.imag()}},
+           {"frequency_hz", m.frequency_hz},
+           {"natural_frequency_hz", m.natural_frequency_hz},
+           {"damping_ratio", m.damping_ratio},
+           {"unstable", m.unstable}};
+    if (discrete) {
+      j["z"] = {m.z.real(), m.z.imag()};
+      j["abs_z"] = std::abs(m.z);
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
+json loops_json(const std::vector<lin::LoopResponse>& loops) {
+  json out = json::array();
+  for (const auto& l : loops)
+    out.push_back({{"loop", l.loop},
+                   {"peak_sensitivity", l.peak},
+                   {"peak_sensitivity_db", 20.0 * std::log10(l.peak)},
+                   {"peak_frequency_hz", l.peak_frequency_hz},
+                   {"iso_zone", std::string(1, l.zone)},
+                   {"gain_margin_upper_db", optional_json(l.gain_margin_upper_db)},
+                   {"gain_margin_lower_db", optional_json(l.gain_margin_lower_db)},
+                   {"phase_margin_deg", optional_json(l.phase_margin_deg)},
+                   {"gain_crossover_hz", optional_json(l.gain_crossover_hz)}});
+  return out;
+}
+
+SimulationCase checked_case(const CaseOptions& o) {
+  SimulationCase c = build_case(o);
+  if (std::string problem = validate_case(c); !problem.empty()) throw InputError(problem);
+  return c;
+}
+
+// ---------------------------------------------------------------- linearize
+
+struct LinearizeOptions {
+  CaseOptions case_options;
+  double rpm = 0.0;
+  std::string json_file, sensitivity_file, plot_file;
+  int points = 1200;
+  ZoneOptions zones;
+};
+
+void print_modes(const char* title, const lin::ModalAnalysis& a, bool discrete) {
+  std::printf(" %s: %s (max %s = %.6f)\n", title, a.unstable ? "UNSTABLE" : "stable", discrete ? "|z|" : "Re s",
+              a.growth);
+  std::printf("   %-18s %12s %12s %9s %9s %9s\n", "mode", "Re s 1/s", "Im s rad/s", "f Hz", "zeta", discrete ? "|z|" : "");
+  for (const lin::Mode& m : a.modes) {
+    if (m.s.imag() < 0.0) continue;  // one line per conjugate pair
+    if (discrete)
+      std::printf("   %-18s %12.4f %12.4f %9.3f %9.4f %9.6f%s\n", m.label.c_str(), m.s.real(), m.s.imag(), m.frequency_hz,
+                  m.damping_ratio, std::abs(m.z), m.unstable ? "  unstable" : "");
+    else
+      std::printf("   %-18s %12.4f %12.4f %9.3f %9.4f%s\n", m.label.c_str(), m.s.real(), m.s.imag(), m.frequency_hz,
+                  m.damping_ratio, m.unstable ? "  unstable" : "");
+  }
+}
+
+int run_linearize(const LinearizeOptions& o) {
+  SimulationCase c = checked_case(o.case_options);
+  o.zones.check();
+  if (!std::isfinite(o.rpm)) throw InputError("--rpm must be finite");
+  if (o.points < 10 || o.points > 100000) throw InputError("--points " + std::to_string(o.points) + " is out of range: 10..100000");
+  std::unique_ptr<OutputFile> json_out, sens_out;
+  if (!o.json_file.empty()) json_out = std::make_unique<OutputFile>(o.json_file, "--json");
+  if (!o.sensitivity_file.empty()) sens_out = std::make_unique<OutputFile>(o.sensitivity_file, "--sensitivity");
+  if (!o.plot_file.empty() && !sens_out) throw InputError("--plot needs --sensitivity FILE (the plot reads that table)");
+
+  lin::LinearModels m;
+  try {
+    m = lin::linearize(c, o.rpm);
+  } catch (const lin::LinearizationError& e) {
+    throw InputError(e.what());
+  }
+  const lin::OperatingPoint& p = m.point;
+  const lin::BearingStiffness k = lin::bearing_stiffness(c, p);
+  std::array<lin::ModalAnalysis, 3> modes;
+  for (int i = 0; i < 3; ++i) modes[i] = lin::analyse(lin::model_matrix(m, lin::kAllModels[i]), c);
+  lin::ModelMatrix open{lin::ModelKind::kContinuous, false, m.dt, lin::reduce(m.A, m.continuous_layout.kept), {}};
+  for (int i : m.continuous_layout.kept) open.names.push_back(m.continuous_layout.names[i]);
+  const lin::ModalAnalysis open_modes = lin::analyse(open, c);
+  const auto loops_sampled = lin::loop_responses(m, lin::ModelKind::kSampled, o.points, o.zones.limits);
+  const auto loops_continuous = lin::loop_responses(m, lin::ModelKind::kContinuous, o.points, o.zones.limits);
+  const lin::Transmissibility t = lin::transmissibility(m, c);
+
+  // Report.
+  std::printf(" AMCD linearization at %.3f rpm (OMG3 = %.6f rad/s), controller period dt = %g s, integrator %s x%d\n",
+              o.rpm, p.spin_rate, m.dt, integrator_name(m.integrator), m.substeps);
+  std::printf(" operating point: X30 = %.9E / %.9E / %.9E in (stations A/B/C, the listing's secant)%s\n",
+              p.equilibrium_gap[0] * kIn, p.equilibrium_gap[1] * kIn, p.equilibrium_gap[2] * kIn,
+              p.refined ? "; Newton-polished for the differing set points" : "");
+  std::printf("   X3 = %.9E in, TH1 = %.6E rad, TH2 = %.6E rad; currents IAA/IAB/IAC = %.6f/%.6f/%.6f A\n",
+              p.state[kX3] * kIn, p.state[kTH1], p.state[kTH2], p.current[0], p.current[1], p.current[2]);
+  std::printf("   equilibrium residual: force %.3E lb, torque %.3E lb ft%s\n", p.max_force_residual, p.max_torque_residual,
+              p.current_limits_active ? "; a current limit is active at the operating point" : "");
+  std::printf(" stiffness per station (lb/in, lb/A):  kx = dF/dgap   ki = dF/dI   ki*KAA - kx   ki*KAR (lb s/in)\n");
+  for (int st = 0; st < 3; ++st)
+    std::printf("   axial  %c  %12.3f %12.5f %13.3f %12.5f\n", 'A' + st, k.axial[st].position_stiffness / kIn,
+                k.axial[st].current_gain, k.axial[st].closed_loop_stiffness / kIn, k.axial[st].closed_loop_damping / kIn);
+  std::printf("   radial    %12.3f %12.5f %13.3f %12.5f   (KRM, KRB)\n", k.radial[0].position_stiffness / kIn,
+              k.radial[0].current_gain, k.radial[0].closed_loop_stiffness / kIn, k.radial[0].closed_loop_damping / kIn);
+  print_modes("open loop (currents held)", open_modes, false);
+  print_modes("continuous closed loop (analog PD)", modes[0], false);
+  print_modes("sampled (ZOH plant, the listing's PD)", modes[1], true);
+  print_modes("simulation (one step of the simulator)", modes[2], true);
+  if (modes[1].unstable != modes[2].unstable)
+    std::printf(" note: the sampled loop is %s but the simulation is %s: an artifact of the integration, not of the hardware\n",
+                modes[1].unstable ? "unstable" : "stable", modes[2].unstable ? "unstable" : "stable");
+  std::printf(" sensitivity (sampled loop, others closed):  peak |S|  (dB)   at Hz  zone  GM+ dB  GM- dB  PM deg\n");
+  for (const auto& l : loops_sampled) {
+    auto f = [](const std::optional<double>& v) {
+      char b[32];
+      if (v) std::snprintf(b, sizeof b, "%7.2f", *v);
+      else std::snprintf(b, sizeof b, "%7s", "-");
+      return std::string(b);
+    };
+    std::printf("   %-9s %28.3f %6.2f %7.2f   %c  %s %s %s\n", l.loop.c_str(), l.peak, 20 * std::log10(l.peak),
+                l.peak_frequency_hz, l.zone, f(l.gain_margin_upper_db).c_str(), f(l.gain_margin_lower_db).c_str(),
+                f(l.phase_margin_deg).c_str());
+  }
+  std::printf(" warp transmissibility: axial 2/rev |GAA|/WAL = %.4f (sampled), %.4f (continuous); predicted GPPP %.4E in;"
+              " radial 3/rev |GRA|/WRL = %.4f\n",
+              t.axial_sampled[0], t.axial_continuous[0], t.gppp_sampled * kIn, t.radial_sampled[0]);
+
+  if (sens_out) {
+    std::FILE* f = sens_out->get();
+    std::fprintf(f, "# amcd linearize --rpm %g: station-loop sensitivity |S| = |1/(1+L)| and loop gain |L|, other loops closed\n", o.rpm);
+    std::fprintf(f, "frequency_hz");
+    for (const char* model : {"sampled", "continuous"})
+      for (const auto& l : loops_sampled) {
+        std::string name = l.loop;
+        for (char& ch : name) if (ch == ' ') ch = '_';
+        std::fprintf(f, ",S_%s_%s,L_%s_%s", model, name.c_str(), model, name.c_str());
+      }
+    std::fprintf(f, "\n");
+    for (std::size_t i = 0; i < loops_sampled[0].frequency_hz.size(); ++i) {
+      std::fprintf(f, "%s", format_number(loops_sampled[0].frequency_hz[i]).c_str());
+      for (const auto* set : {&loops_sampled, &loops_continuous})
+        for (const auto& l : *set)
+          std::fprintf(f, ",%s,%s", format_number(l.sensitivity[i]).c_str(), format_number(l.loop_gain[i]).c_str());
+      std::fprintf(f, "\n");
+    }
+    sens_out->flush();
+  }
+
+  if (json_out) {
+    json j;
+    j["rpm"] = o.rpm;
+    j["spin_rate_rad_s"] = p.spin_rate;
+    j["dt_s"] = m.dt;
+    j["integrator"] = integrator_name(m.integrator);
+    j["substeps"] = m.substeps;
+    j["units"] = "matrices in the listing's units: ft, slug, lb, A, rad, s; reported gaps and stiffnesses in inches";
+    json state;
+    for (int i = 0; i < 12; ++i) state[lin::plant_state_names()[i]] = p.state[i];
+    j["operating_point"] = {{"equilibrium_gap_in", {p.equilibrium_gap[0] * kIn, p.equilibrium_gap[1] * kIn, p.equilibrium_gap[2] * kIn}},
+                            {"state", state},
+                            {"currents_a", std::vector<double>(p.current.begin(), p.current.end())},
+                            {"max_force_residual_lb", p.max_force_residual},
+                            {"max_torque_residual_lb_ft", p.max_torque_residual},
+                            {"refined_by_newton", p.refined},
+                            {"current_limits_active", p.current_limits_active}};
+    json segments = json::array();
+    for (int i = 0; i < 12; ++i)
+      segments.push_back({{"segment", std::string(1, 'A' + i / 4) + std::to_string(i % 4 + 1)},
+                          {"gap_in", k.segments[i].gap * kIn},
+                          {"current_a", k.segments[i].current},
+                          {"position_stiffness_lb_per_in", k.segments[i].position_stiffness / kIn},
+                          {"current_gain_lb_per_a", k.segments[i].current_gain}});
+    json stations = json::array();
+    for (int st = 0; st < 3; ++st)
+      stations.push_back({{"station", std::string(1, 'A' + st)},
+                          {"position_stiffness_lb_per_in", k.axial[st].position_stiffness / kIn},
+                          {"current_gain_lb_per_a", k.axial[st].current_gain},
+                          {"closed_loop_stiffness_lb_per_in", k.axial[st].closed_loop_stiffness / kIn},
+                          {"closed_loop_damping_lb_s_per_in", k.axial[st].closed_loop_damping / kIn}});
+    j["stiffness"] = {{"segments", segments},
+                      {"axial_stations", stations},
+                      {"radial", {{"krm_lb_per_in", k.radial[0].position_stiffness / kIn},
+                                  {"krb_lb_per_a", k.radial[0].current_gain},
+                                  {"closed_loop_stiffness_lb_per_in", k.radial[0].closed_loop_stiffness / kIn},
+                                  {"closed_loop_damping_lb_s_per_in", k.radial[0].closed_loop_damping / kIn}}},
+                      {"translational_open_lb_per_ft", matrix_json(k.translational_open)},
+                      {"translational_closed_lb_per_ft", matrix_json(k.translational_closed)},
+                      {"tilt_open_lb_ft_per_rad", matrix_json(k.tilt_open)},
+                      {"tilt_closed_lb_ft_per_rad", matrix_json(k.tilt_closed)}};
+    j["continuous"] = {{"state_names", lin::plant_state_names()},
+                       {"input_names", lin::input_names()},
+                       {"output_names", lin::output_names()},
+                       {"disturbance_names", lin::disturbance_names()},
+                       {"A", matrix_json(m.A)},
+                       {"B", matrix_json(m.B)},
+                       {"C", matrix_json(m.C)},
+                       {"D", matrix_json(m.D)},
+                       {"E", matrix_json(m.E)},
+                       {"F", matrix_json(m.F)},
+                       {"Kp", matrix_json(m.position_gain)},
+                       {"Kd", matrix_json(m.rate_gain)},
+                       {"A_closed", matrix_json(m.A_closed)}};
+    j["sampled"] = {{"state_names", m.sampled_layout.names}, {"Phi", matrix_json(m.sampled)},
+                    {"Ad", matrix_json(m.Ad)}, {"Bd", matrix_json(m.Bd)},
+                    {"control_gain_gap", matrix_json(m.control_gain_gap)},
+                    {"control_gain_memory", matrix_json(m.control_gain_memory)}};
+    j["simulation"] = {{"state_names", m.simulation_layout.names}, {"Phi", matrix_json(m.simulation)}};
+    j["neutral_states_left_out"] = {"H3", "TH3"};
+    j["eigenvalues"] = {{"open_loop", modes_json(open_modes, false)},
+                        {"continuous", modes_json(modes[0], false)},
+                        {"sampled", modes_json(modes[1], true)},
+                        {"simulation", modes_json(modes[2], true)}};
+    j["stable"] = {{"continuous", !modes[0].unstable}, {"sampled", !modes[1].unstable}, {"simulation", !modes[2].unstable}};
+    j["integration_artifact"] = modes[1].unstable != modes[2].unstable;
+    j["sensitivity"] = {{"sampled", loops_json(loops_sampled)},
+                        {"continuous", loops_json(loops_continuous)},
+                        {"iso_14839_3_zone_limits", {{"ab", o.zones.limits.ab}, {"bc", o.zones.limits.bc}, {"cd", o.zones.limits.cd}}}};
+    j["transmissibility"] = {{"axial_2rev_sampled", t.axial_sampled},
+                             {"axial_2rev_continuous", t.axial_continuous},
+                             {"radial_3rev_sampled", t.radial_sampled},
+                             {"radial_3rev_continuous", t.radial_continuous},
+                             {"gppp_predicted_in", t.gppp_sampled * kIn},
+                             {"gppp_predicted_continuous_in", t.gppp_continuous * kIn}};
+    std::fprintf(json_out->get(), "%s\n", j.dump(2).c_str());
+    json_out->flush();
+  }
+  if (!o.plot_file.empty()) {
+    OutputFile probe(o.plot_file, "--plot");  // writable?
+    std::string script = "set terminal pngcairo size 1000,650\nset output " + gnuplot_quote(o.plot_file) +
+                         "\nset datafile separator ','\nset logscale x\nset grid\nset key outside right\n"
+                         "set xlabel 'frequency (Hz)'\nset ylabel '|S| (sensitivity, loop broken at one station)'\n"
+                         "set title 'Station-loop sensitivity at " + std::to_string(o.rpm) + " rpm, dt " + std::to_string(m.dt) +
+                         " s (sampled loop)'\n"
+                         "set arrow from graph 0, first 3 to graph 1, first 3 nohead dt 2 lc rgb 'gray'\n"
+                         "plot for [k=0:5] " + gnuplot_quote(o.sensitivity_file) +
+                         " skip 2 using 1:(column(2+2*k)) with lines lw 2 title columnheader(2+2*k)\n";
+    if (std::string e = run_gnuplot(script); !e.empty()) std::fprintf(stderr, "amcd linearize: --plot: %s\n", e.c_str());
+  }
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------- campbell
+
+struct CampbellCommandOptions {
+  CaseOptions case_options;
+  lin::CampbellOptions sweep;
+  std::string csv_file, json_file, transmissibility_file, plot_file;
+  bool no_refine = false;
+};
+
+int run_campbell(const CampbellCommandOptions& o) {
+  SimulationCase c = checked_case(o.case_options);
+  lin::CampbellOptions s = o.sweep;
+  s.refine = !o.no_refine;
+  s.keep_points = false;
+  if (!std::isfinite(s.rpm_min) || !std::isfinite(s.rpm_max) || !(s.rpm_max >= s.rpm_min))
+    throw InputError("--rpm-min and --rpm-max must be finite with rpm-min <= rpm-max (given " + std::to_string(s.rpm_min) +
+                     ", " + std::to_string(s.rpm_max) + ")");
+  if (!(std::isfinite(s.rpm_step) && s.rpm_step > 0.0))
+    throw InputError("--rpm-step must be finite and > 0 (given " + std::to_string(s.rpm_step) + ")");
+  if ((s.rpm_max - s.rpm_min) / s.rpm_step > 1e7)
+    throw InputError("--rpm-step is too fine: more than 10 million points from --rpm-min to --rpm-max");
+  if (s.threads < 0 || s.threads > 1024) throw InputError("--threads must be in 0..1024 (0: all cores)");
+  std::unique_ptr<OutputFile> csv, js, tr;
+  if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
+  if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
+  if (!o.transmissibility_file.empty()) tr = std::make_unique<OutputFile>(o.transmissibility_file, "--transmissibility");
+  if (!o.plot_file.empty() && !csv) throw InputError("--plot needs --csv FILE (the plot reads that table)");
+  if (csv) {
+    std::fprintf(csv->get(), "# amcd campbell: dt %g s, integrator %s x%d; s in 1/s and rad/s, z for the discrete models;"
+                             " neutral spin states left out\n",
+                 c.run.time_step, integrator_name(c.run.integrator), c.run.substeps);
+    std::fprintf(csv->get(), "model,rpm,mode,label,s_real,s_imag,z_real,z_imag,z_abs,frequency_hz,natural_frequency_hz,"
+                             "damping_ratio,unstable\n");
+  }
+  if (tr)
+    std::fprintf(tr->get(), "rpm,axial_a_sampled,axial_b_sampled,axial_c_sampled,axial_a_continuous,radial_a_sampled,"
+                            "radial_a_continuous,gppp_predicted_in,gppp_predicted_continuous_in\n");
+  const auto start = std::chrono::steady_clock::now();
+  auto on_point = [&](const lin::CampbellPoint& p) {
+    if (csv) {
+      std::FILE* f = csv->get();
+      for (int k = 0; k < 3; ++k) {
+        const bool discrete = lin::kAllModels[k] != lin::ModelKind::kContinuous;
+        for (const lin::Mode& m : p.models[k].modes) {
+          std::fprintf(f, "%s,%.10g,%d,%s,%s,%s,", lin::model_name(lin::kAllModels[k]), p.rpm, m.id, m.label.c_str(),
+                       format_number(m.s.real()).c_str(), format_number(m.s.imag()).c_str());
+          if (discrete)
+            std::fprintf(f, "%s,%s,%s,", format_number(m.z.real()).c_str(), format_number(m.z.imag()).c_str(),
+                         format_number(std::abs(m.z)).c_str());
+          else
+            std::fprintf(f, ",,,");
+          std::fprintf(f, "%s,%s,%s,%d\n", format_number(m.frequency_hz).c_str(),
+                       format_number(m.natural_frequency_hz).c_str(), format_number(m.damping_ratio).c_str(),
+                       m.unstable ? 1 : 0);
+        }
+      }
+    }
+    if (tr) {
+      const lin::Transmissibility& t = p.transmissibility;
+      std::fprintf(tr->get(), "%.10g,%s,%s,%s,%s,%s,%s,%s,%s\n", p.rpm, format_number(t.axial_sampled[0]).c_str(),
+                   format_number(t.axial_sampled[1]).c_str(), format_number(t.axial_sampled[2]).c_str(),
+                   format_number(t.axial_continuous[0]).c_str(), format_number(t.radial_sampled[0]).c_str(),
+                   format_number(t.radial_continuous[0]).c_str(), format_number(t.gppp_sampled * kIn).c_str(),
+                   format_number(t.gppp_continuous * kIn).c_str());
+    }
+  };
+  lin::CampbellResult r;
+  try {
+    r = lin::campbell(c, s, on_point);
+  } catch (const lin::LinearizationError& e) {
+    throw InputError(e.what());
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (csv) csv->flush();
+  if (tr) tr->flush();
+
+  std::printf(" AMCD modes versus spin rate: %zu rpm points %g..%g by %g, dt %g s, integrator %s x%d (%.3f s)\n",
+              r.rpms.size(), s.rpm_min, s.rpm_max, s.rpm_step, c.run.time_step, integrator_name(c.run.integrator),
+              c.run.substeps, seconds);
+  const char* meaning[3] = {"ideal analog PD", "the real sampled-data loop (ZOH plant, listing PD)",
+                            "the listing's simulation (its integrator at dt)"};
+  for (int k = 0; k < 3; ++k) {
+    if (r.first_unstable_rpm[k]) {
+      std::printf("   %-10s first unstable at %9.3f rpm", lin::model_name(lin::kAllModels[k]), *r.first_unstable_rpm[k]);
+      if (r.boundary_rpm[k]) std::printf(" (boundary %.4f rpm)", *r.boundary_rpm[k]);
+      std::printf(": %s at %.2f Hz  [%s]\n", r.first_unstable_mode[k].c_str(), r.first_unstable_frequency_hz[k], meaning[k]);
+    } else {
+      std::printf("   %-10s stable over the sweep  [%s]\n", lin::model_name(lin::kAllModels[k]), meaning[k]);
+    }
+  }
+  const bool artifact = r.first_unstable_rpm[1] != r.first_unstable_rpm[2];
+  if (artifact)
+    std::printf(" note: the simulation and sampled boundaries differ; the difference is an artifact of the integration "
+                "(%s at dt), not of the hardware\n", integrator_name(c.run.integrator));
+  if (js) {
+    json j;
+    json first, boundary, mode;
+    for (int k = 0; k < 3; ++k) {
+      const char* name = lin::model_name(lin::kAllModels[k]);
+      first[name] = optional_json(r.first_unstable_rpm[k]);
+      boundary[name] = optional_json(r.boundary_rpm[k]);
+      mode[name] = r.first_unstable_rpm[k] ? json({{"label", r.first_unstable_mode[k]},
+                                                   {"frequency_hz", r.first_unstable_frequency_hz[k]}})
+                                           : json(nullptr);
+    }
+    j["first_unstable_rpm"] = first;
+    j["stability_boundary_rpm"] = boundary;
+    j["first_unstable_mode"] = mode;
+    j["integration_artifact"] = artifact;
+    j["note"] = artifact ? "the simulation model's boundary differs from the sampled loop's: an artifact of the "
+                           "integration, not of the hardware"
+                         : "the simulation and sampled models agree on the first unstable rpm of the sweep";
+    j["dt_s"] = c.run.time_step;
+    j["integrator"] = integrator_name(c.run.integrator);
+    j["substeps"] = c.run.substeps;
+    j["rpm_min"] = s.rpm_min;
+    j["rpm_max"] = s.rpm_max;
+    j["rpm_step"] = s.rpm_step;
+    j["points"] = r.rpms.size();
+    j["seconds"] = seconds;
+    std::fprintf(js->get(), "%s\n", j.dump(2).c_str());
+    js->flush();
+  }
+  if (!o.plot_file.empty()) {
+    OutputFile probe(o.plot_file, "--plot");
+    const std::string data = gnuplot_quote(o.csv_file);
+    auto series = [&](const char* model, const char* column, const char* style) {
+      // Physical modes only (memory modes stay in the table), one line per conjugate pair.
+      return data + " skip 2 using 2:((strcol(1) eq '" + model + "' && strstrt(strcol(4), 'memory') == 0 && $6 >= 0) ? $" +
+             column + " : 1/0) " + style;
+    };
+    std::string script =
+        "set terminal pngcairo size 1100,900\nset output " + gnuplot_quote(o.plot_file) +
+        "\nset datafile separator ','\nset multiplot layout 2,1 title 'AMCD modes versus spin rate, dt " +
+        std::to_string(c.run.time_step) + " s (unstable points: black x)'\nset grid\nset key outside right\n"
+        "set xlabel 'spin rate (rpm)'\nset ylabel 'frequency |Im s|/2 pi (Hz)'\n"
+        "plot " + series("continuous", "10", "with points pt 7 ps 0.3 lc rgb '#1f77b4' title 'continuous'") + ", " +
+        series("sampled", "10", "with points pt 7 ps 0.3 lc rgb '#2ca02c' title 'sampled'") + ", " +
+        series("simulation", "10", "with points pt 7 ps 0.3 lc rgb '#d62728' title 'simulation'") + ", " + data +
+        " skip 2 using 2:($13 == 1 && $6 >= 0 ? $10 : 1/0) with points pt 2 ps 0.8 lc rgb 'black' title 'unstable'\n"
+        "set ylabel 'damping ratio'\nset yrange [-0.2:1.05]\n"
+        "plot " + series("continuous", "12", "with points pt 7 ps 0.3 lc rgb '#1f77b4' title 'continuous'") + ", " +
+        series("sampled", "12", "with points pt 7 ps 0.3 lc rgb '#2ca02c' title 'sampled'") + ", " +
+        series("simulation", "12", "with points pt 7 ps 0.3 lc rgb '#d62728' title 'simulation'") + ", " + data +
+        " skip 2 using 2:($13 == 1 && $6 >= 0 ? $12 : 1/0) with points pt 2 ps 0.8 lc rgb 'black' title 'unstable'\n"
+        "unset multiplot\n";
+    if (std::string e = run_gnuplot(script); !e.empty()) std::fprintf(stderr, "amcd campbell: --plot: %s\n", e.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+std::function<int()> add_linearize_command(CLI::App& app) {
+  auto o = std::make_shared<LinearizeOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "linearize",
+      "Linear models at one spin rate: operating point, bearing stiffnesses, state-space matrices (continuous, "
+      "sampled, simulation), eigenvalues, station-loop sensitivity and margins, warp transmissibility");
+  add_case_options(*sub, o->case_options);
+  sub->add_option("--rpm", o->rpm, "spin rate of the operating point, rev/min")->required()->group("Linearization");
+  sub->add_option("--json", o->json_file, "write everything as JSON (matrices in the listing's units)")->group("Output");
+  sub->add_option("--sensitivity", o->sensitivity_file, "write the sensitivity |S| and loop gain |L| of each station loop versus frequency (CSV)")
+      ->group("Output");
+  sub->add_option("--plot", o->plot_file, "PNG of the sensitivity functions (needs --sensitivity)")->group("Output");
+  sub->add_option("--points", o->points, "frequency points from 0.01 Hz to the Nyquist frequency [default 1200]")
+      ->group("Frequency response");
+  o->zones.add(*sub);
+  return [o]() { return run_linearize(*o); };
+}
+
+std::function<int()> add_campbell_command(CLI::App& app) {
+  auto o = std::make_shared<CampbellCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "campbell",
+      "Eigenvalues versus spin rate of the continuous (analog PD), sampled (the real sampled-data loop) and simulation "
+      "(the listing's integrator) models, with mode tracking and each model's first unstable rpm");
+  add_case_options(*sub, o->case_options);
+  sub->add_option("--rpm-min", o->sweep.rpm_min, "first spin rate of the sweep, rev/min")->required()->group("Sweep");
+  sub->add_option("--rpm-max", o->sweep.rpm_max, "last spin rate of the sweep, rev/min")->required()->group("Sweep");
+  sub->add_option("--rpm-step", o->sweep.rpm_step, "step of the sweep, rev/min")->required()->group("Sweep");
+  sub->add_option("--threads", o->sweep.threads, "worker threads [default 0: all cores]")->group("Sweep");
+  sub->add_flag("--no-refine", o->no_refine, "do not bisect each model's stability boundary between sweep points")->group("Sweep");
+  sub->add_option("--csv", o->csv_file,
+                  "write every eigenvalue: model,rpm,mode,label,s_real,s_imag,z_real,z_imag,z_abs,frequency_hz,"
+                  "natural_frequency_hz,damping_ratio,unstable")
+      ->group("Output");
+  sub->add_option("--json", o->json_file, "write the summary: first_unstable_rpm, stability_boundary_rpm per model")->group("Output");
+  sub->add_option("--transmissibility", o->transmissibility_file,
+                  "write the warp-to-gap transmissibility versus rpm and the GPPP it predicts (CSV)")
+      ->group("Output");
+  sub->add_option("--plot", o->plot_file, "PNG of frequency and damping versus rpm (needs --csv)")->group("Output");
+  return [o]() { return run_campbell(*o); };
+}
+
+}  // namespace amcd::apps

@@ -1,0 +1,10 @@
+# Linear models of the AMCD (automatic differentiation of the model's templated physics),
+# modes versus spin rate, frequency response and stability margins.
+add_library(amcd_linearize
+  src/linear_model.cpp
+  src/stiffness.cpp
+  src/modes.cpp
+  src/frequency.cpp
+  src/campbell.cpp)
+target_include_directories(amcd_linearize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(amcd_linearize PUBLIC amcd_model Eigen3::Eigen Ceres::ceres)

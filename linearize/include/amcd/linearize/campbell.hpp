@@ -1,0 +1,51 @@
+// Eigenvalues versus spin rate (a Campbell diagram) for the three models, with mode
+// tracking, the first unstable rpm of each model, and the warp transmissibility.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "amcd/linearize/frequency.hpp"
+#include "amcd/linearize/modes.hpp"
+
+namespace amcd::linearize {
+
+struct CampbellOptions {
+  double rpm_min = 0.0, rpm_max = 3000.0, rpm_step = 5.0;
+  int threads = 0;           // 0: all hardware threads
+  bool refine = true;        // bisect each model's boundary between sweep points
+  bool transmissibility = true;
+  bool keep_points = true;   // false: points go only to the callback (long sweeps stay small)
+};
+
+struct CampbellPoint {
+  double rpm = 0.0;
+  std::array<ModalAnalysis, 3> models;  // continuous, sampled, simulation
+  Transmissibility transmissibility;
+};
+
+struct CampbellResult {
+  std::vector<double> rpms;
+  std::vector<CampbellPoint> points;
+  std::array<std::optional<double>, 3> first_unstable_rpm;  // first sweep rpm with an unstable mode
+  std::array<std::optional<double>, 3> boundary_rpm;        // refined crossing (stable -> unstable)
+  std::array<std::string, 3> first_unstable_mode;           // label of the mode that crossed
+  std::array<double, 3> first_unstable_frequency_hz{};
+};
+
+/// The rpm grid rpm_min, rpm_min + step, ... up to rpm_max (inclusive within 1e-9 step).
+std::vector<double> rpm_grid(const CampbellOptions& o);
+
+/// Runs the sweep: blocks of points in parallel, then tracked in rpm order and handed to
+/// `on_point` (if given) as they are finished. Throws like linearize().
+CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
+                        const std::function<void(const CampbellPoint&)>& on_point = {});
+
+/// The rpm in (stable_rpm, unstable_rpm] at which `kind` loses stability, by bisection.
+double refine_boundary(const SimulationCase& c, ModelKind kind, double stable_rpm, double unstable_rpm,
+                       double tolerance_rpm = 1e-4);
+
+}  // namespace amcd::linearize

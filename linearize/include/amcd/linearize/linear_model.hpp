@@ -1,0 +1,109 @@
+// Linear models of the AMCD around its levitated operating point, by automatic
+// differentiation (ceres::Jet) of the same templated physics the simulator runs.
+//
+// Coordinates are the listing's (ft, slug, lb, A, rad, s). The plant state is the
+// simulator's twelve: H1..H3, P1..P3, TH1..TH3, X1..X3. Inputs are the six currents
+// IAA..IRC (deviations from the operating currents); outputs the six sensor gaps
+// GAA, GAB, GAC, GRA, GRB, GRC. The warp is a disturbance: the operating point is the
+// rim's mean (unwarped) shape, and the warp enters through three inputs
+//   d = (WAL*sin(2 TH3 + phase), WAL*cos(2 TH3 + phase), WR)      [ft]
+// so that the axial warp at a point with phase w is d0*cos(w) + d1*sin(w).
+//
+// Models (each with the state names that go with its matrix):
+//   continuous open loop  x' = A x + B u + E d,  y = C x + D u + F d
+//   continuous closed loop with the ideal analog PD  u = -Kp y - Kd y'
+//   sampled: the plant discretized exactly with a zero-order hold over dt, and the
+//            listing's PD law with its previous-sample difference: state (x, e_prev)
+//   simulation: the Jacobian of one step of the simulator itself (AB2 or RK4, with
+//            substeps): state (x, e_prev) for RK4, (x, f_prev, e_prev) for AB2.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "amcd/model/parameters.hpp"
+#include "amcd/model/state.hpp"
+
+namespace amcd::linearize {
+
+class LinearizationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The levitated operating point at a frozen spin rate.
+struct OperatingPoint {
+  double rpm = 0.0;
+  double spin_rate = 0.0;                    // OMG3, rad/s
+  std::array<double, 3> equilibrium_gap{};   // X30 per station from the listing's secant, ft
+  StateVector<double> state{};               // x0 (H3 = INA3*OMG3, the rest at rest)
+  CurrentVector<double> current{};           // u0: the PD law at rest, A
+  StateVector<double> derivative{};          // f(x0, u0): zero except H3 (spin torque) and TH3 (OMG3)
+  double max_force_residual = 0.0;           // max |F1|,|F2|,|F3 - WEIGHT|, lb
+  double max_torque_residual = 0.0;          // max |T1|,|T2|, lb ft
+  bool refined = false;                      // Newton polish of (X3, TH1, TH2) was needed
+  int newton_iterations = 0;
+  bool current_limits_active = false;        // a driver or the supply limit binds at u0
+};
+
+/// Residual tolerance for an equilibrium: |force| <= kEquilibriumTolerance * WEIGHT.
+inline constexpr double kEquilibriumTolerance = 1e-9;
+
+/// The listing's secant equilibrium per station (same numbers as the simulator) at `rpm`,
+/// polished by Newton on (X3, TH1, TH2) when the stations' set points differ enough that the
+/// secant's level-rim assumption leaves a residual. Throws LinearizationError if no equilibrium.
+OperatingPoint operating_point(const SimulationCase& c, double rpm);
+
+/// Which states a model has, by name, and which of them are the neutral spin states.
+struct StateLayout {
+  std::vector<std::string> names;
+  std::vector<int> neutral;          // spin angle and spin rate (and their AB2 memory)
+  std::vector<int> kept;             // all others, in order
+};
+
+struct LinearModels {
+  OperatingPoint point;
+  double dt = 0.0;                 // controller period, s
+  Integrator integrator = Integrator::kAdamsBashforth2;
+  int substeps = 1;
+  // Continuous open loop (12 states, 6 currents, 3 warp inputs, 6 gaps).
+  Eigen::MatrixXd A, B, C, D, E, F;
+  Eigen::MatrixXd position_gain, rate_gain;  // Kp, Kd: 6x6 diagonal (KAA.., KRA..), A/ft, A s/ft
+  Eigen::MatrixXd A_closed;                  // A - B (Kp C + Kd C A)
+  Eigen::MatrixXd sampled;                   // 18x18 transition of (x, e_prev)
+  Eigen::MatrixXd simulation;                // 18x18 (RK4) or 30x30 (AB2)
+  // Sampled-loop pieces: x+ = Ad x + Bd u, u = Ky y + Ke e_prev (the listing's law, limits at u0).
+  Eigen::MatrixXd Ad, Bd, control_gain_gap, control_gain_memory;
+  StateLayout continuous_layout, sampled_layout, simulation_layout;
+};
+
+/// Jacobians of the plant at any (x, u), warp inputs at zero: x' = A x + B u + E d, y = C x + D u + F d.
+struct PlantJacobians {
+  Eigen::MatrixXd A, B, C, D, E, F;
+};
+PlantJacobians plant_jacobians(const SimulationCase& c, const StateVector<double>& x, const CurrentVector<double>& u);
+
+/// All models at the case's operating point and `rpm`, controller period c.run.time_step.
+LinearModels linearize(const SimulationCase& c, double rpm);
+
+/// Names of the plant states, inputs, outputs, disturbances.
+const std::vector<std::string>& plant_state_names();
+const std::vector<std::string>& input_names();
+const std::vector<std::string>& output_names();
+const std::vector<std::string>& disturbance_names();
+
+/// The plant derivative at (x, u, d) in double: the function the Jacobians differentiate.
+StateVector<double> plant_derivative(const SimulationCase& c, const StateVector<double>& x,
+                                     const CurrentVector<double>& u, const std::array<double, 3>& d);
+
+/// One simulator step of the linearized-around map (warp off), in double, for finite differences:
+/// z = (x, [f_prev,] e_prev) -> z+.
+Eigen::VectorXd simulation_step(const SimulationCase& c, const Eigen::VectorXd& z);
+
+/// The submatrix of M on `kept` rows and columns.
+Eigen::MatrixXd reduce(const Eigen::MatrixXd& M, const std::vector<int>& kept);
+
+}  // namespace amcd::linearize

@@ -1,0 +1,239 @@
+#include "amcd/linearize/frequency.hpp"
+
+#include <cmath>
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "amcd/model/geometry.hpp"
+
+namespace amcd::linearize {
+
+using Complex = std::complex<double>;
+using Eigen::MatrixXcd;
+using Eigen::MatrixXd;
+
+char iso_zone(double peak, const IsoZoneLimits& limits) {
+  if (peak < limits.ab) return 'A';
+  if (peak < limits.bc) return 'B';
+  if (peak < limits.cd) return 'C';
+  return 'D';
+}
+
+namespace {
+
+const char* const kLoopNames[6] = {"axial A", "axial B", "axial C", "radial A", "radial B", "radial C"};
+
+/// Loop j as a state-space (P, b, k): L(lambda) = k (lambda I - P)^-1 b.
+struct OpenLoop {
+  MatrixXd P;
+  Eigen::VectorXd b;
+  Eigen::RowVectorXd k;
+  bool discrete = false;
+  double dt = 0.0;
+  Complex evaluate(double hz) const {
+    const double w = 2.0 * geometry().pi * hz;
+    const Complex lambda = discrete ? std::exp(Complex(0.0, w * dt)) : Complex(0.0, w);
+    const int n = static_cast<int>(P.rows());
+    const MatrixXcd M = lambda * MatrixXcd::Identity(n, n) - P.cast<Complex>();
+    const Eigen::VectorXcd x = M.partialPivLu().solve(b.cast<Complex>());
+    return (k.cast<Complex>() * x)(0);
+  }
+};
+
+OpenLoop open_loop(const LinearModels& m, ModelKind kind, int j) {
+  const std::vector<int>& kept = m.continuous_layout.kept;
+  const int n = static_cast<int>(kept.size());
+  MatrixXd A(n, n), B(n, 6), C(6, n);
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) A(r, c) = m.A(kept[r], kept[c]);
+    B.row(r) = m.B.row(kept[r]);
+  }
+  for (int c = 0; c < n; ++c) C.col(c) = m.C.col(kept[c]);
+  OpenLoop loop;
+  if (kind == ModelKind::kContinuous) {
+    const MatrixXd K = m.position_gain * C + m.rate_gain * C * A;  // u = -K x
+    MatrixXd P = A;
+    for (int i = 0; i < 6; ++i)
+      if (i != j) P -= B.col(i) * K.row(i);
+    loop.P = P;
+    loop.b = B.col(j);
+    loop.k = K.row(j);
+  } else {
+    MatrixXd Ad(n, n), Bd(n, 6);
+    for (int r = 0; r < n; ++r) {
+      for (int c = 0; c < n; ++c) Ad(r, c) = m.Ad(kept[r], kept[c]);
+      Bd.row(r) = m.Bd.row(kept[r]);
+    }
+    // z = (x, e_prev): z+ = [[Ad, 0], [C, 0]] z + [Bd; 0] u, u = G z, G = [Ky C, Ke].
+    MatrixXd P0 = MatrixXd::Zero(n + 6, n + 6), Gamma = MatrixXd::Zero(n + 6, 6), G(6, n + 6);
+    P0.topLeftCorner(n, n) = Ad;
+    P0.bottomLeftCorner(6, n) = C;
+    Gamma.topRows(n) = Bd;
+    G.leftCols(n) = m.control_gain_gap * C;
+    G.rightCols(6) = m.control_gain_memory;
+    MatrixXd P = P0;
+    for (int i = 0; i < 6; ++i)
+      if (i != j) P += Gamma.col(i) * G.row(i);
+    loop.P = P;
+    loop.b = Gamma.col(j);
+    loop.k = -G.row(j);
+    loop.discrete = true;
+    loop.dt = m.dt;
+  }
+  return loop;
+}
+
+template <class F>
+double bisect(F&& f, double a, double b, int iterations = 60) {
+  double fa = f(a);
+  for (int i = 0; i < iterations; ++i) {
+    const double mid = 0.5 * (a + b);
+    const double fm = f(mid);
+    if ((fm < 0) == (fa < 0)) a = mid, fa = fm;
+    else b = mid;
+  }
+  return 0.5 * (a + b);
+}
+
+}  // namespace
+
+std::vector<LoopResponse> loop_responses(const LinearModels& m, ModelKind kind, int points,
+                                         const IsoZoneLimits& limits) {
+  if (kind == ModelKind::kSimulation) kind = ModelKind::kSampled;
+  const double nyquist = 0.5 / m.dt;
+  const double f_low = 1e-2;
+  std::vector<double> grid{0.0};
+  for (int i = 0; i < points; ++i) grid.push_back(f_low * std::pow(nyquist / f_low, double(i) / (points - 1)));
+  std::vector<LoopResponse> out;
+  for (int j = 0; j < 6; ++j) {
+    const OpenLoop loop = open_loop(m, kind, j);
+    LoopResponse r;
+    r.loop = kLoopNames[j];
+    r.frequency_hz = grid;
+    std::vector<Complex> L;
+    for (double f : grid) {
+      const Complex l = loop.evaluate(f);
+      L.push_back(l);
+      r.loop_gain.push_back(std::abs(l));
+      r.loop_phase_deg.push_back(std::arg(l) * 180.0 / geometry().pi);
+      r.sensitivity.push_back(1.0 / std::abs(1.0 + l));
+    }
+    // Peak of |S|, refined by golden-section search between the neighbours of the grid maximum.
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < grid.size(); ++i)
+      if (r.sensitivity[i] > r.sensitivity[best]) best = i;
+    r.peak = r.sensitivity[best];
+    r.peak_frequency_hz = grid[best];
+    if (best > 0 && best + 1 < grid.size()) {
+      double a = grid[best - 1], b = grid[best + 1];
+      auto s = [&](double f) { return 1.0 / std::abs(1.0 + loop.evaluate(f)); };
+      const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+      for (int it = 0; it < 60; ++it) {
+        const double c1 = b - g * (b - a), c2 = a + g * (b - a);
+        if (s(c1) > s(c2)) b = c2;
+        else a = c1;
+      }
+      const double f = 0.5 * (a + b);
+      if (s(f) > r.peak) r.peak = s(f), r.peak_frequency_hz = f;
+    }
+    r.zone = iso_zone(r.peak, limits);
+    // Phase crossovers (Im L changes sign with Re L < 0, or L real negative at 0 Hz / Nyquist).
+    auto consider_gain_factor = [&](double factor) {
+      const double db = 20.0 * std::log10(factor);
+      if (factor > 1.0) {
+        if (!r.gain_margin_upper_db || db < *r.gain_margin_upper_db) r.gain_margin_upper_db = db;
+      } else if (factor < 1.0) {
+        if (!r.gain_margin_lower_db || db > *r.gain_margin_lower_db) r.gain_margin_lower_db = db;
+      }
+    };
+    for (std::size_t i : {std::size_t(0), grid.size() - 1})
+      if (L[i].real() < 0.0 && std::abs(L[i].imag()) <= 1e-9 * std::abs(L[i]) && std::abs(L[i]) > 0.0)
+        consider_gain_factor(1.0 / std::abs(L[i]));
+    for (std::size_t i = 1; i < grid.size(); ++i) {
+      if ((L[i - 1].imag() < 0) != (L[i].imag() < 0) && (L[i - 1].real() < 0 || L[i].real() < 0)) {
+        const double f = bisect([&](double hz) { return loop.evaluate(hz).imag(); }, grid[i - 1], grid[i]);
+        const Complex l = loop.evaluate(f);
+        if (l.real() < 0.0) consider_gain_factor(1.0 / std::abs(l));
+      }
+      if ((r.loop_gain[i - 1] < 1.0) != (r.loop_gain[i] < 1.0)) {
+        const double f = bisect([&](double hz) { return std::abs(loop.evaluate(hz)) - 1.0; }, grid[i - 1], grid[i]);
+        const double margin = 180.0 - std::abs(std::arg(loop.evaluate(f)) * 180.0 / geometry().pi);
+        if (!r.phase_margin_deg || margin < *r.phase_margin_deg) r.phase_margin_deg = margin, r.gain_crossover_hz = f;
+      }
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+Transmissibility transmissibility(const LinearModels& m, const SimulationCase& c) {
+  const std::vector<int>& kept = m.continuous_layout.kept;
+  const int n = static_cast<int>(kept.size());
+  MatrixXd A(n, n), Acl(n, n), B(n, 6), E(n, 3), C(6, n), Ad(n, n), Bd(n, 6);
+  for (int r = 0; r < n; ++r) {
+    for (int k = 0; k < n; ++k) {
+      A(r, k) = m.A(kept[r], kept[k]);
+      Acl(r, k) = m.A_closed(kept[r], kept[k]);
+      Ad(r, k) = m.Ad(kept[r], kept[k]);
+    }
+    B.row(r) = m.B.row(kept[r]);
+    Bd.row(r) = m.Bd.row(kept[r]);
+    E.row(r) = m.E.row(kept[r]);
+  }
+  for (int k = 0; k < n; ++k) C.col(k) = m.C.col(kept[k]);
+  const MatrixXd& F = m.F;
+  Transmissibility t;
+  t.rpm = m.point.rpm;
+  const double omega = m.point.spin_rate;
+  const double wal = c.plant.warp.axial_amplitude, wrl = c.plant.warp.radial_amplitude;
+  const Complex j(0.0, 1.0);
+  // Phasors: sin(w t) = Re(-j e^{jwt}), cos(w t) = Re(e^{jwt}); unit amplitudes.
+  struct Harmonic {
+    double w;
+    Eigen::Vector3cd D;
+  };
+  const Harmonic axial{2.0 * omega, Eigen::Vector3cd(-j, 1.0, 0.0)};
+  const Harmonic radial{3.0 * omega, Eigen::Vector3cd(0.0, 0.0, -j)};
+  auto continuous = [&](const Harmonic& h) {
+    const MatrixXcd M = j * h.w * MatrixXcd::Identity(n, n) - Acl.cast<Complex>();
+    const MatrixXcd rhs = (E - B * m.position_gain * F - B * m.rate_gain * C * E).cast<Complex>() -
+                          j * h.w * (B * m.rate_gain * F).cast<Complex>();
+    const Eigen::VectorXcd X = M.partialPivLu().solve(rhs * h.D);
+    return Eigen::VectorXcd(C.cast<Complex>() * X + F.cast<Complex>() * h.D);
+  };
+  auto sampled = [&](const Harmonic& h) {
+    // G = int_0^dt e^{A(dt - tau)} E e^{j w tau} dtau: the top-right block of exp([[A, E], [0, jw I]] dt).
+    MatrixXcd aug = MatrixXcd::Zero(n + 3, n + 3);
+    aug.topLeftCorner(n, n) = A.cast<Complex>() * m.dt;
+    aug.topRightCorner(n, 3) = E.cast<Complex>() * m.dt;
+    aug.bottomRightCorner(3, 3) = j * h.w * m.dt * MatrixXcd::Identity(3, 3);
+    const MatrixXcd G = MatrixXcd(aug.exp()).topRightCorner(n, 3);
+    const Complex z = std::exp(j * h.w * m.dt);
+    // x_k = X z^k, e_prev_k = M z^k:  z X = Ad X + Bd (Ky (C X + F D) + Ke M) + G D,  z M = C X + F D.
+    MatrixXcd S = MatrixXcd::Zero(n + 6, n + 6);
+    const MatrixXd BK = Bd * m.control_gain_gap;
+    S.topLeftCorner(n, n) = z * MatrixXcd::Identity(n, n) - (Ad + BK * C).cast<Complex>();
+    S.topRightCorner(n, 6) = -(Bd * m.control_gain_memory).cast<Complex>();
+    S.bottomLeftCorner(6, n) = -C.cast<Complex>();
+    S.bottomRightCorner(6, 6) = z * MatrixXcd::Identity(6, 6);
+    Eigen::VectorXcd rhs(n + 6);
+    rhs.head(n) = (BK * F).cast<Complex>() * h.D + G * h.D;
+    rhs.tail(6) = F.cast<Complex>() * h.D;
+    const Eigen::VectorXcd X = S.partialPivLu().solve(rhs);
+    return Eigen::VectorXcd(C.cast<Complex>() * X.head(n) + F.cast<Complex>() * h.D);
+  };
+  const Eigen::VectorXcd ya = continuous(axial), ys = sampled(axial);
+  const Eigen::VectorXcd ra = continuous(radial), rs = sampled(radial);
+  for (int st = 0; st < 3; ++st) {
+    t.axial_continuous[st] = std::abs(ya[st]);
+    t.axial_sampled[st] = std::abs(ys[st]);
+    t.radial_continuous[st] = std::abs(ra[3 + st]);
+    t.radial_sampled[st] = std::abs(rs[3 + st]);
+  }
+  t.gppp_continuous = 2.0 * std::abs(wal) * t.axial_continuous[0];
+  t.gppp_sampled = 2.0 * std::abs(wal) * t.axial_sampled[0];
+  (void)wrl;
+  return t;
+}
+
+}  // namespace amcd::linearize
