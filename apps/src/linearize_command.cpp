@@ -121,7 +121,7 @@ void print_modes(const char* title, const lin::ModalAnalysis& a, bool discrete) 
 int run_linearize(const LinearizeOptions& o) {
   SimulationCase c = checked_case(o.case_options);
   o.zones.check();
-  if (!std::isfinite(o.rpm)) throw InputError("--rpm must be finite");
+  if (!std::isfinite(o.rpm)) throw InputError("--rpm must be a finite number of rev/min");
   if (o.points < 10 || o.points > 100000) throw InputError("--points " + std::to_string(o.points) + " is out of range: 10..100000");
   std::unique_ptr<OutputFile> json_out, sens_out;
   if (!o.json_file.empty()) json_out = std::make_unique<OutputFile>(o.json_file, "--json");
@@ -312,11 +312,13 @@ int run_campbell(const CampbellCommandOptions& o) {
   lin::CampbellOptions s = o.sweep;
   s.refine = !o.no_refine;
   s.keep_points = false;
-  if (!std::isfinite(s.rpm_min) || !std::isfinite(s.rpm_max) || !(s.rpm_max >= s.rpm_min))
-    throw InputError("--rpm-min and --rpm-max must be finite with rpm-min <= rpm-max (given " + std::to_string(s.rpm_min) +
-                     ", " + std::to_string(s.rpm_max) + ")");
-  if (!(std::isfinite(s.rpm_step) && s.rpm_step > 0.0))
-    throw InputError("--rpm-step must be finite and > 0 (given " + std::to_string(s.rpm_step) + ")");
+  if (!std::isfinite(s.rpm_min)) throw InputError("--rpm-min must be a finite number of rev/min");
+  if (!std::isfinite(s.rpm_max)) throw InputError("--rpm-max must be a finite number of rev/min");
+  if (!(s.rpm_max >= s.rpm_min))
+    throw InputError("--rpm-max " + std::to_string(s.rpm_max) + " is below --rpm-min " + std::to_string(s.rpm_min) +
+                     ": must be rpm-min <= rpm-max");
+  if (!std::isfinite(s.rpm_step)) throw InputError("--rpm-step must be a finite number of rev/min > 0");
+  if (!(s.rpm_step > 0.0)) throw InputError("--rpm-step " + std::to_string(s.rpm_step) + " is out of range: must be > 0");
   if ((s.rpm_max - s.rpm_min) / s.rpm_step > 1e7)
     throw InputError("--rpm-step is too fine: more than 10 million points from --rpm-min to --rpm-max");
   if (s.threads < 0 || s.threads > 1024) throw InputError("--threads must be in 0..1024 (0: all cores)");

@@ -1,0 +1,113 @@
+// `amcd linearize` and `amcd campbell` end to end: the contract's options, files, exit statuses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+namespace amcd {
+namespace {
+
+using nlohmann::json;
+using testing::run_amcd;
+using testing::slurp;
+using testing::temp_path;
+
+TEST(CampbellCommand, JsonHasTheFirstUnstableRpmOfEachModel) {
+  const std::string js = temp_path("campbell.json"), csv = temp_path("campbell.csv"), tr = temp_path("tr.csv");
+  const auto r = run_amcd("campbell --dt 0.002 --rpm-min 900 --rpm-max 1100 --rpm-step 10 --json " + js + " --csv " + csv +
+                          " --transmissibility " + tr);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(slurp(js));
+  ASSERT_TRUE(j.contains("first_unstable_rpm"));
+  const json& f = j["first_unstable_rpm"];
+  EXPECT_TRUE(f["continuous"].is_null());
+  EXPECT_TRUE(f["sampled"].is_null());
+  ASSERT_TRUE(f["simulation"].is_number());
+  EXPECT_EQ(f["simulation"].get<double>(), 1020.0);  // the first sweep point past the boundary
+  EXPECT_NEAR(j["stability_boundary_rpm"]["simulation"].get<double>(), 1015.0, 10.15);
+  EXPECT_TRUE(j["integration_artifact"].get<bool>());
+  EXPECT_NE(r.out.find("artifact of the integration"), std::string::npos) << r.out;
+  // CSV: header, one row per eigenvalue, model names, no NaN anywhere.
+  const std::string text = slurp(csv);
+  EXPECT_NE(text.find("model,rpm,mode,label,s_real,s_imag,z_real,z_imag,z_abs,frequency_hz,natural_frequency_hz,"
+                      "damping_ratio,unstable\n"),
+            std::string::npos);
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+  EXPECT_EQ(text.find("inf"), std::string::npos);
+  for (const char* model : {"\ncontinuous,", "\nsampled,", "\nsimulation,"}) EXPECT_NE(text.find(model), std::string::npos);
+  EXPECT_NE(text.find("simulation,1100,"), std::string::npos);
+  const auto t = testing::read_csv(tr);
+  EXPECT_EQ(t.rows.size(), 21u);
+  EXPECT_GT(t.rows[0][t.column("gppp_predicted_in")], 0.0);
+  for (const auto& p : {js, csv, tr}) std::remove(p.c_str());
+}
+
+TEST(CampbellCommand, BadSweepsAreRefusedWithExitTwo) {
+  for (const char* args : {"campbell --rpm-min 0 --rpm-max 100 --rpm-step 0",
+                           "campbell --rpm-min 100 --rpm-max 0 --rpm-step 5",
+                           "campbell --rpm-min 0 --rpm-max 100 --rpm-step -1",
+                           "campbell --rpm-min 0 --rpm-max 100",
+                           "campbell --rpm-min 0 --rpm-max 100 --rpm-step 5 --dt 0",
+                           "campbell --rpm-min 0 --rpm-max 100 --rpm-step 5 --threads -1",
+                           "campbell --rpm-min 0 --rpm-max 1e12 --rpm-step 1e-3",
+                           "campbell --rpm-min 0 --rpm-max 100 --rpm-step 5 --json /nonexistent/dir/x.json",
+                           "campbell --rpm-min 0 --rpm-max 100 --rpm-step 5 --plot x.png",
+                           "campbell --rpm-min nan --rpm-max 100 --rpm-step 5",
+                           "campbell --rpm-min 0 --rpm-max 100 --rpm-step 5 --mass 500"}) {
+    const auto r = run_amcd(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_FALSE(r.err.empty()) << args;
+    EXPECT_EQ(r.err.find("nan"), std::string::npos) << args << r.err;
+  }
+  const auto r = run_amcd("campbell --rpm-min 0 --rpm-max 100 --rpm-step 0");
+  EXPECT_NE(r.err.find("--rpm-step"), std::string::npos) << r.err;
+  const auto m = run_amcd("campbell --rpm-min 0 --rpm-max 100 --rpm-step 5 --mass 500");
+  EXPECT_NE(m.err.find("equilibrium"), std::string::npos) << m.err;
+}
+
+TEST(LinearizeCommand, JsonHasTheOperatingPointStiffnessesMatricesAndEigenvalues) {
+  const std::string js = temp_path("lin.json"), sens = temp_path("sens.csv");
+  const auto r = run_amcd("linearize --rpm 800 --dt 0.001 --json " + js + " --sensitivity " + sens);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(slurp(js));
+  EXPECT_EQ(j["rpm"].get<double>(), 800.0);
+  EXPECT_NEAR(j["operating_point"]["equilibrium_gap_in"][0].get<double>(), 1.671501e-2, 1e-8);
+  EXPECT_EQ(j["continuous"]["A"].size(), 12u);
+  EXPECT_EQ(j["continuous"]["A"][0].size(), 12u);
+  EXPECT_EQ(j["continuous"]["B"][0].size(), 6u);
+  EXPECT_EQ(j["continuous"]["C"].size(), 6u);
+  EXPECT_EQ(j["continuous"]["D"].size(), 6u);
+  EXPECT_EQ(j["sampled"]["Phi"].size(), 18u);
+  EXPECT_EQ(j["simulation"]["Phi"].size(), 30u);
+  EXPECT_EQ(j["eigenvalues"]["continuous"].size(), 10u);
+  EXPECT_EQ(j["eigenvalues"]["sampled"].size(), 16u);
+  EXPECT_EQ(j["eigenvalues"]["simulation"].size(), 26u);  // 30 states less H3, TH3 and their AB2 memory
+  EXPECT_TRUE(j["stable"]["sampled"].get<bool>());
+  EXPECT_GT(j["stiffness"]["axial_stations"][0]["position_stiffness_lb_per_in"].get<double>(), 0.0);
+  EXPECT_EQ(j["sensitivity"]["sampled"].size(), 6u);
+  const std::string zone = j["sensitivity"]["sampled"][0]["iso_zone"];
+  EXPECT_TRUE(zone == "A" || zone == "B" || zone == "C" || zone == "D");
+  EXPECT_GT(j["transmissibility"]["gppp_predicted_in"].get<double>(), 0.0);
+  const auto s = testing::read_csv(sens);
+  EXPECT_EQ(s.header[0], "frequency_hz");
+  EXPECT_EQ(s.header.size(), 25u);
+  EXPECT_NEAR(s.rows.back()[0], 500.0, 1e-9);  // up to the Nyquist frequency 1/(2 dt)
+  for (const auto& p : {js, sens}) std::remove(p.c_str());
+}
+
+TEST(LinearizeCommand, BadInputIsRefusedWithExitTwo) {
+  for (const char* args : {"linearize", "linearize --rpm abc", "linearize --rpm nan", "linearize --rpm 100 --kaa -1",
+                           "linearize --rpm 100 --iso-ab 5 --iso-bc 4", "linearize --rpm 100 --points 3",
+                           "linearize --rpm 100 --set-point 0.2"}) {
+    const auto r = run_amcd(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_FALSE(r.err.empty()) << args;
+  }
+}
+
+}  // namespace
+}  // namespace amcd
