@@ -1,0 +1,144 @@
+#include "amcd/optimize/design.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace amcd::optimize {
+
+namespace {
+std::string normalize(std::string s) {
+  std::replace(s.begin(), s.end(), '-', '_');
+  s.erase(std::remove_if(s.begin(), s.end(), [](char ch) { return ch == ' ' || ch == '\t'; }), s.end());
+  return s;
+}
+std::string known_names() {
+  std::string out;
+  for (const auto& v : design_variables()) out += (out.empty() ? "" : ", ") + v.name;
+  return out;
+}
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, sep)) out.push_back(item);
+  return out;
+}
+}  // namespace
+
+const std::vector<DesignVariable>& design_variables() {
+  // Default bounds: from a third to about three times the listing's gains, set points over
+  // the middle of the 0.14 in gap on the gravity side.
+  static const std::vector<DesignVariable> v = {
+      {"kaa", "KAA axial position gain, A/ft", 2000.0, 20000.0, true, true},
+      {"kar", "KAR axial rate gain, A*s/ft", 5.0, 120.0, true, true},
+      {"kra", "KRA radial position gain, A/ft", 2000.0, 15000.0, true, false},
+      {"krr", "KRR radial rate gain, A*s/ft", 3.0, 60.0, true, false},
+      {"set_point", "SPA=SPB=SPC set point of all stations, in", 0.005, 0.07, false, true},
+      {"set_point_a", "SPA set point of station A, in", 0.005, 0.07, false, true},
+      {"set_point_b", "SPB set point of station B, in", 0.005, 0.07, false, true},
+      {"set_point_c", "SPC set point of station C, in", 0.005, 0.07, false, true},
+  };
+  return v;
+}
+
+std::vector<DesignVariable> parse_design_variables(const std::string& list) {
+  std::vector<DesignVariable> out;
+  for (const std::string& raw : split(list, ',')) {
+    const std::string name = normalize(raw);
+    if (name.empty()) continue;
+    const auto& all = design_variables();
+    const auto it = std::find_if(all.begin(), all.end(), [&](const DesignVariable& v) { return v.name == name; });
+    if (it == all.end())
+      throw std::invalid_argument("--tune: '" + raw + "' is not a design variable (known: " + known_names() + ")");
+    for (const auto& chosen : out)
+      if (chosen.name == name) throw std::invalid_argument("--tune: '" + raw + "' is given twice");
+    out.push_back(*it);
+  }
+  if (out.empty()) throw std::invalid_argument("--tune: give at least one design variable (known: " + known_names() + ")");
+  bool common = false, station = false;
+  for (const auto& v : out) {
+    common = common || v.name == "set_point";
+    station = station || v.name.rfind("set_point_", 0) == 0;
+  }
+  if (common && station)
+    throw std::invalid_argument("--tune: set-point (all stations) and set-point-a/-b/-c exclude each other");
+  return out;
+}
+
+void apply_bounds(const std::string& spec, std::vector<DesignVariable>& variables) {
+  for (const std::string& raw : split(spec, ',')) {
+    if (normalize(raw).empty()) continue;
+    const auto eq = raw.find('=');
+    const auto colon = raw.find(':');
+    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+      throw std::invalid_argument("--bounds: '" + raw + "' must read NAME=LOWER:UPPER, e.g. kaa=3000:12000");
+    const std::string name = normalize(raw.substr(0, eq));
+    double lower, upper;
+    try {
+      std::size_t used = 0;
+      const std::string a = raw.substr(eq + 1, colon - eq - 1), b = raw.substr(colon + 1);
+      lower = std::stod(a, &used);
+      if (used != a.size()) throw std::invalid_argument("trailing");
+      upper = std::stod(b, &used);
+      if (used != b.size()) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--bounds: '" + raw + "': LOWER and UPPER must be numbers");
+    }
+    auto it = std::find_if(variables.begin(), variables.end(), [&](const DesignVariable& v) { return v.name == name; });
+    if (it == variables.end()) throw std::invalid_argument("--bounds: '" + name + "' is not among the --tune variables");
+    if (!(std::isfinite(lower) && std::isfinite(upper) && lower < upper))
+      throw std::invalid_argument("--bounds: " + name + ": need finite LOWER < UPPER");
+    if (it->logarithmic && !(lower > 0.0))
+      throw std::invalid_argument("--bounds: " + name + ": a gain's bounds must be > 0");
+    if (!it->logarithmic && !(std::abs(lower) < 0.14 && std::abs(upper) < 0.14))
+      throw std::invalid_argument("--bounds: " + name + ": a set point must stay inside the nominal gap (|SP| < 0.14 in)");
+    it->lower = lower;
+    it->upper = upper;
+  }
+}
+
+double get_variable(const SimulationCase& c, const std::string& name) {
+  const ControllerParameters& k = c.controller;
+  if (name == "kaa") return k.axial_position_gain;
+  if (name == "kar") return k.axial_rate_gain;
+  if (name == "kra") return k.radial_position_gain;
+  if (name == "krr") return k.radial_rate_gain;
+  if (name == "set_point" || name == "set_point_a") return k.set_point[0] * kInchesPerFoot;
+  if (name == "set_point_b") return k.set_point[1] * kInchesPerFoot;
+  if (name == "set_point_c") return k.set_point[2] * kInchesPerFoot;
+  throw std::invalid_argument("unknown design variable " + name);
+}
+
+void set_variable(SimulationCase& c, const std::string& name, double value) {
+  ControllerParameters& k = c.controller;
+  if (name == "kaa") k.axial_position_gain = value;
+  else if (name == "kar") k.axial_rate_gain = value;
+  else if (name == "kra") k.radial_position_gain = value;
+  else if (name == "krr") k.radial_rate_gain = value;
+  else if (name == "set_point") k.set_point = {value / kInchesPerFoot, value / kInchesPerFoot, value / kInchesPerFoot};
+  else if (name == "set_point_a") k.set_point[0] = value / kInchesPerFoot;
+  else if (name == "set_point_b") k.set_point[1] = value / kInchesPerFoot;
+  else if (name == "set_point_c") k.set_point[2] = value / kInchesPerFoot;
+  else throw std::invalid_argument("unknown design variable " + name);
+}
+
+double to_unit(const DesignVariable& v, double value) {
+  const double u = v.logarithmic ? (std::log(value) - std::log(v.lower)) / (std::log(v.upper) - std::log(v.lower))
+                                 : (value - v.lower) / (v.upper - v.lower);
+  return std::clamp(u, 0.0, 1.0);
+}
+
+double from_unit(const DesignVariable& v, double unit) {
+  unit = std::clamp(unit, 0.0, 1.0);
+  if (v.logarithmic) return std::exp(std::log(v.lower) + unit * (std::log(v.upper) - std::log(v.lower)));
+  return v.lower + unit * (v.upper - v.lower);
+}
+
+const std::vector<std::string>& reported_variables() {
+  static const std::vector<std::string> names{"kaa", "kar", "kra", "krr", "set_point_a", "set_point_b", "set_point_c"};
+  return names;
+}
+
+}  // namespace amcd::optimize
