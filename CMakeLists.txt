@@ -21,9 +21,18 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Ceres REQUIRED)
+# Debian ships NLopt's config twice (libnlopt-dev: NLopt::nlopt, libnlopt-cxx-dev:
+# NLopt::nlopt_cxx); either carries the C API that nlopt.hpp wraps.
+find_package(NLopt CONFIG REQUIRED)
+if(TARGET NLopt::nlopt_cxx)
+  set(AMCD_NLOPT_TARGET NLopt::nlopt_cxx)
+else()
+  set(AMCD_NLOPT_TARGET NLopt::nlopt)
+endif()
 
 add_subdirectory(model)
 add_subdirectory(linearize)
+add_subdirectory(optimize)
 add_subdirectory(apps)
 
 if(AMCD_BUILD_TESTS)

@@ -4,9 +4,10 @@ add_library(amcd_cli
   src/output_files.cpp
   src/simulate_command.cpp
   src/linearize_command.cpp
+  src/tune_command.cpp
   src/plot.cpp)
 target_include_directories(amcd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(amcd_cli PUBLIC amcd_model amcd_linearize CLI11::CLI11 tomlplusplus::tomlplusplus
+target_link_libraries(amcd_cli PUBLIC amcd_model amcd_linearize amcd_optimize CLI11::CLI11 tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json)
 
 add_executable(amcd src/main.cpp)

@@ -10,6 +10,7 @@
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/linearize_command.hpp"
 #include "amcd/apps/simulate_command.hpp"
+#include "amcd/apps/tune_command.hpp"
 
 int main(int argc, char** argv) {
   using namespace amcd::apps;
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   commands["simulate"] = add_simulate_command(app);
   commands["linearize"] = add_linearize_command(app);
   commands["campbell"] = add_campbell_command(app);
+  commands["tune"] = add_tune_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,13 @@
+// `amcd tune`: PD gains and set points tuned with NLopt (or Ceres mode placement), every
+// candidate verified in the nonlinear simulation.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace amcd::apps {
+
+std::function<int()> add_tune_command(CLI::App& app);
+
+}  // namespace amcd::apps

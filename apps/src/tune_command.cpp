@@ -1,0 +1,302 @@
+#include "amcd/apps/tune_command.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "amcd/apps/case_options.hpp"
+#include "amcd/apps/output_files.hpp"
+#include "amcd/apps/plot.hpp"
+#include "amcd/optimize/tuner.hpp"
+
+namespace amcd::apps {
+
+namespace opt = amcd::optimize;
+using nlohmann::json;
+
+namespace {
+
+struct TuneCommandOptions {
+  CaseOptions case_options;
+  std::string tune, objective = "gprms", bounds, algorithm = "direct-l+bobyqa", zone = "A";
+  int max_evaluations = 200, threads = 0, linear_points = 5;
+  double max_time = 0.0, global_fraction = 0.6, z_margin = 0.0;
+  unsigned seed = 1;
+  bool no_saturation = false, allow_supply_limit = false;
+  double target_damping = NAN, target_frequency = NAN;
+  double iso_ab = 3.0, iso_bc = 4.0, iso_cd = 5.0;
+  std::string json_file, csv_file, intervals_file, plot_file;
+};
+
+json metrics_json(const opt::Candidate& k) {
+  if (!k.simulated) return json(nullptr);
+  const opt::Metrics& m = k.metrics;
+  return {{"gprms", m.gprms}, {"gppp", m.gppp}, {"saturation_pct", m.saturation_pct}, {"crbar", m.crbar},
+          {"cru", m.cru}, {"touchdown", m.touchdown}};
+}
+
+json values_json(const SimulationCase& c) {
+  json j;
+  for (const auto& name : opt::reported_variables()) j[name] = opt::get_variable(c, name);
+  return j;
+}
+
+std::string describe_metrics(const opt::Candidate& k) {
+  if (!k.simulated) return "not simulated (" + k.reason + ")";
+  char b[256];
+  std::snprintf(b, sizeof b, "GPRMS %.4E in  GPPP %.4E in  saturation %.3f %%  CRBAR %.3f A  CRU %.3f A%s",
+                k.metrics.gprms, k.metrics.gppp, k.metrics.saturation_pct, k.metrics.crbar, k.metrics.cru,
+                k.metrics.touchdown ? "  TOUCHDOWN" : "");
+  return b;
+}
+
+struct RowsObserver : SimulationObserver {
+  std::vector<IntervalRow> rows;
+  void on_interval(const IntervalRow& r) override { rows.push_back(r); }
+};
+
+int run_tune(const TuneCommandOptions& o) {
+  const SimulationCase base = build_case(o.case_options);
+  opt::TuneOptions t;
+  try {
+    t.variables = opt::parse_design_variables(o.tune);
+    if (!o.bounds.empty()) opt::apply_bounds(o.bounds, t.variables);
+    t.placement = o.objective == "placement";
+    if (!t.placement) t.objective = opt::parse_objective(o.objective);
+    opt::parse_algorithm(o.algorithm, t.minimizer);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  if (t.placement) {
+    if (!(std::isfinite(o.target_damping) && o.target_damping > 0.0 && o.target_damping < 1.5))
+      throw InputError("--objective placement needs --target-damping Z with 0 < Z < 1.5");
+    if (!(std::isfinite(o.target_frequency) && o.target_frequency > 0.0 && o.target_frequency < 0.25 / base.run.time_step))
+      throw InputError("--objective placement needs --target-frequency HZ with 0 < HZ < 1/(4 dt)");
+    t.targets = {o.target_damping, o.target_frequency};
+    t.objective = opt::parse_objective("gprms");  // reported alongside; placement itself is the least-squares fit
+  }
+  if (o.max_evaluations < 1 || o.max_evaluations > 1000000)
+    throw InputError("--max-evaluations " + std::to_string(o.max_evaluations) + " is out of range: 1..1000000");
+  if (!(std::isfinite(o.max_time) && o.max_time >= 0.0)) throw InputError("--max-time must be finite and >= 0 (0: no limit)");
+  if (o.threads < 0 || o.threads > 1024) throw InputError("--threads must be in 0..1024 (0: all cores)");
+  if (!(o.global_fraction > 0.0 && o.global_fraction < 1.0)) throw InputError("--global-fraction must be in (0, 1)");
+  if (!(std::isfinite(o.z_margin) && o.z_margin >= 0.0 && o.z_margin < 1.0)) throw InputError("--z-margin must be in [0, 1)");
+  if (o.linear_points < 1 || o.linear_points > 1000) throw InputError("--linear-points must be in 1..1000");
+  if (o.zone != "A" && o.zone != "B" && o.zone != "C" && o.zone != "D" && o.zone != "none")
+    throw InputError("--iso-zone must be A, B, C, D or none");
+  if (!(o.iso_ab > 1.0 && o.iso_bc > o.iso_ab && o.iso_cd > o.iso_bc && std::isfinite(o.iso_cd)))
+    throw InputError("--iso-ab, --iso-bc, --iso-cd must be finite and increase: 1 < ab < bc < cd");
+  t.minimizer.max_evaluations = o.max_evaluations;
+  t.minimizer.max_time = o.max_time;
+  t.minimizer.seed = o.seed;
+  t.minimizer.threads = o.threads;
+  t.minimizer.global_fraction = o.global_fraction;
+  t.constraints.no_saturation = o.no_saturation;
+  t.constraints.cru_below_crlim = !o.allow_supply_limit;
+  t.constraints.z_margin = o.z_margin;
+  t.constraints.iso_zone = o.zone == "none" || o.zone == "D" ? 0 : o.zone[0];
+  t.constraints.zone_limits = {o.iso_ab, o.iso_bc, o.iso_cd};
+  t.constraints.linear_points = o.linear_points;
+
+  std::unique_ptr<OutputFile> js, csv, intervals;
+  if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
+  if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
+  if (!o.intervals_file.empty()) intervals = std::make_unique<OutputFile>(o.intervals_file, "--intervals");
+  if (!o.plot_file.empty() && !intervals) throw InputError("--plot needs --intervals FILE (the plot reads that table)");
+  if (csv) {
+    std::fprintf(csv->get(), "# amcd tune: every candidate as evaluated (set points in inches); objective %s\n",
+                 t.placement ? "placement" : t.objective.describe().c_str());
+    std::fprintf(csv->get(), "evaluation,thread,stage");
+    for (const auto& name : opt::reported_variables()) std::fprintf(csv->get(), ",%s", name.c_str());
+    std::fprintf(csv->get(), ",feasible,objective,score,gprms,gppp,saturation_pct,crbar,cru,touchdown,max_abs_z,"
+                             "worst_sensitivity_peak,seconds,reason\n");
+    csv->flush();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto last_progress = start;
+  double best = INFINITY;
+  bool best_feasible = false;
+  auto on_candidate = [&](const opt::Candidate& k, int thread, const char* stage, int done) {
+    if (k.score < best) best = k.score, best_feasible = k.feasible;
+    if (csv) {
+      std::FILE* f = csv->get();
+      std::fprintf(f, "%d,%d,%s", done, thread, stage);
+      for (const auto& name : opt::reported_variables()) std::fprintf(f, ",%s", format_number(opt::get_variable(k.c, name)).c_str());
+      auto num = [](double v) { return std::isfinite(v) ? format_number(v) : std::string(); };
+      std::fprintf(f, ",%d,%s,%s", k.feasible ? 1 : 0, k.simulated ? num(k.objective).c_str() : "", num(k.score).c_str());
+      if (k.simulated)
+        std::fprintf(f, ",%s,%s,%s,%s,%s,%d", num(k.metrics.gprms).c_str(), num(k.metrics.gppp).c_str(),
+                     num(k.metrics.saturation_pct).c_str(), num(k.metrics.crbar).c_str(), num(k.metrics.cru).c_str(),
+                     k.metrics.touchdown ? 1 : 0);
+      else
+        std::fprintf(f, ",,,,,,");
+      std::string reason = k.reason;
+      for (char& ch : reason) if (ch == ',' || ch == '\n') ch = ';';
+      std::fprintf(f, ",%s,%s,%s,%s\n", num(k.max_abs_z).c_str(), num(k.worst_peak).c_str(), num(k.seconds).c_str(), reason.c_str());
+      csv->flush();
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_progress).count() >= 1.0 || done == o.max_evaluations) {
+      last_progress = now;
+      const double elapsed = std::chrono::duration<double>(now - start).count();
+      double left = elapsed / done * std::max(0, o.max_evaluations - done);
+      if (o.max_time > 0) left = std::min(left, std::max(0.0, o.max_time - elapsed));
+      char best_text[96];
+      if (best_feasible) std::snprintf(best_text, sizeof best_text, "best %.5g", best);
+      else std::snprintf(best_text, sizeof best_text, "no feasible candidate yet");
+      std::fprintf(stderr, "amcd tune: %d/%d evaluations, %s (%s), %.0f s elapsed, about %.0f s left\n", done,
+                   o.max_evaluations, best_text, t.placement ? "placement" : t.objective.describe().c_str(), elapsed, left);
+    }
+  };
+  opt::TuneResult r;
+  try {
+    r = opt::tune(base, t, on_candidate);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
+  }
+  if (csv) csv->flush();
+
+  // Report: the answer first.
+  const char* unit[7] = {"A/ft", "A*s/ft", "A/ft", "A*s/ft", "in", "in", "in"};
+  std::printf(" amcd tune: %s, objective %s, %d evaluations (%d nonlinear runs, %d rejected by the linear checks), "
+              "%d thread(s), %.1f s%s\n",
+              r.method.c_str(), t.placement ? "placement" : t.objective.describe().c_str(), r.evaluations,
+              r.nonlinear_runs, r.linear_rejections, r.threads, r.seconds, r.stopped_by_time ? " (stopped by --max-time)" : "");
+  std::printf(" %-12s %14s %14s\n", "variable", "baseline", "tuned");
+  for (std::size_t i = 0; i < opt::reported_variables().size(); ++i) {
+    const std::string& name = opt::reported_variables()[i];
+    std::printf(" %-12s %14.6g %14.6g %s\n", name.c_str(), opt::get_variable(r.baseline.c, name),
+                opt::get_variable(r.tuned.c, name), unit[i]);
+  }
+  std::printf(" baseline: %s\n tuned:    %s\n", describe_metrics(r.baseline).c_str(), describe_metrics(r.tuned).c_str());
+  if (r.tuned.simulated && r.baseline.simulated && !t.placement)
+    std::printf(" objective %s: baseline %.6g, tuned %.6g (ratio %.4f)\n", t.objective.describe().c_str(),
+                r.baseline.objective, r.tuned.objective, r.baseline.objective != 0 ? r.tuned.objective / r.baseline.objective : 0.0);
+  std::printf(" tuned candidate %s (sampled loop max |z| %.6f, worst sensitivity peak %.3f %s)\n",
+              r.tuned.feasible ? "feasible, re-simulated from scratch" : ("INFEASIBLE: " + r.tuned.reason).c_str(),
+              r.tuned.max_abs_z, r.tuned.worst_peak, r.tuned.worst_loop.c_str());
+  std::fflush(stdout);
+
+  if (js) {
+    json j;
+    j["tuned"] = values_json(r.tuned.c);
+    j["baseline"] = values_json(r.baseline.c);
+    j["metrics"] = {{"baseline", metrics_json(r.baseline)}, {"tuned", metrics_json(r.tuned)}};
+    j["objective"] = t.placement ? "placement" : t.objective.describe();
+    j["objective_value"] = {{"baseline", r.baseline.simulated ? json(r.baseline.objective) : json(nullptr)},
+                            {"tuned", r.tuned.simulated ? json(r.tuned.objective) : json(nullptr)}};
+    j["feasible"] = {{"baseline", r.baseline.feasible}, {"tuned", r.tuned.feasible}};
+    j["infeasible_reason"] = {{"baseline", r.baseline.reason}, {"tuned", r.tuned.reason}};
+    j["linear"] = {{"baseline", {{"max_abs_z", r.baseline.max_abs_z}, {"worst_sensitivity_peak", r.baseline.worst_peak}}},
+                   {"tuned", {{"max_abs_z", r.tuned.max_abs_z}, {"worst_sensitivity_peak", r.tuned.worst_peak}}}};
+    json vars = json::array();
+    for (const auto& v : t.variables) vars.push_back({{"name", v.name}, {"lower", v.lower}, {"upper", v.upper}});
+    j["tuned_variables"] = vars;
+    j["algorithm"] = r.method;
+    j["evaluations"] = r.evaluations;
+    j["nonlinear_runs"] = r.nonlinear_runs;
+    j["linear_rejections"] = r.linear_rejections;
+    j["seconds"] = r.seconds;
+    j["threads"] = r.threads;
+    j["seed"] = o.seed;
+    j["stopped_by_time"] = r.stopped_by_time;
+    j["constraints"] = {{"no_touchdown", true},
+                        {"no_saturation", t.constraints.no_saturation},
+                        {"cru_below_crlim", t.constraints.cru_below_crlim},
+                        {"z_margin", t.constraints.z_margin},
+                        {"iso_zone", o.zone},
+                        {"linear_points", t.constraints.linear_points}};
+    if (t.placement) j["placement_targets"] = {{"damping", t.targets.damping}, {"frequency_hz", t.targets.frequency_hz}};
+    std::fprintf(js->get(), "%s\n", j.dump(2).c_str());
+    js->flush();
+  }
+  if (intervals) {
+    RowsObserver a, b;
+    try {
+      simulate(r.baseline.c, &a);
+      simulate(r.tuned.c, &b);
+    } catch (const std::exception&) {
+    }
+    std::FILE* f = intervals->get();
+    std::fprintf(f, "# amcd tune: per-interval statistics of the baseline and the tuned candidate (in, A)\n");
+    std::fprintf(f, "TIME,RPM,GPPP_baseline,GPRMS_baseline,CRBAR_baseline,GPPP_tuned,GPRMS_tuned,CRBAR_tuned\n");
+    for (std::size_t i = 0; i < std::min(a.rows.size(), b.rows.size()); ++i)
+      std::fprintf(f, "%s,%s,%s,%s,%s,%s,%s,%s\n", format_number(a.rows[i].time).c_str(), format_number(a.rows[i].rpm).c_str(),
+                   format_number(a.rows[i].gppp).c_str(), format_number(a.rows[i].gprms).c_str(),
+                   format_number(a.rows[i].crbar).c_str(), format_number(b.rows[i].gppp).c_str(),
+                   format_number(b.rows[i].gprms).c_str(), format_number(b.rows[i].crbar).c_str());
+    intervals->flush();
+  }
+  if (!o.plot_file.empty()) {
+    OutputFile probe(o.plot_file, "--plot");
+    const std::string d = gnuplot_quote(o.intervals_file);
+    const std::string script =
+        "set terminal pngcairo size 1000,800\nset output " + gnuplot_quote(o.plot_file) +
+        "\nset datafile separator ','\nset multiplot layout 2,1 title 'amcd tune: baseline versus tuned (" + r.method +
+        ")'\nset grid\nset key top left\nset xlabel 'RPM'\nset ylabel 'GPPP (in)'\n"
+        "plot " + d + " skip 2 using 2:3 with linespoints pt 7 ps 0.5 title 'baseline', " + d +
+        " skip 2 using 2:6 with linespoints pt 5 ps 0.5 title 'tuned'\nset ylabel 'GPRMS (in)'\n"
+        "plot " + d + " skip 2 using 2:4 with linespoints pt 7 ps 0.5 title 'baseline', " + d +
+        " skip 2 using 2:7 with linespoints pt 5 ps 0.5 title 'tuned'\nunset multiplot\n";
+    if (std::string e = run_gnuplot(script); !e.empty()) std::fprintf(stderr, "amcd tune: --plot: %s\n", e.c_str());
+  }
+  if (!r.tuned.feasible) {
+    std::fprintf(stderr, "amcd tune: no feasible candidate: %s\n", r.tuned.reason.c_str());
+    return kExitTouchdown;
+  }
+  return kExitOk;
+}
+
+std::string bounds_help() {
+  std::string s = "bounds of the tuned variables, NAME=LOWER:UPPER,... [defaults:";
+  for (const auto& v : opt::design_variables()) {
+    char b[96];
+    std::snprintf(b, sizeof b, " %s %g:%g", v.name.c_str(), v.lower, v.upper);
+    s += b;
+  }
+  return s + " (gains A/ft, A*s/ft; set points in)]";
+}
+
+}  // namespace
+
+std::function<int()> add_tune_command(CLI::App& app) {
+  auto o = std::make_shared<TuneCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "tune", "Tune PD gains and set points (NLopt global search + local polish, or Ceres mode placement); every "
+              "candidate is checked by the linear models and run in the nonlinear simulation");
+  add_case_options(*sub, o->case_options);
+  sub->add_option("--tune", o->tune, "design variables: kaa,kar,kra,krr,set-point or set-point-a,-b,-c")->required()->group("Tuning");
+  sub->add_option("--objective", o->objective,
+                  "gprms|gppp|saturation|crbar|cru, a weighted sum such as gprms=1,cru=0.0001 (weights in the metrics' "
+                  "units), or placement [default gprms]")
+      ->group("Tuning");
+  sub->add_option("--bounds", o->bounds, bounds_help())->group("Tuning");
+  sub->add_option("--algorithm", o->algorithm, "GLOBAL+LOCAL, GLOBAL or LOCAL; " + opt::known_algorithms() + " [default direct-l+bobyqa]")
+      ->group("Tuning");
+  sub->add_option("--max-evaluations", o->max_evaluations, "candidate evaluations, all threads [default 200]")->group("Tuning");
+  sub->add_option("--max-time", o->max_time, "stop after S seconds (0: no limit; results then depend on the machine)")->group("Tuning");
+  sub->add_option("--seed", o->seed, "seed of the stochastic algorithms (thread t uses seed + t) [default 1]")->group("Tuning");
+  sub->add_option("--threads", o->threads, "worker threads [default 0: all cores]")->group("Tuning");
+  sub->add_option("--global-fraction", o->global_fraction, "share of the evaluations for the global stage [default 0.6]")->group("Tuning");
+  sub->add_option("--target-damping", o->target_damping, "placement: target damping ratio of the tuned loops' modes")->group("Tuning");
+  sub->add_option("--target-frequency", o->target_frequency, "placement: target natural frequency, Hz")->group("Tuning");
+  sub->add_flag("--no-saturation", o->no_saturation, "constraint: no driver saturation (CNG + CPS = 0 in every interval)")->group("Constraints");
+  sub->add_flag("--allow-supply-limit", o->allow_supply_limit, "drop the constraint CRU < CRLIM")->group("Constraints");
+  sub->add_option("--z-margin", o->z_margin, "constraint: sampled closed loop max |z| <= 1 - M over the run's rpm range [default 0]")->group("Constraints");
+  sub->add_option("--iso-zone", o->zone, "constraint: tuned loops' sensitivity peaks within ISO 14839-3 zone A, B, C (D or none: off) [default A]")
+      ->group("Constraints");
+  sub->add_option("--iso-ab", o->iso_ab, "ISO 14839-3 A/B limit of peak |S| [default 3 = 9.5 dB]")->group("Constraints");
+  sub->add_option("--iso-bc", o->iso_bc, "B/C limit [default 4 = 12 dB]")->group("Constraints");
+  sub->add_option("--iso-cd", o->iso_cd, "C/D limit [default 5 = 14 dB]")->group("Constraints");
+  sub->add_option("--linear-points", o->linear_points, "rpm points of the linear checks from rpm-initial to rpm-final [default 5]")->group("Constraints");
+  sub->add_option("--json", o->json_file, "write the report: tuned, baseline, metrics {baseline, tuned}, ...")->group("Output");
+  sub->add_option("--csv", o->csv_file, "write every evaluation as it finishes (the history)")->group("Output");
+  sub->add_option("--intervals", o->intervals_file, "write the baseline's and the tuned candidate's per-interval GPPP, GPRMS, CRBAR")->group("Output");
+  sub->add_option("--plot", o->plot_file, "PNG of baseline versus tuned GPPP and GPRMS against rpm (needs --intervals)")->group("Output");
+  return [o]() { return run_tune(*o); };
+}
+
+}  // namespace amcd::apps

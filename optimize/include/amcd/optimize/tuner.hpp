@@ -1,0 +1,85 @@
+// Tuning PD gains and set points: every candidate is checked first against the cheap linear
+// constraints (sampled closed loop stable over the run's rpm range with a margin on max |z|,
+// station-loop sensitivity peaks within an ISO 14839-3 zone), then run in the full nonlinear
+// simulation, whose metrics alone score it. A candidate the simulation rejects (touchdown,
+// non-finite state, no equilibrium) is infeasible, never a crash. Infeasible candidates score
+// above every feasible one (kInfeasibleScore plus the size of the violation).
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "amcd/linearize/frequency.hpp"
+#include "amcd/optimize/design.hpp"
+#include "amcd/optimize/metrics.hpp"
+#include "amcd/optimize/minimizer.hpp"
+
+namespace amcd::optimize {
+
+inline constexpr double kInfeasibleScore = 1e6;
+
+struct TuneConstraints {
+  bool no_saturation = false;     // saturation_pct == 0 (no driver at its limit, ever)
+  bool cru_below_crlim = true;    // CRU < CRLIM: the supply limit never binds
+  double z_margin = 0.0;          // sampled loop: max |z| <= 1 - z_margin at every linear rpm point
+  char iso_zone = 'A';            // sensitivity peaks of the tuned loops within this zone; 0: off
+  linearize::IsoZoneLimits zone_limits;
+  int linear_points = 5;          // rpm points from rpm-initial to rpm-final for the linear checks
+  int frequency_points = 300;     // frequency grid of the sensitivity check
+};
+
+struct PlacementTargets {
+  double damping = 0.0;       // target damping ratio of the tuned loops' modes
+  double frequency_hz = 0.0;  // target natural frequency |s|/2pi, Hz
+};
+
+struct TuneOptions {
+  std::vector<DesignVariable> variables;
+  Objective objective;
+  bool placement = false;
+  PlacementTargets targets;
+  TuneConstraints constraints;
+  MinimizerOptions minimizer;
+};
+
+struct Candidate {
+  std::vector<double> values;       // per tuned variable, report units (A/ft, A s/ft, in)
+  SimulationCase c;                 // the case it was run with
+  bool linear_ok = false;           // passed the linear checks
+  double max_abs_z = 0.0;           // sampled loop, worst over the linear rpm points
+  double worst_peak = 0.0;          // largest sensitivity peak of the tuned loops
+  std::string worst_loop;
+  bool simulated = false;
+  Metrics metrics;
+  bool feasible = false;
+  std::string reason;               // why infeasible ("" when feasible)
+  double objective = 0.0;           // the objective's value (feasible or not, when simulated)
+  double score = 0.0;               // what the optimizer minimizes
+  double seconds = 0.0;
+};
+
+/// Linear checks, then the nonlinear run. Never throws for a bad candidate.
+Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& options, const std::vector<double>& values);
+
+struct TuneResult {
+  Candidate baseline, tuned;        // tuned: the best candidate, re-simulated from scratch
+  int evaluations = 0, nonlinear_runs = 0, linear_rejections = 0;
+  double seconds = 0.0;
+  bool stopped_by_time = false;
+  int threads = 1;
+  std::string method;               // "direct-l+bobyqa", "ceres placement", ...
+};
+
+/// on_candidate(candidate, thread, stage, evaluations so far) is called under a lock.
+using CandidateCallback = std::function<void(const Candidate&, int, const char*, int)>;
+
+TuneResult tune(const SimulationCase& base, const TuneOptions& options, const CandidateCallback& on_candidate = {});
+
+/// Ceres least squares: the tuned gains that put the sampled closed loop's modes of the tuned
+/// loops (axial translation for axial gains, the radial modes for radial gains) at the target
+/// damping and natural frequency, at rpm-initial. Returns the values (report units).
+std::vector<double> place_modes(const SimulationCase& base, const TuneOptions& options, int* iterations = nullptr);
+
+}  // namespace amcd::optimize

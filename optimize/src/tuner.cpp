@@ -1,0 +1,242 @@
+#include "amcd/optimize/tuner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+#include <ceres/ceres.h>
+
+#include "amcd/linearize/modes.hpp"
+
+namespace amcd::optimize {
+
+namespace lin = amcd::linearize;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+double zone_limit(const lin::IsoZoneLimits& l, char zone) {
+  switch (zone) {
+    case 'A': return l.ab;
+    case 'B': return l.bc;
+    case 'C': return l.cd;
+    default: return std::numeric_limits<double>::infinity();
+  }
+}
+
+std::vector<double> linear_rpms(const SimulationCase& c, int points) {
+  const double a = c.run.rpm_initial;
+  const double b = c.run.duration > 0 ? c.run.rpm_initial : c.run.rpm_final;
+  std::vector<double> out;
+  if (points <= 1 || a == b) return {a};
+  for (int i = 0; i < points; ++i) out.push_back(a + (b - a) * i / (points - 1));
+  return out;
+}
+
+}  // namespace
+
+Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, const std::vector<double>& values) {
+  const auto start = std::chrono::steady_clock::now();
+  Candidate k;
+  k.values = values;
+  k.c = base;
+  for (std::size_t i = 0; i < o.variables.size(); ++i) set_variable(k.c, o.variables[i].name, values[i]);
+  auto infeasible = [&](const std::string& why, double violation) {
+    k.feasible = false;
+    k.reason = why;
+    k.score = kInfeasibleScore * (1.0 + std::min(violation, 1e6));
+    k.seconds = seconds_since(start);
+    return k;
+  };
+  if (std::string problem = validate_case(k.c); !problem.empty()) return infeasible("invalid: " + problem, 1e3);
+  bool axial = false, radial = false;
+  for (const auto& v : o.variables) (v.axial ? axial : radial) = true;
+  // Linear checks: cheap, so they reject candidates before a nonlinear run is paid for.
+  const TuneConstraints& con = o.constraints;
+  const double z_limit = 1.0 - con.z_margin;
+  const double peak_limit = zone_limit(con.zone_limits, con.iso_zone);
+  try {
+    for (double rpm : linear_rpms(k.c, con.linear_points)) {
+      const lin::LinearModels m = lin::linearize(k.c, rpm);
+      k.max_abs_z = std::max(k.max_abs_z, lin::growth_of(lin::model_matrix(m, lin::ModelKind::kSampled), k.c));
+      if (con.iso_zone) {
+        for (const auto& loop : lin::loop_responses(m, lin::ModelKind::kSampled, con.frequency_points, con.zone_limits)) {
+          const bool tuned_loop = loop.loop.rfind("axial", 0) == 0 ? axial : radial;
+          if (tuned_loop && loop.peak > k.worst_peak) k.worst_peak = loop.peak, k.worst_loop = loop.loop;
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    return infeasible(std::string("no equilibrium: ") + e.what(), 1e3);
+  }
+  if (!(k.max_abs_z <= z_limit))
+    return infeasible("sampled loop max |z| " + std::to_string(k.max_abs_z) + " > " + std::to_string(z_limit),
+                      10.0 + 100.0 * (k.max_abs_z - z_limit));
+  if (con.iso_zone && !(k.worst_peak < peak_limit))
+    return infeasible(k.worst_loop + " sensitivity peak " + std::to_string(k.worst_peak) + " outside zone " +
+                          std::string(1, con.iso_zone),
+                      1.0 + (k.worst_peak - peak_limit));
+  k.linear_ok = true;
+  // The nonlinear run: the only judge of the metrics.
+  SimulationResult run;
+  try {
+    run = simulate(k.c);
+  } catch (const std::exception& e) {
+    return infeasible(std::string("simulation refused: ") + e.what(), 1e3);
+  }
+  k.simulated = true;
+  k.metrics = metrics_of(run);
+  k.objective = o.objective.terms.empty() ? 0.0 : o.objective.evaluate(k.metrics);
+  if (k.metrics.touchdown) {
+    const double fraction = run.rows.empty() ? 0.0 : double(run.rows.size()) / std::max<std::size_t>(1, run.rows.size() + 1);
+    return infeasible(run.status == RunStatus::kDiverged ? "diverged" : "touchdown: " + run.touchdown.describe(),
+                      2.0 - fraction);
+  }
+  const double crlim = k.c.controller.supply_current_limit;
+  if (con.cru_below_crlim && !(k.metrics.cru < crlim))
+    return infeasible("CRU " + std::to_string(k.metrics.cru) + " A reaches CRLIM", 0.1 + (k.metrics.cru - crlim) / crlim);
+  if (con.no_saturation && k.metrics.saturation_pct > 0.0)
+    return infeasible("driver saturation " + std::to_string(k.metrics.saturation_pct) + " %", 0.01 + k.metrics.saturation_pct / 100.0);
+  k.feasible = true;
+  k.score = k.objective;
+  k.seconds = seconds_since(start);
+  return k;
+}
+
+TuneResult tune(const SimulationCase& base, const TuneOptions& o, const CandidateCallback& on_candidate) {
+  const auto start = std::chrono::steady_clock::now();
+  TuneResult r;
+  const int n = static_cast<int>(o.variables.size());
+  std::vector<double> baseline_values, start_unit;
+  for (const auto& v : o.variables) {
+    baseline_values.push_back(get_variable(base, v.name));
+    start_unit.push_back(to_unit(v, baseline_values.back()));
+  }
+  r.baseline = evaluate_candidate(base, o, baseline_values);
+  std::mutex lock;
+  std::atomic<int> nonlinear{0}, rejected{0}, count{0};
+  std::vector<double> best_values;
+  if (o.placement) {
+    best_values = place_modes(base, o);
+    r.method = "ceres placement";
+    r.evaluations = 1;
+  } else {
+    // Candidates keep their results so the callback can see them; the minimizer sees the score.
+    auto f = [&](const std::vector<double>& unit, int thread, const char* stage) {
+      std::vector<double> values(n);
+      for (int i = 0; i < n; ++i) values[i] = from_unit(o.variables[i], unit[i]);
+      const Candidate k = evaluate_candidate(base, o, values);
+      (k.simulated ? nonlinear : rejected)++;
+      const int done = ++count;
+      if (on_candidate) {
+        std::lock_guard<std::mutex> guard(lock);
+        on_candidate(k, thread, stage, done);
+      }
+      return k.score;
+    };
+    const MinimizerResult m = minimize_box(n, f, start_unit, o.minimizer);
+    for (int i = 0; i < n; ++i) best_values.push_back(from_unit(o.variables[i], m.best_unit[i]));
+    r.evaluations = m.evaluations;
+    r.stopped_by_time = m.stopped_by_time;
+    r.threads = m.threads;
+    r.method = o.minimizer.global + "+" + o.minimizer.local;
+  }
+  r.nonlinear_runs = nonlinear;
+  r.linear_rejections = rejected;
+  // The final candidate, re-simulated from scratch: its metrics are the ones reported.
+  r.tuned = evaluate_candidate(base, o, best_values);
+  // Never report something worse than where we started.
+  if (!o.placement && r.baseline.feasible && (!r.tuned.feasible || r.baseline.score < r.tuned.score)) {
+    r.tuned = evaluate_candidate(base, o, baseline_values);
+    r.method += " (baseline kept: nothing better found)";
+  }
+  r.seconds = seconds_since(start);
+  return r;
+}
+
+namespace {
+
+// Residuals of mode placement: for each target mode, damping error and relative frequency error.
+struct PlacementResidual {
+  const SimulationCase* base;
+  const TuneOptions* options;
+  int modes = 0;
+  bool operator()(double const* const* parameters, double* residuals) const {
+    const auto& vars = options->variables;
+    SimulationCase c = *base;
+    for (std::size_t i = 0; i < vars.size(); ++i) set_variable(c, vars[i].name, from_unit(vars[i], parameters[0][i]));
+    bool axial = false, radial = false;
+    for (const auto& v : vars) (v.axial ? axial : radial) = true;
+    std::vector<lin::Mode> chosen;
+    try {
+      const lin::LinearModels m = lin::linearize(c, c.run.rpm_initial);
+      const lin::ModalAnalysis a = lin::analyse(lin::model_matrix(m, lin::ModelKind::kSampled), c);
+      auto pick = [&](const char* label, int count) {
+        std::vector<lin::Mode> found;
+        for (const lin::Mode& mode : a.modes)
+          if (mode.label == label && mode.s.imag() >= 0) found.push_back(mode);
+        // the slowest (least damped, lowest |s|) modes of that kind are the loop's modes
+        std::sort(found.begin(), found.end(), [](const lin::Mode& x, const lin::Mode& y) { return std::abs(x.s) < std::abs(y.s); });
+        for (int i = 0; i < count; ++i) {
+          if (i < static_cast<int>(found.size())) chosen.push_back(found[i]);
+          else chosen.push_back(lin::Mode{});
+        }
+      };
+      if (axial) pick("axial translation", 1);
+      if (radial) pick("radial", 2);
+    } catch (const std::exception&) {
+      for (int i = 0; i < 2 * modes; ++i) residuals[i] = 10.0;
+      return true;
+    }
+    const PlacementTargets& t = options->targets;
+    for (int i = 0; i < modes; ++i) {
+      const lin::Mode& mode = chosen[i];
+      residuals[2 * i] = mode.damping_ratio - t.damping;
+      residuals[2 * i + 1] = (mode.natural_frequency_hz - t.frequency_hz) / t.frequency_hz;
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+std::vector<double> place_modes(const SimulationCase& base, const TuneOptions& o, int* iterations) {
+  const int n = static_cast<int>(o.variables.size());
+  bool axial = false, radial = false;
+  for (const auto& v : o.variables) {
+    if (v.name.rfind("set_point", 0) == 0)
+      throw std::invalid_argument("--objective placement tunes gains only (kaa, kar, kra, krr), not set points");
+    (v.axial ? axial : radial) = true;
+  }
+  std::vector<double> unit(n);
+  for (int i = 0; i < n; ++i) unit[i] = to_unit(o.variables[i], get_variable(base, o.variables[i].name));
+  auto* functor = new PlacementResidual{&base, &o, (axial ? 1 : 0) + (radial ? 2 : 0)};
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<PlacementResidual, ceres::CENTRAL>(functor);
+  cost->AddParameterBlock(n);
+  cost->SetNumResiduals(2 * functor->modes);
+  ceres::Problem problem;
+  problem.AddResidualBlock(cost, nullptr, unit.data());
+  for (int i = 0; i < n; ++i) {
+    problem.SetParameterLowerBound(unit.data(), i, 0.0);
+    problem.SetParameterUpperBound(unit.data(), i, 1.0);
+  }
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 100;
+  options.function_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-12;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  if (iterations) *iterations = static_cast<int>(summary.iterations.size());
+  std::vector<double> values(n);
+  for (int i = 0; i < n; ++i) values[i] = from_unit(o.variables[i], unit[i]);
+  return values;
+}
+
+}  // namespace amcd::optimize
