@@ -37,6 +37,7 @@ struct ThreadState {
   std::mutex* lock;
   int thread = 0;
   int count = 0;
+  int stage_count = 0, stage_budget = 0;  // some algorithms (CRS2) overshoot maxeval: enforced here
   const char* stage = "";
   std::vector<double> best;
   double best_value = std::numeric_limits<double>::infinity();
@@ -44,6 +45,8 @@ struct ThreadState {
 
 double trampoline(const std::vector<double>& x, std::vector<double>& /*grad*/, void* data) {
   auto* s = static_cast<ThreadState*>(data);
+  if (s->stage_count >= s->stage_budget) throw nlopt::forced_stop();
+  ++s->stage_count;
   const double v = (*s->f)(x, s->thread, s->stage);
   const double value = std::isfinite(v) ? v : std::numeric_limits<double>::max();
   if (value < s->best_value || s->best.empty()) s->best_value = value, s->best = x;
@@ -59,6 +62,8 @@ double trampoline(const std::vector<double>& x, std::vector<double>& /*grad*/, v
 void run_stage(nlopt::algorithm algorithm, const std::vector<double>& lower, const std::vector<double>& upper,
                std::vector<double> x, int budget, double seconds, double step, ThreadState& state) {
   if (budget <= 0) return;
+  state.stage_count = 0;
+  state.stage_budget = budget;
   const unsigned n = static_cast<unsigned>(x.size());
   if (algorithm == nlopt::LN_BOBYQA && n < 2) algorithm = nlopt::LN_SBPLX;  // BOBYQA needs two or more variables
   nlopt::opt opt(algorithm, n);

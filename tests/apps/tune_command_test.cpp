@@ -1,0 +1,78 @@
+// `amcd tune` end to end: the JSON contract, the history CSV, bad input.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+namespace amcd {
+namespace {
+
+using nlohmann::json;
+using testing::run_amcd;
+using testing::slurp;
+using testing::temp_path;
+
+const char* kShortCase = "--dt 0.001 --print-interval 1 --rpm-final 10 ";
+
+TEST(TuneCommand, JsonHasTunedBaselineAndMetricsWithEveryKey) {
+  const std::string js = temp_path("tune.json"), csv = temp_path("tune.csv"), iv = temp_path("iv.csv");
+  const auto r = run_amcd(std::string("tune ") + kShortCase +
+                          "--tune kar,set-point-b --objective gprms --max-evaluations 8 --seed 3 --json " + js +
+                          " --csv " + csv + " --intervals " + iv);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(slurp(js));
+  for (const char* side : {"tuned", "baseline"})
+    for (const char* key : {"kaa", "kar", "kra", "krr", "set_point_a", "set_point_b", "set_point_c"})
+      EXPECT_TRUE(j[side][key].is_number()) << side << " " << key;
+  EXPECT_EQ(j["baseline"]["kar"].get<double>(), 20.2);
+  EXPECT_EQ(j["baseline"]["set_point_b"].get<double>(), 0.025);  // inches
+  EXPECT_EQ(j["tuned"]["kaa"].get<double>(), 5965.0);             // not tuned: unchanged
+  for (const char* side : {"baseline", "tuned"})
+    for (const char* key : {"gprms", "gppp", "saturation_pct", "crbar", "cru", "touchdown"})
+      EXPECT_TRUE(j["metrics"][side].contains(key)) << side << " " << key;
+  EXPECT_LE(j["metrics"]["tuned"]["gprms"].get<double>(), j["metrics"]["baseline"]["gprms"].get<double>());
+  EXPECT_LE(j["evaluations"].get<int>(), 8);
+  // The history: a header and one line per evaluation (text columns stage and reason).
+  const std::string text = slurp(csv);
+  int lines = 0;
+  std::string line;
+  std::istringstream in(text);
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') ++lines;
+  EXPECT_EQ(lines - 1, j["evaluations"].get<int>());
+  EXPECT_NE(text.find("evaluation,thread,stage,kaa,kar,kra,krr,set_point_a,set_point_b,set_point_c,feasible,objective"),
+            std::string::npos);
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+  const auto intervals = testing::read_csv(iv);
+  EXPECT_EQ(intervals.rows.size(), 11u);
+  EXPECT_NE(r.err.find("evaluations"), std::string::npos);  // progress on stderr
+  for (const auto& p : {js, csv, iv}) std::remove(p.c_str());
+}
+
+TEST(TuneCommand, SameSeedSameAnswer) {
+  const std::string a = temp_path("a.json"), b = temp_path("b.json");
+  const std::string args = std::string("tune ") + kShortCase + "--tune kaa,kar --algorithm crs2+sbplx --max-evaluations 10 --threads 2 --seed 5 --json ";
+  ASSERT_EQ(run_amcd(args + a).status, 0);
+  ASSERT_EQ(run_amcd(args + b).status, 0);
+  EXPECT_EQ(json::parse(slurp(a))["tuned"], json::parse(slurp(b))["tuned"]);
+  std::remove(a.c_str());
+  std::remove(b.c_str());
+}
+
+TEST(TuneCommand, BadInputIsRefusedWithExitTwo) {
+  for (const std::string args : {"tune", "tune --tune kab", "tune --tune kaa --objective speed",
+                                 "tune --tune kaa --bounds kaa=5:1", "tune --tune kaa --algorithm magic",
+                                 "tune --tune kaa,kar --objective placement", "tune --tune kaa --max-evaluations 0",
+                                 "tune --tune kaa --iso-zone Q", "tune --tune set-point --objective placement --target-damping 0.5 --target-frequency 20",
+                                 "tune --tune kaa --json /nonexistent/dir/t.json", "tune --tune kaa --z-margin 2"}) {
+    const auto r = run_amcd(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_FALSE(r.err.empty()) << args;
+  }
+}
+
+}  // namespace
+}  // namespace amcd

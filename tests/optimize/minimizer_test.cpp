@@ -1,0 +1,99 @@
+// The parallel NLopt box minimizer on problems with closed-form answers; determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <mutex>
+
+#include "amcd/optimize/minimizer.hpp"
+
+namespace amcd::optimize {
+namespace {
+
+// f(u) = sum (u_i - c_i)^2 + 1, minimum 1 at c (inside the unit box).
+double bowl(const std::vector<double>& u) {
+  const double c[3] = {0.3, 0.72, 0.55};
+  double s = 1.0;
+  for (std::size_t i = 0; i < u.size(); ++i) s += (u[i] - c[i]) * (u[i] - c[i]);
+  return s;
+}
+
+class ClosedForm : public ::testing::TestWithParam<std::tuple<std::string, int>> {};
+
+TEST_P(ClosedForm, FindsTheKnownMinimum) {
+  const auto [algorithm, threads] = GetParam();
+  MinimizerOptions o;
+  parse_algorithm(algorithm, o);
+  o.max_evaluations = 600;
+  o.threads = threads;
+  const MinimizerResult r = minimize_box(3, [](const std::vector<double>& u, int, const char*) { return bowl(u); },
+                                         {0.9, 0.1, 0.9}, o);
+  EXPECT_LE(r.evaluations, o.max_evaluations);
+  EXPECT_NEAR(r.best_value, 1.0, 1e-6) << algorithm;
+  EXPECT_NEAR(r.best_unit[0], 0.3, 1e-3);
+  EXPECT_NEAR(r.best_unit[1], 0.72, 1e-3);
+  EXPECT_NEAR(r.best_unit[2], 0.55, 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Algorithms, ClosedForm,
+                         ::testing::Combine(::testing::Values("direct-l+bobyqa", "crs2+sbplx", "isres+cobyla", "bobyqa",
+                                                              "direct+neldermead"),
+                                            ::testing::Values(1, 2)));
+
+TEST(Minimizer, MinimumOnTheBoundaryIsFound) {
+  // f = (u0 + 1)^2 + (u1 - 0.4)^2: constrained minimum at u0 = 0 on the box's face.
+  MinimizerOptions o;
+  o.max_evaluations = 300;
+  o.threads = 2;
+  const auto r = minimize_box(
+      2, [](const std::vector<double>& u, int, const char*) { return (u[0] + 1) * (u[0] + 1) + (u[1] - 0.4) * (u[1] - 0.4); },
+      {0.5, 0.5}, o);
+  EXPECT_NEAR(r.best_unit[0], 0.0, 1e-6);
+  EXPECT_NEAR(r.best_unit[1], 0.4, 1e-3);
+}
+
+TEST(Minimizer, SameSeedAndThreadCountGiveTheSameSearch) {
+  auto run = [](unsigned seed) {
+    MinimizerOptions o;
+    parse_algorithm("crs2+sbplx", o);  // stochastic global stage
+    o.max_evaluations = 120;
+    o.threads = 2;
+    o.seed = seed;
+    std::mutex m;
+    std::vector<std::vector<double>> per_thread(2);
+    auto f = [&](const std::vector<double>& u, int t, const char*) {
+      std::lock_guard<std::mutex> g(m);
+      per_thread[t].insert(per_thread[t].end(), u.begin(), u.end());
+      return bowl(u) + 0.1 * std::sin(20 * u[0]);
+    };
+    const MinimizerResult r = minimize_box(3, f, {0.5, 0.5, 0.5}, o);
+    return std::make_pair(r, per_thread);
+  };
+  const auto a = run(7), b = run(7), c = run(8);
+  EXPECT_EQ(a.first.best_unit, b.first.best_unit);
+  EXPECT_EQ(a.first.best_value, b.first.best_value);
+  EXPECT_EQ(a.second, b.second);  // every thread's sequence of points, bit for bit
+  EXPECT_NE(a.second, c.second);  // and the seed matters
+}
+
+TEST(Minimizer, NonFiniteValuesAreTreatedAsWorst) {
+  MinimizerOptions o;
+  o.max_evaluations = 200;
+  o.threads = 1;
+  const auto r = minimize_box(
+      2, [](const std::vector<double>& u, int, const char*) { return u[0] > 0.8 ? NAN : bowl(u); }, {0.9, 0.9}, o);
+  EXPECT_TRUE(std::isfinite(r.best_value));
+  EXPECT_NEAR(r.best_value, 1.0, 1e-5);
+}
+
+TEST(Minimizer, UnknownAlgorithmsAreRefused) {
+  MinimizerOptions o;
+  EXPECT_THROW(parse_algorithm("simplexx", o), std::invalid_argument);
+  EXPECT_THROW(parse_algorithm("bobyqa+direct-l", o), std::invalid_argument);
+  EXPECT_THROW(parse_algorithm("none+none", o), std::invalid_argument);
+  parse_algorithm("crs2", o);
+  EXPECT_EQ(o.global, "crs2");
+  EXPECT_EQ(o.local, "none");
+}
+
+}  // namespace
+}  // namespace amcd::optimize
