@@ -47,7 +47,7 @@ TEST(TuneCommand, JsonHasTunedBaselineAndMetricsWithEveryKey) {
             std::string::npos);
   EXPECT_EQ(text.find("nan"), std::string::npos);
   const auto intervals = testing::read_csv(iv);
-  EXPECT_EQ(intervals.rows.size(), 11u);
+  EXPECT_EQ(intervals.rows.size(), testing::read_csv(testing::data_path("g1_short_spinup.csv")).rows.size());  // g1 conditions
   EXPECT_NE(r.err.find("evaluations"), std::string::npos);  // progress on stderr
   for (const auto& p : {js, csv, iv}) std::remove(p.c_str());
 }
