@@ -8,6 +8,7 @@ add_executable(amcd_tests
   model/bearings_test.cpp
   model/controller_test.cpp
   model/statistics_test.cpp
+  model/warp_test.cpp
   linearize/linear_model_test.cpp
   linearize/modes_test.cpp
   linearize/frequency_test.cpp

@@ -34,6 +34,7 @@ SimulationCase unwarped(const SimulationCase& c) {
   SimulationCase u = c;
   u.plant.warp.axial_amplitude = 0.0;
   u.plant.warp.radial_amplitude = 0.0;
+  u.plant.warp.harmonic_count = 0;
   return u;
 }
 
@@ -42,6 +43,7 @@ SimulationCase unwarped(const SimulationCase& c) {
 PlantParameters unit_warp_plant(const PlantParameters& p) {
   PlantParameters u = p;
   u.warp.axial_amplitude = 1.0;
+  u.warp.harmonic_count = 0;  // extra harmonics are not among the linear model's inputs
   return u;
 }
 

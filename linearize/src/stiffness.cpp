@@ -10,6 +10,7 @@ namespace amcd::linearize {
 BearingStiffness bearing_stiffness(const SimulationCase& c_in, const OperatingPoint& p) {
   SimulationCase c = c_in;
   c.plant.warp.axial_amplitude = c.plant.warp.radial_amplitude = 0.0;
+  c.plant.warp.harmonic_count = 0;
   const PlantParameters& plant = c.plant;
   const ControllerParameters& k = c.controller;
   BearingStiffness out;

@@ -18,10 +18,17 @@ const char* const kPointNames[5] = {"segment 1", "segment 2", "centre", "segment
 // True when every axial gap is inside (-limit, limit) and every gap is finite; else fills
 // the event. Fast path: each axial gap is RM*(TH1*a + TH2*b) + X3 + warp with |a|, |b| <= 1
 // and |warp| <= sqrt(2)*|WAL|, so a bound on the state clears all fifteen at once.
+// Sum of the extra harmonics' amplitudes (each point's warp is within it), ft.
+double harmonic_bound(const WarpParameters& w) {
+  double b = 0.0;
+  for (int h = 0; h < w.harmonic_count; ++h) b += std::abs(w.harmonics[h].amplitude);
+  return b;
+}
+
 bool gaps_clear(const PlantParameters& plant, const StateVector<double>& x, const Gaps<double>& gaps,
                 double limit, TouchdownEvent& event) {
   const double bound = std::abs(x[kX3]) + plant.rim.radius * (std::abs(x[kTH1]) + std::abs(x[kTH2])) +
-                       1.5 * std::abs(plant.warp.axial_amplitude) + 0.0 * (x[kX1] + x[kX2]) +
+                       1.5 * std::abs(plant.warp.axial_amplitude) + harmonic_bound(plant.warp) + 0.0 * (x[kX1] + x[kX2]) +
                        0.0 * gaps.radial[0];
   if (bound * (1.0 + 1e-12) < limit) return true;  // NaN or Inf anywhere fails this
   for (int st = 0; st < kStations; ++st)
@@ -124,6 +131,14 @@ std::string validate_case(const SimulationCase& c) {
   if (!std::isfinite(p.warp.axial_amplitude)) return range_message("axial-warp (in)", p.warp.axial_amplitude * 12, "finite");
   if (!std::isfinite(p.warp.radial_amplitude)) return range_message("radial-warp (in)", p.warp.radial_amplitude * 12, "finite");
   if (!std::isfinite(p.warp.axial_phase)) return range_message("axial-warp-phase (deg)", p.warp.axial_phase, "finite");
+  if (p.warp.harmonic_count < 0 || p.warp.harmonic_count > WarpParameters::kMaxHarmonics)
+    return range_message("number of extra warp harmonics", p.warp.harmonic_count, "0..4");
+  for (int h = 0; h < p.warp.harmonic_count; ++h) {
+    const auto& w = p.warp.harmonics[h];
+    if (w.order < 1 || w.order > kMaxWarpOrder) return range_message("warp harmonic order", w.order, "an integer in 1..8");
+    if (!std::isfinite(w.amplitude)) return range_message("warp harmonic amplitude (in)", w.amplitude * 12, "finite");
+    if (!std::isfinite(w.phase)) return range_message("warp harmonic phase (rad)", w.phase, "finite");
+  }
   if (!std::isfinite(p.warp.radial_phase)) return range_message("radial-warp-phase (deg)", p.warp.radial_phase, "finite");
   if (!std::isfinite(p.spin_torque)) return range_message("spin-torque (lb ft)", p.spin_torque, "finite");
   if (!positive(r.touchdown_gap) || r.touchdown_gap > b.nominal_gap) {

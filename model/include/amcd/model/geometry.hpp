@@ -21,6 +21,7 @@ inline constexpr int kPointsPerStation = 5;    // 4 segments + the centre sensor
 inline constexpr int kCentrePoint = 2;         // index of the sensor in a station's points
 
 inline constexpr int kSegments = kStations * kSegmentsPerStation;  // 12: A1..A4, B1..B4, C1..C4
+inline constexpr int kMaxWarpOrder = 8;  // highest order of an extra axial warp harmonic
 
 /// Index of segment s (0..3) among a station's five points.
 constexpr int segment_point(int segment) { return segment < 2 ? segment : segment + 1; }
@@ -30,6 +31,9 @@ template <int N>
 struct AxialPoints {
   std::array<double, N> tilt_a{}, tilt_b{};      // gap = RM*(TH1*a + TH2*b) + X3 + warp
   std::array<double, N> warp_cos{}, warp_sin{};  // cos(w*RAD), sin(w*RAD)
+  // Extra harmonics (not in the listing): cos and sin of n*theta for orders n = 0..8, where
+  // theta is the point's angle from station A's centre (w/2, C's w taken past 360).
+  std::array<std::array<double, N>, kMaxWarpOrder + 1> order_cos{}, order_sin{};
 };
 
 /// Trigonometric constants, computed as the listing does: PI = 4*atan(1),
@@ -85,16 +89,23 @@ struct Geometry {
         warp_cos[st][p] = wa[st][p] == 0.0 ? 1.0 : c(wa[st][p]);
         warp_sin[st][p] = wa[st][p] == 0.0 ? 0.0 : s(wa[st][p]);
       }
+    // A point's angle from station A's centre (deg): w/2, with C's w taken past 360
+    // (C sits at 240 deg: 2*240 = 480 = 120 + 360).
+    auto angle = [&](int st, int p) { return (wa[st][p] + (st == 2 ? 360.0 : 0.0)) / 2.0; };
     for (int st = 0; st < 3; ++st) {
       for (int k = 0; k < kSegmentsPerStation; ++k) {
         const int i = st * kSegmentsPerStation + k;
         const int p = segment_point(k);
         segments.tilt_a[i] = tilt_a[st][p], segments.tilt_b[i] = tilt_b[st][p];
         segments.warp_cos[i] = warp_cos[st][p], segments.warp_sin[i] = warp_sin[st][p];
+        for (int n = 0; n <= kMaxWarpOrder; ++n)
+          segments.order_cos[n][i] = c(n * angle(st, p)), segments.order_sin[n][i] = s(n * angle(st, p));
       }
       const int p = kCentrePoint;
       centres.tilt_a[st] = tilt_a[st][p], centres.tilt_b[st] = tilt_b[st][p];
       centres.warp_cos[st] = warp_cos[st][p], centres.warp_sin[st] = warp_sin[st][p];
+      for (int n = 0; n <= kMaxWarpOrder; ++n)
+        centres.order_cos[n][st] = c(n * angle(st, p)), centres.order_sin[n][st] = s(n * angle(st, p));
     }
   }
 };

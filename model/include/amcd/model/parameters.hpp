@@ -50,6 +50,16 @@ struct WarpParameters {
   double radial_amplitude = 0.002 / 12.0;  // WRL, ft
   double axial_phase = 0.0;   // rad, added to 2*TH3 (0 in the listing)
   double radial_phase = 0.0;  // rad, added to 3*TH3 (0 in the listing)
+  // Extra axial harmonics (not in the listing): at a point theta from station A's centre,
+  //   amplitude * sin(order*(TH3 + theta) + phase)                                 [ft]
+  struct Harmonic {
+    int order = 1;           // 1..8 per revolution
+    double amplitude = 0.0;  // ft
+    double phase = 0.0;      // rad
+  };
+  static constexpr int kMaxHarmonics = 4;
+  std::array<Harmonic, kMaxHarmonics> harmonics{};
+  int harmonic_count = 0;
 };
 
 /// Radial force resolution into rim axes.

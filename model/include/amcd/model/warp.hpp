@@ -1,5 +1,6 @@
 // Rim warp (listing block 2000): axial 2/rev sinusoid at the 15 axial points,
-// radial 3/rev sinusoid at the station centres (in phase at all three).
+// radial 3/rev sinusoid at the station centres (in phase at all three); beyond the
+// listing, up to four extra axial harmonics of any order 1..8.
 //   axial:  WA(point) = WAL*(sin(2 TH3 + phase)*cos(w) + cos(2 TH3 + phase)*sin(w))   [ft]
 //   radial: WR        = WRL*sin(3 TH3 + phase)                                        [ft]
 #pragma once
@@ -16,6 +17,8 @@ template <class T>
 struct WarpPhase {
   T sin2, cos2;  // sin(2 TH3 + phase), cos(2 TH3 + phase)
   T radial;      // WR, ft
+  // Extra harmonics h < harmonic_count: sin and cos of (order*TH3 + phase).
+  std::array<T, WarpParameters::kMaxHarmonics> extra_sin{}, extra_cos{};
 };
 
 template <class T>
@@ -26,7 +29,13 @@ AMCD_PHYSICS WarpPhase<T> warp_phase(const WarpParameters& warp, const T& spin_a
   T three_theta = 3.0 * spin_angle;
   if (warp.axial_phase != 0.0) two_theta += warp.axial_phase;
   if (warp.radial_phase != 0.0) three_theta += warp.radial_phase;
-  return {sin(two_theta), cos(two_theta), warp.radial_amplitude * sin(three_theta)};
+  WarpPhase<T> out{sin(two_theta), cos(two_theta), warp.radial_amplitude * sin(three_theta), {}, {}};
+  for (int h = 0; h < warp.harmonic_count; ++h) {
+    const T angle = double(warp.harmonics[h].order) * spin_angle + warp.harmonics[h].phase;
+    out.extra_sin[h] = sin(angle);
+    out.extra_cos[h] = cos(angle);
+  }
+  return out;
 }
 
 /// Axial warp at points with phases w: WAL*(sin2*cos(w) + cos2*sin(w)), ft.
@@ -36,6 +45,13 @@ AMCD_PHYSICS std::array<T, N> axial_warp(const WarpParameters& warp, const WarpP
   std::array<T, N> out;
   for (int i = 0; i < N; ++i)
     out[i] = warp.axial_amplitude * (phase.sin2 * points.warp_cos[i] + phase.cos2 * points.warp_sin[i]);
+  for (int h = 0; h < warp.harmonic_count; ++h) {  // sin(n(TH3 + theta) + phase)
+    const auto& harmonic = warp.harmonics[h];
+    const auto& c = points.order_cos[harmonic.order];
+    const auto& s = points.order_sin[harmonic.order];
+    for (int i = 0; i < N; ++i)
+      out[i] += harmonic.amplitude * (phase.extra_sin[h] * c[i] + phase.extra_cos[h] * s[i]);
+  }
   return out;
 }
 
