@@ -5,6 +5,7 @@ add_library(amcd_cli
   src/simulate_command.cpp
   src/linearize_command.cpp
   src/tune_command.cpp
+  src/fit_command.cpp
   src/plot.cpp)
 target_include_directories(amcd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(amcd_cli PUBLIC amcd_model amcd_linearize amcd_optimize CLI11::CLI11 tomlplusplus::tomlplusplus

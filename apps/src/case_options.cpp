@@ -301,7 +301,7 @@ void apply_case_file(const std::string& path, SimulationCase& c) {
   apply_case_table(table, path, c);
 }
 
-SimulationCase build_case(const CaseOptions& o) {
+SimulationCase build_case(const CaseOptions& o, bool validate) {
   SimulationCase c;
   if (!o.config_file.empty()) apply_case_file(o.config_file, c);
   const auto& table = parameters();
@@ -318,6 +318,7 @@ SimulationCase build_case(const CaseOptions& o) {
   if (o.substeps_option && o.substeps_option->count() > 0) set_substeps(c, o.substeps, "--substeps");
   if (o.fix_radial_option && o.fix_radial_option->count() > 0 && o.fix_radial)
     c.plant.radial_resolution = RadialResolution::kConsistent;
+  if (!validate) return c;
   if (std::string problem = validate_case(c); !problem.empty()) throw InputError(problem);
   return c;
 }

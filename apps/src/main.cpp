@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "amcd/apps/case_options.hpp"
+#include "amcd/apps/fit_command.hpp"
 #include "amcd/apps/linearize_command.hpp"
 #include "amcd/apps/simulate_command.hpp"
 #include "amcd/apps/tune_command.hpp"
@@ -24,6 +25,8 @@ int main(int argc, char** argv) {
   commands["linearize"] = add_linearize_command(app);
   commands["campbell"] = add_campbell_command(app);
   commands["tune"] = add_tune_command(app);
+  commands["fit-warp"] = add_fit_warp_command(app);
+  commands["synth-data"] = add_synth_data_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -166,7 +166,7 @@ EOF
 echo "== set-point scan (simulate)"
 echo "axial_warp_in,set_point_in,exit_status,x30_in,gprms_in,gppp_in,saturation_pct,crbar_a,cru_a" > "$here/setpoint_scan.csv"
 for warp in 0.01 0.005; do
-    for sp in $(python3 -c 'print(" ".join(f"{0.038 + 0.0005*i:.4f}" for i in range(31)))'); do
+    for sp in $(python3 -c 'print(" ".join([f"{0.019 + 0.002*i:.4f}" for i in range(10)] + [f"{0.038 + 0.0005*i:.4f}" for i in range(31)]))'); do
         rc=0
         rm -f "$out/scan.csv"
         "$amcd" simulate --axial-warp "$warp" --set-point "$sp" --report none --csv "$out/scan.csv" 2>/dev/null || rc=$?

@@ -43,7 +43,8 @@ struct CaseOptions {
 void add_case_options(CLI::App& app, CaseOptions& options);
 
 /// Defaults, then --config FILE, then explicit options. Throws InputError.
-SimulationCase build_case(const CaseOptions& options);
+/// `validate` false: leave the check to the caller (fit-warp takes the spin schedule from the data).
+SimulationCase build_case(const CaseOptions& options, bool validate = true);
 
 /// Applies a TOML table of case keys (as in a case file or a study's [case]) to `c`.
 /// `source` names the file in messages ("FILE:LINE: key ...").

@@ -1,0 +1,281 @@
+#include "amcd/apps/fit_command.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "amcd/apps/case_options.hpp"
+#include "amcd/apps/output_files.hpp"
+#include "amcd/apps/plot.hpp"
+#include "amcd/optimize/warp_fit.hpp"
+
+namespace amcd::apps {
+
+namespace opt = amcd::optimize;
+using nlohmann::json;
+
+namespace {
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    item.erase(0, item.find_first_not_of(' '));
+    item.erase(item.find_last_not_of(' ') + 1);
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+bool option_given(const CaseOptions& o, const std::string& name) {
+  for (CLI::Option* opt : o.options)
+    if (opt && opt->get_name() == name && opt->count() > 0) return true;
+  return false;
+}
+
+struct FitOptions {
+  CaseOptions case_options;
+  std::vector<std::string> data;
+  std::string fit = "axial", harmonics, columns, json_file, csv_file, plot_file;
+  double noise = NAN, noise_current = NAN, noise_relative = NAN;
+  int threads = 0, max_iterations = 50;
+};
+
+int run_fit(const FitOptions& o) {
+  SimulationCase base = build_case(o.case_options, false);  // the schedule comes from the data
+  base.run.duration = 0.0;
+  opt::WarpFitOptions w;
+  w.fit_axial = false;
+  for (const std::string& item : split_list(o.fit)) {
+    if (item == "axial") w.fit_axial = true;
+    else if (item == "radial") w.fit_radial = true;
+    else if (item == "phase" || item == "phases") w.fit_phase = true;
+    else if (item == "offsets" || item == "offset") w.fit_offsets = true;
+    else throw InputError("--fit: '" + item + "' is not known: give axial, radial, phase, offsets (comma-separated)");
+  }
+  if (w.fit_phase && !w.fit_axial && !w.fit_radial) throw InputError("--fit phase frees the phases of the fitted amplitudes: add axial or radial");
+  for (const std::string& h : split_list(o.harmonics)) {
+    std::size_t used = 0;
+    int order = 0;
+    try {
+      order = std::stoi(h, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != h.size() || order < 1 || order > 8 || order == 2)
+      throw InputError("--harmonics: '" + h + "' must be an order 1..8 other than 2 (2/rev is axial_warp)");
+    w.harmonics.push_back(order);
+  }
+  if (!w.fit_axial && !w.fit_radial && w.harmonics.empty()) throw InputError("--fit: nothing to fit");
+  auto check_noise = [](double v, const char* name) {
+    if (std::isnan(v)) return std::optional<double>{};
+    if (!(std::isfinite(v) && v > 0.0)) throw InputError(std::string(name) + " must be finite and > 0");
+    return std::optional<double>{v};
+  };
+  w.noise = check_noise(o.noise, "--noise (in)");
+  w.noise_current = check_noise(o.noise_current, "--noise-current (A)");
+  w.noise_relative = check_noise(o.noise_relative, "--noise-relative");
+  w.rpm_initial_given = option_given(o.case_options, "--rpm-initial");
+  if (o.threads < 0 || o.threads > 1024) throw InputError("--threads must be in 0..1024 (0: all cores)");
+  if (o.max_iterations < 1 || o.max_iterations > 10000) throw InputError("--max-iterations must be in 1..10000");
+  w.threads = o.threads;
+  w.max_iterations = o.max_iterations;
+  std::unique_ptr<OutputFile> js, csv;
+  if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
+  if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
+  if (!o.plot_file.empty() && !csv) throw InputError("--plot needs --csv FILE (the plot reads that table)");
+
+  std::vector<opt::MeasuredRun> runs;
+  opt::WarpFitResult r;
+  try {
+    for (const std::string& path : o.data) runs.push_back(opt::read_measured(path, split_list(o.columns)));
+    r = opt::fit_warp(base, runs, w);
+  } catch (const opt::DataError& e) {
+    throw InputError(e.what());
+  }
+
+  std::printf(" amcd fit-warp: %zu run(s), %d simulations, %d Ceres iterations, %s; linear solver %s\n", runs.size(),
+              r.evaluations, r.iterations, r.converged ? "converged" : ("stopped: " + r.termination).c_str(),
+              r.linear_solver.c_str());
+  std::printf(" %-24s %14s %14s %14s\n", "parameter", "start", "estimate", "std dev");
+  for (const auto& p : r.parameters)
+    std::printf(" %-24s %14.6g %14.6g %14s %s\n", p.name.c_str(), p.start, p.value,
+                p.stddev ? std::to_string(*p.stddev).c_str() : "-", p.unit.c_str());
+  for (const auto& run : r.runs)
+    for (const auto& p : run.offsets)
+      std::printf(" %-24s %14s %14.6g %14s in (%s)\n", p.name.c_str(), "0", p.value,
+                  p.stddev ? std::to_string(*p.stddev).c_str() : "-", run.path.c_str());
+  std::printf(" residual RMS %.4g (normalized by the noise%s), %.4E raw\n", r.residual_rms,
+              r.noise_estimated ? ", estimated from the residuals" : "", r.residual_rms_raw);
+  if (!r.covariance_note.empty()) std::printf(" note: %s\n", r.covariance_note.c_str());
+
+  if (js) {
+    json j;
+    for (const auto& p : r.parameters) {
+      j[p.name] = p.value;
+      j[p.name + "_stddev"] = p.stddev ? json(*p.stddev) : json(nullptr);
+    }
+    j["residual_rms"] = r.residual_rms;
+    j["residual_rms_raw"] = r.residual_rms_raw;
+    j["evaluations"] = r.evaluations;
+    j["iterations"] = r.iterations;
+    j["converged"] = r.converged;
+    j["termination"] = r.termination;
+    j["linear_solver"] = r.linear_solver;
+    j["noise_estimated"] = r.noise_estimated;
+    json start, noise, runs_json = json::array();
+    for (const auto& p : r.parameters) start[p.name] = p.start;
+    j["start"] = start;
+    for (const auto& [name, sigma] : r.noise) noise[name] = sigma;
+    j["noise"] = noise;
+    j["units"] = "amplitudes and offsets in inches, phases in degrees";
+    if (r.covariance_ok) {
+      json corr = json::array();
+      for (int a = 0; a < r.correlation.rows(); ++a) {
+        json row = json::array();
+        for (int b = 0; b < r.correlation.cols(); ++b) row.push_back(r.correlation(a, b));
+        corr.push_back(row);
+      }
+      j["correlation"] = {{"names", r.correlation_names}, {"matrix", corr}};
+    } else {
+      j["correlation"] = nullptr;
+      j["covariance_note"] = r.covariance_note;
+    }
+    for (const auto& run : r.runs) {
+      json offsets;
+      for (const auto& p : run.offsets) {
+        offsets[p.name] = p.value;
+        offsets[p.name + "_stddev"] = p.stddev ? json(*p.stddev) : json(nullptr);
+      }
+      runs_json.push_back({{"file", run.path},
+                           {"kind", run.kind == opt::DataKind::kIntervals ? "intervals" : "history"},
+                           {"columns", run.columns},
+                           {"rpm_initial", run.rpm_initial},
+                           {"rpm_final", run.rpm_final},
+                           {"residual_rms_raw", run.residual_rms},
+                           {"offsets", offsets}});
+    }
+    j["runs"] = runs_json;
+    std::fprintf(js->get(), "%s\n", j.dump(2).c_str());
+    js->flush();
+  }
+  if (csv) {
+    std::FILE* f = csv->get();
+    std::fprintf(f, "# amcd fit-warp: the data against the fitted model (in; A for CRBAR)\n");
+    std::fprintf(f, "file,kind,line,TIME,RPM,column,measured,fitted,residual\n");
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const opt::MeasuredRun& d = runs[k];
+      const opt::RunFit& fit = r.runs[k];
+      for (std::size_t c = 0; c < d.columns.size(); ++c)
+        for (std::size_t i = 0; i < d.time.size(); ++i) {
+          const double rpm = d.rpm.empty() ? fit.model_rpm[i] : d.rpm[i];
+          std::fprintf(f, "%s,%s,%d,%s,%s,%s,%s,%s,%s\n", d.path.c_str(),
+                       d.kind == opt::DataKind::kIntervals ? "intervals" : "history", d.line[i],
+                       format_number(d.time[i]).c_str(), format_number(rpm).c_str(), d.columns[c].c_str(),
+                       format_number(d.values[c][i]).c_str(), format_number(fit.fitted[c][i]).c_str(),
+                       format_number(fit.fitted[c][i] - d.values[c][i]).c_str());
+        }
+    }
+    csv->flush();
+  }
+  if (!o.plot_file.empty()) {
+    OutputFile probe(o.plot_file, "--plot");
+    const bool intervals = runs.front().kind == opt::DataKind::kIntervals;
+    const std::string d = gnuplot_quote(o.csv_file);
+    std::string plots;
+    for (const std::string& col : runs.front().columns) {
+      if (!plots.empty()) plots += ", ";
+      const std::string x = intervals ? "5" : "4";
+      plots += d + " skip 2 using " + x + ":(strcol(6) eq '" + col + "' ? $7 : 1/0) with points pt 7 ps 0.4 title '" + col +
+               " measured', " + d + " skip 2 using " + x + ":(strcol(6) eq '" + col + "' ? $8 : 1/0) with lines lw 2 title '" +
+               col + " fitted'";
+    }
+    const std::string script = "set terminal pngcairo size 1000,600\nset output " + gnuplot_quote(o.plot_file) +
+                               "\nset datafile separator ','\nset grid\nset key outside right\nset xlabel '" +
+                               (intervals ? "RPM" : "TIME (s)") + "'\nset ylabel 'in (A for CRBAR)'\nset title 'amcd fit-warp: " +
+                               "data and fit (first run: " + runs.front().path + ")' noenhanced\nplot " + plots + "\n";
+    if (std::string e = run_gnuplot(script); !e.empty()) std::fprintf(stderr, "amcd fit-warp: --plot: %s\n", e.c_str());
+  }
+  return kExitOk;
+}
+
+struct SynthCommandOptions {
+  CaseOptions case_options;
+  std::string kind = "intervals", out;
+  double noise = 0.0, noise_relative = 0.0, noise_current = 0.0;
+  unsigned long seed = 1;
+  long history_every = 1;
+};
+
+int run_synth(const SynthCommandOptions& o) {
+  const SimulationCase c = build_case(o.case_options);
+  opt::SynthOptions s;
+  if (o.kind == "intervals") s.kind = opt::DataKind::kIntervals;
+  else if (o.kind == "history") s.kind = opt::DataKind::kHistory;
+  else throw InputError("--kind must be intervals or history");
+  for (auto [v, name] : {std::pair{o.noise, "--noise"}, {o.noise_relative, "--noise-relative"}, {o.noise_current, "--noise-current"}})
+    if (!(std::isfinite(v) && v >= 0.0)) throw InputError(std::string(name) + " must be finite and >= 0");
+  if (o.history_every < 1) throw InputError("--history-every must be a whole number >= 1");
+  s.noise = o.noise, s.noise_relative = o.noise_relative, s.noise_current = o.noise_current;
+  s.seed = o.seed, s.history_every = o.history_every;
+  { OutputFile probe(o.out, "--out"); }
+  int rows = 0;
+  try {
+    rows = opt::write_synthetic_data(c, s, o.out);
+  } catch (const opt::DataError& e) {
+    std::fprintf(stderr, "amcd synth-data: %s\n", e.what());
+    return kExitTouchdown;
+  }
+  std::printf(" amcd synth-data: %d rows (%s) written to %s\n", rows, o.kind.c_str(), o.out.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+std::function<int()> add_fit_warp_command(CLI::App& app) {
+  auto o = std::make_shared<FitOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "fit-warp", "Fit rim-warp amplitudes (phases, extra harmonics, sensor offsets) to measured data with Ceres; "
+                  "every residual from the nonlinear simulation of the run");
+  add_case_options(*sub, o->case_options);
+  sub->add_option("--data", o->data,
+                  "measured CSV (repeat for several runs): a per-interval table (TIME, RPM, GPPP, GPRMS, GPBAR, GPL, GPU, "
+                  "CRBAR) or a time history (TIME, GAA..GRC, optional RPM)")
+      ->required()
+      ->group("Fit");
+  sub->add_option("--fit", o->fit, "free parameters: axial, radial, phase (of the free amplitudes), offsets (per sensor, histories) [default axial]")
+      ->group("Fit");
+  sub->add_option("--harmonics", o->harmonics, "extra axial warp harmonics to fit, orders 1..8 except 2, e.g. 1,3")->group("Fit");
+  sub->add_option("--columns", o->columns, "fit only these columns, e.g. GPPP,GPRMS")->group("Fit");
+  sub->add_option("--noise", o->noise, "measurement noise (standard deviation) of the gap columns, in [default: estimated]")->group("Fit");
+  sub->add_option("--noise-current", o->noise_current, "noise of CRBAR, A")->group("Fit");
+  sub->add_option("--noise-relative", o->noise_relative, "noise as a fraction of each measured value (e.g. 0.02)")->group("Fit");
+  sub->add_option("--threads", o->threads, "threads for the perturbed simulations [default 0: all cores]")->group("Fit");
+  sub->add_option("--max-iterations", o->max_iterations, "Ceres iterations [default 50]")->group("Fit");
+  sub->add_option("--json", o->json_file, "write the estimates: axial_warp, axial_warp_stddev (in), ..., residual_rms, evaluations")->group("Output");
+  sub->add_option("--csv", o->csv_file, "write the data against the fitted model: file,kind,line,TIME,RPM,column,measured,fitted,residual")->group("Output");
+  sub->add_option("--plot", o->plot_file, "PNG of data and fit versus rpm or time (needs --csv)")->group("Output");
+  return [o]() { return run_fit(*o); };
+}
+
+std::function<int()> add_synth_data_command(CLI::App& app) {
+  auto o = std::make_shared<SynthCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "synth-data", "Synthetic lab data: the simulation of a case with known warp plus seeded Gaussian measurement noise, "
+                    "in simulate's --csv or --history format");
+  add_case_options(*sub, o->case_options);
+  sub->add_option("--out", o->out, "output CSV")->required()->group("Output");
+  sub->add_option("--kind", o->kind, "intervals (per-interval table) or history (per-sample sensors) [default intervals]")->group("Output");
+  sub->add_option("--noise", o->noise, "noise standard deviation added to the gap columns, in [default 0]")->group("Noise");
+  sub->add_option("--noise-relative", o->noise_relative, "noise as a fraction of each value [default 0]")->group("Noise");
+  sub->add_option("--noise-current", o->noise_current, "noise added to the current columns, A [default 0]")->group("Noise");
+  sub->add_option("--seed", o->seed, "seed of the noise [default 1]")->group("Noise");
+  sub->add_option("--history-every", o->history_every, "history: every N-th sample [default 1]")->group("Output");
+  return [o]() { return run_synth(*o); };
+}
+
+}  // namespace amcd::apps

@@ -1,0 +1,87 @@
+// Fitting rim-warp amplitudes (and optionally phases, extra axial harmonics and per-sensor
+// offsets) to measured data with Ceres: every residual comes from the full nonlinear
+// simulation of the run's conditions (dt, print interval and spin schedule from the data),
+// weighted by the measurement noise (given, or estimated from the residuals).
+//   residual = (model + offset - measured) / sigma
+// Derivatives: central differences through the simulation (the 2p perturbed runs in
+// parallel), step 1e-4 of the value (at least 1e-7 in) for amplitudes and 0.01 deg for phases.
+// Several runs share the warp parameters; per-run offsets make the problem sparse, solved by
+// SPARSE_NORMAL_CHOLESKY (SuiteSparse). Standard deviations from Ceres' covariance, scaled by
+// the residual variance when the noise was estimated.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "amcd/model/parameters.hpp"
+#include "amcd/optimize/measured_data.hpp"
+
+namespace amcd::optimize {
+
+struct WarpFitOptions {
+  bool fit_axial = true, fit_radial = false, fit_phase = false, fit_offsets = false;
+  std::vector<int> harmonics;             // extra axial orders, amplitude and phase fitted
+  std::optional<double> noise;            // sigma of the gap columns, in
+  std::optional<double> noise_current;    // sigma of CRBAR, A
+  std::optional<double> noise_relative;   // sigma = this * |measured|
+  bool rpm_initial_given = false;         // the case's rpm-initial, not the data's first RPM
+  int threads = 0;                        // 0: all cores
+  int max_iterations = 50;
+};
+
+struct FittedParameter {
+  std::string name;   // axial_warp, axial_warp_phase, radial_warp, ..., axial_warp_h3, offset_GAA
+  std::string unit;   // "in" or "deg"
+  double start = 0.0, value = 0.0;
+  std::optional<double> stddev;
+};
+
+struct RunFit {
+  std::string path;
+  DataKind kind = DataKind::kIntervals;
+  std::vector<std::string> columns;
+  double rpm_initial = 0.0, rpm_final = 0.0;
+  double residual_rms = 0.0;                // raw residuals, data units
+  std::vector<FittedParameter> offsets;     // per sensor, when fitted
+  std::vector<std::vector<double>> fitted;  // [column][row], the model at the estimate
+  std::vector<double> model_rpm;            // the model's RPM at each row
+};
+
+struct WarpFitResult {
+  std::vector<FittedParameter> parameters;  // the shared (warp) parameters
+  std::vector<std::string> correlation_names;
+  Eigen::MatrixXd correlation;              // between the free shared parameters
+  bool covariance_ok = false;
+  std::string covariance_note;
+  double residual_rms = 0.0;                // normalized residuals (1 when the noise model is right)
+  double residual_rms_raw = 0.0;            // raw residuals over all columns (in; A for CRBAR)
+  int evaluations = 0;                      // nonlinear simulations run
+  int iterations = 0;
+  bool converged = false;
+  std::string termination;
+  bool noise_estimated = false;
+  std::vector<std::pair<std::string, double>> noise;  // sigma per column (relative noise: "relative")
+  std::vector<RunFit> runs;
+  std::string linear_solver;
+};
+
+/// Throws DataError for data the fit cannot use (schedule mismatch, touchdown at the start).
+WarpFitResult fit_warp(const SimulationCase& base, const std::vector<MeasuredRun>& runs, const WarpFitOptions& options);
+
+/// Synthetic data: the simulated per-interval table or history with seeded Gaussian noise
+/// of sigma = absolute + relative*|value| added to the gap columns (and current_sigma to
+/// the current columns). Written in simulate's formats; returns the rows written.
+struct SynthOptions {
+  DataKind kind = DataKind::kIntervals;
+  double noise = 0.0;           // in, gap columns
+  double noise_relative = 0.0;  // fraction of |value|
+  double noise_current = 0.0;   // A, current columns
+  unsigned long seed = 1;
+  long history_every = 1;
+};
+int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, const std::string& path);
+
+}  // namespace amcd::optimize

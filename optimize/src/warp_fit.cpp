@@ -1,0 +1,623 @@
+#include "amcd/optimize/warp_fit.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include <ceres/ceres.h>
+
+#include "amcd/linearize/frequency.hpp"
+#include "amcd/model/simulator.hpp"
+
+namespace amcd::optimize {
+
+namespace {
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+// ---------------------------------------------------------------- parameters
+
+enum class ParameterKind { kAxial, kAxialPhase, kRadial, kRadialPhase, kHarmonic, kHarmonicPhase };
+
+struct ParameterSpec {
+  ParameterKind kind;
+  int harmonic = -1;  // index into the case's harmonics
+  std::string name, unit;
+  bool phase() const { return kind == ParameterKind::kAxialPhase || kind == ParameterKind::kRadialPhase || kind == ParameterKind::kHarmonicPhase; }
+};
+
+std::vector<ParameterSpec> parameter_specs(const WarpFitOptions& o) {
+  std::vector<ParameterSpec> p;
+  if (o.fit_axial) {
+    p.push_back({ParameterKind::kAxial, -1, "axial_warp", "in"});
+    if (o.fit_phase) p.push_back({ParameterKind::kAxialPhase, -1, "axial_warp_phase", "deg"});
+  }
+  if (o.fit_radial) {
+    p.push_back({ParameterKind::kRadial, -1, "radial_warp", "in"});
+    if (o.fit_phase) p.push_back({ParameterKind::kRadialPhase, -1, "radial_warp_phase", "deg"});
+  }
+  for (std::size_t h = 0; h < o.harmonics.size(); ++h) {
+    const std::string n = "axial_warp_h" + std::to_string(o.harmonics[h]);
+    p.push_back({ParameterKind::kHarmonic, static_cast<int>(h), n, "in"});
+    p.push_back({ParameterKind::kHarmonicPhase, static_cast<int>(h), n + "_phase", "deg"});
+  }
+  return p;
+}
+
+double get_parameter(const SimulationCase& c, const ParameterSpec& s) {
+  const WarpParameters& w = c.plant.warp;
+  switch (s.kind) {
+    case ParameterKind::kAxial: return w.axial_amplitude * kInchesPerFoot;
+    case ParameterKind::kAxialPhase: return w.axial_phase / kDegree;
+    case ParameterKind::kRadial: return w.radial_amplitude * kInchesPerFoot;
+    case ParameterKind::kRadialPhase: return w.radial_phase / kDegree;
+    case ParameterKind::kHarmonic: return w.harmonics[s.harmonic].amplitude * kInchesPerFoot;
+    case ParameterKind::kHarmonicPhase: return w.harmonics[s.harmonic].phase / kDegree;
+  }
+  return 0.0;
+}
+
+void set_parameter(SimulationCase& c, const ParameterSpec& s, double v) {
+  WarpParameters& w = c.plant.warp;
+  switch (s.kind) {
+    case ParameterKind::kAxial: w.axial_amplitude = v / kInchesPerFoot; break;
+    case ParameterKind::kAxialPhase: w.axial_phase = v * kDegree; break;
+    case ParameterKind::kRadial: w.radial_amplitude = v / kInchesPerFoot; break;
+    case ParameterKind::kRadialPhase: w.radial_phase = v * kDegree; break;
+    case ParameterKind::kHarmonic: w.harmonics[s.harmonic].amplitude = v / kInchesPerFoot; break;
+    case ParameterKind::kHarmonicPhase: w.harmonics[s.harmonic].phase = v * kDegree; break;
+  }
+}
+
+double step_for(const ParameterSpec& s, double value) {
+  if (s.phase()) return 0.01;                   // deg
+  return std::max(1e-4 * std::abs(value), 1e-7);  // in
+}
+
+// ---------------------------------------------------------------- one run's model
+
+struct RunModel {
+  const MeasuredRun* data = nullptr;
+  SimulationCase c;                 // the run's conditions
+  std::vector<long> sample_index;   // history: controller sample of each row
+  std::vector<std::vector<double>> sigma;  // [column][row]
+};
+
+struct Prediction {
+  bool ok = false;
+  std::vector<std::vector<double>> values;  // [column][row]
+  std::vector<double> rpm;                  // per row
+};
+
+class Collector : public SimulationObserver {
+ public:
+  explicit Collector(const RunModel& m) : m_(m) {
+    const std::size_t rows = m.data->time.size();
+    p_.values.assign(m.data->columns.size(), std::vector<double>(rows, 0.0));
+    p_.rpm.assign(rows, 0.0);
+  }
+  void on_interval(const IntervalRow& r) override {
+    if (m_.data->kind != DataKind::kIntervals || next_ >= p_.rpm.size()) return;
+    for (std::size_t k = 0; k < m_.data->columns.size(); ++k) {
+      const std::string& col = m_.data->columns[k];
+      p_.values[k][next_] = col == "GPPP" ? r.gppp : col == "GPRMS" ? r.gprms : col == "GPBAR" ? r.gpbar
+                          : col == "GPL" ? r.gpl : col == "GPU" ? r.gpu : r.crbar;
+    }
+    p_.rpm[next_++] = r.rpm;
+  }
+  long history_every() const override { return m_.data->kind == DataKind::kHistory ? 1 : 0; }
+  void on_sample(const SampleRecord& s) override {
+    if (next_ >= p_.rpm.size() || sample_ != m_.sample_index[next_]) {
+      ++sample_;
+      return;
+    }
+    for (std::size_t k = 0; k < m_.data->columns.size(); ++k) {
+      const std::string& col = m_.data->columns[k];
+      const int i = static_cast<int>(std::find(history_columns().begin(), history_columns().end(), col) - history_columns().begin());
+      p_.values[k][next_] = i < 3 ? s.axial_gap[i] : s.radial_gap[i - 3];
+    }
+    p_.rpm[next_++] = s.rpm;
+    ++sample_;
+  }
+  Prediction take(bool completed) {
+    p_.ok = completed && next_ == p_.rpm.size();
+    return std::move(p_);
+  }
+
+ private:
+  const RunModel& m_;
+  Prediction p_;
+  std::size_t next_ = 0;
+  long sample_ = 0;
+};
+
+Prediction predict(const RunModel& m, const SimulationCase& c) {
+  Collector collector(m);
+  try {
+    const SimulationResult r = simulate(c, &collector);
+    return collector.take(r.status == RunStatus::kCompleted);
+  } catch (const std::exception&) {
+    return collector.take(false);
+  }
+}
+
+std::string at_line(const MeasuredRun& d, std::size_t row) { return d.path + ":" + std::to_string(d.line[row]) + ": "; }
+
+RunModel build_run(const SimulationCase& base, const MeasuredRun& d, const WarpFitOptions& o) {
+  RunModel m;
+  m.data = &d;
+  m.c = base;
+  const double dt = base.run.time_step;
+  const double t0 = d.time.front(), span = d.time.back() - t0;
+  if (!d.rpm.empty() && !o.rpm_initial_given) m.c.run.rpm_initial = d.rpm.front();
+  if (d.kind == DataKind::kIntervals) {
+    const double interval = d.time[1] - d.time[0];
+    for (std::size_t i = 1; i < d.time.size(); ++i) {
+      const double expected = t0 + interval * static_cast<double>(i);
+      if (std::abs(d.time[i] - expected) > 1e-6 * interval + 0.5 * dt)
+        throw DataError(at_line(d, i) + "TIME " + std::to_string(d.time[i]) + " breaks the print interval " +
+                        std::to_string(interval) + " s of the first two rows (expected " + std::to_string(expected) + ")");
+    }
+    if (interval < dt) throw DataError(at_line(d, 1) + "the print interval (TIME step) is shorter than --dt");
+    m.c.run.print_interval = interval;
+    m.c.run.duration = span;  // the run ends at the data's last row (its last RPM under the spin torque)
+  } else {
+    for (std::size_t i = 0; i < d.time.size(); ++i) {
+      const double k = std::round((d.time[i] - t0) / dt);
+      if (std::abs(d.time[i] - t0 - k * dt) > 1e-6 * dt + 1e-9)
+        throw DataError(at_line(d, i) + "TIME " + std::to_string(d.time[i]) + " is not a whole number of --dt " +
+                        std::to_string(dt) + " s after the first row");
+      m.sample_index.push_back(static_cast<long>(k));
+    }
+    m.c.run.print_interval = std::max(span, dt);
+    m.c.run.duration = std::max(span, dt);
+  }
+  if (std::string problem = validate_case(m.c); !problem.empty())
+    throw DataError(d.path + ": the run's conditions cannot be simulated: " + problem);
+  return m;
+}
+
+// ---------------------------------------------------------------- the cost of one run
+
+struct FitContext {
+  std::vector<ParameterSpec> specs;
+  std::vector<RunModel> runs;
+  SimulationCase base;
+  int threads = 1;
+  std::atomic<int> evaluations{0};
+};
+
+SimulationCase with_parameters(const SimulationCase& c, const FitContext& f, const double* theta) {
+  SimulationCase out = c;
+  for (std::size_t j = 0; j < f.specs.size(); ++j) set_parameter(out, f.specs[j], theta[j]);
+  return out;
+}
+
+class RunCost : public ceres::CostFunction {
+ public:
+  RunCost(FitContext& f, int run, bool offsets) : f_(f), run_(run), offsets_(offsets) {
+    const MeasuredRun& d = *f.runs[run].data;
+    set_num_residuals(static_cast<int>(d.columns.size() * d.time.size()));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(f.specs.size()));
+    if (offsets) mutable_parameter_block_sizes()->push_back(static_cast<int>(d.columns.size()));
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const RunModel& m = f_.runs[run_];
+    const MeasuredRun& d = *m.data;
+    const int k = static_cast<int>(f_.specs.size());
+    const std::size_t rows = d.time.size(), cols = d.columns.size();
+    const bool want_shared = jacobians && jacobians[0];
+    // Cases to simulate: the point, then +h and -h along each shared parameter.
+    std::vector<SimulationCase> cases{with_parameters(m.c, f_, parameters[0])};
+    std::vector<double> steps(k);
+    if (want_shared) {
+      for (int j = 0; j < k; ++j) {
+        steps[j] = step_for(f_.specs[j], parameters[0][j]);
+        std::vector<double> plus(parameters[0], parameters[0] + k), minus = plus;
+        plus[j] += steps[j];
+        minus[j] -= steps[j];
+        cases.push_back(with_parameters(m.c, f_, plus.data()));
+        cases.push_back(with_parameters(m.c, f_, minus.data()));
+      }
+    }
+    std::vector<Prediction> out(cases.size());
+    std::atomic<std::size_t> next{0};
+    auto work = [&]() {
+      for (std::size_t i; (i = next.fetch_add(1)) < cases.size();) out[i] = predict(m, cases[i]);
+    };
+    const int threads = std::max(1, std::min<int>(f_.threads, static_cast<int>(cases.size())));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    f_.evaluations += static_cast<int>(cases.size());
+    for (const auto& p : out)
+      if (!p.ok) return false;  // touchdown or divergence: Ceres shrinks its step
+    const double* offset = offsets_ ? parameters[1] : nullptr;
+    for (std::size_t c = 0; c < cols; ++c)
+      for (std::size_t r = 0; r < rows; ++r) {
+        const std::size_t i = c * rows + r;
+        const double s = m.sigma[c][r];
+        residuals[i] = (out[0].values[c][r] + (offset ? offset[c] : 0.0) - d.values[c][r]) / s;
+        if (want_shared)
+          for (int j = 0; j < k; ++j)
+            jacobians[0][i * k + j] = (out[1 + 2 * j].values[c][r] - out[2 + 2 * j].values[c][r]) / (2.0 * steps[j] * s);
+        if (offsets_ && jacobians && jacobians[1])
+          for (std::size_t q = 0; q < cols; ++q) jacobians[1][i * cols + q] = q == c ? 1.0 / s : 0.0;
+      }
+    return true;
+  }
+
+ private:
+  FitContext& f_;
+  int run_;
+  bool offsets_;
+};
+
+double rms(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x * x;
+  return v.empty() ? 0.0 : std::sqrt(s / v.size());
+}
+
+// The starting guess: the axial amplitude from the linear transmissibility at each row's rpm
+// (least squares of the data on 2|T| WAL, or |T| WAL/sqrt2 for RMS columns); the radial
+// amplitude from the radial sensors' spread. Falls back to the case's values.
+void starting_guess(FitContext& f, std::vector<double>& theta) {
+  double axial_num = 0.0, axial_den = 0.0, radial_num = 0.0, radial_den = 0.0;
+  for (const RunModel& m : f.runs) {
+    const MeasuredRun& d = *m.data;
+    SimulationCase c = m.c;
+    auto gain_at = [&](double rpm) {
+      try {
+        return linearize::transmissibility(linearize::linearize(c, rpm), c);
+      } catch (const std::exception&) {
+        return linearize::Transmissibility{};
+      }
+    };
+    if (d.kind == DataKind::kIntervals) {
+      for (std::size_t r = 1; r < d.time.size(); ++r) {  // rows after the one-sample first row
+        const double t = gain_at(d.rpm[r]).axial_sampled[0];
+        for (std::size_t k = 0; k < d.columns.size(); ++k) {
+          double per_unit = 0.0;
+          if (d.columns[k] == "GPPP") per_unit = 2.0 * t;
+          if (d.columns[k] == "GPRMS") per_unit = t / std::sqrt(2.0);
+          axial_num += per_unit * d.values[k][r];
+          axial_den += per_unit * per_unit;
+        }
+      }
+    } else {
+      const linearize::Transmissibility t = gain_at(c.run.rpm_initial);
+      for (std::size_t k = 0; k < d.columns.size(); ++k) {
+        std::vector<double> v = d.values[k];
+        double mean = 0.0;
+        for (double x : v) mean += x / v.size();
+        for (double& x : v) x -= mean;
+        const double amplitude = std::sqrt(2.0) * rms(v);
+        const int i = static_cast<int>(std::find(history_columns().begin(), history_columns().end(), d.columns[k]) - history_columns().begin());
+        if (i < 3) axial_num += t.axial_sampled[i] * amplitude, axial_den += t.axial_sampled[i] * t.axial_sampled[i];
+        else radial_num += t.radial_sampled[i - 3] * amplitude, radial_den += t.radial_sampled[i - 3] * t.radial_sampled[i - 3];
+      }
+    }
+  }
+  for (std::size_t j = 0; j < f.specs.size(); ++j) {
+    const ParameterSpec& s = f.specs[j];
+    if (s.kind == ParameterKind::kAxial && axial_den > 0 && axial_num > 0) theta[j] = axial_num / axial_den;
+    if (s.kind == ParameterKind::kRadial && radial_den > 0 && radial_num > 0) theta[j] = radial_num / radial_den;
+  }
+  double axial = 0.0;
+  for (std::size_t j = 0; j < f.specs.size(); ++j)
+    if (f.specs[j].kind == ParameterKind::kAxial) axial = theta[j];
+  for (std::size_t j = 0; j < f.specs.size(); ++j)
+    if (f.specs[j].kind == ParameterKind::kHarmonic && theta[j] == 0.0) theta[j] = 0.1 * std::max(axial, 1e-4);
+}
+
+}  // namespace
+
+WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<MeasuredRun>& data, const WarpFitOptions& o) {
+  if (data.empty()) throw DataError("give at least one --data FILE");
+  FitContext f;
+  f.base = base_in;
+  f.specs = parameter_specs(o);
+  if (f.specs.empty()) throw DataError("--fit: nothing to fit");
+  // Extra harmonics join the case's warp.
+  if (!o.harmonics.empty()) {
+    if (o.harmonics.size() > static_cast<std::size_t>(WarpParameters::kMaxHarmonics))
+      throw DataError("--harmonics: at most 4 extra harmonics");
+    f.base.plant.warp.harmonic_count = static_cast<int>(o.harmonics.size());
+    for (std::size_t h = 0; h < o.harmonics.size(); ++h) {
+      if (o.harmonics[h] < 1 || o.harmonics[h] > kMaxWarpOrder || o.harmonics[h] == 2)
+        throw DataError("--harmonics: orders are 1..8 other than 2 (the listing's 2/rev is axial_warp)");
+      f.base.plant.warp.harmonics[h] = {o.harmonics[h], 0.0, 0.0};
+    }
+  }
+  f.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (const MeasuredRun& d : data) {
+    if (o.fit_offsets && d.kind != DataKind::kHistory)
+      throw DataError(d.path + ": --fit offsets applies to time histories (sensor offsets), not per-interval tables");
+    f.runs.push_back(build_run(f.base, d, o));
+  }
+  const int k = static_cast<int>(f.specs.size());
+  std::vector<double> theta(k);
+  for (int j = 0; j < k; ++j) theta[j] = get_parameter(f.base, f.specs[j]);
+  starting_guess(f, theta);
+  WarpFitResult result;
+  for (int j = 0; j < k; ++j) result.parameters.push_back({f.specs[j].name, f.specs[j].unit, theta[j], theta[j], {}});
+
+  // Noise: given (absolute, current, relative) or estimated per column from the residuals.
+  const bool given = o.noise || o.noise_relative || o.noise_current;
+  result.noise_estimated = !given;
+  auto set_sigma = [&](const std::vector<std::vector<double>>* residuals) {
+    for (std::size_t r = 0; r < f.runs.size(); ++r) {
+      RunModel& m = f.runs[r];
+      const MeasuredRun& d = *m.data;
+      m.sigma.assign(d.columns.size(), std::vector<double>(d.time.size(), 1.0));
+      for (std::size_t c = 0; c < d.columns.size(); ++c) {
+        const bool current = d.columns[c] == "CRBAR";
+        double estimated = 0.0;
+        if (!given) {
+          std::vector<double> v = residuals ? (*residuals)[r * 16 + c] : d.values[c];
+          estimated = std::max(rms(v) * (residuals ? 1.0 : 0.01), 1e-12);
+        }
+        for (std::size_t i = 0; i < d.time.size(); ++i) {
+          double s = 0.0;
+          if (given) {
+            if (current) s = o.noise_current.value_or(0.0);
+            else s = o.noise.value_or(0.0);
+            if (o.noise_relative) s += *o.noise_relative * std::abs(d.values[c][i]);
+            if (!(s > 0.0)) s = 1e-12 + 1e-6 * std::abs(d.values[c][i]);  // an exact column: weight it heavily
+          } else {
+            s = estimated;
+          }
+          m.sigma[c][i] = s;
+        }
+      }
+    }
+  };
+  set_sigma(nullptr);
+
+  // Check the schedule: the model must reproduce the data's RPM (else the spin torque is wrong).
+  {
+    std::vector<double> start(theta);
+    for (const RunModel& m : f.runs) {
+      const Prediction p = predict(m, with_parameters(m.c, f, start.data()));
+      ++f.evaluations;
+      if (!p.ok)
+        throw DataError(m.data->path + ": the run cannot be simulated over the data's span with the starting warp "
+                        "(touchdown or divergence); check --dt, the gains and the data's rpm range");
+      if (!m.data->rpm.empty()) {
+        double worst = 0.0;
+        std::size_t row = 0;
+        double scale = 0.0;
+        for (double r : m.data->rpm) scale = std::max(scale, std::abs(r));
+        for (std::size_t i = 0; i < p.rpm.size(); ++i)
+          if (std::abs(p.rpm[i] - m.data->rpm[i]) > worst) worst = std::abs(p.rpm[i] - m.data->rpm[i]), row = i;
+        if (worst > 0.005 * scale + 0.5)
+          throw DataError(at_line(*m.data, row) + "measured RPM " + std::to_string(m.data->rpm[row]) +
+                          " but the simulation from RPM " + std::to_string(m.c.run.rpm_initial) + " with spin torque " +
+                          std::to_string(m.c.plant.spin_torque) + " lb ft gives " + std::to_string(p.rpm[row]) +
+                          ": the fit cannot reproduce this spin schedule; set --spin-torque (or --rpm-initial)");
+      }
+    }
+  }
+
+  const bool sparse = f.runs.size() > 1 || o.fit_offsets;
+  std::vector<std::vector<double>> offsets(f.runs.size());
+  auto solve = [&](int iterations) {
+    ceres::Problem problem;
+    for (std::size_t r = 0; r < f.runs.size(); ++r) {
+      offsets[r].resize(f.runs[r].data->columns.size(), 0.0);
+      auto* cost = new RunCost(f, static_cast<int>(r), o.fit_offsets);
+      if (o.fit_offsets) problem.AddResidualBlock(cost, nullptr, theta.data(), offsets[r].data());
+      else problem.AddResidualBlock(cost, nullptr, theta.data());
+    }
+    for (int j = 0; j < k; ++j)
+      if (!f.specs[j].phase()) problem.SetParameterLowerBound(theta.data(), j, 0.0);
+    ceres::Solver::Options options;
+    options.linear_solver_type = sparse && ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)
+                                     ? ceres::SPARSE_NORMAL_CHOLESKY
+                                     : ceres::DENSE_QR;
+    options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    options.max_num_iterations = iterations;
+    options.function_tolerance = 1e-10;
+    options.parameter_tolerance = 1e-10;
+    options.gradient_tolerance = 1e-14;
+    options.logging_type = ceres::SILENT;
+    options.num_threads = 1;  // each cost runs its perturbed simulations in parallel itself
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem, &summary);
+    result.iterations += static_cast<int>(summary.iterations.size());
+    result.converged = summary.termination_type == ceres::CONVERGENCE;
+    result.termination = summary.message;
+    result.linear_solver = options.linear_solver_type == ceres::SPARSE_NORMAL_CHOLESKY ? "SPARSE_NORMAL_CHOLESKY (SuiteSparse)" : "DENSE_QR";
+    // Covariance of the shared parameters (and of the offsets).
+    ceres::Covariance::Options copt;
+    copt.algorithm_type = sparse ? ceres::SPARSE_QR : ceres::DENSE_SVD;
+    copt.null_space_rank = sparse ? 0 : -1;
+    copt.min_reciprocal_condition_number = 1e-14;
+    ceres::Covariance covariance(copt);
+    std::vector<std::pair<const double*, const double*>> blocks{{theta.data(), theta.data()}};
+    if (o.fit_offsets)
+      for (auto& off : offsets) blocks.emplace_back(off.data(), off.data());
+    std::vector<double> cov_shared(k * k);
+    std::vector<std::vector<double>> cov_offsets(f.runs.size());
+    result.covariance_ok = covariance.Compute(blocks, &problem) &&
+                           covariance.GetCovarianceBlock(theta.data(), theta.data(), cov_shared.data());
+    if (result.covariance_ok && o.fit_offsets)
+      for (std::size_t r = 0; r < f.runs.size(); ++r) {
+        cov_offsets[r].resize(offsets[r].size() * offsets[r].size());
+        covariance.GetCovarianceBlock(offsets[r].data(), offsets[r].data(), cov_offsets[r].data());
+      }
+    return std::make_pair(cov_shared, cov_offsets);
+  };
+
+  auto residuals_by_column = [&]() {
+    // [run * 16 + column] -> raw residuals; also fills the runs' fitted values.
+    std::vector<std::vector<double>> out(f.runs.size() * 16);
+    result.runs.clear();
+    for (std::size_t r = 0; r < f.runs.size(); ++r) {
+      const RunModel& m = f.runs[r];
+      const MeasuredRun& d = *m.data;
+      const Prediction p = predict(m, with_parameters(m.c, f, theta.data()));
+      ++f.evaluations;
+      RunFit fit;
+      fit.path = d.path;
+      fit.kind = d.kind;
+      fit.columns = d.columns;
+      fit.rpm_initial = m.c.run.rpm_initial;
+      fit.rpm_final = p.rpm.empty() ? 0.0 : p.rpm.back();
+      fit.model_rpm = p.rpm;
+      fit.fitted = p.values;
+      std::vector<double> all;
+      for (std::size_t c = 0; c < d.columns.size(); ++c) {
+        for (std::size_t i = 0; i < d.time.size(); ++i) {
+          const double off = o.fit_offsets ? offsets[r][c] : 0.0;
+          if (p.ok) fit.fitted[c][i] += off;
+          const double e = p.ok ? fit.fitted[c][i] - d.values[c][i] : 0.0;
+          out[r * 16 + c].push_back(e);
+          all.push_back(e);
+        }
+      }
+      fit.residual_rms = rms(all);
+      result.runs.push_back(std::move(fit));
+    }
+    return out;
+  };
+
+  auto covariances = solve(o.max_iterations);
+  if (!given) {
+    // Second pass: weights from the first pass's residuals, per column.
+    const auto residuals = residuals_by_column();
+    set_sigma(&residuals);
+    covariances = solve(o.max_iterations);
+  }
+  residuals_by_column();
+
+  // Normalized residual RMS and the variance scale.
+  double chi2 = 0.0, raw2 = 0.0;
+  std::size_t n = 0;
+  for (std::size_t r = 0; r < f.runs.size(); ++r) {
+    const MeasuredRun& d = *f.runs[r].data;
+    for (std::size_t c = 0; c < d.columns.size(); ++c)
+      for (std::size_t i = 0; i < d.time.size(); ++i) {
+        const double e = result.runs[r].fitted[c][i] - d.values[c][i];
+        chi2 += std::pow(e / f.runs[r].sigma[c][i], 2);
+        raw2 += e * e;
+        ++n;
+      }
+  }
+  std::size_t free = k;
+  if (o.fit_offsets)
+    for (const auto& off : offsets) free += off.size();
+  result.residual_rms = std::sqrt(chi2 / n);
+  result.residual_rms_raw = std::sqrt(raw2 / n);
+  const double scale = given ? 1.0 : (n > free ? chi2 / (n - free) : 1.0);
+  const auto& [cov, cov_off] = covariances;
+  for (int j = 0; j < k; ++j) {
+    result.parameters[j].value = theta[j];
+    if (result.covariance_ok && cov[j * k + j] >= 0) result.parameters[j].stddev = std::sqrt(cov[j * k + j] * scale);
+  }
+  if (result.covariance_ok) {
+    result.correlation.resize(k, k);
+    for (int a = 0; a < k; ++a) {
+      result.correlation_names.push_back(f.specs[a].name);
+      for (int b = 0; b < k; ++b) {
+        const double d = std::sqrt(cov[a * k + a] * cov[b * k + b]);
+        result.correlation(a, b) = d > 0 ? cov[a * k + b] / d : (a == b ? 1.0 : 0.0);
+      }
+    }
+  } else {
+    result.covariance_note = "the covariance is rank deficient: the data do not determine every free parameter (try fewer --fit parameters or more data)";
+  }
+  if (o.fit_offsets)
+    for (std::size_t r = 0; r < f.runs.size(); ++r)
+      for (std::size_t c = 0; c < offsets[r].size(); ++c) {
+        FittedParameter p{"offset_" + f.runs[r].data->columns[c], "in", 0.0, offsets[r][c], {}};
+        if (result.covariance_ok) {
+          const std::size_t m = offsets[r].size();
+          p.stddev = std::sqrt(std::max(0.0, cov_off[r][c * m + c] * scale));
+        }
+        result.runs[r].offsets.push_back(p);
+      }
+  // Noise as used.
+  for (std::size_t r = 0; r < f.runs.size(); ++r)
+    for (std::size_t c = 0; c < f.runs[r].data->columns.size(); ++c)
+      result.noise.emplace_back(f.runs[r].data->path + ":" + f.runs[r].data->columns[c],
+                                o.noise_relative ? *o.noise_relative : f.runs[r].sigma[c][0]);
+  result.evaluations = f.evaluations;
+  return result;
+}
+
+// ---------------------------------------------------------------- synthetic data
+
+namespace {
+std::string number(double v) {
+  if (v == 0.0) v = 0.0;
+  char b[32];
+  std::snprintf(b, sizeof b, "%.16E", v);
+  return b;
+}
+
+class SynthWriter : public SimulationObserver {
+ public:
+  SynthWriter(std::FILE* f, const SynthOptions& o) : f_(f), o_(o), random_(o.seed) {}
+  double gap(double v) { return v + noise(o_.noise + o_.noise_relative * std::abs(v)); }
+  double current(double v) { return v + noise(o_.noise_current + o_.noise_relative * std::abs(v)); }
+  void on_interval(const IntervalRow& r) override {
+    if (o_.kind != DataKind::kIntervals) return;
+    const double v[] = {r.time, r.rpm, gap(r.gpbar), gap(r.gprms), gap(r.gpl), gap(r.gpu), gap(r.gppp), current(r.crbar),
+                        current(r.crl), current(r.cru), r.cng, r.cps, gap(r.rbl), gap(r.rbu), gap(r.rbbar)};
+    for (double x : v) std::fprintf(f_, "%s,", number(x).c_str());
+    std::fprintf(f_, "%ld\n", r.samples);
+    ++rows;
+  }
+  long history_every() const override { return o_.kind == DataKind::kHistory ? o_.history_every : 0; }
+  void on_sample(const SampleRecord& s) override {
+    std::fprintf(f_, "%s,%s", number(s.time).c_str(), number(s.rpm).c_str());
+    for (double g : s.axial_gap) std::fprintf(f_, ",%s", number(gap(g)).c_str());
+    for (double g : s.radial_gap) std::fprintf(f_, ",%s", number(gap(g)).c_str());
+    std::fprintf(f_, "\n");
+    ++rows;
+  }
+  int rows = 0;
+
+ private:
+  double noise(double sigma) { return sigma > 0 ? sigma * normal_(random_) : 0.0; }
+  std::FILE* f_;
+  SynthOptions o_;
+  std::mt19937_64 random_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+};
+}  // namespace
+
+int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw DataError("--out " + path + ": cannot write the file");
+  std::fprintf(f, "# amcd synth-data: simulated %s, axial warp %.9g in, radial warp %.9g in, phases %.9g/%.9g deg; "
+                  "noise %g in + %g*|value|, currents %g A, seed %lu\n",
+               o.kind == DataKind::kIntervals ? "per-interval table" : "time history", c.plant.warp.axial_amplitude * 12,
+               c.plant.warp.radial_amplitude * 12, c.plant.warp.axial_phase / kDegree, c.plant.warp.radial_phase / kDegree,
+               o.noise, o.noise_relative, o.noise_current, o.seed);
+  if (o.kind == DataKind::kIntervals)
+    std::fprintf(f, "TIME,RPM,GPBAR,GPRMS,GPL,GPU,GPPP,CRBAR,CRL,CRU,CNG,CPS,RBL,RBU,RBBAR,NP\n");
+  else
+    std::fprintf(f, "TIME,RPM,GAA,GAB,GAC,GRA,GRB,GRC\n");
+  SynthWriter w(f, o);
+  SimulationResult r;
+  try {
+    r = simulate(c, &w);
+  } catch (...) {
+    std::fclose(f);
+    throw;
+  }
+  std::fclose(f);
+  if (r.status != RunStatus::kCompleted) throw DataError("the synthetic run touched down or diverged: no data written beyond it");
+  return w.rows;
+}
+
+}  // namespace amcd::optimize
