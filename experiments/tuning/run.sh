@@ -84,15 +84,15 @@ with open(dest, "w") as f:
     f.write("metric,listing_simulate,listing_reported_by_tune,tuned_simulate,tuned_reported_by_tune,"
             "ratio_tuned_to_listing,rel_diff_simulate_vs_reported,requirement,pass\n")
     for k in ["gprms", "gppp", "saturation_pct", "crbar", "cru"]:
-        ratio = check[k] / listing[k] if listing[k] else float("nan")
+        ratio = check[k] / listing[k] if listing[k] else None
         denom = abs(rep_t[k]) if rep_t[k] else 1.0
         rel = abs(check[k] - rep_t[k]) / denom
         req, passed = "rel_diff <= 0.01", rel <= 0.01
         if k == "gprms":
-            req, passed = "ratio <= 0.6 and rel_diff <= 0.01", ratio <= 0.6 and rel <= 0.01
+            req, passed = "ratio <= 0.6 and rel_diff <= 0.01", ratio is not None and ratio <= 0.6 and rel <= 0.01
         ok &= passed
         f.write(f"{k},{listing[k]:.6g},{rep_b[k]:.6g},{check[k]:.6g},{rep_t[k]:.6g},"
-                f"{ratio:.4f},{rel:.2e},{req},{'yes' if passed else 'NO'}\n")
+                f"{'' if ratio is None else f'{ratio:.4f}'},{rel:.2e},{req},{'yes' if passed else 'NO'}\n")
 print(open(dest).read(), end="")
 sys.exit(0 if ok else 1)
 EOF

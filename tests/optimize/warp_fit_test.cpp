@@ -1,0 +1,186 @@
+// The warp fit on synthetic data whose truth is known: per-interval tables of a spin-up not
+// starting at zero with 2% noise, six-sensor time histories, several runs with sensor
+// offsets; and bad data.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "amcd/model/geometry.hpp"
+#include "amcd/optimize/warp_fit.hpp"
+#include "test_support.hpp"
+
+namespace amcd::optimize {
+namespace {
+
+using amcd::testing::temp_path;
+
+SimulationCase spin_up(double axial_in) {
+  SimulationCase c;
+  c.run.time_step = 0.001;
+  c.run.print_interval = 2.0;
+  c.run.rpm_initial = 300.0;
+  c.run.rpm_final = 700.0;
+  c.plant.warp.axial_amplitude = axial_in / kInchesPerFoot;
+  return c;
+}
+
+const FittedParameter& parameter(const WarpFitResult& r, const std::string& name) {
+  for (const auto& p : r.parameters)
+    if (p.name == name) return p;
+  throw std::runtime_error("no parameter " + name);
+}
+
+class IntervalFit : public ::testing::TestWithParam<std::tuple<double, unsigned long>> {};
+
+TEST_P(IntervalFit, AxialAmplitudeWithinThreePercentAndFiveSigma) {
+  const auto [truth, seed] = GetParam();
+  const std::string path = temp_path("intervals_" + std::to_string(seed) + ".csv");
+  SynthOptions s;
+  s.noise_relative = 0.02;
+  s.seed = seed;
+  write_synthetic_data(spin_up(truth), s, path);
+  const MeasuredRun data = read_measured(path, {"GPPP", "GPRMS"});  // TIME, RPM, GPPP, GPRMS only
+  SimulationCase base = spin_up(0.005);                             // a wrong prior: the fit must move
+  base.run.rpm_initial = 0.0;                                       // taken from the data's first row
+  WarpFitOptions o;
+  o.noise_relative = 0.02;
+  const WarpFitResult r = fit_warp(base, {data}, o);
+  const FittedParameter& a = parameter(r, "axial_warp");
+  ASSERT_TRUE(a.stddev.has_value());
+  EXPECT_NEAR(a.value, truth, 0.03 * truth);
+  EXPECT_LE(std::abs(a.value - truth), 5.0 * *a.stddev);
+  EXPECT_NEAR(r.runs[0].rpm_initial, 300.0, 1e-9);
+  EXPECT_NEAR(r.residual_rms, 1.0, 0.3);  // the noise model fits
+  std::remove(path.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Truths, IntervalFit,
+                         ::testing::Values(std::make_tuple(0.006, 11ul), std::make_tuple(0.0035, 12ul)));
+
+TEST(WarpFit, EstimatedNoiseGivesAnHonestStandardDeviation) {
+  const std::string path = temp_path("intervals_estimated.csv");
+  SynthOptions s;
+  s.noise = 2e-5;  // in, absolute
+  s.seed = 5;
+  write_synthetic_data(spin_up(0.005), s, path);
+  const MeasuredRun data = read_measured(path, {"GPPP"});
+  WarpFitOptions o;  // no noise given: estimated from the residuals
+  const WarpFitResult r = fit_warp(spin_up(0.004), {data}, o);
+  EXPECT_TRUE(r.noise_estimated);
+  const FittedParameter& a = parameter(r, "axial_warp");
+  ASSERT_TRUE(a.stddev.has_value());
+  EXPECT_LE(std::abs(a.value - 0.005), 5.0 * *a.stddev);
+  ASSERT_EQ(r.noise.size(), 1u);
+  EXPECT_NEAR(r.noise[0].second, 2e-5, 0.3 * 2e-5);  // the estimated sigma is the injected one
+  std::remove(path.c_str());
+}
+
+SimulationCase constant_speed(double rpm) {
+  SimulationCase c;
+  c.run.time_step = 0.0005;
+  c.plant.spin_torque = 0.0;
+  c.run.rpm_initial = rpm;
+  c.run.duration = 1.5;
+  c.run.print_interval = 0.5;
+  c.plant.warp.axial_amplitude = 0.004 / kInchesPerFoot;
+  c.plant.warp.radial_amplitude = 0.0015 / kInchesPerFoot;
+  c.plant.warp.axial_phase = 30.0 * geometry().pi / 180;
+  c.plant.warp.radial_phase = -50.0 * geometry().pi / 180;
+  return c;
+}
+
+TEST(WarpFit, SixSensorHistoryGivesAmplitudesAndPhasesWithinTwoPercent) {
+  const std::string path = temp_path("history.csv");
+  SynthOptions s;
+  s.kind = DataKind::kHistory;
+  s.noise = 1e-4;  // in
+  s.seed = 2;
+  s.history_every = 4;
+  write_synthetic_data(constant_speed(700.0), s, path);
+  const MeasuredRun data = read_measured(path);
+  EXPECT_EQ(data.columns.size(), 6u);
+  SimulationCase base = constant_speed(700.0);
+  base.plant.warp = WarpParameters{};  // start from the listing's defaults, phases 0
+  WarpFitOptions o;
+  o.fit_radial = true;
+  o.fit_phase = true;
+  o.noise = 1e-4;
+  const WarpFitResult r = fit_warp(base, {data}, o);
+  EXPECT_NEAR(parameter(r, "axial_warp").value, 0.004, 0.02 * 0.004);
+  EXPECT_NEAR(parameter(r, "radial_warp").value, 0.0015, 0.02 * 0.0015);
+  EXPECT_NEAR(parameter(r, "axial_warp_phase").value, 30.0, 0.02 * 30.0);
+  EXPECT_NEAR(parameter(r, "radial_warp_phase").value, -50.0, 0.02 * 50.0);
+  for (const auto& p : r.parameters) EXPECT_TRUE(p.stddev.has_value()) << p.name;
+  EXPECT_TRUE(r.covariance_ok);
+  EXPECT_EQ(r.correlation.rows(), 4);
+  std::remove(path.c_str());
+}
+
+TEST(WarpFit, SeveralRunsShareTheWarpAndEachHasItsSensorOffsets) {
+  const std::string a = temp_path("run_a.csv"), b = temp_path("run_b.csv"), shifted = temp_path("run_b_shifted.csv");
+  SynthOptions s;
+  s.kind = DataKind::kHistory;
+  s.noise = 1e-4;
+  s.history_every = 4;
+  s.seed = 3;
+  write_synthetic_data(constant_speed(700.0), s, a);
+  s.seed = 4;
+  write_synthetic_data(constant_speed(450.0), s, b);
+  {  // sensor GAA of run b reads 0.0003 in high, GRB 0.0002 in low
+    std::ifstream in(b);
+    std::ofstream out(shifted);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line.rfind("TIME", 0) == 0) {
+        out << line << "\n";
+        continue;
+      }
+      auto cells = amcd::testing::split(line);
+      char buffer[40];
+      std::snprintf(buffer, sizeof buffer, "%.17g", std::stod(cells[2]) + 0.0003);
+      cells[2] = buffer;
+      std::snprintf(buffer, sizeof buffer, "%.17g", std::stod(cells[6]) - 0.0002);
+      cells[6] = buffer;
+      for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << cells[i];
+      out << "\n";
+    }
+  }
+  SimulationCase base = constant_speed(700.0);
+  base.plant.warp = WarpParameters{};
+  WarpFitOptions o;
+  o.fit_radial = o.fit_phase = o.fit_offsets = true;
+  o.noise = 1e-4;
+  const WarpFitResult r = fit_warp(base, {read_measured(a), read_measured(shifted)}, o);
+  EXPECT_NE(r.linear_solver.find("SPARSE"), std::string::npos);
+  EXPECT_NEAR(parameter(r, "axial_warp").value, 0.004, 0.02 * 0.004);
+  EXPECT_NEAR(parameter(r, "radial_warp").value, 0.0015, 0.02 * 0.0015);
+  ASSERT_EQ(r.runs.size(), 2u);
+  ASSERT_EQ(r.runs[1].offsets.size(), 6u);
+  const auto& gaa = r.runs[1].offsets[0];
+  const auto& grb = r.runs[1].offsets[4];
+  ASSERT_TRUE(gaa.stddev && grb.stddev);
+  EXPECT_LE(std::abs(gaa.value - 0.0003), 4 * *gaa.stddev) << gaa.value;
+  EXPECT_LE(std::abs(grb.value + 0.0002), 4 * *grb.stddev) << grb.value;
+  EXPECT_LE(std::abs(r.runs[0].offsets[0].value), 4 * *r.runs[0].offsets[0].stddev);
+  for (const auto& p : {a, b, shifted}) std::remove(p.c_str());
+}
+
+TEST(WarpFit, SyntheticDataAreSeeded) {
+  const std::string a = temp_path("s1.csv"), b = temp_path("s2.csv"), c = temp_path("s3.csv");
+  SynthOptions s;
+  s.noise_relative = 0.02;
+  SimulationCase k = spin_up(0.005);
+  k.run.rpm_final = 320;
+  s.seed = 9;
+  write_synthetic_data(k, s, a);
+  write_synthetic_data(k, s, b);
+  s.seed = 10;
+  write_synthetic_data(k, s, c);
+  EXPECT_EQ(amcd::testing::slurp(a), amcd::testing::slurp(b));
+  EXPECT_NE(amcd::testing::slurp(a), amcd::testing::slurp(c));
+  for (const auto& p : {a, b, c}) std::remove(p.c_str());
+}
+
+}  // namespace
+}  // namespace amcd::optimize
