@@ -188,7 +188,7 @@ std::string toml_where(const std::string& source, const toml::node& node, const 
 std::vector<std::string> case_keys() {
   std::vector<std::string> keys;
   for (const Parameter& p : parameters()) keys.push_back(p.key);
-  keys.insert(keys.end(), {"integrator", "substeps", "fix_radial"});
+  keys.insert(keys.end(), {"integrator", "substeps", "fix_radial", "warp_harmonics"});
   return keys;
 }
 
@@ -227,6 +227,11 @@ void add_case_options(CLI::App& app, CaseOptions& o) {
                    "resolve radial forces as F1 = (FRA+FRB)*sin30 - FRC (consistent with GRA, GRB, GRC) "
                    "instead of the listing's (FRA-FRB)*sin30 - FRC")
           ->group("Case");
+  o.harmonics_option =
+      app.add_option("--warp-harmonic", o.harmonics,
+                     "extra axial warp harmonic ORDER,AMPLITUDE_IN,PHASE_DEG (order 1..8; at a point theta from station A: "
+                     "A*sin(order*(TH3 + theta) + phase)); repeat for up to 4 [not in the listing]")
+          ->group("Case");
   app.add_option("--config", o.config_file, "TOML case file; command-line options override it")
       ->group("Case");
 }
@@ -260,6 +265,22 @@ void apply_case_table(const toml::table& table, const std::string& source, Simul
       const auto* s = node->as_string();
       if (!s) throw InputError(where + ": must be a string, \"ab2\" or \"rk4\"");
       c.run.integrator = parse_integrator(s->get(), where);
+    } else if (key == "warp_harmonics") {
+      // warp_harmonics = [[order, amplitude_in, phase_deg], ...]
+      const auto* list = node->as_array();
+      if (!list) throw InputError(where + ": must be an array of [order, amplitude_in, phase_deg] arrays");
+      c.plant.warp.harmonic_count = 0;
+      for (const auto& item : *list) {
+        const auto* triple = item.as_array();
+        if (!triple || triple->size() != 3) throw InputError(where + ": each entry must be [order, amplitude_in, phase_deg]");
+        std::string spec;
+        for (std::size_t i = 0; i < 3; ++i) {
+          const auto v = (*triple)[i].value<double>();
+          if (!v) throw InputError(where + ": entries must be numbers");
+          spec += (i ? "," : "") + describe_value(*v);
+        }
+        add_warp_harmonic(c, spec, where);
+      }
     } else if (key == "fix_radial") {
       const auto* b = node->as_boolean();
       if (!b) throw InputError(where + ": must be a boolean (true or false)");
@@ -301,6 +322,30 @@ void apply_case_file(const std::string& path, SimulationCase& c) {
   apply_case_table(table, path, c);
 }
 
+void add_warp_harmonic(SimulationCase& c, const std::string& spec, const std::string& where) {
+  std::vector<double> v;
+  std::stringstream in(spec);
+  std::string cell;
+  while (std::getline(in, cell, ',')) {
+    std::size_t used = 0;
+    double x = 0.0;
+    try {
+      x = std::stod(cell, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != cell.size() || !std::isfinite(x))
+      throw InputError(where + ": '" + cell + "' is not a finite number (give ORDER,AMPLITUDE_IN,PHASE_DEG)");
+    v.push_back(x);
+  }
+  if (v.size() != 3) throw InputError(where + ": give ORDER,AMPLITUDE_IN,PHASE_DEG");
+  if (!(v[0] >= 1 && v[0] <= kMaxWarpOrder && v[0] == std::floor(v[0])))
+    throw InputError(where + ": order " + describe_value(v[0]) + " is out of range: a whole number 1..8");
+  WarpParameters& w = c.plant.warp;
+  if (w.harmonic_count >= WarpParameters::kMaxHarmonics) throw InputError(where + ": at most 4 extra harmonics");
+  w.harmonics[w.harmonic_count++] = {static_cast<int>(v[0]), v[1] / kIn, v[2] * kDegree};
+}
+
 SimulationCase build_case(const CaseOptions& o, bool validate) {
   SimulationCase c;
   if (!o.config_file.empty()) apply_case_file(o.config_file, c);
@@ -316,6 +361,10 @@ SimulationCase build_case(const CaseOptions& o, bool validate) {
   if (o.integrator_option && o.integrator_option->count() > 0)
     c.run.integrator = parse_integrator(o.integrator, "--integrator");
   if (o.substeps_option && o.substeps_option->count() > 0) set_substeps(c, o.substeps, "--substeps");
+  if (o.harmonics_option && o.harmonics_option->count() > 0) {
+    c.plant.warp.harmonic_count = 0;
+    for (const std::string& h : o.harmonics) add_warp_harmonic(c, h, "--warp-harmonic " + h);
+  }
   if (o.fix_radial_option && o.fix_radial_option->count() > 0 && o.fix_radial)
     c.plant.radial_resolution = RadialResolution::kConsistent;
   if (!validate) return c;

@@ -166,6 +166,29 @@ TEST(WarpFit, SeveralRunsShareTheWarpAndEachHasItsSensorOffsets) {
   for (const auto& p : {a, b, shifted}) std::remove(p.c_str());
 }
 
+TEST(WarpFit, AnExtraThirdHarmonicIsRecovered) {
+  const std::string path = temp_path("history_h3.csv");
+  SimulationCase truth = constant_speed(700.0);
+  truth.plant.warp.harmonic_count = 1;
+  truth.plant.warp.harmonics[0] = {3, 0.001 / kInchesPerFoot, 40.0 * geometry().pi / 180};
+  SynthOptions s;
+  s.kind = DataKind::kHistory;
+  s.noise = 1e-4;
+  s.history_every = 4;
+  s.seed = 8;
+  write_synthetic_data(truth, s, path);
+  SimulationCase base = constant_speed(700.0);
+  WarpFitOptions o;
+  o.fit_radial = true;
+  o.harmonics = {3};
+  o.noise = 1e-4;
+  const WarpFitResult r = fit_warp(base, {read_measured(path)}, o);
+  EXPECT_NEAR(parameter(r, "axial_warp_h3").value, 0.001, 0.02 * 0.001);
+  EXPECT_NEAR(parameter(r, "axial_warp_h3_phase").value, 40.0, 0.02 * 40.0);
+  EXPECT_NEAR(parameter(r, "axial_warp").value, 0.004, 0.02 * 0.004);
+  std::remove(path.c_str());
+}
+
 TEST(WarpFit, SyntheticDataAreSeeded) {
   const std::string a = temp_path("s1.csv"), b = temp_path("s2.csv"), c = temp_path("s3.csv");
   SynthOptions s;

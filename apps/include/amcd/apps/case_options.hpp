@@ -37,6 +37,8 @@ struct CaseOptions {
   CLI::Option* substeps_option = nullptr;
   bool fix_radial = false;
   CLI::Option* fix_radial_option = nullptr;
+  std::vector<std::string> harmonics;  // "ORDER,AMPLITUDE_IN,PHASE_DEG" each
+  CLI::Option* harmonics_option = nullptr;
 };
 
 /// Registers the case options (--dt ... --config) on a subcommand.
@@ -52,6 +54,10 @@ void apply_case_table(const toml::table& table, const std::string& source, Simul
 
 /// Reads and applies a TOML case file. Throws InputError naming the file and line.
 void apply_case_file(const std::string& path, SimulationCase& c);
+
+/// Parses an extra axial warp harmonic "ORDER,AMPLITUDE_IN,PHASE_DEG" into the case (appended).
+/// Throws InputError with `where`.
+void add_warp_harmonic(SimulationCase& c, const std::string& spec, const std::string& where);
 
 /// Names of all keys a case table accepts.
 std::vector<std::string> case_keys();
