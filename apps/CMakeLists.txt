@@ -6,6 +6,7 @@ add_library(amcd_cli
   src/linearize_command.cpp
   src/tune_command.cpp
   src/fit_command.cpp
+  src/sweep_command.cpp
   src/plot.cpp)
 target_include_directories(amcd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(amcd_cli PUBLIC amcd_model amcd_linearize amcd_optimize CLI11::CLI11 tomlplusplus::tomlplusplus
@@ -13,3 +14,13 @@ target_link_libraries(amcd_cli PUBLIC amcd_model amcd_linearize amcd_optimize CL
 
 add_executable(amcd src/main.cpp)
 target_link_libraries(amcd PRIVATE amcd_cli)
+
+# MPI is optional: with it `amcd sweep` splits its cases across ranks.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_link_libraries(amcd_cli PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(amcd_cli PRIVATE AMCD_HAVE_MPI=1)
+  message(STATUS "amcd sweep: MPI found, ranks enabled")
+else()
+  message(STATUS "amcd sweep: MPI not found, threads only")
+endif()

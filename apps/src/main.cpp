@@ -11,6 +11,7 @@
 #include "amcd/apps/fit_command.hpp"
 #include "amcd/apps/linearize_command.hpp"
 #include "amcd/apps/simulate_command.hpp"
+#include "amcd/apps/sweep_command.hpp"
 #include "amcd/apps/tune_command.hpp"
 
 int main(int argc, char** argv) {
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   commands["tune"] = add_tune_command(app);
   commands["fit-warp"] = add_fit_warp_command(app);
   commands["synth-data"] = add_synth_data_command(app);
+  commands["sweep"] = add_sweep_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

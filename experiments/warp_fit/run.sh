@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Does `amcd fit-warp` recover a known warp from synthetic data, and are its standard
+# deviations honest?  Recovery versus noise level, coverage over seeds, plots.
+# Usage (from anywhere): bash experiments/warp_fit/run.sh
+# Environment (optional): INTERVAL_SEEDS (100), HISTORY_SEEDS (100), INTERVAL_BUDGET_S (390),
+# WORKERS (2).  Writes, next to this script: recovery.csv, coverage.csv,
+# coverage_summary.csv, start_phase.csv, timing.csv, problems.txt, recovery.png,
+# coverage.png, example_fit.png and out/.
+set -euo pipefail
+
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$here/../.."
+amcd="$root/build/apps/amcd"
+
+if [[ ! -x "$amcd" ]]; then
+    echo "run.sh: $amcd is missing; building it with scripts/setup.sh" >&2
+    bash "$root/scripts/setup.sh"
+fi
+command -v python3 >/dev/null || { echo "run.sh: python3 is required" >&2; exit 1; }
+command -v gnuplot >/dev/null || { echo "run.sh: gnuplot is required" >&2; exit 1; }
+
+start=$(date +%s)
+cd "$here"
+python3 "$here/warp_fit.py" "$amcd" "$here"
+gnuplot "$here/plot.gp"
+echo "run.sh: done in $(( $(date +%s) - start )) s; see $here/README.md"
