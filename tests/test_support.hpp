@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -49,6 +50,35 @@ inline Table read_csv(const std::string& path) {
     }
     std::vector<double> row;
     for (const auto& cell : split(line)) row.push_back(std::stod(cell));
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+/// Like read_csv, but a cell that is not a number (a status word, an empty cell) reads as NaN.
+inline Table read_csv_lenient(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  Table t;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      t.comments.push_back(line);
+      continue;
+    }
+    if (t.header.empty()) {
+      t.header = split(line);
+      continue;
+    }
+    std::vector<double> row;
+    for (const auto& cell : split(line)) {
+      try {
+        row.push_back(std::stod(cell));
+      } catch (const std::exception&) {
+        row.push_back(std::numeric_limits<double>::quiet_NaN());
+      }
+    }
     t.rows.push_back(row);
   }
   return t;

@@ -195,13 +195,14 @@ Study read_study(const std::string& path) {
         check_key(key, at);
         const auto* t = node->as_table();
         if (!t || t->size() != 1) throw InputError(at + ": must be { normal = [mean, sd] } or { uniform = [low, high] }");
-        const auto& [kind, args] = *t->begin();
-        const auto* pair = args.as_array();
-        if ((kind.str() != "normal" && kind.str() != "uniform") || !pair || pair->size() != 2)
+        const auto entry = t->begin();  // the iterator owns the key/value proxy: keep it alive
+        const std::string kind(entry->first.str());
+        const auto* pair = entry->second.as_array();
+        if ((kind != "normal" && kind != "uniform") || !pair || pair->size() != 2)
           throw InputError(at + ": must be { normal = [mean, sd] } or { uniform = [low, high] }");
         const auto a = number_of((*pair)[0]), b = number_of((*pair)[1]);
         if (!a || !b || !std::isfinite(*a) || !std::isfinite(*b)) throw InputError(at + ": the two numbers must be finite");
-        Study::Distribution d{key, kind.str() == "normal", *a, *b};
+        Study::Distribution d{key, kind == "normal", *a, *b};
         if (d.normal && !(d.b >= 0.0)) throw InputError(at + ": the standard deviation must be >= 0");
         if (!d.normal && !(d.b > d.a)) throw InputError(at + ": uniform needs low < high");
         s.distributions.push_back(d);

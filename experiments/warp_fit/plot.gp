@@ -14,28 +14,26 @@ set title "interval table, spin-up 300-700 rpm, truth axial warp 0.005 in; fit G
 set xlabel "relative noise of the gap columns"
 set ylabel "relative error |estimate - truth|/truth,  relative std dev"
 set xrange [0.004:0.13]
-set yrange [1e-6:0.1]
-ax(x) = (strcol(2) eq "axial_warp") ? x : NaN
-plot "out/recovery_interval_given.dat" using 1:(ax($3)) with points pt 7 ps 1.6 lc rgb "#c00000" title "|error|, noise given (--noise-relative)", \
-     "out/recovery_interval_floor.dat" using 1:(ax($3)) with points pt 9 ps 1.6 lc rgb "#2060c0" title "|error|, given + 1e-6 in floor (--noise 1e-6)", \
-     "out/recovery_interval_estimated.dat" using 1:(ax($3)) with points pt 5 ps 1.3 lc rgb "#208020" title "|error|, noise estimated", \
-     "out/recovery_interval_given.dat" using 1:(ax($4)) with linespoints pt 6 lw 2 dt 1 lc rgb "#c00000" title "reported std dev, given", \
-     "out/recovery_interval_floor.dat" using 1:(ax($4)) with linespoints pt 8 lw 2 dt 2 lc rgb "#2060c0" title "reported std dev, given + floor", \
-     "out/recovery_interval_estimated.dat" using 1:(ax($4)) with linespoints pt 4 lw 2 dt 3 lc rgb "#208020" title "reported std dev, estimated", \
+set yrange [1e-6:1]
+plot "out/recovery_interval_given_axial_warp.dat" using 1:2 with points pt 7 ps 1.6 lc rgb "#c00000" title "|error|, noise given (--noise-relative)", \
+     "out/recovery_interval_floor_axial_warp.dat" using 1:2 with points pt 9 ps 1.6 lc rgb "#2060c0" title "|error|, given + 1e-6 in floor (--noise 1e-6)", \
+     "out/recovery_interval_estimated_axial_warp.dat" using 1:2 with points pt 5 ps 1.3 lc rgb "#208020" title "|error|, noise estimated", \
+     "out/recovery_interval_given_axial_warp.dat" using 1:3 with linespoints pt 6 lw 2 dt 1 lc rgb "#c00000" title "reported std dev, given", \
+     "out/recovery_interval_floor_axial_warp.dat" using 1:3 with linespoints pt 8 lw 2 dt 2 lc rgb "#2060c0" title "reported std dev, given + floor", \
+     "out/recovery_interval_estimated_axial_warp.dat" using 1:3 with linespoints pt 4 lw 2 dt 3 lc rgb "#208020" title "reported std dev, estimated", \
      2*x**2 with lines lw 1 dt 4 lc rgb "gray40" title "2 r^2 (bias of weights 1/(r|measured|))"
 
 set title "time history, 700 rpm, 1.5 s; truth axial 0.004 in, radial 0.0015 in; fit axial,radial,phase"
 set xlabel "noise of the gap columns, in"
 set xrange [1.5e-5:7e-4]
-set yrange [1e-6:0.1]
-ax(x) = (strcol(2) eq "axial_warp") ? x : NaN
-ra(x) = (strcol(2) eq "radial_warp") ? x : NaN
-plot "out/recovery_history_given.dat" using 1:(ax($3)) with points pt 7 ps 1.6 lc rgb "#c00000" title "axial |error|, noise given", \
-     "out/recovery_history_given.dat" using 1:(ra($3)) with points pt 9 ps 1.6 lc rgb "#2060c0" title "radial |error|, noise given", \
-     "out/recovery_history_estimated.dat" using 1:(ax($3)) with points pt 6 ps 1.6 lc rgb "#c00000" title "axial |error|, noise estimated", \
-     "out/recovery_history_estimated.dat" using 1:(ra($3)) with points pt 8 ps 1.6 lc rgb "#2060c0" title "radial |error|, noise estimated", \
-     "out/recovery_history_given.dat" using 1:(ax($4)) with linespoints pt 7 ps 0.5 lw 2 lc rgb "#c00000" title "axial reported std dev", \
-     "out/recovery_history_given.dat" using 1:(ra($4)) with linespoints pt 7 ps 0.5 lw 2 lc rgb "#2060c0" title "radial reported std dev"
+set yrange [1e-6:1]
+set xtics ("2e-5" 2e-5, "5e-5" 5e-5, "1e-4" 1e-4, "2e-4" 2e-4, "5e-4" 5e-4)
+plot "out/recovery_history_given_axial_warp.dat" using 1:2 with points pt 7 ps 1.6 lc rgb "#c00000" title "axial |error|, noise given", \
+     "out/recovery_history_given_radial_warp.dat" using 1:2 with points pt 9 ps 1.6 lc rgb "#2060c0" title "radial |error|, noise given", \
+     "out/recovery_history_estimated_axial_warp.dat" using 1:2 with points pt 6 ps 1.6 lc rgb "#c00000" title "axial |error|, noise estimated", \
+     "out/recovery_history_estimated_radial_warp.dat" using 1:2 with points pt 8 ps 1.6 lc rgb "#2060c0" title "radial |error|, noise estimated", \
+     "out/recovery_history_given_axial_warp.dat" using 1:3 with linespoints pt 7 ps 0.5 lw 2 lc rgb "#c00000" title "axial reported std dev", \
+     "out/recovery_history_given_radial_warp.dat" using 1:3 with linespoints pt 7 ps 0.5 lw 2 lc rgb "#2060c0" title "radial reported std dev"
 unset multiplot
 
 # ------------------------------------------------------------------ coverage.png
@@ -43,6 +41,7 @@ load "out/plotvars.gp"
 set terminal pngcairo size 1400,1000 font ",11"
 set output "coverage.png"
 unset logscale
+set xtics auto
 set format y "%g"
 set multiplot layout 2,2 title "amcd fit-warp: z = (estimate - truth)/(reported std dev) over seeds; curve: standard normal density"
 set xrange [-5:5]

@@ -2,7 +2,7 @@
 # Does `amcd fit-warp` recover a known warp from synthetic data, and are its standard
 # deviations honest?  Recovery versus noise level, coverage over seeds, plots.
 # Usage (from anywhere): bash experiments/warp_fit/run.sh
-# Environment (optional): INTERVAL_SEEDS (100), HISTORY_SEEDS (100), INTERVAL_BUDGET_S (390),
+# Environment (optional): INTERVAL_SEEDS (100), HISTORY_SEEDS (100), INTERVAL_BUDGET_S (420),
 # WORKERS (2).  Writes, next to this script: recovery.csv, coverage.csv,
 # coverage_summary.csv, start_phase.csv, timing.csv, problems.txt, recovery.png,
 # coverage.png, example_fit.png and out/.
@@ -21,6 +21,7 @@ command -v gnuplot >/dev/null || { echo "run.sh: gnuplot is required" >&2; exit 
 
 start=$(date +%s)
 cd "$here"
+rm -rf "$here/out"
 python3 "$here/warp_fit.py" "$amcd" "$here"
 gnuplot "$here/plot.gp"
 echo "run.sh: done in $(( $(date +%s) - start )) s; see $here/README.md"

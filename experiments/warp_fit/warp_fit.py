@@ -9,7 +9,7 @@ Writes into OUTDIR: recovery.csv, coverage.csv, coverage_summary.csv, start_phas
 timing.csv, example_fit.png (by fit-warp --plot), out/example_data.csv, out/example_fit.csv,
 out/example_fit.json, out/z_hist_<case>.dat (histograms for plot.gp), out/recovery_<case>.dat.
 Environment: INTERVAL_SEEDS (default 100), HISTORY_SEEDS (default 100),
-INTERVAL_BUDGET_S (default 390: no new interval-coverage seed is started after this many
+INTERVAL_BUDGET_S (default 420: no new interval-coverage seed is started after this many
 seconds of that section), WORKERS (default 2).
 """
 import concurrent.futures as cf
@@ -30,7 +30,7 @@ TMP = tempfile.mkdtemp(prefix="warp_fit_")
 WORKERS = int(os.environ.get("WORKERS", "2"))
 INTERVAL_SEEDS = int(os.environ.get("INTERVAL_SEEDS", "100"))
 HISTORY_SEEDS = int(os.environ.get("HISTORY_SEEDS", "100"))
-INTERVAL_BUDGET_S = float(os.environ.get("INTERVAL_BUDGET_S", "390"))
+INTERVAL_BUDGET_S = float(os.environ.get("INTERVAL_BUDGET_S", "420"))
 
 # ---------------------------------------------------------------- cases (truth)
 INTERVAL_TRUTH = {"axial_warp": 0.005}
@@ -195,12 +195,14 @@ write_csv(os.path.join(OUT, "recovery.csv"), recovery,
           ["case", "noise_level", "parameter", "truth", "estimate", "stddev", "error", "z",
            "rel_error", "rel_stddev", "residual_rms", "converged", "iterations"])
 for case in order:
-    with open(os.path.join(WORK, "recovery_%s.dat" % case), "w") as f:
-        f.write("# noise_level parameter |rel_error| rel_stddev\n")
-        for r in recovery:
-            if r["case"] == case and r.get("rel_error") is not None:
-                f.write("%.6g %s %.6g %.6g\n" % (r["noise_level"], r["parameter"], abs(r["rel_error"]),
-                                                 r["rel_stddev"] or float("nan")))
+    for par in ("axial_warp", "radial_warp"):
+        rs = [r for r in recovery if r["case"] == case and r["parameter"] == par and r.get("rel_error") is not None]
+        if not rs:
+            continue
+        with open(os.path.join(WORK, "recovery_%s_%s.dat" % (case, par)), "w") as f:
+            f.write("# noise_level |rel_error| rel_stddev\n")
+            for r in rs:
+                f.write("%.6g %.6g %.6g\n" % (r["noise_level"], abs(r["rel_error"]), r["rel_stddev"] or float("nan")))
 section("recovery", t0)
 
 # ---------------------------------------------------------------- example data-versus-fit plot

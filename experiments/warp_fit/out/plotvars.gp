@@ -1,7 +1,0 @@
-t_interval_given_axial_warp = "4 fits, 100% within 2{/Symbol s}, mean z -0.49, sd z 1.08"
-t_interval_floor_axial_warp = "4 fits, 100% within 2{/Symbol s}, mean z -0.48, sd z 1.07"
-t_interval_estimated_axial_warp = "4 fits, 100% within 2{/Symbol s}, mean z 0.72, sd z 1.03"
-t_history_given_axial_warp = "4 fits, 100% within 2{/Symbol s}, mean z 0.31, sd z 1.08"
-t_history_given_radial_warp = "4 fits, 50% within 2{/Symbol s}, mean z 0.46, sd z 1.99"
-t_history_estimated_axial_warp = "4 fits, 100% within 2{/Symbol s}, mean z 0.32, sd z 1.06"
-t_history_estimated_radial_warp = "4 fits, 50% within 2{/Symbol s}, mean z 0.49, sd z 1.96"

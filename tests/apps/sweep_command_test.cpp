@@ -1,0 +1,169 @@
+// `amcd sweep`: identical results however the work is split (threads, MPI ranks), resume
+// after a kill, bad study files.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <thread>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "amcd/apps/sweep_command.hpp"
+#include "test_support.hpp"
+
+namespace amcd {
+namespace {
+
+using testing::run_amcd;
+using testing::slurp;
+using testing::temp_path;
+
+void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+const char* kGrid = R"([case]
+dt = 0.001
+print_interval = 2
+rpm_final = 30
+axial_warp = 0.005
+
+[grid]
+kaa = [4000, 6000, 8000]
+kar = { from = 10, to = 40, step = 15 }
+)";
+
+const char* kMonteCarlo = R"([case]
+dt = 0.001
+print_interval = 2
+rpm_final = 30
+
+[monte_carlo]
+count = COUNT
+seed = 11
+mass = { normal = [1.54, 0.077] }
+axial_warp = { uniform = [0.004, 0.006] }
+)";
+
+std::string monte_carlo(int count) {
+  std::string s = kMonteCarlo;
+  s.replace(s.find("COUNT"), 5, std::to_string(count));
+  return s;
+}
+
+TEST(SweepCommand, SameResultsWithOneThreadTwoThreadsAndTwoMpiRanks) {
+  const std::string study = temp_path("grid.toml"), a = temp_path("a.csv"), b = temp_path("b.csv"), c = temp_path("c.csv");
+  write(study, kGrid);
+  const auto one = run_amcd("sweep --study " + study + " --out " + a + " --threads 1 --no-plot");
+  ASSERT_EQ(one.status, 0) << one.err;
+  ASSERT_EQ(run_amcd("sweep --study " + study + " --out " + b + " --threads 2 --no-plot").status, 0);
+  EXPECT_EQ(slurp(a), slurp(b));
+  const auto t = testing::read_csv_lenient(a);
+  ASSERT_EQ(t.rows.size(), 9u);  // 3 x 3
+  EXPECT_EQ(t.header[0], "case");
+  for (const char* col : {"kaa", "kar", "gprms", "gppp", "saturation_pct", "crbar", "cru", "touchdown"})
+    EXPECT_NO_THROW(t.column(col)) << col;
+  // Row-major, the first parameter slowest: case 4 is kaa 6000, kar 25.
+  EXPECT_EQ(t.rows[4][t.column("kaa")], 6000.0);
+  EXPECT_EQ(t.rows[4][t.column("kar")], 25.0);
+  const bool mpi = one.err.find("built without MPI") == std::string::npos && std::system("command -v mpirun >/dev/null 2>&1") == 0;
+  if (!mpi) GTEST_SKIP() << "amcd built without MPI or no mpirun: the MPI leg is skipped";
+  const std::string cmd = std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -np 2 --oversubscribe ") +
+                          AMCD_BINARY + " sweep --study " + study + " --out " + c + " --threads 1 --no-plot >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(slurp(a), slurp(c));
+  for (const auto& p : {study, a, b, c}) std::remove(p.c_str());
+}
+
+TEST(SweepCommand, MonteCarloCasesDoNotDependOnTheCount) {
+  const std::string s10 = temp_path("mc10.toml"), s20 = temp_path("mc20.toml"), a = temp_path("mc10.csv"), b = temp_path("mc20.csv");
+  write(s10, monte_carlo(10));
+  write(s20, monte_carlo(20));
+  ASSERT_EQ(run_amcd("sweep --study " + s10 + " --out " + a + " --no-plot").status, 0);
+  ASSERT_EQ(run_amcd("sweep --study " + s20 + " --out " + b + " --no-plot").status, 0);
+  const std::string x = slurp(a), y = slurp(b);
+  EXPECT_EQ(y.substr(0, x.size()), x);  // the first ten cases, bit for bit
+  const auto t = testing::read_csv_lenient(b);
+  EXPECT_EQ(t.rows.size(), 20u);
+  double lo = 1e9, hi = -1e9;
+  for (const auto& r : t.rows) lo = std::min(lo, r[t.column("axial_warp")]), hi = std::max(hi, r[t.column("axial_warp")]);
+  EXPECT_GE(lo, 0.004);
+  EXPECT_LE(hi, 0.006);
+  EXPECT_NE(slurp(b + ".summary.json").find("\"yield\""), std::string::npos);
+  for (const auto& p : {s10, s20, a, b}) std::remove(p.c_str());
+}
+
+TEST(SweepCommand, KilledSweepResumedEndsWithTheSameOutput) {
+  const std::string study = temp_path("resume.toml"), full = temp_path("full.csv"), part = temp_path("part.csv");
+  write(study, monte_carlo(24));
+  ASSERT_EQ(run_amcd("sweep --study " + study + " --out " + full + " --no-plot").status, 0);
+  // Kill a single-threaded run once it has written a few rows.
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    execl(AMCD_BINARY, AMCD_BINARY, "sweep", "--study", study.c_str(), "--out", part.c_str(), "--threads", "1", "--no-plot",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int i = 0; i < 2000; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::ifstream in(part);
+    int lines = 0;
+    std::string line;
+    while (std::getline(in, line)) ++lines;
+    if (lines >= 4) break;
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  // Whatever the kill left (possibly a partial last line), --resume completes it.
+  const auto r = run_amcd("sweep --study " + study + " --out " + part + " --resume --no-plot");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(slurp(part), slurp(full));
+  // And a file cut in the middle of a line resumes too.
+  const std::string text = slurp(full);
+  write(part, text.substr(0, text.size() / 2));
+  ASSERT_EQ(run_amcd("sweep --study " + study + " --out " + part + " --resume --no-plot").status, 0);
+  EXPECT_EQ(slurp(part), text);
+  for (const auto& p : {study, full, part}) std::remove(p.c_str());
+}
+
+TEST(SweepCommand, BadStudyFilesAreRefusedWithExitTwo) {
+  const std::string study = temp_path("bad.toml"), out = temp_path("bad.csv");
+  struct Case {
+    std::string text;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"[case]\ndt = 0.001\n[grid]\nkaq = [1, 2]\n", ":4:"},                                      // unknown parameter
+      {"[case]\n[grid]\nkaa = { from = 5, to = 1, step = 1 }\n", "empty range"},                  // empty range
+      {"[case]\n[grid]\nkaa = []\n", "empty"},                                                      // empty list
+      {"[case]\n[monte_carlo]\ncount = -5\nkaa = { normal = [5965, 300] }\n", "count"},            // negative count
+      {"[case]\n[monte_carlo]\ncount = 5\nkaa = { gamma = [1, 2] }\n", "normal"},                   // unknown distribution
+      {"[case]\n[monte_carlo]\ncount = 5\nkaa = { normal = [5965, -3] }\n", "standard deviation"}, // negative sd
+      {"[case]\ndt = 0.001\n", "nothing is varied"},                                                // nothing varied
+      {"[case]\n[grid]\nkaa = [1]\n[monte_carlo]\ncount = 1\n", "not both"},                      // both
+      {"[case]\nbogus = 1\n[grid]\nkaa = [5000]\n", ":2:"},                                        // unknown case key
+      {"[case\n", "malformed"},                                                                      // TOML syntax
+      {"[case]\n[grid]\nkaa = [-100]\n", "kaa"},                                                    // out-of-range value
+  };
+  for (const Case& c : cases) {
+    write(study, c.text);
+    const auto r = run_amcd("sweep --study " + study + " --out " + out + " --no-plot");
+    EXPECT_EQ(r.status, 2) << c.text << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.text << "\n" << r.err;
+  }
+  EXPECT_EQ(run_amcd("sweep --study /nonexistent/study.toml --out " + out).status, 2);
+  write(study, kGrid);
+  EXPECT_EQ(run_amcd("sweep --study " + study + " --out /nonexistent/dir/x.csv").status, 2);
+  // --resume on another study's output.
+  write(out, "case,x,y\n0,1,2\n");
+  const auto r = run_amcd("sweep --study " + study + " --out " + out + " --resume --no-plot");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("header"), std::string::npos) << r.err;
+  for (const auto& p : {study, out}) std::remove(p.c_str());
+}
+
+}  // namespace
+}  // namespace amcd
