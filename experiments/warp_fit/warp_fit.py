@@ -27,6 +27,21 @@ AMCD, OUT = sys.argv[1], sys.argv[2]
 WORK = os.path.join(OUT, "out")
 os.makedirs(WORK, exist_ok=True)
 TMP = tempfile.mkdtemp(prefix="warp_fit_")
+# Run a private copy of the binary, so that a rebuild of build/apps/amcd during the run
+# (another session may rebuild it) neither breaks the run nor mixes two versions.
+for attempt in range(30):
+    try:
+        shutil.copy2(AMCD, os.path.join(TMP, "amcd"))
+        subprocess.run([os.path.join(TMP, "amcd"), "--help"], capture_output=True, check=True)
+        break
+    except (OSError, subprocess.CalledProcessError):
+        time.sleep(2)
+else:
+    sys.exit("warp_fit.py: cannot copy and run " + AMCD)
+AMCD = os.path.join(TMP, "amcd")
+with open(AMCD, "rb") as f:
+    import hashlib
+    AMCD_SHA = hashlib.sha256(f.read()).hexdigest()
 WORKERS = int(os.environ.get("WORKERS", "2"))
 INTERVAL_SEEDS = int(os.environ.get("INTERVAL_SEEDS", "100"))
 HISTORY_SEEDS = int(os.environ.get("HISTORY_SEEDS", "100"))
@@ -69,27 +84,27 @@ class AmcdError(RuntimeError):
     pass
 
 
-def run(args):
-    p = subprocess.run([AMCD] + args, capture_output=True, text=True)
+def run(args, cwd=None):
+    p = subprocess.run([AMCD] + args, capture_output=True, text=True, cwd=cwd)
     if p.returncode != 0:
         raise AmcdError("amcd %s\n  exit %d\n%s%s" % (" ".join(args), p.returncode, p.stdout, p.stderr))
     return p.stdout + p.stderr
 
 
-def synth(case, kind, noise_args, seed, path):
+def synth(case, kind, noise_args, seed, path, cwd=None):
     extra = ["--kind", "history", "--history-every", "4"] if kind == "history" else ["--kind", "intervals"]
-    run(["synth-data"] + case + extra + noise_args + ["--seed", str(seed), "--out", path])
+    run(["synth-data"] + case + extra + noise_args + ["--seed", str(seed), "--out", path], cwd=cwd)
 
 
-def fit(data, case, fit_args, variant_args, tag, csv_out=None, plot=None):
-    js = os.path.join(TMP, tag + ".json")
+def fit(data, case, fit_args, variant_args, tag, csv_out=None, plot=None, json_out=None, cwd=None):
+    js = json_out or os.path.join(TMP, tag + ".json")
     args = ["fit-warp", "--data", data] + case + fit_args + variant_args + ["--threads", "1", "--json", js]
     if csv_out:
         args += ["--csv", csv_out]
     if plot:
         args += ["--plot", plot]
-    text = run(args)
-    with open(js) as f:
+    text = run(args, cwd=cwd)
+    with open(os.path.join(cwd or ".", js)) as f:
         d = json.load(f)
     d["_command"] = "amcd " + " ".join(args)
     d["_stdout"] = text
@@ -126,6 +141,11 @@ def rows_for(d, truth, case, seed, level):
                     "estimate": est, "stddev": sd, "error": err, "z": z,
                     "residual_rms": d.get("residual_rms"), "converged": d.get("converged"),
                     "iterations": d.get("iterations")})
+    zs = [abs(r["z"]) for r in out if finite(r["z"])]
+    if (zs and max(zs) > 5) or (finite(d.get("residual_rms")) and d["residual_rms"] > 1.5):
+        PROBLEMS.append("%s seed %s: suspect fit: max |z| %.3g, residual_rms %.4g, stddevs %s (%s)" % (
+            case, seed, max(zs) if zs else float("nan"), d.get("residual_rms"),
+            ", ".join("%s %.3g" % (r["parameter"], r["stddev"]) for r in out if finite(r["stddev"])), d["_command"]))
     if d.get("converged") is not True:
         PROBLEMS.append("%s seed %s: not converged: %s (%s)" % (case, seed, d.get("termination"), d["_command"]))
     return out
@@ -207,13 +227,15 @@ section("recovery", t0)
 
 # ---------------------------------------------------------------- example data-versus-fit plot
 t0 = time.time()
-ex_data = os.path.join(WORK, "example_data.csv")
-synth(INTERVAL_CASE, "intervals", ["--noise-relative", repr(COVERAGE_INTERVAL_LEVEL)], 1, ex_data)
-ex = fit(ex_data, INTERVAL_CASE, INTERVAL_FIT, INTERVAL_VARIANTS["given"](COVERAGE_INTERVAL_LEVEL), "example",
-         csv_out=os.path.join(WORK, "example_fit.csv"), plot=os.path.join(OUT, "example_fit.png"))
-shutil.copy(os.path.join(TMP, "example.json"), os.path.join(WORK, "example_fit.json"))
+# relative paths, run from OUT, so that the files written name no machine path
+synth(INTERVAL_CASE, "intervals", ["--noise-relative", repr(COVERAGE_INTERVAL_LEVEL)], 1,
+      os.path.join("out", "example_data.csv"), cwd=OUT)
+ex = fit(os.path.join("out", "example_data.csv"), INTERVAL_CASE, INTERVAL_FIT,
+         INTERVAL_VARIANTS["given"](COVERAGE_INTERVAL_LEVEL), "example",
+         csv_out=os.path.join("out", "example_fit.csv"), plot="example_fit.png",
+         json_out=os.path.join("out", "example_fit.json"), cwd=OUT)
 with open(os.path.join(WORK, "example_fit.txt"), "w") as f:
-    f.write(ex["_command"].replace(OUT + os.sep, "") + "\n" + ex["_stdout"])
+    f.write(ex["_command"] + "\n" + ex["_stdout"])
 section("example fit", t0)
 
 # ---------------------------------------------------------------- start-phase sensitivity (history)
@@ -232,6 +254,11 @@ def start_phase(job):
     case = HISTORY_SCHEDULE + ["--axial-warp", "0.004", "--radial-warp", "0.0015",
                                "--axial-warp-phase", repr(a_ph), "--radial-warp-phase", repr(r_ph)]
     d = fit(sp_data, case, HISTORY_FIT, ["--noise", repr(COVERAGE_HISTORY_LEVEL)], "sp_%s_%d" % (which, ph))
+    if not finite(d.get("residual_rms")) or d["residual_rms"] > 1.5:
+        PROBLEMS.append("start phase %s %d: residual_rms %.4g, converged %s, axial %.4g (phase sd %.3g), radial %.4g "
+                        "(phase sd %.3g) (%s)" % (which, ph, d.get("residual_rms"), d.get("converged"),
+                                                  d.get("axial_warp"), d.get("axial_warp_phase_stddev"),
+                                                  d.get("radial_warp"), d.get("radial_warp_phase_stddev"), d["_command"]))
     return {"varied": which + "_warp_phase", "start_phase": ph,
             "axial_warp": d.get("axial_warp"), "axial_warp_stddev": d.get("axial_warp_stddev"),
             "axial_warp_phase": d.get("axial_warp_phase"),
@@ -389,6 +416,7 @@ with open(os.path.join(OUT, "timing.csv"), "w") as f:
     for name, s in timing:
         f.write("%s,%.1f\n" % (name, s))
     f.write("interval_seeds_done,%d\n" % done_interval)
+    f.write("amcd_sha256,%s\n" % AMCD_SHA)
 
 # ---------------------------------------------------------------- console summary
 print("\nrecovery (seed 1):")
@@ -402,9 +430,9 @@ for s in summary:
     print("%-20s %-18s %5d %7.2f %7.2f %8.2f %7.2f %6d" % (s["case"], s["parameter"], s["fits"], s["within_1sigma"],
                                                          s["within_2sigma"], s["mean_z"], s["std_z"], s["fits_abs_z_gt_5"]))
 if PROBLEMS:
-    print("\namcd problems seen (%d):" % len(PROBLEMS))
-    for p in PROBLEMS[:20]:
-        print("  " + p.replace(TMP + os.sep, ""))
+    print("\nsuspect amcd results (%d, all in problems.txt); first lines:" % len(PROBLEMS))
+    for p in PROBLEMS[:8]:
+        print("  " + p.replace(TMP + os.sep, "")[:220])
 with open(os.path.join(OUT, "problems.txt"), "w") as f:
     for p in PROBLEMS:
         f.write(p.replace(TMP + os.sep, "").replace(OUT + os.sep, "") + "\n")

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -73,9 +74,54 @@ void set_parameter(SimulationCase& c, const ParameterSpec& s, double v) {
   }
 }
 
-double step_for(const ParameterSpec& s, double value) {
-  if (s.phase()) return 0.01;                   // deg
-  return std::max(1e-4 * std::abs(value), 1e-7);  // in
+// An amplitude whose phase is also free is fitted as its two Cartesian components
+// (x, y) = a*(cos phase, sin phase), in: no local minimum at a = 0 and no phase wrap, whatever
+// the starting phase. Amplitudes alone are fitted as they are (bounded below by 0).
+bool paired(const std::vector<ParameterSpec>& specs, std::size_t j) {
+  return j + 1 < specs.size() && !specs[j].phase() && specs[j + 1].phase();
+}
+
+std::vector<double> to_internal(const std::vector<ParameterSpec>& specs, const std::vector<double>& theta) {
+  std::vector<double> z = theta;
+  for (std::size_t j = 0; j < specs.size(); ++j)
+    if (paired(specs, j)) {
+      z[j] = theta[j] * std::cos(theta[j + 1] * kDegree);
+      z[j + 1] = theta[j] * std::sin(theta[j + 1] * kDegree);
+      ++j;
+    }
+  return z;
+}
+
+std::vector<double> to_report(const std::vector<ParameterSpec>& specs, const double* z) {
+  std::vector<double> theta(z, z + specs.size());
+  for (std::size_t j = 0; j < specs.size(); ++j)
+    if (paired(specs, j)) {
+      theta[j] = std::hypot(z[j], z[j + 1]);
+      theta[j + 1] = std::atan2(z[j + 1], z[j]) / kDegree;
+      ++j;
+    }
+  return theta;
+}
+
+/// d(report)/d(internal), for the covariance.
+Eigen::MatrixXd report_jacobian(const std::vector<ParameterSpec>& specs, const std::vector<double>& z) {
+  const int k = static_cast<int>(specs.size());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Identity(k, k);
+  for (int j = 0; j < k; ++j)
+    if (paired(specs, j)) {
+      const double x = z[j], y = z[j + 1], a2 = std::max(x * x + y * y, 1e-300), a = std::sqrt(a2);
+      J(j, j) = x / a, J(j, j + 1) = y / a;
+      J(j + 1, j) = -y / a2 / kDegree, J(j + 1, j + 1) = x / a2 / kDegree;
+      ++j;
+    }
+  return J;
+}
+
+double step_for(const std::vector<ParameterSpec>& specs, std::size_t j, const double* z) {
+  if (paired(specs, j)) return std::max(1e-4 * std::hypot(z[j], z[j + 1]), 1e-7);        // in
+  if (j > 0 && paired(specs, j - 1)) return std::max(1e-4 * std::hypot(z[j - 1], z[j]), 1e-7);
+  if (specs[j].phase()) return 0.01;                                                      // deg
+  return std::max(1e-4 * std::abs(z[j]), 1e-7);                                          // in
 }
 
 // ---------------------------------------------------------------- one run's model
@@ -191,8 +237,10 @@ struct FitContext {
   std::atomic<int> evaluations{0};
 };
 
-SimulationCase with_parameters(const SimulationCase& c, const FitContext& f, const double* theta) {
+/// The run's case with the fit's internal parameters z.
+SimulationCase with_parameters(const SimulationCase& c, const FitContext& f, const double* z) {
   SimulationCase out = c;
+  const std::vector<double> theta = to_report(f.specs, z);
   for (std::size_t j = 0; j < f.specs.size(); ++j) set_parameter(out, f.specs[j], theta[j]);
   return out;
 }
@@ -217,7 +265,7 @@ class RunCost : public ceres::CostFunction {
     std::vector<double> steps(k);
     if (want_shared) {
       for (int j = 0; j < k; ++j) {
-        steps[j] = step_for(f_.specs[j], parameters[0][j]);
+        steps[j] = step_for(f_.specs, j, parameters[0]);
         std::vector<double> plus(parameters[0], parameters[0] + k), minus = plus;
         plus[j] += steps[j];
         minus[j] -= steps[j];
@@ -348,6 +396,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
   starting_guess(f, theta);
   WarpFitResult result;
   for (int j = 0; j < k; ++j) result.parameters.push_back({f.specs[j].name, f.specs[j].unit, theta[j], theta[j], {}});
+  std::vector<double> z = to_internal(f.specs, theta);  // what Ceres moves
 
   // Noise: given (absolute, current, relative) or estimated per column from the residuals.
   const bool given = o.noise || o.noise_relative || o.noise_current;
@@ -364,12 +413,20 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
           std::vector<double> v = residuals ? (*residuals)[r * 16 + c] : d.values[c];
           estimated = std::max(rms(v) * (residuals ? 1.0 : 0.01), 1e-12);
         }
+        const double column_scale = rms(d.values[c]);
         for (std::size_t i = 0; i < d.time.size(); ++i) {
           double s = 0.0;
+          if (d.kind == DataKind::kIntervals && i == 0) {
+            // The listing's first print (TIME = 0) is a one-sample statistic: GPPP, GPRMS are
+            // zero to rounding, and it says nothing of the warp. Left out (zero weight).
+            m.sigma[c][i] = std::numeric_limits<double>::infinity();
+            continue;
+          }
           if (given) {
             if (current) s = o.noise_current.value_or(0.0);
             else s = o.noise.value_or(0.0);
-            if (o.noise_relative) s += *o.noise_relative * std::abs(d.values[c][i]);
+            // relative noise, floored at 1e-3 of the column's RMS so near-zero values keep a sane weight
+            if (o.noise_relative) s += *o.noise_relative * std::max(std::abs(d.values[c][i]), 1e-3 * column_scale);
             if (!(s > 0.0)) s = 1e-12 + 1e-6 * std::abs(d.values[c][i]);  // an exact column: weight it heavily
           } else {
             s = estimated;
@@ -383,7 +440,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
 
   // Check the schedule: the model must reproduce the data's RPM (else the spin torque is wrong).
   {
-    std::vector<double> start(theta);
+    std::vector<double> start(z);
     for (const RunModel& m : f.runs) {
       const Prediction p = predict(m, with_parameters(m.c, f, start.data()));
       ++f.evaluations;
@@ -413,11 +470,11 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
     for (std::size_t r = 0; r < f.runs.size(); ++r) {
       offsets[r].resize(f.runs[r].data->columns.size(), 0.0);
       auto* cost = new RunCost(f, static_cast<int>(r), o.fit_offsets);
-      if (o.fit_offsets) problem.AddResidualBlock(cost, nullptr, theta.data(), offsets[r].data());
-      else problem.AddResidualBlock(cost, nullptr, theta.data());
+      if (o.fit_offsets) problem.AddResidualBlock(cost, nullptr, z.data(), offsets[r].data());
+      else problem.AddResidualBlock(cost, nullptr, z.data());
     }
     for (int j = 0; j < k; ++j)
-      if (!f.specs[j].phase()) problem.SetParameterLowerBound(theta.data(), j, 0.0);
+      if (!f.specs[j].phase() && !paired(f.specs, j)) problem.SetParameterLowerBound(z.data(), j, 0.0);
     ceres::Solver::Options options;
     options.linear_solver_type = sparse && ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)
                                      ? ceres::SPARSE_NORMAL_CHOLESKY
@@ -441,13 +498,13 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
     copt.null_space_rank = sparse ? 0 : -1;
     copt.min_reciprocal_condition_number = 1e-14;
     ceres::Covariance covariance(copt);
-    std::vector<std::pair<const double*, const double*>> blocks{{theta.data(), theta.data()}};
+    std::vector<std::pair<const double*, const double*>> blocks{{z.data(), z.data()}};
     if (o.fit_offsets)
       for (auto& off : offsets) blocks.emplace_back(off.data(), off.data());
     std::vector<double> cov_shared(k * k);
     std::vector<std::vector<double>> cov_offsets(f.runs.size());
     result.covariance_ok = covariance.Compute(blocks, &problem) &&
-                           covariance.GetCovarianceBlock(theta.data(), theta.data(), cov_shared.data());
+                           covariance.GetCovarianceBlock(z.data(), z.data(), cov_shared.data());
     if (result.covariance_ok && o.fit_offsets)
       for (std::size_t r = 0; r < f.runs.size(); ++r) {
         cov_offsets[r].resize(offsets[r].size() * offsets[r].size());
@@ -463,7 +520,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
     for (std::size_t r = 0; r < f.runs.size(); ++r) {
       const RunModel& m = f.runs[r];
       const MeasuredRun& d = *m.data;
-      const Prediction p = predict(m, with_parameters(m.c, f, theta.data()));
+      const Prediction p = predict(m, with_parameters(m.c, f, z.data()));
       ++f.evaluations;
       RunFit fit;
       fit.path = d.path;
@@ -479,6 +536,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
           const double off = o.fit_offsets ? offsets[r][c] : 0.0;
           if (p.ok) fit.fitted[c][i] += off;
           const double e = p.ok ? fit.fitted[c][i] - d.values[c][i] : 0.0;
+          if (!std::isfinite(m.sigma[c][i])) continue;  // a row left out of the fit
           out[r * 16 + c].push_back(e);
           all.push_back(e);
         }
@@ -505,6 +563,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
     const MeasuredRun& d = *f.runs[r].data;
     for (std::size_t c = 0; c < d.columns.size(); ++c)
       for (std::size_t i = 0; i < d.time.size(); ++i) {
+        if (!std::isfinite(f.runs[r].sigma[c][i])) continue;
         const double e = result.runs[r].fitted[c][i] - d.values[c][i];
         chi2 += std::pow(e / f.runs[r].sigma[c][i], 2);
         raw2 += e * e;
@@ -517,7 +576,17 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
   result.residual_rms = std::sqrt(chi2 / n);
   result.residual_rms_raw = std::sqrt(raw2 / n);
   const double scale = given ? 1.0 : (n > free ? chi2 / (n - free) : 1.0);
-  const auto& [cov, cov_off] = covariances;
+  const auto& [cov_internal, cov_off] = covariances;
+  // Back to amplitude and phase: theta = to_report(z), cov = J cov_z J^T.
+  theta = to_report(f.specs, z.data());
+  std::vector<double> cov(k * k, 0.0);
+  if (result.covariance_ok) {
+    const Eigen::MatrixXd J = report_jacobian(f.specs, z);
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> cz(cov_internal.data(), k, k);
+    const Eigen::MatrixXd c = J * cz * J.transpose();
+    for (int a = 0; a < k; ++a)
+      for (int b = 0; b < k; ++b) cov[a * k + b] = c(a, b);
+  }
   for (int j = 0; j < k; ++j) {
     result.parameters[j].value = theta[j];
     if (result.covariance_ok && cov[j * k + j] >= 0) result.parameters[j].stddev = std::sqrt(cov[j * k + j] * scale);
@@ -548,7 +617,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
   for (std::size_t r = 0; r < f.runs.size(); ++r)
     for (std::size_t c = 0; c < f.runs[r].data->columns.size(); ++c)
       result.noise.emplace_back(f.runs[r].data->path + ":" + f.runs[r].data->columns[c],
-                                o.noise_relative ? *o.noise_relative : f.runs[r].sigma[c][0]);
+                                o.noise_relative ? *o.noise_relative : f.runs[r].sigma[c].back());
   result.evaluations = f.evaluations;
   return result;
 }

@@ -117,6 +117,52 @@ TEST(WarpFit, SixSensorHistoryGivesAmplitudesAndPhasesWithinTwoPercent) {
   std::remove(path.c_str());
 }
 
+TEST(WarpFit, PhasesStartingFarOffStillConverge) {
+  // Amplitude and phase are fitted as Cartesian components: no local minimum at zero
+  // amplitude, whatever the starting phase.
+  const std::string path = temp_path("history_far.csv");
+  SynthOptions s;
+  s.kind = DataKind::kHistory;
+  s.noise = 1e-4;
+  s.seed = 6;
+  s.history_every = 4;
+  write_synthetic_data(constant_speed(700.0), s, path);
+  const MeasuredRun data = read_measured(path);
+  for (const auto& [axial, radial] : {std::pair{-150.0, 120.0}, std::pair{180.0, 90.0}}) {
+    SimulationCase base = constant_speed(700.0);
+    base.plant.warp.axial_phase = axial * geometry().pi / 180;
+    base.plant.warp.radial_phase = radial * geometry().pi / 180;
+    WarpFitOptions o;
+    o.fit_radial = o.fit_phase = true;
+    o.noise = 1e-4;
+    const WarpFitResult r = fit_warp(base, {data}, o);
+    EXPECT_NEAR(parameter(r, "axial_warp").value, 0.004, 0.02 * 0.004) << axial;
+    EXPECT_NEAR(parameter(r, "axial_warp_phase").value, 30.0, 0.6) << axial;
+    EXPECT_NEAR(parameter(r, "radial_warp").value, 0.0015, 0.02 * 0.0015) << radial;
+    EXPECT_NEAR(parameter(r, "radial_warp_phase").value, -50.0, 1.0) << radial;
+  }
+  std::remove(path.c_str());
+}
+
+TEST(WarpFit, LowNoiseGivesStandardDeviationsOfTheRightSize) {
+  // 0.5% relative noise: the one-sample first row (GPPP, GPRMS zero to rounding) must not
+  // dominate the weights (it is left out), so the reported sigma stays physical.
+  const std::string path = temp_path("intervals_low.csv");
+  SynthOptions s;
+  s.noise_relative = 0.005;
+  s.seed = 1;
+  write_synthetic_data(spin_up(0.005), s, path);
+  WarpFitOptions o;
+  o.noise_relative = 0.005;
+  const WarpFitResult r = fit_warp(spin_up(0.004), {read_measured(path, {"GPPP", "GPRMS"})}, o);
+  const FittedParameter& a = parameter(r, "axial_warp");
+  ASSERT_TRUE(a.stddev.has_value());
+  EXPECT_GT(*a.stddev, 1e-7);
+  EXPECT_LE(std::abs(a.value - 0.005), 4 * *a.stddev);
+  EXPECT_NEAR(r.residual_rms, 1.0, 0.3);
+  std::remove(path.c_str());
+}
+
 TEST(WarpFit, SeveralRunsShareTheWarpAndEachHasItsSensorOffsets) {
   const std::string a = temp_path("run_a.csv"), b = temp_path("run_b.csv"), shifted = temp_path("run_b_shifted.csv");
   SynthOptions s;
