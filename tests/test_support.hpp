@@ -33,30 +33,9 @@ inline std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-inline Table read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  Table t;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    if (line[0] == '#') {
-      t.comments.push_back(line);
-      continue;
-    }
-    if (t.header.empty()) {
-      t.header = split(line);
-      continue;
-    }
-    std::vector<double> row;
-    for (const auto& cell : split(line)) row.push_back(std::stod(cell));
-    t.rows.push_back(row);
-  }
-  return t;
-}
-
-/// Like read_csv, but a cell that is not a number (a status word, an empty cell) reads as NaN.
-inline Table read_csv_lenient(const std::string& path) {
+/// Reads a CSV with a header; '#' lines are comments. Lenient: a cell that is not a number
+/// (a status word, an empty cell) reads as NaN instead of throwing.
+inline Table read_csv(const std::string& path, bool lenient = false) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot open " + path);
   Table t;
@@ -76,6 +55,7 @@ inline Table read_csv_lenient(const std::string& path) {
       try {
         row.push_back(std::stod(cell));
       } catch (const std::exception&) {
+        if (!lenient) throw;
         row.push_back(std::numeric_limits<double>::quiet_NaN());
       }
     }
@@ -83,6 +63,8 @@ inline Table read_csv_lenient(const std::string& path) {
   }
   return t;
 }
+
+inline Table read_csv_lenient(const std::string& path) { return read_csv(path, true); }
 
 inline std::string data_path(const std::string& name) { return std::string(AMCD_TEST_DATA_DIR) + "/" + name; }
 

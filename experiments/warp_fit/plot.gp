@@ -54,12 +54,8 @@ normal(x) = exp(-x*x/2)/sqrt(2*pi)
 set arrow 1 from -2, graph 0 to -2, graph 1 nohead dt 2 lc rgb "gray30"
 set arrow 2 from 2, graph 0 to 2, graph 1 nohead dt 2 lc rgb "gray30"
 
-set title "interval, 2% relative noise, --noise-relative 0.02 (as specified)\n".t_interval_given_axial_warp
+set title "interval, 2% relative noise, --noise-relative 0.02 given\n".t_interval_given_axial_warp
 plot "out/z_hist_interval_given_axial_warp.dat" using 1:2 with boxes lc rgb "#c00000" title "axial warp", \
-     normal(x) with lines lw 2 lc rgb "black" title "N(0,1)"
-
-set title "interval, 2% relative noise, --noise-relative 0.02 --noise 1e-6 (floor)\n".t_interval_floor_axial_warp
-plot "out/z_hist_interval_floor_axial_warp.dat" using 1:2 with boxes lc rgb "#2060c0" title "axial warp", \
      normal(x) with lines lw 2 lc rgb "black" title "N(0,1)"
 
 set title "interval, 2% relative noise, noise estimated from the residuals\n".t_interval_estimated_axial_warp
@@ -69,5 +65,9 @@ plot "out/z_hist_interval_estimated_axial_warp.dat" using 1:2 with boxes lc rgb 
 set title "history, 1e-4 in noise given: axial ".t_history_given_axial_warp."\nradial ".t_history_given_radial_warp
 plot "out/z_hist_history_given_axial_warp.dat" using 1:2 with boxes lc rgb "#c00000" fs transparent solid 0.4 title "axial warp", \
      "out/z_hist_history_given_radial_warp.dat" using 1:2 with boxes lc rgb "#2060c0" fs transparent solid 0.4 title "radial warp", \
+     normal(x) with lines lw 2 lc rgb "black" title "N(0,1)"
+set title "history, 1e-4 in noise, estimated: axial ".t_history_estimated_axial_warp."\nradial ".t_history_estimated_radial_warp
+plot "out/z_hist_history_estimated_axial_warp.dat" using 1:2 with boxes lc rgb "#c00000" fs transparent solid 0.4 title "axial warp", \
+     "out/z_hist_history_estimated_radial_warp.dat" using 1:2 with boxes lc rgb "#2060c0" fs transparent solid 0.4 title "radial warp", \
      normal(x) with lines lw 2 lc rgb "black" title "N(0,1)"
 unset multiplot

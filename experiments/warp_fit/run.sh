@@ -3,8 +3,9 @@
 # deviations honest?  Recovery versus noise level, coverage over seeds, plots.
 # Usage (from anywhere): bash experiments/warp_fit/run.sh
 # Environment (optional): INTERVAL_SEEDS (100), HISTORY_SEEDS (100), INTERVAL_BUDGET_S (420),
+# COVERAGE_INTERVAL_VARIANTS (given,estimated; add floor for the --noise 1e-6 variant),
 # WORKERS (2).  Writes, next to this script: recovery.csv, coverage.csv,
-# coverage_summary.csv, start_phase.csv, timing.csv, problems.txt, recovery.png,
+# coverage_summary.csv, start_phase.csv, model_mismatch.csv, timing.csv, problems.txt, recovery.png,
 # coverage.png, example_fit.png and out/.
 set -euo pipefail
 

@@ -6,6 +6,7 @@ deviations.  Standard library only.  Called by run.sh:
     python3 warp_fit.py AMCD OUTDIR
 
 Writes into OUTDIR: recovery.csv, coverage.csv, coverage_summary.csv, start_phase.csv,
+model_mismatch.csv, problems.txt,
 timing.csv, example_fit.png (by fit-warp --plot), out/example_data.csv, out/example_fit.csv,
 out/example_fit.json, out/z_hist_<case>.dat (histograms for plot.gp), out/recovery_<case>.dat.
 Environment: INTERVAL_SEEDS (default 100), HISTORY_SEEDS (default 100),
@@ -74,6 +75,8 @@ INTERVAL_VARIANTS = {
     "floor": lambda r: ["--noise-relative", repr(r), "--noise", repr(FLOOR)],
     "estimated": lambda r: [],
 }
+# the coverage study fits each interval data set with these (the floor variant only in (a))
+COVERAGE_INTERVAL_VARIANTS = [v for v in os.environ.get("COVERAGE_INTERVAL_VARIANTS", "given,estimated").split(",") if v]
 HISTORY_VARIANTS = {
     "given": lambda s: ["--noise", repr(s)],
     "estimated": lambda s: [],
@@ -276,6 +279,49 @@ with cf.ThreadPoolExecutor(WORKERS) as ex_:
 write_csv(os.path.join(OUT, "start_phase.csv"), sp_rows, list(sp_rows[0].keys()))
 section("start-phase scan", t0)
 
+# ---------------------------------------------------------------- model mismatch (synthesis != fit model)
+# The tests above synthesise and fit with the same model (AB2 plant at the same dt, same
+# radial force resolution), so they cannot show model error.  Here the data come from a
+# different model than the fit assumes (seed 1, the coverage noise levels).
+t0 = time.time()
+MISMATCH = [
+    # name, kind, synthesis options, fit options
+    ("rk4 data, ab2 fit", "intervals", ["--integrator", "rk4"], []),
+    ("rk4 data, rk4 fit", "intervals", ["--integrator", "rk4"], ["--integrator", "rk4"]),
+    ("rk4 data, ab2 fit", "history", ["--integrator", "rk4"], []),
+    ("rk4 data, rk4 fit", "history", ["--integrator", "rk4"], ["--integrator", "rk4"]),
+    ("fix-radial data, listing fit", "history", ["--fix-radial"], []),
+]
+
+
+def mismatch(job):
+    i, (name, kind, s_opt, f_opt) = job
+    data = os.path.join(TMP, "mis_%d.csv" % i)
+    if kind == "intervals":
+        synth(INTERVAL_CASE + s_opt, kind, ["--noise-relative", repr(COVERAGE_INTERVAL_LEVEL)], 1, data)
+        d = fit(data, INTERVAL_CASE + f_opt, INTERVAL_FIT, INTERVAL_VARIANTS["given"](COVERAGE_INTERVAL_LEVEL),
+                "mis_%d" % i)
+        truth = INTERVAL_TRUTH
+    else:
+        synth(HISTORY_CASE + s_opt, kind, ["--noise", repr(COVERAGE_HISTORY_LEVEL)], 1, data)
+        d = fit(data, HISTORY_CASE + f_opt, HISTORY_FIT, HISTORY_VARIANTS["given"](COVERAGE_HISTORY_LEVEL), "mis_%d" % i)
+        truth = HISTORY_TRUTH
+    rows = []
+    for p, t in truth.items():
+        est, sd = d.get(p), d.get(p + "_stddev")
+        err = wrap(est - t) if p.endswith("_phase") else est - t
+        rows.append({"data_vs_fit": name, "kind": kind, "parameter": p, "truth": t, "estimate": est, "stddev": sd,
+                     "error": err, "rel_error": None if p.endswith("_phase") else err / t,
+                     "z": err / sd if finite(sd) and sd > 0 else float("nan"),
+                     "residual_rms": d.get("residual_rms"), "converged": d.get("converged")})
+    return rows
+
+
+with cf.ThreadPoolExecutor(WORKERS) as ex_:
+    mm_rows = [r for rs in ex_.map(mismatch, enumerate(MISMATCH)) for r in rs]
+write_csv(os.path.join(OUT, "model_mismatch.csv"), mm_rows, list(mm_rows[0].keys()))
+section("model mismatch", t0)
+
 # ---------------------------------------------------------------- (b) coverage
 coverage = []
 
@@ -295,7 +341,8 @@ def coverage_interval(seed):
     data = os.path.join(TMP, "cov_int_%d.csv" % seed)
     synth(INTERVAL_CASE, "intervals", ["--noise-relative", repr(COVERAGE_INTERVAL_LEVEL)], seed, data)
     rows = []
-    for v, opt in INTERVAL_VARIANTS.items():
+    for v in COVERAGE_INTERVAL_VARIANTS:
+        opt = INTERVAL_VARIANTS[v]
         d = fit(data, INTERVAL_CASE, INTERVAL_FIT, opt(COVERAGE_INTERVAL_LEVEL), "cov_int_%d_%s" % (seed, v))
         rows += rows_for(d, INTERVAL_TRUTH, "interval_" + v, seed, COVERAGE_INTERVAL_LEVEL)
     os.remove(data)
@@ -424,6 +471,10 @@ print("%-20s %8s %-18s %12s %10s %11s %8s" % ("case", "noise", "parameter", "est
 for r in recovery:
     print("%-20s %8g %-18s %12.6g %10.3g %11.3g %8.2f" % (r["case"], r["noise_level"], r["parameter"],
                                                         r["estimate"], r["stddev"], r["error"], r["z"]))
+print("\nmodel mismatch (seed 1):")
+for r in mm_rows:
+    print("%-30s %-9s %-18s %12.6g %10.3g %11.3g %9.1f  residual_rms %.3f" % (
+        r["data_vs_fit"], r["kind"], r["parameter"], r["estimate"], r["stddev"], r["error"], r["z"], r["residual_rms"]))
 print("\ncoverage:")
 print("%-20s %-18s %5s %7s %7s %8s %7s %6s" % ("case", "parameter", "fits", "1sigma", "2sigma", "mean z", "std z", "|z|>5"))
 for s in summary:

@@ -3,9 +3,9 @@
 from the `amcd sweep` outputs in out/ (standard library only).
 
 Usage (run.sh calls it from this folder): python3 yield.py
-Reads  out/{listing,tuned,listing_rk4,tuned_rk4}.csv (+ .summary.json), out/sweep_runs.log
-Writes yield.csv, yield_by_dt.csv, throughput.csv, out/bars.dat, out/by_dt.dat,
-       out/hist_gprms.dat, out/hist_cru.dat, out/checks.txt
+Reads  out/{listing,tuned,listing_rk4,tuned_rk4}.csv (+ .summary.json), out/sweep_runs.log, out/linearize/*.json, out/campbell/*.json
+Writes yield.csv, yield_by_dt.csv, margins.csv, campbell.csv, throughput.csv, out/bars.dat, out/by_dt.dat,
+       out/hist_gprms.dat, out/hist_cru.dat, out/cru_pinned.gp, out/checks.txt
 """
 import csv
 import json
@@ -176,11 +176,67 @@ def main():
         td_ok = [r for r in data[stem] if flags(r)[0] and r["first_unstable_simulation"] == ""]
         msg += f"; touchdown although simulation-stable: {len(td_ok)}"
         checks.append(msg)
-    sens = sum(1 for a, b in zip(data["listing"], data["tuned"]) if a["sensitivity_peak"] != b["sensitivity_peak"])
-    checks.append(f"cases whose sensitivity_peak differs between listing and tuned gains: {sens} of {len(data['tuned'])}")
+    sens = max(abs(float(a["sensitivity_peak"]) / float(b["sensitivity_peak"]) - 1) for a, b in zip(data["listing"], data["tuned"]))
+    checks.append(f"largest relative difference of sensitivity_peak between listing and tuned gains, same draw: {sens:.2g}")
+
+    # Which tolerance drives each metric: correlation over the simulation-stable cases.
+    def corr(x, y):
+        mx, my = sum(x) / len(x), sum(y) / len(y)
+        sx = math.sqrt(sum((a - mx) ** 2 for a in x)); sy = math.sqrt(sum((b - my) ** 2 for b in y))
+        return sum((a - mx) * (b - my) for a, b in zip(x, y)) / (sx * sy)
+    for stem, _, _ in STUDIES:
+        rows = [r for r in data[stem] if r["first_unstable_simulation"] == ""]
+        for m in ("gprms", "cru", "crbar"):
+            y = [float(r[m]) for r in rows]
+            checks.append(f"correlation {stem} ({len(rows)} simulation-stable cases) {m}: " + ", ".join(
+                f"{p} {corr([float(r[p]) for r in rows], y):+.2f}" for p in ("mass", "bias_current", "axial_warp", "dt")))
+
+    # Paired AB2 vs RK4 x4 (same draws): ratio of the largest GPRMS, by dt.
+    for ctrl in ("listing", "tuned"):
+        ab2 = {r["case"]: r for r in data[ctrl]}
+        for lo, hi in ((0.5, 0.75), (0.75, 1.0), (1.0, 1.25), (1.25, 1.5)):
+            ratios = [float(r["gprms"]) / float(ab2[r["case"]]["gprms"]) for r in data[ctrl + "_rk4"]
+                      if lo <= float(r["dt"]) * 1e3 < hi]
+            checks.append(f"{ctrl}: GPRMS RK4x4 / AB2, dt {lo}-{hi} ms ({len(ratios)} cases): min {min(ratios):.3f} "
+                          f"median {percentile(ratios, 0.5):.3f} max {max(ratios):.3f}")
+
+    # Touchdown and saturation of the tuned gains (AB2) by dt bin.
+    for k in range(10):
+        lo = 0.5 + 0.1 * k
+        b = [r for r in data["tuned"] if lo <= float(r["dt"]) * 1e3 < lo + 0.1]
+        checks.append(f"tuned AB2 dt {lo:.1f}-{lo + 0.1:.1f} ms: {len(b)} cases, touchdown {sum(flags(r)[0] for r in b)}, "
+                      f"saturated {sum(flags(r)[1] for r in b)}, simulation unstable {sum(flags(r)[3] for r in b)} "
+                      f"(at 0 rpm {sum(1 for r in b if r['first_unstable_simulation'] != '' and float(r['first_unstable_simulation']) == 0)}), "
+                      f"median saturation {percentile([float(r['saturation_pct']) for r in b], 0.5):.1f} % of samples")
+
+    # margins.csv: axial-loop margins of the sampled (hardware) model, from `amcd linearize --json`.
+    lin = os.path.join(out, "linearize")
+    if os.path.isdir(lin):
+        with open(os.path.join(here, "margins.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["controller", "dt_ms", "rpm", "sampled_stable", "simulation_stable", "axial_peak_S",
+                        "axial_peak_hz", "axial_zone", "axial_gm_upper_db", "axial_gm_lower_db", "axial_pm_deg",
+                        "axial_crossover_hz", "worst_loop", "worst_peak_S", "worst_zone"])
+            for ctrl in ("listing", "tuned"):
+                for dt in ("0.0005", "0.001", "0.0015"):
+                    for rpm in ("0", "560", "1000"):
+                        path = os.path.join(lin, f"{ctrl}_dt{dt}_rpm{rpm}.json")
+                        if not os.path.exists(path):
+                            continue
+                        with open(path) as g:
+                            j = json.load(g)
+                        loops = j["sensitivity"]["sampled"]
+                        a = next(x for x in loops if x["loop"] == "axial A")
+                        worst = max(loops, key=lambda x: x["peak_sensitivity"])
+                        fmt = lambda v, spec: "" if v is None else format(v, spec)
+                        w.writerow([ctrl, float(dt) * 1e3, rpm, j["stable"]["sampled"], j["stable"]["simulation"],
+                                    fmt(a["peak_sensitivity"], ".3f"), fmt(a["peak_frequency_hz"], ".1f"), a["iso_zone"],
+                                    fmt(a["gain_margin_upper_db"], ".2f"), fmt(a["gain_margin_lower_db"], ".2f"),
+                                    fmt(a["phase_margin_deg"], ".1f"), fmt(a["gain_crossover_hz"], ".1f"),
+                                    worst["loop"], fmt(worst["peak_sensitivity"], ".3f"), worst["iso_zone"]])
 
     # Bars and histograms for plot.gp.
-    labels = ["no touchdown", "no saturation", "stable (sampled)", "stable (simulation)", "all"]
+    labels = ["no touchdown", "no saturation", "sampled stable", "AB2 sim. stable", "all"]
     with open(os.path.join(out, "bars.dat"), "w") as f:
         f.write("# yield  listing_ab2_1000 tuned_ab2_1000 listing_rk4_100 tuned_rk4_100\n")
         full = {stem: summary(data[stem]) for stem, _, _ in STUDIES}
@@ -189,7 +245,7 @@ def main():
 
     def hist(name, metric, edges, transform=lambda x: x):
         with open(os.path.join(out, name), "w") as f:
-            f.write(f"# {metric}: bin_lo bin_hi bin_mid counts(listing tuned listing_rk4 tuned_rk4) as % of each study\n")
+            f.write(f"# {metric}{' (log10 of mil)' if metric == 'gprms' else ' (A)'}: bin_lo bin_hi bin_mid counts(listing tuned listing_rk4 tuned_rk4) as % of each study\n")
             for k in range(len(edges) - 1):
                 lo, hi = edges[k], edges[k + 1]
                 counts = []
@@ -200,13 +256,17 @@ def main():
                     counts.append(100.0 * c / len(data[stem]))
                 f.write(f"{lo:.6g} {hi:.6g} {0.5 * (lo + hi):.6g} " + " ".join(f"{c:.2f}" for c in counts) + "\n")
 
-    # GPRMS in mil on a log axis: log10 bins from 1 to 100 mil; CRU in A, 0.25 A bins up to CRLIM.
+    # GPRMS in mil on a log axis: 0.02-decade bins; CRU in A, 0.25 A bins up to CRLIM.
     all_g = [num(r["gprms"]) * 1e3 for s, _, _ in STUDIES for r in data[s] if num(r["gprms"]) is not None]
-    lo, hi = math.floor(math.log10(min(all_g)) * 20) / 20, math.ceil(math.log10(max(all_g)) * 20) / 20
-    hist("hist_gprms.dat", "gprms", [lo + 0.05 * k for k in range(int(round((hi - lo) / 0.05)) + 1)],
+    lo, hi = math.floor(math.log10(min(all_g)) * 50) / 50, math.ceil(math.log10(max(all_g)) * 50) / 50
+    hist("hist_gprms.dat", "gprms", [lo + 0.02 * k for k in range(int(round((hi - lo) / 0.02)) + 1)],
          lambda x: math.log10(x * 1e3))
     all_c = [num(r["cru"]) for s, _, _ in STUDIES for r in data[s] if num(r["cru"]) is not None]
     c0 = math.floor(min(all_c) * 4) / 4
+    with open(os.path.join(out, "cru_pinned.gp"), "w") as f:
+        pinned = {s: 100.0 * sum(1 for r in data[s] if num(r["cru"]) is not None and num(r["cru"]) >= 30.0) / len(data[s])
+                  for s, _, _ in STUDIES}
+        f.write("".join(f"pinned_{s} = {v:.1f}\n" for s, v in pinned.items()))
     hist("hist_cru.dat", "cru", [c0 + 0.25 * k for k in range(int(round((30.25 - c0) / 0.25)) + 1)])
 
     # Throughput, from the sweeps' own stderr line.
@@ -221,8 +281,28 @@ def main():
         for line in lines:
             stem, _, text = line.partition("\t")
             m = pat.search(text)
-            if m:
+            if m and int(m.group(1)) > 0:  # a --resume with nothing left to do computes 0 cases
                 w.writerow([stem] + list(m.groups()))
+
+    # campbell.csv: first unstable rpm of each linear model at the nominal tolerances, versus dt.
+    camp = os.path.join(out, "campbell")
+    if os.path.isdir(camp):
+        found = []
+        for name in os.listdir(camp):
+            m = re.fullmatch(r"(listing|tuned)_dt([\d.]+)\.json", name)
+            if m:
+                found.append((m.group(1), float(m.group(2)), name))
+        with open(os.path.join(here, "campbell.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["controller", "dt_ms", "first_unstable_rpm_sampled", "first_unstable_rpm_simulation",
+                        "simulation_boundary_rpm", "simulation_mode", "simulation_mode_hz"])
+            for ctrl, dt, name in sorted(found):
+                with open(os.path.join(camp, name)) as g:
+                    j = json.load(g)
+                fu, sb, mode = j["first_unstable_rpm"], j["stability_boundary_rpm"], j["first_unstable_mode"]["simulation"]
+                fmt = lambda v: "" if v is None else f"{v:.1f}"
+                w.writerow([ctrl, f"{dt * 1e3:g}", fmt(fu["sampled"]), fmt(fu["simulation"]), fmt(sb["simulation"]),
+                            mode["label"] if mode else "", f"{mode['frequency_hz']:.1f}" if mode else ""])
 
     with open(os.path.join(out, "checks.txt"), "w") as f:
         f.write("\n".join(checks) + "\n")
