@@ -374,7 +374,7 @@ void summarize(const Study& s, const std::string& out, const std::map<long, std:
   json j;
   j["study"] = s.path;
   j["cases"] = rows.size();
-  long touchdown = 0, saturated = 0, unstable = 0, good = 0, failed = 0;
+  long touchdown = 0, saturated = 0, unstable = 0, simulation_unstable = 0, good = 0, failed = 0;
   std::map<std::string, std::vector<double>> values;
   std::map<std::string, std::pair<double, long>> best;
   for (const auto& [i, row] : rows) {
@@ -386,6 +386,7 @@ void summarize(const Study& s, const std::string& out, const std::map<long, std:
     const bool sat = !c[first_metric + 2].empty() && std::stod(c[first_metric + 2]) > 0.0;
     bool unst = false;
     if (s.linear) unst = !c[first_metric + 7].empty();  // sampled loop unstable somewhere in the range
+    if (s.linear) simulation_unstable += !c[first_metric + 8].empty();  // the simulation's own integration
     touchdown += td || status == "no_equilibrium";
     saturated += sat;
     unstable += unst;
@@ -401,7 +402,12 @@ void summarize(const Study& s, const std::string& out, const std::map<long, std:
   const double n = static_cast<double>(rows.size());
   if (s.monte_carlo) {
     j["yield"] = {{"no_touchdown", 1.0 - touchdown / n}, {"no_saturation", 1.0 - saturated / n},
-                  {"stable", s.linear ? json(1.0 - unstable / n) : json(nullptr)}, {"all", good / n}};
+                  {"stable", s.linear ? json(1.0 - unstable / n) : json(nullptr)},
+                  {"simulation_stable", s.linear ? json(1.0 - simulation_unstable / n) : json(nullptr)},
+                  {"all", good / n}};
+    j["yield_definitions"] = "stable: the sampled closed loop (the hardware) over the case's rpm range; "
+                             "simulation_stable: the simulation's own integration (AB2 at dt); "
+                             "all: no touchdown, no saturation and stable";
     json pct;
     for (const auto& [name, v] : values)
       pct[name] = {{"p05", percentile(v, 0.05)}, {"p50", percentile(v, 0.5)}, {"p95", percentile(v, 0.95)}};
@@ -425,9 +431,12 @@ void summarize(const Study& s, const std::string& out, const std::map<long, std:
   std::printf(" amcd sweep: %zu cases of %s (%s); summary %s\n", rows.size(), s.path.c_str(),
               s.monte_carlo ? "Monte Carlo" : "grid", summary_path.c_str());
   if (s.monte_carlo) {
+    char stable_text[96] = "";
+    if (s.linear)
+      std::snprintf(stable_text, sizeof stable_text, ", stable (sampled loop) %.1f%%, simulation stable %.1f%%",
+                    100 * (1 - unstable / n), 100 * (1 - simulation_unstable / n));
     std::printf("   yield: no touchdown %.1f%%, no saturation %.1f%%%s, all %.1f%%\n", 100 * (1 - touchdown / n),
-                100 * (1 - saturated / n), s.linear ? (", stable " + std::to_string(100 * (1 - unstable / n)).substr(0, 5) + "%").c_str() : "",
-                100 * good / n);
+                100 * (1 - saturated / n), stable_text, 100 * good / n);
     for (const auto& [name, v] : values)
       std::printf("   %-26s p05 %.5g  p50 %.5g  p95 %.5g\n", name.c_str(), percentile(v, 0.05), percentile(v, 0.5),
                   percentile(v, 0.95));
@@ -457,8 +466,8 @@ void summarize(const Study& s, const std::string& out, const std::map<long, std:
       if (s.monte_carlo) {
         const double lo = *std::min_element(v.begin(), v.end()), hi = *std::max_element(v.begin(), v.end());
         const double width = hi > lo ? (hi - lo) / 30 : 1.0;
-        script += "set title '" + metric_names[k] + "' noenhanced\nbin(x)=" + format_number(width) + "*floor(x/" +
-                  format_number(width) + ")\nplot " + data + " skip 1 using (bin(column(" + std::to_string(first_metric + k + 1) +
+        script += "set title '" + metric_names[k] + "' noenhanced\nbin(x)=" + format_number(width) + "*(floor(x/" +
+                  format_number(width) + ")+0.5)\nplot " + data + " skip 1 using (bin(column(" + std::to_string(first_metric + k + 1) +
                   "))):(1.0) smooth freq with boxes notitle\n";
       } else {
         script += "set title '" + metric_names[k] + "' noenhanced\nset xlabel '" + names[0] + "' noenhanced\nplot " + data +
