@@ -401,6 +401,10 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
   // Noise: given (absolute, current, relative) or estimated per column from the residuals.
   const bool given = o.noise || o.noise_relative || o.noise_current;
   result.noise_estimated = !given;
+  // Relative noise is relative to the true value: the first pass takes the measured values,
+  // the second the fitted model's (measured values would weight the ones that happened to read
+  // low more heavily and bias the fit low by about 2 r^2).
+  bool relative_to_model = false;
   auto set_sigma = [&](const std::vector<std::vector<double>>* residuals) {
     for (std::size_t r = 0; r < f.runs.size(); ++r) {
       RunModel& m = f.runs[r];
@@ -426,7 +430,8 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
             if (current) s = o.noise_current.value_or(0.0);
             else s = o.noise.value_or(0.0);
             // relative noise, floored at 1e-3 of the column's RMS so near-zero values keep a sane weight
-            if (o.noise_relative) s += *o.noise_relative * std::max(std::abs(d.values[c][i]), 1e-3 * column_scale);
+            const double reference = relative_to_model ? result.runs[r].fitted[c][i] : d.values[c][i];
+            if (o.noise_relative) s += *o.noise_relative * std::max(std::abs(reference), 1e-3 * column_scale);
             if (!(s > 0.0)) s = 1e-12 + 1e-6 * std::abs(d.values[c][i]);  // an exact column: weight it heavily
           } else {
             s = estimated;
@@ -552,6 +557,12 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
     // Second pass: weights from the first pass's residuals, per column.
     const auto residuals = residuals_by_column();
     set_sigma(&residuals);
+    covariances = solve(o.max_iterations);
+  } else if (o.noise_relative) {
+    // Second pass: relative noise on the fitted model's values.
+    residuals_by_column();
+    relative_to_model = true;
+    set_sigma(nullptr);
     covariances = solve(o.max_iterations);
   }
   residuals_by_column();
