@@ -253,7 +253,7 @@ std::function<int()> add_fit_warp_command(CLI::App& app) {
   sub->add_option("--columns", o->columns, "fit only these columns, e.g. GPPP,GPRMS")->group("Fit");
   sub->add_option("--noise", o->noise, "measurement noise (standard deviation) of the gap columns, in [default: estimated]")->group("Fit");
   sub->add_option("--noise-current", o->noise_current, "noise of CRBAR, A")->group("Fit");
-  sub->add_option("--noise-relative", o->noise_relative, "noise as a fraction of each measured value (e.g. 0.02)")->group("Fit");
+  sub->add_option("--noise-relative", o->noise_relative, "noise as a fraction of each value (e.g. 0.02; taken of the fitted model's values in a second pass)")->group("Fit");
   sub->add_option("--threads", o->threads, "threads for the perturbed simulations [default 0: all cores]")->group("Fit");
   sub->add_option("--max-iterations", o->max_iterations, "Ceres iterations [default 50]")->group("Fit");
   sub->add_option("--json", o->json_file, "write the estimates: axial_warp, axial_warp_stddev (in), ..., residual_rms, evaluations")->group("Output");

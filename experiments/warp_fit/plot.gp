@@ -21,7 +21,7 @@ plot "out/recovery_interval_given_axial_warp.dat" using 1:2 with points pt 7 ps 
      "out/recovery_interval_given_axial_warp.dat" using 1:3 with linespoints pt 6 lw 2 dt 1 lc rgb "#c00000" title "reported std dev, given", \
      "out/recovery_interval_floor_axial_warp.dat" using 1:3 with linespoints pt 8 lw 2 dt 2 lc rgb "#2060c0" title "reported std dev, given + floor", \
      "out/recovery_interval_estimated_axial_warp.dat" using 1:3 with linespoints pt 4 lw 2 dt 3 lc rgb "#208020" title "reported std dev, estimated", \
-     2*x**2 with lines lw 1 dt 4 lc rgb "gray40" title "2 r^2 (bias of weights 1/(r|measured|))"
+     2*x**2 with lines lw 1 dt 4 lc rgb "gray40" title "2 r^2: low bias of the old weights 1/(r|measured|), fixed in amcd"
 
 set title "time history, 700 rpm, 1.5 s; truth axial 0.004 in, radial 0.0015 in; fit axial,radial,phase"
 set xlabel "noise of the gap columns, in"
