@@ -43,6 +43,7 @@ struct FitOptions {
   std::string fit = "axial", harmonics, columns, json_file, csv_file, plot_file;
   double noise = NAN, noise_current = NAN, noise_relative = NAN;
   int threads = 0, max_iterations = 50;
+  bool fit_phase = false;
 };
 
 int run_fit(const FitOptions& o) {
@@ -57,6 +58,7 @@ int run_fit(const FitOptions& o) {
     else if (item == "offsets" || item == "offset") w.fit_offsets = true;
     else throw InputError("--fit: '" + item + "' is not known: give axial, radial, phase, offsets (comma-separated)");
   }
+  if (o.fit_phase) w.fit_phase = true;
   if (w.fit_phase && !w.fit_axial && !w.fit_radial) throw InputError("--fit phase frees the phases of the fitted amplitudes: add axial or radial");
   for (const std::string& h : split_list(o.harmonics)) {
     std::size_t used = 0;
@@ -248,6 +250,8 @@ std::function<int()> add_fit_warp_command(CLI::App& app) {
       ->required()
       ->group("Fit");
   sub->add_option("--fit", o->fit, "free parameters: axial, radial, phase (of the free amplitudes), offsets (per sensor, histories) [default axial]")
+      ->group("Fit");
+  sub->add_flag("--fit-phase", o->fit_phase, "also fit the phases of the fitted amplitudes (the same as adding phase to --fit)")
       ->group("Fit");
   sub->add_option("--harmonics", o->harmonics, "extra axial warp harmonics to fit, orders 1..8 except 2, e.g. 1,3")->group("Fit");
   sub->add_option("--columns", o->columns, "fit only these columns, e.g. GPPP,GPRMS")->group("Fit");

@@ -36,6 +36,20 @@ TEST(FitWarpCommand, RecoversTheAxialWarpOfSyntheticDataWithTheJsonContract) {
   for (const auto& p : {data, js, csv}) std::remove(p.c_str());
 }
 
+TEST(FitWarpCommand, FitPhaseFlagFreesThePhases) {
+  const std::string data = temp_path("synth_h.csv"), js = temp_path("fit_h.json");
+  ASSERT_EQ(run_amcd("synth-data --kind history --dt 0.0005 --spin-torque 0 --rpm-initial 700 --duration 1 "
+                     "--print-interval 0.5 --axial-warp 0.004 --axial-warp-phase 25 --noise 0.0001 --seed 3 "
+                     "--history-every 4 --out " + data).status, 0);
+  const auto r = run_amcd("fit-warp --data " + data + " --dt 0.0005 --spin-torque 0 --fit-phase --noise 0.0001 --json " + js);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(slurp(js));
+  EXPECT_NEAR(j["axial_warp"].get<double>(), 0.004, 0.02 * 0.004);
+  EXPECT_NEAR(j["axial_warp_phase"].get<double>(), 25.0, 0.5);
+  EXPECT_TRUE(j["axial_warp_phase_stddev"].is_number());
+  for (const auto& p : {data, js}) std::remove(p.c_str());
+}
+
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 TEST(FitWarpCommand, BadDataNamesTheFileAndLineAndExitsTwo) {
