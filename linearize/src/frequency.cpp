@@ -98,7 +98,7 @@ double bisect(F&& f, double a, double b, int iterations = 60) {
 }  // namespace
 
 std::vector<LoopResponse> loop_responses(const LinearModels& m, ModelKind kind, int points,
-                                         const IsoZoneLimits& limits) {
+                                         const IsoZoneLimits& limits, const std::array<bool, 6>& which) {
   if (kind == ModelKind::kSimulation) kind = ModelKind::kSampled;
   const double nyquist = 0.5 / m.dt;
   const double f_low = 1e-2;
@@ -106,6 +106,7 @@ std::vector<LoopResponse> loop_responses(const LinearModels& m, ModelKind kind, 
   for (int i = 0; i < points; ++i) grid.push_back(f_low * std::pow(nyquist / f_low, double(i) / (points - 1)));
   std::vector<LoopResponse> out;
   for (int j = 0; j < 6; ++j) {
+    if (!which[j]) continue;
     const OpenLoop loop = open_loop(m, kind, j);
     LoopResponse r;
     r.loop = kLoopNames[j];

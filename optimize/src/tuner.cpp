@@ -65,10 +65,10 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, c
       const lin::LinearModels m = lin::linearize(k.c, rpm);
       k.max_abs_z = std::max(k.max_abs_z, lin::growth_of(lin::model_matrix(m, lin::ModelKind::kSampled), k.c));
       if (con.iso_zone) {
-        for (const auto& loop : lin::loop_responses(m, lin::ModelKind::kSampled, con.frequency_points, con.zone_limits)) {
-          const bool tuned_loop = loop.loop.rfind("axial", 0) == 0 ? axial : radial;
-          if (tuned_loop && loop.peak > k.worst_peak) k.worst_peak = loop.peak, k.worst_loop = loop.loop;
-        }
+        // Only the loops the tuned variables act on.
+        const std::array<bool, 6> which{axial, axial, axial, radial, radial, radial};
+        for (const auto& loop : lin::loop_responses(m, lin::ModelKind::kSampled, con.frequency_points, con.zone_limits, which))
+          if (loop.peak > k.worst_peak) k.worst_peak = loop.peak, k.worst_loop = loop.loop;
       }
     }
   } catch (const std::exception& e) {

@@ -50,9 +50,11 @@ struct LoopResponse {
   std::vector<double> loop_phase_deg;
 };
 
-/// The six station loops of the continuous or sampled model.
+/// The station loops of the continuous or sampled model: all six (axial A, B, C, radial A, B, C),
+/// or those `which` selects, in that order.
 std::vector<LoopResponse> loop_responses(const LinearModels& m, ModelKind kind, int points = 1200,
-                                         const IsoZoneLimits& limits = {});
+                                         const IsoZoneLimits& limits = {},
+                                         const std::array<bool, 6>& which = {true, true, true, true, true, true});
 
 struct Transmissibility {
   double rpm = 0.0;
