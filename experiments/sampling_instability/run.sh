@@ -10,15 +10,8 @@
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")" && pwd)"
-root="$here/../.."
-amcd="$root/build/apps/amcd"
-
-if [[ ! -x "$amcd" ]]; then
-    echo "run.sh: $amcd is missing; building it with scripts/setup.sh" >&2
-    bash "$root/scripts/setup.sh"
-fi
-command -v python3 >/dev/null || { echo "run.sh: python3 is required" >&2; exit 1; }
-command -v gnuplot >/dev/null || { echo "run.sh: gnuplot is required" >&2; exit 1; }
+# root, amcd (built if missing), python3 and gnuplot checked:
+source "$here/../../scripts/experiment_env.sh"
 
 dts=(0.0005 0.00075 0.001 0.00125 0.0015 0.00175 0.002 0.00225 0.0025)
 check_dts=(0.002 0.0025)
