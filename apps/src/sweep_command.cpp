@@ -233,6 +233,12 @@ Study read_study(const std::string& path) {
 
 namespace {
 
+#ifdef AMCD_HAVE_MPI
+const char* const kMpiNote = "";
+#else
+const char* const kMpiNote = " (built without MPI: threads only)";
+#endif
+
 const char* const kMetricColumns[] = {"gprms", "gppp", "saturation_pct", "crbar", "cru", "touchdown"};
 const char* const kLinearColumns[] = {"first_unstable_continuous", "first_unstable_sampled", "first_unstable_simulation",
                                       "sensitivity_peak"};
@@ -507,14 +513,8 @@ int run_sweep(const SweepOptions& o) {
     std::fprintf(file->get(), "%s\n", header.c_str());
     for (const auto& [i, row] : done) std::fprintf(file->get(), "%s\n", row.c_str());
     file->flush();
-    if (size == 1 || true)
-      std::fprintf(stderr, "amcd sweep: %ld cases, %zu already done, %d rank(s)%s\n", total, done.size(), size,
-#ifdef AMCD_HAVE_MPI
-                   ""
-#else
-                   " (built without MPI: threads only)"
-#endif
-      );
+    std::fprintf(stderr, "amcd sweep: %ld cases, %zu already done, %d rank(s)%s\n", total, done.size(), size,
+                 kMpiNote);
   }
   // Every rank learns which cases are done.
   std::vector<char> is_done(static_cast<std::size_t>(total), 0);

@@ -21,14 +21,6 @@ using Jet = ceres::Jet<double, N>;
 
 constexpr int kDisturbances = 3;  // WAL*sin2, WAL*cos2, WR
 
-template <class T>
-double value_of(const T& v) {
-  if constexpr (std::is_same_v<T, double>)
-    return v;
-  else
-    return v.a;
-}
-
 /// The case with the warp removed: the operating point is the rim's mean shape.
 SimulationCase unwarped(const SimulationCase& c) {
   SimulationCase u = c;
@@ -104,12 +96,6 @@ void step(const SimulationCase& c, StateVector<T>& x, StateVector<T>& f_prev, st
       runge_kutta4_step(x, k1, h, f);
     }
   }
-}
-
-std::vector<std::string> with_suffix(const std::vector<std::string>& names, const std::string& suffix) {
-  std::vector<std::string> out;
-  for (const auto& n : names) out.push_back(n + suffix);
-  return out;
 }
 
 StateLayout layout(std::vector<std::string> names, std::vector<int> neutral) {

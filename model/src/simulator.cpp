@@ -15,21 +15,21 @@ namespace {
 const char* const kStationNames[3] = {"A", "B", "C"};
 const char* const kPointNames[5] = {"segment 1", "segment 2", "centre", "segment 3", "segment 4"};
 
-// True when every axial gap is inside (-limit, limit) and every gap is finite; else fills
-// the event. Fast path: each axial gap is RM*(TH1*a + TH2*b) + X3 + warp with |a|, |b| <= 1
-// and |warp| <= sqrt(2)*|WAL|, so a bound on the state clears all fifteen at once.
-// Sum of the extra harmonics' amplitudes (each point's warp is within it), ft.
-double harmonic_bound(const WarpParameters& w) {
-  double b = 0.0;
+// Largest |axial warp| any point can have, ft: |WAL*(sin2*cos(w) + cos2*sin(w))| <= sqrt(2)*|WAL|
+// (1.5 is used), plus each extra harmonic's amplitude. Computed once per run.
+double warp_bound(const WarpParameters& w) {
+  double b = 1.5 * std::abs(w.axial_amplitude);
   for (int h = 0; h < w.harmonic_count; ++h) b += std::abs(w.harmonics[h].amplitude);
   return b;
 }
 
+// True when every axial gap is inside (-limit, limit) and every gap is finite; else fills
+// the event. Fast path: each axial gap is RM*(TH1*a + TH2*b) + X3 + warp with |a|, |b| <= 1
+// and |warp| <= warp_bound, so a bound on the state clears all fifteen at once.
 bool gaps_clear(const PlantParameters& plant, const StateVector<double>& x, const Gaps<double>& gaps,
-                double limit, TouchdownEvent& event) {
-  const double bound = std::abs(x[kX3]) + plant.rim.radius * (std::abs(x[kTH1]) + std::abs(x[kTH2])) +
-                       1.5 * std::abs(plant.warp.axial_amplitude) + harmonic_bound(plant.warp) + 0.0 * (x[kX1] + x[kX2]) +
-                       0.0 * gaps.radial[0];
+                double warp_limit, double limit, TouchdownEvent& event) {
+  const double bound = std::abs(x[kX3]) + plant.rim.radius * (std::abs(x[kTH1]) + std::abs(x[kTH2])) + warp_limit +
+                       0.0 * (x[kX1] + x[kX2]) + 0.0 * gaps.radial[0];
   if (bound * (1.0 + 1e-12) < limit) return true;  // NaN or Inf anywhere fails this
   for (int st = 0; st < kStations; ++st)
     for (int p = 0; p < kPointsPerStation; ++p) {
@@ -254,10 +254,12 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
   CurrentVector<double> held_current{};
   TouchdownEvent event;
 
+  const double warp_limit = warp_bound(plant.warp);  // for the touchdown check's fast path
+
   // Plant derivative with the held currents; false on touchdown or non-finite gaps.
   auto derivative_at = [&](const StateVector<double>& state, StateVector<double>& out) {
     const Gaps<double> gaps = bearing_gaps(plant, state);
-    if (!gaps_clear(plant, state, gaps, run.touchdown_gap, event)) return false;
+    if (!gaps_clear(plant, state, gaps, warp_limit, run.touchdown_gap, event)) return false;
     out = momentum_derivatives(plant, state, bearing_loads(plant, gaps, held_current));
     return true;
   };
@@ -279,7 +281,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
   for (;;) {
     // Block 2000: warp and gaps.
     const Gaps<double> gaps = bearing_gaps(plant, x);
-    if (!gaps_clear(plant, x, gaps, run.touchdown_gap, event)) {
+    if (!gaps_clear(plant, x, gaps, warp_limit, run.touchdown_gap, event)) {
       stop(finite_state(x) ? RunStatus::kTouchdown : RunStatus::kDiverged);
       return result;
     }
