@@ -54,17 +54,6 @@ std::array<T, 6> sensor_gaps(const PlantParameters& unit_plant, const StateVecto
   return {g.axial[0], g.axial[1], g.axial[2], g.radial[0], g.radial[1], g.radial[2]};
 }
 
-/// The listing's PD law at rest at state x (previous errors equal to the present ones).
-template <class T>
-CurrentVector<T> currents_at_rest(const SimulationCase& c, const Gaps<T>& gaps) {
-  BasicControllerMemory<T> memory;
-  for (int st = 0; st < 3; ++st) {
-    memory.previous_error[st] = gaps.axial[st] - c.controller.set_point[st];
-    memory.previous_error[3 + st] = gaps.radial[st];
-  }
-  return controller_sample(c.controller, c.run.time_step, gaps, memory).current;
-}
-
 /// One controller sample and plant step of the simulator, warp off (the unwarped case).
 template <class T>
 void step(const SimulationCase& c, StateVector<T>& x, StateVector<T>& f_prev, std::array<T, 6>& e_prev) {
@@ -159,7 +148,7 @@ OperatingPoint operating_point(const SimulationCase& c_in, double rpm) {
     xs[kTH1] = J(state[kTH1], 1);
     xs[kTH2] = J(state[kTH2], 2);
     const Gaps<J> gaps = bearing_gaps(c.plant, xs);
-    const BearingLoads<J> loads = bearing_loads(c.plant, gaps, currents_at_rest(c, gaps));
+    const BearingLoads<J> loads = bearing_loads(c.plant, gaps, currents_at_rest(c.controller, c.run.time_step, gaps));
     const J r[3] = {loads.force_z - weight, loads.torque_x, loads.torque_y};
     Eigen::Vector3d out;
     for (int i = 0; i < 3; ++i) {
@@ -199,7 +188,7 @@ OperatingPoint operating_point(const SimulationCase& c_in, double rpm) {
     if (!(std::abs(gaps.axial[st]) < c.plant.bearing.nominal_gap))
       throw LinearizationError("the equilibrium puts station " + std::string(1, char('A' + st)) +
                                "'s gap at or beyond the pole face");
-  p.current = currents_at_rest(c, gaps);
+  p.current = currents_at_rest(c.controller, c.run.time_step, gaps);
   const BearingLoads<double> loads = bearing_loads(c.plant, gaps, p.current);
   p.derivative = momentum_derivatives(c.plant, x, loads);
   p.max_force_residual = std::max({std::abs(loads.force_x), std::abs(loads.force_y), std::abs(loads.force_z - weight)});
@@ -367,12 +356,7 @@ LinearModels linearize(const SimulationCase& c_in, double rpm) {
     std::vector<double> z0(n);
     {
       StateVector<double> f_prev = p.derivative;  // at the fixed point f_prev = f(x0)
-      std::array<double, 6> e_prev{};
-      const Gaps<double> g0 = bearing_gaps(c.plant, p.state);
-      for (int st = 0; st < 3; ++st) {
-        e_prev[st] = g0.axial[st] - k.set_point[st];
-        e_prev[3 + st] = g0.radial[st];
-      }
+      const std::array<double, 6> e_prev = memory_at_rest(k, bearing_gaps(c.plant, p.state)).previous_error;
       pack(c.run, p.state, f_prev, e_prev, z0.data());
     }
     std::vector<J> z(n);

@@ -52,12 +52,7 @@ BearingStiffness bearing_stiffness(const SimulationCase& c_in, const OperatingPo
     const Gaps<J5> g = bearing_gaps(plant, x);
     CurrentVector<J5> u;
     if (closed) {
-      BasicControllerMemory<J5> memory;  // at rest: previous errors equal the present ones
-      for (int st = 0; st < 3; ++st) {
-        memory.previous_error[st] = g.axial[st] - k.set_point[st];
-        memory.previous_error[3 + st] = g.radial[st];
-      }
-      u = controller_sample(k, c.run.time_step, g, memory).current;
+      u = currents_at_rest(k, c.run.time_step, g);
     } else {
       for (int i = 0; i < 6; ++i) u[i] = J5(p.current[i]);
     }

@@ -144,7 +144,9 @@ TEST(Modes, TrackingKeepsEachModeAcrossTheSweep) {
     ASSERT_NE(m, nullptr);
     EXPECT_GT(m->s.imag(), 0.0) << r.rpms[i];
     EXPECT_LE(m->s.imag(), previous * (1 + 1e-9)) << r.rpms[i];  // nutation stiffens with spin
-    if (r.rpms[i] > 100) EXPECT_EQ(m->label, "tilt nutation") << r.rpms[i];
+    if (r.rpms[i] > 100) {
+      EXPECT_EQ(m->label, "tilt nutation") << r.rpms[i];
+    }
     previous = m->s.imag();
   }
   // Ids are a permutation at every rpm.

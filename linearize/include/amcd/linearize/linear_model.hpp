@@ -24,6 +24,7 @@
 
 #include <Eigen/Dense>
 
+#include "amcd/model/controller.hpp"
 #include "amcd/model/parameters.hpp"
 #include "amcd/model/state.hpp"
 
@@ -33,6 +34,25 @@ class LinearizationError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// The controller's memory at rest at these gaps: previous errors equal to the present ones
+/// (GAACP = GAA - SPA, .., GRAP = GRA), so the rate term is zero.
+template <class T>
+BasicControllerMemory<T> memory_at_rest(const ControllerParameters& k, const Gaps<T>& gaps) {
+  BasicControllerMemory<T> memory;
+  for (int st = 0; st < 3; ++st) {
+    memory.previous_error[st] = gaps.axial[st] - k.set_point[st];
+    memory.previous_error[3 + st] = gaps.radial[st];
+  }
+  return memory;
+}
+
+/// The listing's PD law (with its limits) at rest at these gaps: the position term alone.
+template <class T>
+CurrentVector<T> currents_at_rest(const ControllerParameters& k, double sample_period, const Gaps<T>& gaps) {
+  BasicControllerMemory<T> memory = memory_at_rest(k, gaps);
+  return controller_sample(k, sample_period, gaps, memory).current;
+}
 
 /// The levitated operating point at a frozen spin rate.
 struct OperatingPoint {
