@@ -41,14 +41,9 @@ struct OpenLoop {
 };
 
 OpenLoop open_loop(const LinearModels& m, ModelKind kind, int j) {
-  const std::vector<int>& kept = m.continuous_layout.kept;
-  const int n = static_cast<int>(kept.size());
-  MatrixXd A(n, n), B(n, 6), C(6, n);
-  for (int r = 0; r < n; ++r) {
-    for (int c = 0; c < n; ++c) A(r, c) = m.A(kept[r], kept[c]);
-    B.row(r) = m.B.row(kept[r]);
-  }
-  for (int c = 0; c < n; ++c) C.col(c) = m.C.col(kept[c]);
+  const ReducedPlant plant = reduced_plant(m);
+  const MatrixXd &A = plant.A, &B = plant.B, &C = plant.C;
+  const int n = static_cast<int>(A.rows());
   OpenLoop loop;
   if (kind == ModelKind::kContinuous) {
     const MatrixXd K = m.position_gain * C + m.rate_gain * C * A;  // u = -K x
@@ -59,11 +54,7 @@ OpenLoop open_loop(const LinearModels& m, ModelKind kind, int j) {
     loop.b = B.col(j);
     loop.k = K.row(j);
   } else {
-    MatrixXd Ad(n, n), Bd(n, 6);
-    for (int r = 0; r < n; ++r) {
-      for (int c = 0; c < n; ++c) Ad(r, c) = m.Ad(kept[r], kept[c]);
-      Bd.row(r) = m.Bd.row(kept[r]);
-    }
+    const MatrixXd &Ad = plant.Ad, &Bd = plant.Bd;
     // z = (x, e_prev): z+ = [[Ad, 0], [C, 0]] z + [Bd; 0] u, u = G z, G = [Ky C, Ke].
     MatrixXd P0 = MatrixXd::Zero(n + 6, n + 6), Gamma = MatrixXd::Zero(n + 6, 6), G(6, n + 6);
     P0.topLeftCorner(n, n) = Ad;
@@ -168,20 +159,10 @@ std::vector<LoopResponse> loop_responses(const LinearModels& m, ModelKind kind, 
 }
 
 Transmissibility transmissibility(const LinearModels& m, const SimulationCase& c) {
-  const std::vector<int>& kept = m.continuous_layout.kept;
-  const int n = static_cast<int>(kept.size());
-  MatrixXd A(n, n), Acl(n, n), B(n, 6), E(n, 3), C(6, n), Ad(n, n), Bd(n, 6);
-  for (int r = 0; r < n; ++r) {
-    for (int k = 0; k < n; ++k) {
-      A(r, k) = m.A(kept[r], kept[k]);
-      Acl(r, k) = m.A_closed(kept[r], kept[k]);
-      Ad(r, k) = m.Ad(kept[r], kept[k]);
-    }
-    B.row(r) = m.B.row(kept[r]);
-    Bd.row(r) = m.Bd.row(kept[r]);
-    E.row(r) = m.E.row(kept[r]);
-  }
-  for (int k = 0; k < n; ++k) C.col(k) = m.C.col(kept[k]);
+  const ReducedPlant plant = reduced_plant(m);
+  const MatrixXd &A = plant.A, &Acl = plant.A_closed, &B = plant.B, &E = plant.E, &C = plant.C, &Ad = plant.Ad,
+                 &Bd = plant.Bd;
+  const int n = static_cast<int>(A.rows());
   const MatrixXd& F = m.F;
   Transmissibility t;
   t.rpm = m.point.rpm;

@@ -207,12 +207,12 @@ StateVector<double> plant_derivative(const SimulationCase& c, const StateVector<
   return derivative_with_warp(unit_warp_plant(c.plant), x, u, d);
 }
 
-Eigen::MatrixXd reduce(const Eigen::MatrixXd& M, const std::vector<int>& kept) {
-  const int n = static_cast<int>(kept.size());
-  Eigen::MatrixXd out(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) out(i, j) = M(kept[i], kept[j]);
-  return out;
+Eigen::MatrixXd reduce(const Eigen::MatrixXd& M, const std::vector<int>& kept) { return M(kept, kept); }
+
+ReducedPlant reduced_plant(const LinearModels& m) {
+  const std::vector<int>& kept = m.continuous_layout.kept;
+  return {m.A(kept, kept),         m.A_closed(kept, kept),      m.B(kept, Eigen::all), m.E(kept, Eigen::all),
+          m.C(Eigen::all, kept),   m.Ad(kept, kept),            m.Bd(kept, Eigen::all)};
 }
 
 namespace {

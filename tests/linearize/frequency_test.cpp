@@ -25,14 +25,9 @@ TEST(Frequency, IsoZonesFollowTheNamedLimits) {
 
 // Max |z| of the sampled loop with channel j's command scaled by `factor`.
 double sampled_growth_with_gain(const LinearModels& m, int j, double factor) {
-  const std::vector<int>& kept = m.continuous_layout.kept;
-  const int n = static_cast<int>(kept.size());
-  Eigen::MatrixXd Ad(n, n), Bd(n, 6), C(6, n);
-  for (int r = 0; r < n; ++r) {
-    for (int k = 0; k < n; ++k) Ad(r, k) = m.Ad(kept[r], kept[k]);
-    Bd.row(r) = m.Bd.row(kept[r]);
-  }
-  for (int k = 0; k < n; ++k) C.col(k) = m.C.col(kept[k]);
+  const ReducedPlant plant = reduced_plant(m);
+  const Eigen::MatrixXd &Ad = plant.Ad, &Bd = plant.Bd, &C = plant.C;
+  const int n = static_cast<int>(Ad.rows());
   Eigen::MatrixXd gain_gap = m.control_gain_gap, gain_memory = m.control_gain_memory;
   gain_gap.row(j) *= factor;
   gain_memory.row(j) *= factor;

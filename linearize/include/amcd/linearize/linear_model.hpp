@@ -126,4 +126,10 @@ Eigen::VectorXd simulation_step(const SimulationCase& c, const Eigen::VectorXd& 
 /// The submatrix of M on `kept` rows and columns.
 Eigen::MatrixXd reduce(const Eigen::MatrixXd& M, const std::vector<int>& kept);
 
+/// The continuous and ZOH plant matrices on the non-neutral plant states (H3, TH3 left out).
+struct ReducedPlant {
+  Eigen::MatrixXd A, A_closed, B, E, C, Ad, Bd;
+};
+ReducedPlant reduced_plant(const LinearModels& m);
+
 }  // namespace amcd::linearize
