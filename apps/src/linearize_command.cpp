@@ -11,6 +11,7 @@
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/output_files.hpp"
 #include "amcd/apps/plot.hpp"
+#include "amcd/apps/zone_options.hpp"
 #include "amcd/linearize/campbell.hpp"
 #include "amcd/linearize/stiffness.hpp"
 #include "amcd/model/equilibrium.hpp"
@@ -23,24 +24,6 @@ using nlohmann::json;
 namespace {
 
 constexpr double kIn = kInchesPerFoot;
-
-/// ISO 14839-3 zone limits as options (peak |S| ratios).
-struct ZoneOptions {
-  lin::IsoZoneLimits limits;
-  void add(CLI::App& sub) {
-    sub.add_option("--iso-ab", limits.ab, "ISO 14839-3 zone A/B limit of the peak sensitivity |S| [default 3 = 9.5 dB]")
-        ->group("Frequency response");
-    sub.add_option("--iso-bc", limits.bc, "ISO 14839-3 zone B/C limit [default 4 = 12 dB]")->group("Frequency response");
-    sub.add_option("--iso-cd", limits.cd, "ISO 14839-3 zone C/D limit [default 5 = 14 dB]")->group("Frequency response");
-  }
-  void check() const {
-    if (!(std::isfinite(limits.ab) && limits.ab > 1.0 && limits.bc > limits.ab && limits.cd > limits.bc &&
-          std::isfinite(limits.cd)))
-      throw InputError("--iso-ab, --iso-bc, --iso-cd must be finite and increase: 1 < ab < bc < cd (given " +
-                       std::to_string(limits.ab) + ", " + std::to_string(limits.bc) + ", " +
-                       std::to_string(limits.cd) + ")");
-  }
-};
 
 json matrix_json(const Eigen::MatrixXd& m) {
   json rows = json::array();
@@ -467,7 +450,7 @@ std::function<int()> add_linearize_command(CLI::App& app) {
   sub->add_option("--plot", o->plot_file, "PNG of the sensitivity functions (needs --sensitivity)")->group("Output");
   sub->add_option("--points", o->points, "frequency points from 0.01 Hz to the Nyquist frequency [default 1200]")
       ->group("Frequency response");
-  o->zones.add(*sub);
+  o->zones.add(*sub, "Frequency response");
   return [o]() { return run_linearize(*o); };
 }
 

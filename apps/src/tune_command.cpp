@@ -10,6 +10,7 @@
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/output_files.hpp"
 #include "amcd/apps/plot.hpp"
+#include "amcd/apps/zone_options.hpp"
 #include "amcd/optimize/tuner.hpp"
 
 namespace amcd::apps {
@@ -27,7 +28,7 @@ struct TuneCommandOptions {
   unsigned seed = 1;
   bool no_saturation = false, allow_supply_limit = false;
   double target_damping = NAN, target_frequency = NAN;
-  double iso_ab = 3.0, iso_bc = 4.0, iso_cd = 5.0;
+  ZoneOptions zones;
   std::string json_file, csv_file, intervals_file, plot_file;
 };
 
@@ -87,8 +88,7 @@ int run_tune(const TuneCommandOptions& o) {
   if (o.linear_points < 1 || o.linear_points > 1000) throw InputError("--linear-points must be in 1..1000");
   if (o.zone != "A" && o.zone != "B" && o.zone != "C" && o.zone != "D" && o.zone != "none")
     throw InputError("--iso-zone must be A, B, C, D or none");
-  if (!(o.iso_ab > 1.0 && o.iso_bc > o.iso_ab && o.iso_cd > o.iso_bc && std::isfinite(o.iso_cd)))
-    throw InputError("--iso-ab, --iso-bc, --iso-cd must be finite and increase: 1 < ab < bc < cd");
+  o.zones.check();
   t.minimizer.max_evaluations = o.max_evaluations;
   t.minimizer.max_time = o.max_time;
   t.minimizer.seed = o.seed;
@@ -98,7 +98,7 @@ int run_tune(const TuneCommandOptions& o) {
   t.constraints.cru_below_crlim = !o.allow_supply_limit;
   t.constraints.z_margin = o.z_margin;
   t.constraints.iso_zone = o.zone == "none" || o.zone == "D" ? 0 : o.zone[0];
-  t.constraints.zone_limits = {o.iso_ab, o.iso_bc, o.iso_cd};
+  t.constraints.zone_limits = o.zones.limits;
   t.constraints.linear_points = o.linear_points;
 
   std::unique_ptr<OutputFile> js, csv, intervals;
@@ -288,9 +288,7 @@ std::function<int()> add_tune_command(CLI::App& app) {
   sub->add_option("--z-margin", o->z_margin, "constraint: sampled closed loop max |z| <= 1 - M over the run's rpm range [default 0]")->group("Constraints");
   sub->add_option("--iso-zone", o->zone, "constraint: tuned loops' sensitivity peaks within ISO 14839-3 zone A, B, C (D or none: off) [default A]")
       ->group("Constraints");
-  sub->add_option("--iso-ab", o->iso_ab, "ISO 14839-3 A/B limit of peak |S| [default 3 = 9.5 dB]")->group("Constraints");
-  sub->add_option("--iso-bc", o->iso_bc, "B/C limit [default 4 = 12 dB]")->group("Constraints");
-  sub->add_option("--iso-cd", o->iso_cd, "C/D limit [default 5 = 14 dB]")->group("Constraints");
+  o->zones.add(*sub, "Constraints");
   sub->add_option("--linear-points", o->linear_points, "rpm points of the linear checks from rpm-initial to rpm-final [default 5]")->group("Constraints");
   sub->add_option("--json", o->json_file, "write the report: tuned, baseline, metrics {baseline, tuned}, ...")->group("Output");
   sub->add_option("--csv", o->csv_file, "write every evaluation as it finishes (the history)")->group("Output");

@@ -1,0 +1,33 @@
+// The ISO 14839-3 zone limits as command-line options (--iso-ab, --iso-bc, --iso-cd), shared
+// by `linearize` and `tune`.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "amcd/apps/case_options.hpp"
+#include "amcd/linearize/frequency.hpp"
+
+namespace amcd::apps {
+
+struct ZoneOptions {
+  linearize::IsoZoneLimits limits;  // peak |S| ratios
+  void add(CLI::App& sub, const std::string& group) {
+    sub.add_option("--iso-ab", limits.ab, "ISO 14839-3 zone A/B limit of the peak sensitivity |S| [default 3 = 9.5 dB]")
+        ->group(group);
+    sub.add_option("--iso-bc", limits.bc, "ISO 14839-3 zone B/C limit [default 4 = 12 dB]")->group(group);
+    sub.add_option("--iso-cd", limits.cd, "ISO 14839-3 zone C/D limit [default 5 = 14 dB]")->group(group);
+  }
+  /// Throws InputError unless 1 < ab < bc < cd, all finite.
+  void check() const {
+    if (!(std::isfinite(limits.ab) && limits.ab > 1.0 && limits.bc > limits.ab && limits.cd > limits.bc &&
+          std::isfinite(limits.cd)))
+      throw InputError("--iso-ab, --iso-bc, --iso-cd must be finite and increase: 1 < ab < bc < cd (given " +
+                       std::to_string(limits.ab) + ", " + std::to_string(limits.bc) + ", " +
+                       std::to_string(limits.cd) + ")");
+  }
+};
+
+}  // namespace amcd::apps
