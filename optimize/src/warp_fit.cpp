@@ -405,7 +405,9 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
   // the second the fitted model's (measured values would weight the ones that happened to read
   // low more heavily and bias the fit low by about 2 r^2).
   bool relative_to_model = false;
-  auto set_sigma = [&](const std::vector<std::vector<double>>* residuals) {
+  // residuals: [run][column] -> the raw residuals of the rows in the fit.
+  using ResidualsByColumn = std::vector<std::vector<std::vector<double>>>;
+  auto set_sigma = [&](const ResidualsByColumn* residuals) {
     for (std::size_t r = 0; r < f.runs.size(); ++r) {
       RunModel& m = f.runs[r];
       const MeasuredRun& d = *m.data;
@@ -414,7 +416,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
         const bool current = d.columns[c] == "CRBAR";
         double estimated = 0.0;
         if (!given) {
-          std::vector<double> v = residuals ? (*residuals)[r * 16 + c] : d.values[c];
+          const std::vector<double>& v = residuals ? (*residuals)[r][c] : d.values[c];
           estimated = std::max(rms(v) * (residuals ? 1.0 : 0.01), 1e-12);
         }
         const double column_scale = rms(d.values[c]);
@@ -519,8 +521,8 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
   };
 
   auto residuals_by_column = [&]() {
-    // [run * 16 + column] -> raw residuals; also fills the runs' fitted values.
-    std::vector<std::vector<double>> out(f.runs.size() * 16);
+    // [run][column] -> raw residuals; also fills the runs' fitted values.
+    ResidualsByColumn out(f.runs.size());
     result.runs.clear();
     for (std::size_t r = 0; r < f.runs.size(); ++r) {
       const RunModel& m = f.runs[r];
@@ -536,13 +538,14 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
       fit.model_rpm = p.rpm;
       fit.fitted = p.values;
       std::vector<double> all;
+      out[r].resize(d.columns.size());
       for (std::size_t c = 0; c < d.columns.size(); ++c) {
         for (std::size_t i = 0; i < d.time.size(); ++i) {
           const double off = o.fit_offsets ? offsets[r][c] : 0.0;
           if (p.ok) fit.fitted[c][i] += off;
           const double e = p.ok ? fit.fitted[c][i] - d.values[c][i] : 0.0;
           if (!std::isfinite(m.sigma[c][i])) continue;  // a row left out of the fit
-          out[r * 16 + c].push_back(e);
+          out[r][c].push_back(e);
           all.push_back(e);
         }
       }
