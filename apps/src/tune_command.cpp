@@ -214,20 +214,25 @@ int run_tune(const TuneCommandOptions& o) {
     js->flush();
   }
   if (intervals) {
-    RowsObserver a, b;
-    try {
-      simulate(r.baseline.c, &a);
-      simulate(r.tuned.c, &b);
-    } catch (const std::exception&) {
-    }
+    // The candidates' own runs; one the linear checks rejected is simulated here for the table.
+    auto rows_of = [](const opt::Candidate& k) {
+      if (k.simulated) return k.rows;
+      RowsObserver observer;
+      try {
+        simulate(k.c, &observer);
+      } catch (const std::exception&) {
+      }
+      return observer.rows;
+    };
+    const std::vector<IntervalRow> a = rows_of(r.baseline), b = rows_of(r.tuned);
     std::FILE* f = intervals->get();
     std::fprintf(f, "# amcd tune: per-interval statistics of the baseline and the tuned candidate (in, A)\n");
     std::fprintf(f, "TIME,RPM,GPPP_baseline,GPRMS_baseline,CRBAR_baseline,GPPP_tuned,GPRMS_tuned,CRBAR_tuned\n");
-    for (std::size_t i = 0; i < std::min(a.rows.size(), b.rows.size()); ++i)
-      std::fprintf(f, "%s,%s,%s,%s,%s,%s,%s,%s\n", format_number(a.rows[i].time).c_str(), format_number(a.rows[i].rpm).c_str(),
-                   format_number(a.rows[i].gppp).c_str(), format_number(a.rows[i].gprms).c_str(),
-                   format_number(a.rows[i].crbar).c_str(), format_number(b.rows[i].gppp).c_str(),
-                   format_number(b.rows[i].gprms).c_str(), format_number(b.rows[i].crbar).c_str());
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+      std::fprintf(f, "%s,%s,%s,%s,%s,%s,%s,%s\n", format_number(a[i].time).c_str(), format_number(a[i].rpm).c_str(),
+                   format_number(a[i].gppp).c_str(), format_number(a[i].gprms).c_str(),
+                   format_number(a[i].crbar).c_str(), format_number(b[i].gppp).c_str(),
+                   format_number(b[i].gprms).c_str(), format_number(b[i].crbar).c_str());
     intervals->flush();
   }
   if (!o.plot_file.empty()) {

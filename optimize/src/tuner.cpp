@@ -91,9 +91,10 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, c
   }
   k.simulated = true;
   k.metrics = metrics_of(run);
+  k.rows = std::move(run.rows);
   k.objective = o.objective.terms.empty() ? 0.0 : o.objective.evaluate(k.metrics);
   if (k.metrics.touchdown) {
-    const double fraction = run.rows.empty() ? 0.0 : double(run.rows.size()) / std::max<std::size_t>(1, run.rows.size() + 1);
+    const double fraction = k.rows.empty() ? 0.0 : double(k.rows.size()) / std::max<std::size_t>(1, k.rows.size() + 1);
     return infeasible(run.status == RunStatus::kDiverged ? "diverged" : "touchdown: " + run.touchdown.describe(),
                       2.0 - fraction);
   }
@@ -152,7 +153,7 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
   r.tuned = evaluate_candidate(base, o, best_values);
   // Never report something worse than where we started.
   if (!o.placement && r.baseline.feasible && (!r.tuned.feasible || r.baseline.score < r.tuned.score)) {
-    r.tuned = evaluate_candidate(base, o, baseline_values);
+    r.tuned = r.baseline;  // evaluated from scratch above; the simulation is deterministic
     r.method += " (baseline kept: nothing better found)";
   }
   r.seconds = seconds_since(start);

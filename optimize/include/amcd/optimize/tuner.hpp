@@ -52,6 +52,7 @@ struct Candidate {
   double worst_peak = 0.0;          // largest sensitivity peak of the tuned loops
   std::string worst_loop;
   bool simulated = false;
+  std::vector<IntervalRow> rows;    // the nonlinear run's per-interval table (when simulated)
   Metrics metrics;
   bool feasible = false;
   std::string reason;               // why infeasible ("" when feasible)
