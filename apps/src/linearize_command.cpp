@@ -70,12 +70,6 @@ json loops_json(const std::vector<lin::LoopResponse>& loops) {
   return out;
 }
 
-SimulationCase checked_case(const CaseOptions& o) {
-  SimulationCase c = build_case(o);
-  if (std::string problem = validate_case(c); !problem.empty()) throw InputError(problem);
-  return c;
-}
-
 // ---------------------------------------------------------------- linearize
 
 struct LinearizeOptions {
@@ -102,7 +96,7 @@ void print_modes(const char* title, const lin::ModalAnalysis& a, bool discrete) 
 }
 
 int run_linearize(const LinearizeOptions& o) {
-  SimulationCase c = checked_case(o.case_options);
+  SimulationCase c = build_case(o.case_options);
   o.zones.check();
   if (!std::isfinite(o.rpm)) throw InputError("--rpm must be a finite number of rev/min");
   if (o.points < 10 || o.points > 100000) throw InputError("--points " + std::to_string(o.points) + " is out of range: 10..100000");
@@ -291,7 +285,7 @@ struct CampbellCommandOptions {
 };
 
 int run_campbell(const CampbellCommandOptions& o) {
-  SimulationCase c = checked_case(o.case_options);
+  SimulationCase c = build_case(o.case_options);
   lin::CampbellOptions s = o.sweep;
   s.refine = !o.no_refine;
   s.keep_points = false;
