@@ -1,5 +1,6 @@
 # The nonlinear AMCD plant and the listing's simulator; depends on nothing else here.
 add_library(amcd_model
+  src/case_parameters.cpp
   src/equilibrium.cpp
   src/simulator.cpp)
 target_include_directories(amcd_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

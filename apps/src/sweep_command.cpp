@@ -267,7 +267,7 @@ std::string run_case(const Study& s, long i) {
   std::string status = "ok";
   try {
     for (std::size_t k = 0; k < names.size(); ++k) set_case_parameter(c, names[k], values[k], names[k]);
-  } catch (const InputError&) {
+  } catch (const ParameterError&) {
     status = "invalid";
   }
   if (status == "ok")

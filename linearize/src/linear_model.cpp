@@ -9,7 +9,7 @@
 #include "amcd/model/controller.hpp"
 #include "amcd/model/dynamics.hpp"
 #include "amcd/model/equilibrium.hpp"
-#include "amcd/model/integrator.hpp"
+#include "amcd/model/step.hpp"
 #include "amcd/model/simulator.hpp"
 
 namespace amcd::linearize {
@@ -54,37 +54,16 @@ std::array<T, 6> sensor_gaps(const PlantParameters& unit_plant, const StateVecto
   return {g.axial[0], g.axial[1], g.axial[2], g.radial[0], g.radial[1], g.radial[2]};
 }
 
-/// One controller sample and plant step of the simulator, warp off (the unwarped case).
+/// One controller sample of the simulator (model/step.hpp, the same function simulate() loops
+/// over), warp off (the unwarped case), set points as in the case (no set-point step: the
+/// linear model is of the loop, the step is an input of a run).
 template <class T>
 void step(const SimulationCase& c, StateVector<T>& x, StateVector<T>& f_prev, std::array<T, 6>& e_prev) {
-  const PlantParameters& plant = c.plant;
-  const RunParameters& run = c.run;
-  const double h = run.time_step / run.substeps;
-  const Gaps<T> gaps = bearing_gaps(plant, x);
-  BasicControllerMemory<T> memory{e_prev};
-  const BasicControllerOutput<T> command = controller_sample(c.controller, run.time_step, gaps, memory);
-  e_prev = memory.previous_error;
-  const CurrentVector<T> held = command.current;
-  const StateVector<T> derivative = momentum_derivatives(plant, x, bearing_loads(plant, gaps, held));
-  if (run.integrator == Integrator::kAdamsBashforth2) {
-    adams_bashforth2_step(x, derivative, f_prev, h);
-    f_prev = derivative;
-    for (int j = 1; j < run.substeps; ++j) {
-      const StateVector<T> d = plant_derivatives(plant, x, held);
-      adams_bashforth2_step(x, d, f_prev, h);
-      f_prev = d;
-    }
-  } else {
-    auto f = [&](const StateVector<T>& s, StateVector<T>& out) {
-      out = plant_derivatives(plant, s, held);
-      return true;
-    };
-    StateVector<T> k1 = derivative;
-    for (int j = 0; j < run.substeps; ++j) {
-      if (j > 0) f(x, k1);
-      runge_kutta4_step(x, k1, h, f);
-    }
-  }
+  StepState<T> s{x, f_prev, {e_prev}};
+  controller_step(c.plant, c.controller, c.run, s);
+  x = s.state;
+  f_prev = s.previous_derivative;
+  e_prev = s.memory.previous_error;
 }
 
 StateLayout layout(std::vector<std::string> names, std::vector<int> neutral) {

@@ -3,15 +3,15 @@
 #include <cmath>
 #include <sstream>
 
+#include "amcd/model/bearings.hpp"
+
 namespace amcd {
 
 double equilibrium_residual(const PlantParameters& plant, const ControllerParameters& controller,
                             double set_point, double gap) {
-  const BearingParameters& b = plant.bearing;
+  // Twelve segments at one gap, each with the PD law's position term (eq. 42 via bearings.hpp).
   const double command = controller.axial_position_gain * (set_point - gap);
-  const double upper = (b.bias_current + command) / (b.nominal_gap - gap);
-  const double lower = (b.bias_current - command) / (b.nominal_gap + gap);
-  return 12.0 * b.axial_force_constant * (upper * upper - lower * lower) - plant.rim.weight();
+  return 12.0 * axial_segment_force(plant.bearing, gap, command) - plant.rim.weight();
 }
 
 EquilibriumSolution solve_equilibrium_gap(const PlantParameters& plant,
@@ -25,6 +25,9 @@ EquilibriumSolution solve_equilibrium_gap(const PlantParameters& plant,
   const BearingParameters& b = plant.bearing;
   const double twelve_k1 = 12.0 * b.axial_force_constant;  // 12.*K1, both REAL: 8-byte product
   const double weight = plant.rim.weight();
+  // Eq. 42 written out here rather than through axial_segment_force<T>: the listing forms the
+  // 8-byte product 12.*K1 first and the rest in 16-byte reals, an order the template (K1 times
+  // the quad bracket) cannot reproduce bit for bit.
   auto f = [&](Quad z) {
     const Quad command = controller.axial_position_gain * (set_point - z);
     const Quad upper = (b.bias_current + command) / (b.nominal_gap - z);

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "amcd/model/integrator.hpp"
+#include "amcd/model/step.hpp"
 
 namespace amcd {
 
@@ -241,8 +241,6 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
     if (run.set_point_step[st] != 0.0) stepped_controller.set_point[st] += run.set_point_step[st];
 
   const double dt = run.time_step;
-  const int substeps = run.substeps;
-  const double h = dt / substeps;
   const bool by_duration = run.duration > 0.0;
   const bool spin_down = !by_duration && plant.spin_torque < 0.0 && run.rpm_final < run.rpm_initial;
   const long history_every = observer ? observer->history_every() : 0;
@@ -251,23 +249,19 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
   double rpm = 0.0;
   bool first_print = true;
   long sample = 0;
-  CurrentVector<double> held_current{};
   TouchdownEvent event;
+  StepState<double> step_state{x, previous_derivative, memory};
+  const StateVector<double>& state = step_state.state;
 
   const double warp_limit = warp_bound(plant.warp);  // for the touchdown check's fast path
-
-  // Plant derivative with the held currents; false on touchdown or non-finite gaps.
-  auto derivative_at = [&](const StateVector<double>& state, StateVector<double>& out) {
-    const Gaps<double> gaps = bearing_gaps(plant, state);
-    if (!gaps_clear(plant, state, gaps, warp_limit, run.touchdown_gap, event)) return false;
-    out = momentum_derivatives(plant, state, bearing_loads(plant, gaps, held_current));
-    return true;
+  auto gaps_ok = [&](const StateVector<double>& at, const Gaps<double>& gaps) {
+    return gaps_clear(plant, at, gaps, warp_limit, run.touchdown_gap, event);
   };
 
   auto stop = [&](RunStatus status) {
     result.status = status;
     event.time = time;
-    event.rpm = rpm_from_spin_rate(x[kH3] / plant.rim.inertia_polar);
+    event.rpm = rpm_from_spin_rate(state[kH3] / plant.rim.inertia_polar);
     if (stats.samples() > 0) {  // the partial interval
       result.rows.push_back(stats.print_and_restart(time, event.rpm));
       result.last_row_partial = true;
@@ -277,90 +271,59 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
     result.samples = sample;
   };
 
-  const double full_turn = 360.0 * geo.rad;
   for (;;) {
-    // Block 2000: warp and gaps.
-    const Gaps<double> gaps = bearing_gaps(plant, x);
-    if (!gaps_clear(plant, x, gaps, warp_limit, run.touchdown_gap, event)) {
-      stop(finite_state(x) ? RunStatus::kTouchdown : RunStatus::kDiverged);
+    bool finished = false;
+    // Block 6000 and the print (block 8000), between the sample's derivative and its integration.
+    auto collect = [&](const SampleOutputs<double>& o) {
+      const ControllerOutput& command = o.command;
+      const Gaps<double>& gaps = o.gaps;
+      stats.collect(gaps.axial[0], command.supply_current, gaps.axial[1], gaps.axial[2],
+                    command.station_a_negative_limit, command.station_a_positive_limit);
+      if (history_every > 0 && sample % history_every == 0) {
+        SampleRecord r;
+        r.time = time;
+        r.rpm = rpm_from_spin_rate(o.derivative[kTH3]);
+        for (int st = 0; st < 3; ++st) {
+          r.axial_gap[st] = gaps.axial[st] * kInchesPerFoot;
+          r.radial_gap[st] = gaps.radial[st] * kInchesPerFoot;
+        }
+        r.current = command.current;
+        r.supply_current = command.supply_current;
+        r.axial_position = state[kX3] * kInchesPerFoot;
+        r.tilt_x = state[kTH1];
+        r.tilt_y = state[kTH2];
+        observer->on_sample(r);
+      }
+      if (time >= time_print) {
+        time_print = time_print + run.print_interval;
+        rpm = rpm_from_spin_rate(o.derivative[kTH3]);
+        if (first_print && observer) {
+          FirstPrintState f;
+          f.state = state;
+          f.derivative = o.derivative;
+          f.torque_x = o.loads.torque_x;
+          f.torque_y = o.loads.torque_y;
+          f.force_z = o.loads.force_z;
+          for (int st = 0; st < 3; ++st) {
+            const double* seg = &o.loads.segment_force[st * kSegmentsPerStation];
+            f.station_force[st] = seg[0] + seg[1] + seg[2] + seg[3];
+          }
+          f.current = command.current;
+          observer->on_first_print(f);
+        }
+        first_print = false;
+        result.rows.push_back(stats.print_and_restart(time, rpm));
+        if (observer) observer->on_interval(result.rows.back());
+        if (by_duration)
+          finished = time >= run.duration - dt / 2.0;
+        else
+          finished = spin_down ? !(rpm > run.rpm_final) : !(rpm < run.rpm_final);
+      }
+    };
+    if (controller_step(plant, stepped_controller, run, step_state, gaps_ok, collect) != StepOutcome::kAdvanced) {
+      stop(finite_state(state) ? RunStatus::kTouchdown : RunStatus::kDiverged);
       return result;
     }
-    // Block 3000: controller and limits.
-    const ControllerOutput command = controller_sample(stepped_controller, dt, gaps, memory);
-    held_current = command.current;
-    // Blocks 4000, 5000: forces and derivatives.
-    const BearingLoads<double> loads = bearing_loads(plant, gaps, held_current);
-    const StateVector<double> derivative = momentum_derivatives(plant, x, loads);
-    // Block 6000: data collection.
-    stats.collect(gaps.axial[0], command.supply_current, gaps.axial[1], gaps.axial[2],
-                  command.station_a_negative_limit, command.station_a_positive_limit);
-    if (history_every > 0 && sample % history_every == 0) {
-      SampleRecord s;
-      s.time = time;
-      s.rpm = rpm_from_spin_rate(derivative[kTH3]);
-      for (int st = 0; st < 3; ++st) {
-        s.axial_gap[st] = gaps.axial[st] * kInchesPerFoot;
-        s.radial_gap[st] = gaps.radial[st] * kInchesPerFoot;
-      }
-      s.current = held_current;
-      s.supply_current = command.supply_current;
-      s.axial_position = x[kX3] * kInchesPerFoot;
-      s.tilt_x = x[kTH1];
-      s.tilt_y = x[kTH2];
-      observer->on_sample(s);
-    }
-    bool finished = false;
-    if (time >= time_print) {
-      time_print = time_print + run.print_interval;
-      rpm = rpm_from_spin_rate(derivative[kTH3]);
-      if (first_print && observer) {
-        FirstPrintState f;
-        f.state = x;
-        f.derivative = derivative;
-        f.torque_x = loads.torque_x;
-        f.torque_y = loads.torque_y;
-        f.force_z = loads.force_z;
-        for (int st = 0; st < 3; ++st) {
-          const double* s = &loads.segment_force[st * kSegmentsPerStation];
-          f.station_force[st] = s[0] + s[1] + s[2] + s[3];
-        }
-        f.current = held_current;
-        observer->on_first_print(f);
-      }
-      first_print = false;
-      result.rows.push_back(stats.print_and_restart(time, rpm));
-      if (observer) observer->on_interval(result.rows.back());
-      if (by_duration)
-        finished = time >= run.duration - dt / 2.0;
-      else
-        finished = spin_down ? !(rpm > run.rpm_final) : !(rpm < run.rpm_final);
-    }
-    // Block 7000: integration over one controller sample, currents held.
-    if (run.integrator == Integrator::kAdamsBashforth2) {
-      adams_bashforth2_step(x, derivative, previous_derivative, h);
-      previous_derivative = derivative;
-      for (int j = 1; j < substeps; ++j) {
-        StateVector<double> d;
-        if (!derivative_at(x, d)) {
-          stop(finite_state(x) ? RunStatus::kTouchdown : RunStatus::kDiverged);
-          return result;
-        }
-        adams_bashforth2_step(x, d, previous_derivative, h);
-        previous_derivative = d;
-      }
-    } else {
-      StateVector<double> k1 = derivative;
-      bool ok = true;
-      for (int j = 0; j < substeps && ok; ++j) {
-        if (j > 0) ok = derivative_at(x, k1);
-        ok = ok && runge_kutta4_step(x, k1, h, derivative_at);
-      }
-      if (!ok) {
-        stop(finite_state(x) ? RunStatus::kTouchdown : RunStatus::kDiverged);
-        return result;
-      }
-    }
-    if (x[kTH3] > full_turn) x[kTH3] = x[kTH3] - full_turn;
     time = time + dt;
     ++sample;
     if (finished) break;

@@ -1,5 +1,7 @@
 #include "amcd/optimize/design.hpp"
 
+#include "amcd/model/case_parameters.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -99,30 +101,9 @@ void apply_bounds(const std::string& spec, std::vector<DesignVariable>& variable
   }
 }
 
-double get_variable(const SimulationCase& c, const std::string& name) {
-  const ControllerParameters& k = c.controller;
-  if (name == "kaa") return k.axial_position_gain;
-  if (name == "kar") return k.axial_rate_gain;
-  if (name == "kra") return k.radial_position_gain;
-  if (name == "krr") return k.radial_rate_gain;
-  if (name == "set_point" || name == "set_point_a") return k.set_point[0] * kInchesPerFoot;
-  if (name == "set_point_b") return k.set_point[1] * kInchesPerFoot;
-  if (name == "set_point_c") return k.set_point[2] * kInchesPerFoot;
-  throw std::invalid_argument("unknown design variable " + name);
-}
+double get_variable(const SimulationCase& c, const std::string& name) { return get_case_parameter(c, name); }
 
-void set_variable(SimulationCase& c, const std::string& name, double value) {
-  ControllerParameters& k = c.controller;
-  if (name == "kaa") k.axial_position_gain = value;
-  else if (name == "kar") k.axial_rate_gain = value;
-  else if (name == "kra") k.radial_position_gain = value;
-  else if (name == "krr") k.radial_rate_gain = value;
-  else if (name == "set_point") k.set_point = {value / kInchesPerFoot, value / kInchesPerFoot, value / kInchesPerFoot};
-  else if (name == "set_point_a") k.set_point[0] = value / kInchesPerFoot;
-  else if (name == "set_point_b") k.set_point[1] = value / kInchesPerFoot;
-  else if (name == "set_point_c") k.set_point[2] = value / kInchesPerFoot;
-  else throw std::invalid_argument("unknown design variable " + name);
-}
+void set_variable(SimulationCase& c, const std::string& name, double value) { set_case_parameter(c, name, value); }
 
 double to_unit(const DesignVariable& v, double value) {
   const double u = v.logarithmic ? (std::log(value) - std::log(v.lower)) / (std::log(v.upper) - std::log(v.lower))

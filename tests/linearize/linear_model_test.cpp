@@ -157,6 +157,83 @@ TEST(LinearModel, SimulationStepJacobianAgreesWithCentralDifferencesAb2Substeps)
   check_step_jacobian(c);
 }
 
+// The simulation-step model against simulate() itself: a small set-point step at a constant
+// spin rate, propagated by the step Jacobian, z+ = Phi z + Gamma dSP, predicts the simulator's
+// own sampled gaps over a second of samples. Gamma is the step's response to the set point
+// (a difference of the same step function). Returns the largest mismatch over the peak
+// response: if the first-order terms agree, only the O(dSP^2) nonlinearity is left, so this
+// ratio is proportional to dSP.
+double step_model_mismatch(SimulationCase c, double set_point_step /* ft */) {
+  constexpr double rpm = 400.0;
+  c.plant.warp.axial_amplitude = c.plant.warp.radial_amplitude = 0.0;
+  c.plant.spin_torque = 0.0;
+  c.run.rpm_initial = rpm;
+  c.run.duration = 1.0;
+  c.run.print_interval = 0.5;
+  const LinearModels m = linearize(c, rpm);
+  const int n = static_cast<int>(m.simulation.rows());
+  const bool ab2 = c.run.integrator == Integrator::kAdamsBashforth2;
+  Eigen::VectorXd z0(n);
+  z0.head(12) = Eigen::Map<const Eigen::VectorXd>(m.point.state.data(), 12);
+  if (ab2) z0.segment(12, 12) = Eigen::Map<const Eigen::VectorXd>(m.point.derivative.data(), 12);
+  const Gaps<double> g0 = bearing_gaps(c.plant, m.point.state);
+  for (int st = 0; st < 3; ++st) {
+    z0[(ab2 ? 24 : 12) + st] = g0.axial[st] - c.controller.set_point[st];
+    z0[(ab2 ? 27 : 15) + st] = g0.radial[st];
+  }
+  SimulationCase stepped = c;
+  stepped.controller.set_point[0] += set_point_step;
+  const Eigen::VectorXd gamma = simulation_step(stepped, z0) - simulation_step(c, z0);  // Gamma * dSP
+
+  struct Recorder : SimulationObserver {
+    std::vector<std::array<double, 3>> axial_gap;  // in
+    long history_every() const override { return 1; }
+    void on_sample(const SampleRecord& s) override { axial_gap.push_back(s.axial_gap); }
+  } recorder;
+  SimulationCase run = c;
+  run.run.set_point_step[0] = set_point_step;
+  const SimulationResult r = simulate(run, &recorder);
+  EXPECT_EQ(r.status, RunStatus::kCompleted);
+  EXPECT_GE(recorder.axial_gap.size(), static_cast<std::size_t>(0.99 * c.run.duration / c.run.time_step));
+
+  Eigen::VectorXd dz = Eigen::VectorXd::Zero(n);
+  double peak = 0.0, worst = 0.0;
+  for (std::size_t k = 0; k < recorder.axial_gap.size(); ++k) {
+    const Eigen::VectorXd predicted = m.C * dz.head(12);  // gap deviations, ft
+    for (int st = 0; st < 3; ++st) {
+      const double simulated = recorder.axial_gap[k][st] / kInchesPerFoot - g0.axial[st];
+      peak = std::max(peak, std::abs(simulated));
+      worst = std::max(worst, std::abs(simulated - predicted[st]));
+    }
+    Eigen::VectorXd next = m.simulation * dz + gamma;
+    for (int i : m.simulation_layout.neutral) next[i] = 0.0;  // spin angle and rate: decoupled
+    dz = next;
+  }
+  EXPECT_GT(peak, 0.3 * set_point_step);  // the step moved the rim
+  return worst / peak;
+}
+
+void check_step_model_predicts_the_simulator(const SimulationCase& c) {
+  const double small = step_model_mismatch(c, 1e-8), larger = step_model_mismatch(c, 1e-7);
+  EXPECT_LT(small, 1e-4);
+  // Ten times the step, ten times the relative mismatch: nothing of first order is left.
+  EXPECT_GT(larger / small, 7.0);
+  EXPECT_LT(larger / small, 13.0);
+}
+
+TEST(LinearModel, SimulationStepModelPredictsTheSimulatorsResponseAb2) {
+  SimulationCase c;
+  check_step_model_predicts_the_simulator(c);
+}
+
+TEST(LinearModel, SimulationStepModelPredictsTheSimulatorsResponseRk4Substeps) {
+  SimulationCase c;
+  c.run.integrator = Integrator::kRungeKutta4;
+  c.run.substeps = 2;
+  c.run.time_step = 0.001;
+  check_step_model_predicts_the_simulator(c);
+}
+
 TEST(LinearModel, OperatingPointIsTheSimulatorsEquilibrium) {
   SimulationCase c;
   c.run.rpm_final = 1.0;

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <toml++/toml.h>
 
+#include "amcd/model/case_parameters.hpp"
 #include "amcd/model/parameters.hpp"
 
 namespace amcd::apps {
@@ -54,16 +55,5 @@ void apply_case_table(const toml::table& table, const std::string& source, Simul
 
 /// Reads and applies a TOML case file. Throws InputError naming the file and line.
 void apply_case_file(const std::string& path, SimulationCase& c);
-
-/// Parses an extra axial warp harmonic "ORDER,AMPLITUDE_IN,PHASE_DEG" into the case (appended).
-/// Throws InputError with `where`.
-void add_warp_harmonic(SimulationCase& c, const std::string& spec, const std::string& where);
-
-/// Names of all keys a case table accepts.
-std::vector<std::string> case_keys();
-
-/// Sets one numeric case parameter by its key (underscore form), value in file units.
-/// Throws InputError with `where` ("--dt" or "file.toml:3: key 'dt'") on a bad value.
-void set_case_parameter(SimulationCase& c, const std::string& key, double value, const std::string& where);
 
 }  // namespace amcd::apps

@@ -1,0 +1,74 @@
+// The case's parameters by name: one table (key, description with the listing's symbol and
+// unit, valid range, get, set) that serves the command line (--key-with-dashes), case files
+// (key_with_underscores), design variables, studies, the warp fit and the Python module.
+// Values are in file units: inches for lengths, degrees for phases, the listing's units
+// otherwise (A/ft, A*s/ft, slug, lb, s).
+#pragma once
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "amcd/model/parameters.hpp"
+
+namespace amcd {
+
+/// A bad parameter name or value; the message names the parameter and its valid range.
+class ParameterError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+enum class ParameterRange {
+  kFinite,       // any finite value
+  kPositive,     // > 0
+  kNonNegative,  // >= 0
+  kNegative,     // < 0
+};
+
+struct CaseParameter {
+  const char* key;          // case-file key; the option is "--" + key with '_' -> '-'
+  const char* description;  // with the listing's symbol and the unit
+  const char* unit;         // "in", "A/ft", "s", ...
+  ParameterRange range;
+  std::function<double(const SimulationCase&)> get;  // file units
+  std::function<void(SimulationCase&, double)> set;  // file units, unchecked
+};
+
+/// The numeric parameters, in the order the help lists them.
+const std::vector<CaseParameter>& case_parameters();
+
+/// The numeric parameter with this key (dashes or underscores), or nullptr.
+const CaseParameter* find_case_parameter(std::string_view key);
+
+/// Every key a case accepts: the numeric ones, then integrator, substeps, fix_radial, warp_harmonics.
+std::vector<std::string> case_keys();
+
+/// "a finite number > 0" etc.
+const char* range_text(ParameterRange range);
+bool in_range(ParameterRange range, double value);
+
+/// Sets a numeric parameter by key, value in file units. Setting nominal_gap also moves
+/// touchdown_gap while it still equals the nominal gap. Throws ParameterError prefixed with
+/// `where` (default: the key) on an unknown key or an out-of-range value.
+void set_case_parameter(SimulationCase& c, std::string_view key, double value, const std::string& where = "");
+
+/// A numeric parameter's value in file units. Throws ParameterError on an unknown key.
+double get_case_parameter(const SimulationCase& c, std::string_view key);
+
+/// The integrator by name ("ab2" or "rk4"); throws ParameterError.
+void set_integrator(SimulationCase& c, std::string_view name, const std::string& where = "integrator");
+/// Plant steps per controller sample, a whole number in 1..10000; throws ParameterError.
+void set_substeps(SimulationCase& c, double substeps, const std::string& where = "substeps");
+/// Appends an extra axial warp harmonic: order 1..8, amplitude in inches, phase in degrees.
+void add_warp_harmonic(SimulationCase& c, double order, double amplitude_in, double phase_deg,
+                       const std::string& where = "warp_harmonics");
+/// Parses "ORDER,AMPLITUDE_IN,PHASE_DEG" and appends it; throws ParameterError.
+void add_warp_harmonic(SimulationCase& c, const std::string& spec, const std::string& where = "warp_harmonics");
+
+/// Shortest text that reads back as the same double ("0.025", "5965").
+std::string describe_value(double value);
+
+}  // namespace amcd

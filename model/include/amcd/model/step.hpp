@@ -1,0 +1,104 @@
+// One controller sample of the listing's loop, written once (blocks 2000-7000):
+//   gaps (warp at TH3) -> PD controller with driver and supply limits -> bearing forces
+//   -> momentum derivatives -> [the caller's data collection] -> integration over DELT with
+//   the currents held (AB2, or RK4; `substeps` plant steps) -> TH3 wrapped past 360 deg.
+// simulate() loops over it in double; the linearization differentiates it with ceres::Jet
+// (the simulation-step model), so the linear step model is the simulator's own step.
+// Units: the listing's (ft, slug, lb, A, rad, s).
+#pragma once
+
+#include "amcd/model/controller.hpp"
+#include "amcd/model/dynamics.hpp"
+#include "amcd/model/geometry.hpp"
+#include "amcd/model/integrator.hpp"
+#include "amcd/model/parameters.hpp"
+
+namespace amcd {
+
+/// What one sample advances: the rigid-body state, AB2's previous derivative f_{n-1}, and the
+/// controller's previous-sample errors.
+template <class T>
+struct StepState {
+  StateVector<T> state{};                // H1..H3, P1..P3, TH1..TH3, X1..X3
+  StateVector<T> previous_derivative{};  // f_{n-1} of AB2 (unused by RK4)
+  BasicControllerMemory<T> memory{};     // GAACP.., GRAP..
+};
+
+/// What the sample computed before integrating (for statistics, histories, prints).
+template <class T>
+struct SampleOutputs {
+  Gaps<T> gaps;
+  BasicControllerOutput<T> command;
+  BearingLoads<T> loads;
+  StateVector<T> derivative;  // f_n at the sample, currents held
+};
+
+enum class StepOutcome {
+  kAdvanced,      // the state moved on by one sample
+  kGapsRejected,  // the gap check refused a gap (touchdown or non-finite); state as far as it got
+};
+
+/// Accepts every gap: for the linearization, which works at the operating point.
+struct AcceptAllGaps {
+  template <class T>
+  bool operator()(const StateVector<T>&, const Gaps<T>&) const { return true; }
+};
+
+/// Observes nothing.
+struct IgnoreSample {
+  template <class T>
+  void operator()(const SampleOutputs<T>&) const {}
+};
+
+/// One controller sample. `gaps_ok(state, gaps)` is asked at the sample and at every plant
+/// evaluation inside the integration (AB2 substeps, RK4 stages); on false the step stops there.
+/// `observe(outputs)` runs after the sample's derivative, before the integration.
+/// `controller` carries the set points in effect (a run's set-point step already added).
+template <class T, class GapCheck = AcceptAllGaps, class Observe = IgnoreSample>
+AMCD_PHYSICS StepOutcome controller_step(const PlantParameters& plant, const ControllerParameters& controller,
+                                         const RunParameters& run, StepState<T>& s, GapCheck&& gaps_ok = {},
+                                         Observe&& observe = {}) {
+  StateVector<T>& x = s.state;
+  // Block 2000: warp and gaps.
+  SampleOutputs<T> out;
+  out.gaps = bearing_gaps(plant, x);
+  if (!gaps_ok(x, out.gaps)) return StepOutcome::kGapsRejected;
+  // Block 3000: controller and limits.
+  out.command = controller_sample(controller, run.time_step, out.gaps, s.memory);
+  const CurrentVector<T>& held = out.command.current;
+  // Blocks 4000, 5000: forces and derivatives.
+  out.loads = bearing_loads(plant, out.gaps, held);
+  out.derivative = momentum_derivatives(plant, x, out.loads);
+  // Block 6000: the caller's data collection.
+  observe(static_cast<const SampleOutputs<T>&>(out));
+  // Block 7000: integration over one controller sample, currents held.
+  const double h = run.time_step / run.substeps;
+  auto derivative_at = [&](const StateVector<T>& state, StateVector<T>& d) {
+    const Gaps<T> gaps = bearing_gaps(plant, state);
+    if (!gaps_ok(state, gaps)) return false;
+    d = momentum_derivatives(plant, state, bearing_loads(plant, gaps, held));
+    return true;
+  };
+  if (run.integrator == Integrator::kAdamsBashforth2) {
+    adams_bashforth2_step(x, out.derivative, s.previous_derivative, h);
+    s.previous_derivative = out.derivative;
+    for (int j = 1; j < run.substeps; ++j) {
+      StateVector<T> d;
+      if (!derivative_at(x, d)) return StepOutcome::kGapsRejected;
+      adams_bashforth2_step(x, d, s.previous_derivative, h);
+      s.previous_derivative = d;
+    }
+  } else {
+    StateVector<T> k1 = out.derivative;
+    for (int j = 0; j < run.substeps; ++j) {
+      if (j > 0 && !derivative_at(x, k1)) return StepOutcome::kGapsRejected;
+      if (!runge_kutta4_step(x, k1, h, derivative_at)) return StepOutcome::kGapsRejected;
+    }
+  }
+  // TH3 wrapped once it passes a full turn (the listing: IF (TH3.GT.360.*RAD) TH3 = TH3 - 360.*RAD).
+  const double full_turn = 360.0 * geometry().rad;
+  if (x[kTH3] > full_turn) x[kTH3] = x[kTH3] - full_turn;
+  return StepOutcome::kAdvanced;
+}
+
+}  // namespace amcd
