@@ -2,6 +2,7 @@
 add_library(amcd_model
   src/case_parameters.cpp
   src/equilibrium.cpp
+  src/interrupt.cpp
   src/simulator.cpp)
 target_include_directories(amcd_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(amcd_model PUBLIC cxx_std_20)

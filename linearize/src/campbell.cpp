@@ -7,6 +7,8 @@
 #include <mutex>
 #include <thread>
 
+#include "amcd/model/interrupt.hpp"
+
 namespace amcd::linearize {
 
 std::vector<double> rpm_grid(const CampbellOptions& o) {
@@ -75,6 +77,7 @@ CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
     auto work = [&]() {
       for (std::size_t i; (i = next.fetch_add(1)) < end;) {
         try {
+          check_interrupt();
           CampbellPoint& p = chunk[i - begin];
           p.rpm = result.rpms[i];
           const LinearModels m = linearize(c, p.rpm);

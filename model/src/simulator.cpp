@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "amcd/model/interrupt.hpp"
 #include "amcd/model/step.hpp"
 
 namespace amcd {
@@ -191,6 +192,7 @@ StateVector<double> initial_state(const SimulationCase& c, const std::array<doub
 __attribute__((target_clones("avx2", "default")))
 SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer) {
   if (std::string problem = validate_case(c); !problem.empty()) throw std::invalid_argument(problem);
+  check_interrupt();
   const PlantParameters& plant = c.plant;
   const ControllerParameters& controller = c.controller;
   const RunParameters& run = c.run;
@@ -327,6 +329,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
     time = time + dt;
     ++sample;
     if (finished) break;
+    if ((sample & 0x7fff) == 0) check_interrupt();  // every 32768 samples (~3 ms)
   }
   result.samples = sample;
   return result;
