@@ -1,10 +1,13 @@
 #include "amcd/apps/output_files.hpp"
 
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "amcd/apps/case_options.hpp"
+#include "amcd/model/columns.hpp"
 
 namespace amcd::apps {
 
@@ -29,24 +32,44 @@ std::string format_number(double v) {
   return buffer;
 }
 
-const char* const kIntervalCsvHeader = "TIME,RPM,GPBAR,GPRMS,GPL,GPU,GPPP,CRBAR,CRL,CRU,CNG,CPS,RBL,RBU,RBBAR,NP";
+namespace {
 
-void write_interval_row(std::FILE* f, const IntervalRow& r) {
-  const double v[] = {r.time, r.rpm, r.gpbar, r.gprms, r.gpl, r.gpu, r.gppp, r.crbar,
-                      r.crl,  r.cru, r.cng,   r.cps,   r.rbl, r.rbu, r.rbbar};
-  for (double x : v) std::fprintf(f, "%s,", format_number(x).c_str());
-  std::fprintf(f, "%ld\n", r.samples);
+std::string csv_header(const std::vector<Column>& columns) {
+  std::string header;
+  for (const Column& c : columns) header += (header.empty() ? "" : ",") + std::string(c.name);
+  return header;
 }
 
-const char* const kHistoryCsvHeader = "TIME,RPM,GAA,GAB,GAC,GRA,GRB,GRC,IAA,IAB,IAC,IRA,IRB,IRC,CR,X3,TH1,TH2";
-
-void write_history_row(std::FILE* f, const SampleRecord& s) {
-  const double v[] = {s.time,          s.rpm,           s.axial_gap[0],  s.axial_gap[1],  s.axial_gap[2],
-                      s.radial_gap[0], s.radial_gap[1], s.radial_gap[2], s.current[0],    s.current[1],
-                      s.current[2],    s.current[3],    s.current[4],    s.current[5],    s.supply_current,
-                      s.axial_position, s.tilt_x,       s.tilt_y};
-  const int n = sizeof v / sizeof v[0];
-  for (int i = 0; i < n; ++i) std::fprintf(f, "%s%c", format_number(v[i]).c_str(), i + 1 < n ? ',' : '\n');
+const std::string& interval_header() {
+  static const std::string header = csv_header(interval_columns());
+  return header;
 }
+
+const std::string& history_header() {
+  static const std::string header = csv_header(history_columns());
+  return header;
+}
+
+/// One row of `values`, count columns as whole numbers, the rest as format_number.
+template <std::size_t N>
+void write_row(std::FILE* f, const std::vector<Column>& columns, const std::array<double, N>& values) {
+  for (std::size_t i = 0; i < N; ++i) {
+    const char separator = i + 1 < N ? ',' : '\n';
+    if (columns[i].count)
+      std::fprintf(f, "%ld%c", static_cast<long>(values[i]), separator);
+    else
+      std::fprintf(f, "%s%c", format_number(values[i]).c_str(), separator);
+  }
+}
+
+}  // namespace
+
+const char* const kIntervalCsvHeader = interval_header().c_str();
+
+void write_interval_row(std::FILE* f, const IntervalRow& r) { write_row(f, interval_columns(), interval_values(r)); }
+
+const char* const kHistoryCsvHeader = history_header().c_str();
+
+void write_history_row(std::FILE* f, const SampleRecord& s) { write_row(f, history_columns(), history_values(s)); }
 
 }  // namespace amcd::apps

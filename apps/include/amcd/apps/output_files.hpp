@@ -27,10 +27,12 @@ class OutputFile {
   std::string path_, option_;
 };
 
-/// The interval CSV header (the first columns are the contract).
+/// The interval CSV header (the first columns are the contract): the names of
+/// amcd::interval_columns() (amcd/model/columns.hpp), joined by commas.
 extern const char* const kIntervalCsvHeader;
 void write_interval_row(std::FILE* f, const IntervalRow& row);
 
+/// The history CSV header: the names of amcd::history_columns().
 extern const char* const kHistoryCsvHeader;
 void write_history_row(std::FILE* f, const SampleRecord& s);
 
