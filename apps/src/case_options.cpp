@@ -1,5 +1,6 @@
 #include "amcd/apps/case_options.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <sstream>
@@ -25,6 +26,23 @@ std::string toml_where(const std::string& source, const toml::node& node, const 
 }
 
 }  // namespace
+
+std::string with_flags(std::string message, const std::vector<std::string>& fields) {
+  auto word = [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'; };
+  for (const std::string& field : fields) {
+    const std::string flag = option_name(field.c_str());
+    for (std::size_t at = message.find(field); at != std::string::npos; at = message.find(field, at)) {
+      const std::size_t end = at + field.size();
+      if ((at > 0 && word(message[at - 1])) || (end < message.size() && word(message[end]))) {
+        at = end;
+        continue;
+      }
+      message.replace(at, field.size(), flag);
+      at += flag.size();
+    }
+  }
+  return message;
+}
 
 void add_case_options(CLI::App& app, CaseOptions& o) {
   const SimulationCase defaults;

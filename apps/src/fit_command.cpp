@@ -10,6 +10,7 @@
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/output_files.hpp"
 #include "amcd/apps/plot.hpp"
+#include "amcd/optimize/fit_report.hpp"
 #include "amcd/optimize/warp_fit.hpp"
 
 namespace amcd::apps {
@@ -49,17 +50,8 @@ struct FitOptions {
 int run_fit(const FitOptions& o) {
   SimulationCase base = build_case(o.case_options, false);  // the schedule comes from the data
   base.run.duration = 0.0;
-  opt::WarpFitOptions w;
-  w.fit_axial = false;
-  for (const std::string& item : split_list(o.fit)) {
-    if (item == "axial") w.fit_axial = true;
-    else if (item == "radial") w.fit_radial = true;
-    else if (item == "phase" || item == "phases") w.fit_phase = true;
-    else if (item == "offsets" || item == "offset") w.fit_offsets = true;
-    else throw InputError("--fit: '" + item + "' is not known: give axial, radial, phase, offsets (comma-separated)");
-  }
-  if (o.fit_phase) w.fit_phase = true;
-  if (w.fit_phase && !w.fit_axial && !w.fit_radial) throw InputError("--fit phase frees the phases of the fitted amplitudes: add axial or radial");
+  opt::FitRequest request;
+  request.fit = split_list(o.fit);
   for (const std::string& h : split_list(o.harmonics)) {
     std::size_t used = 0;
     int order = 0;
@@ -68,24 +60,23 @@ int run_fit(const FitOptions& o) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != h.size() || order < 1 || order > 8 || order == 2)
-      throw InputError("--harmonics: '" + h + "' must be an order 1..8 other than 2 (2/rev is axial_warp)");
-    w.harmonics.push_back(order);
+    if (used != h.size()) throw InputError("--harmonics: '" + h + "' must be an order 1..8 other than 2 (2/rev is axial_warp)");
+    request.harmonics.push_back(order);
   }
-  if (!w.fit_axial && !w.fit_radial && w.harmonics.empty()) throw InputError("--fit: nothing to fit");
-  auto check_noise = [](double v, const char* name) {
-    if (std::isnan(v)) return std::optional<double>{};
-    if (!(std::isfinite(v) && v > 0.0)) throw InputError(std::string(name) + " must be finite and > 0");
-    return std::optional<double>{v};
-  };
-  w.noise = check_noise(o.noise, "--noise (in)");
-  w.noise_current = check_noise(o.noise_current, "--noise-current (A)");
-  w.noise_relative = check_noise(o.noise_relative, "--noise-relative");
-  w.rpm_initial_given = option_given(o.case_options, "--rpm-initial");
-  if (o.threads < 0 || o.threads > 1024) throw InputError("--threads must be in 0..1024 (0: all cores)");
-  if (o.max_iterations < 1 || o.max_iterations > 10000) throw InputError("--max-iterations must be in 1..10000");
-  w.threads = o.threads;
-  w.max_iterations = o.max_iterations;
+  request.fit_phase = o.fit_phase;
+  request.noise = o.noise;
+  request.noise_current = o.noise_current;
+  request.noise_relative = o.noise_relative;
+  request.rpm_initial_given = option_given(o.case_options, "--rpm-initial");
+  request.threads = o.threads;
+  request.max_iterations = o.max_iterations;
+  opt::WarpFitOptions w;
+  try {
+    w = opt::make_fit_options(request);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(with_flags(e.what(), {"fit", "harmonics", "noise", "noise_current", "noise_relative", "threads",
+                                           "max_iterations"}));
+  }
   std::unique_ptr<OutputFile> js, csv;
   if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
   if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
@@ -116,53 +107,7 @@ int run_fit(const FitOptions& o) {
   if (!r.covariance_note.empty()) std::printf(" note: %s\n", r.covariance_note.c_str());
 
   if (js) {
-    json j;
-    for (const auto& p : r.parameters) {
-      j[p.name] = p.value;
-      j[p.name + "_stddev"] = p.stddev ? json(*p.stddev) : json(nullptr);
-    }
-    j["residual_rms"] = r.residual_rms;
-    j["residual_rms_raw"] = r.residual_rms_raw;
-    j["evaluations"] = r.evaluations;
-    j["iterations"] = r.iterations;
-    j["converged"] = r.converged;
-    j["termination"] = r.termination;
-    j["linear_solver"] = r.linear_solver;
-    j["noise_estimated"] = r.noise_estimated;
-    json start, noise, runs_json = json::array();
-    for (const auto& p : r.parameters) start[p.name] = p.start;
-    j["start"] = start;
-    for (const auto& [name, sigma] : r.noise) noise[name] = sigma;
-    j["noise"] = noise;
-    j["units"] = "amplitudes and offsets in inches, phases in degrees";
-    if (r.covariance_ok) {
-      json corr = json::array();
-      for (int a = 0; a < r.correlation.rows(); ++a) {
-        json row = json::array();
-        for (int b = 0; b < r.correlation.cols(); ++b) row.push_back(r.correlation(a, b));
-        corr.push_back(row);
-      }
-      j["correlation"] = {{"names", r.correlation_names}, {"matrix", corr}};
-    } else {
-      j["correlation"] = nullptr;
-      j["covariance_note"] = r.covariance_note;
-    }
-    for (const auto& run : r.runs) {
-      json offsets;
-      for (const auto& p : run.offsets) {
-        offsets[p.name] = p.value;
-        offsets[p.name + "_stddev"] = p.stddev ? json(*p.stddev) : json(nullptr);
-      }
-      runs_json.push_back({{"file", run.path},
-                           {"kind", run.kind == opt::DataKind::kIntervals ? "intervals" : "history"},
-                           {"columns", run.columns},
-                           {"rpm_initial", run.rpm_initial},
-                           {"rpm_final", run.rpm_final},
-                           {"residual_rms_raw", run.residual_rms},
-                           {"offsets", offsets}});
-    }
-    j["runs"] = runs_json;
-    std::fprintf(js->get(), "%s\n", j.dump(2).c_str());
+    std::fprintf(js->get(), "%s\n", opt::to_json(r).dump(2).c_str());
     js->flush();
   }
   if (csv) {

@@ -13,6 +13,7 @@
 #include "amcd/apps/plot.hpp"
 #include "amcd/apps/zone_options.hpp"
 #include "amcd/linearize/campbell.hpp"
+#include "amcd/linearize/report.hpp"
 #include "amcd/linearize/stiffness.hpp"
 #include "amcd/model/equilibrium.hpp"
 
@@ -24,51 +25,6 @@ using nlohmann::json;
 namespace {
 
 constexpr double kIn = kInchesPerFoot;
-
-json matrix_json(const Eigen::MatrixXd& m) {
-  json rows = json::array();
-  for (int i = 0; i < m.rows(); ++i) {
-    json row = json::array();
-    for (int j = 0; j < m.cols(); ++j) row.push_back(m(i, j) == 0.0 ? 0.0 : m(i, j));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
-
-json modes_json(const lin::ModalAnalysis& a, bool discrete) {
-  json out = json::array();
-  for (const lin::Mode& m : a.modes) {
-    json j{{"label", m.label},
-           {"s", {m.s.real(), m.s.imag()}},
-           {"frequency_hz", m.frequency_hz},
-           {"natural_frequency_hz", m.natural_frequency_hz},
-           {"damping_ratio", m.damping_ratio},
-           {"unstable", m.unstable}};
-    if (discrete) {
-      j["z"] = {m.z.real(), m.z.imag()};
-      j["abs_z"] = std::abs(m.z);
-    }
-    out.push_back(j);
-  }
-  return out;
-}
-
-json loops_json(const std::vector<lin::LoopResponse>& loops) {
-  json out = json::array();
-  for (const auto& l : loops)
-    out.push_back({{"loop", l.loop},
-                   {"peak_sensitivity", l.peak},
-                   {"peak_sensitivity_db", 20.0 * std::log10(l.peak)},
-                   {"peak_frequency_hz", l.peak_frequency_hz},
-                   {"iso_zone", std::string(1, l.zone)},
-                   {"gain_margin_upper_db", optional_json(l.gain_margin_upper_db)},
-                   {"gain_margin_lower_db", optional_json(l.gain_margin_lower_db)},
-                   {"phase_margin_deg", optional_json(l.phase_margin_deg)},
-                   {"gain_crossover_hz", optional_json(l.gain_crossover_hz)}});
-  return out;
-}
 
 // ---------------------------------------------------------------- linearize
 
@@ -97,30 +53,30 @@ void print_modes(const char* title, const lin::ModalAnalysis& a, bool discrete) 
 
 int run_linearize(const LinearizeOptions& o) {
   SimulationCase c = build_case(o.case_options);
-  o.zones.check();
-  if (!std::isfinite(o.rpm)) throw InputError("--rpm must be a finite number of rev/min");
-  if (o.points < 10 || o.points > 100000) throw InputError("--points " + std::to_string(o.points) + " is out of range: 10..100000");
+  lin::AnalysisOptions analysis;
+  analysis.rpm = o.rpm;
+  analysis.points = o.points;
+  analysis.zones = o.zones.limits;
+  if (std::string why; !analysis.IsValid(&why)) throw InputError(with_flags(why, {"rpm", "points", "iso_ab", "iso_bc", "iso_cd"}));
   std::unique_ptr<OutputFile> json_out, sens_out;
   if (!o.json_file.empty()) json_out = std::make_unique<OutputFile>(o.json_file, "--json");
   if (!o.sensitivity_file.empty()) sens_out = std::make_unique<OutputFile>(o.sensitivity_file, "--sensitivity");
   if (!o.plot_file.empty() && !sens_out) throw InputError("--plot needs --sensitivity FILE (the plot reads that table)");
 
-  lin::LinearModels m;
+  lin::LinearizationReport report;
   try {
-    m = lin::linearize(c, o.rpm);
+    report = lin::analyse(c, analysis);
   } catch (const lin::LinearizationError& e) {
     throw InputError(e.what());
   }
+  const lin::LinearModels& m = report.models;
   const lin::OperatingPoint& p = m.point;
-  const lin::BearingStiffness k = lin::bearing_stiffness(c, p);
-  std::array<lin::ModalAnalysis, 3> modes;
-  for (int i = 0; i < 3; ++i) modes[i] = lin::analyse(lin::model_matrix(m, lin::kAllModels[i]), c);
-  lin::ModelMatrix open{lin::ModelKind::kContinuous, false, m.dt, lin::reduce(m.A, m.continuous_layout.kept), {}};
-  for (int i : m.continuous_layout.kept) open.names.push_back(m.continuous_layout.names[i]);
-  const lin::ModalAnalysis open_modes = lin::analyse(open, c);
-  const auto loops_sampled = lin::loop_responses(m, lin::ModelKind::kSampled, o.points, o.zones.limits);
-  const auto loops_continuous = lin::loop_responses(m, lin::ModelKind::kContinuous, o.points, o.zones.limits);
-  const lin::Transmissibility t = lin::transmissibility(m, c);
+  const lin::BearingStiffness& k = report.stiffness;
+  const auto& modes = report.modes;
+  const lin::ModalAnalysis& open_modes = report.open_loop;
+  const auto& loops_sampled = report.loops_sampled;
+  const auto& loops_continuous = report.loops_continuous;
+  const lin::Transmissibility& t = report.transmissibility;
 
   // Report.
   std::printf(" AMCD linearization at %.3f rpm (OMG3 = %.6f rad/s), controller period dt = %g s, integrator %s x%d\n",
@@ -142,7 +98,7 @@ int run_linearize(const LinearizeOptions& o) {
   print_modes("continuous closed loop (analog PD)", modes[0], false);
   print_modes("sampled (ZOH plant, the listing's PD)", modes[1], true);
   print_modes("simulation (one step of the simulator)", modes[2], true);
-  if (modes[1].unstable != modes[2].unstable)
+  if (report.integration_artifact())
     std::printf(" note: the sampled loop is %s but the simulation is %s: an artifact of the integration, not of the hardware\n",
                 modes[1].unstable ? "unstable" : "stable", modes[2].unstable ? "unstable" : "stable");
   std::printf(" sensitivity (sampled loop, others closed):  peak |S|  (dB)   at Hz  zone  GM+ dB  GM- dB  PM deg\n");
@@ -183,81 +139,7 @@ int run_linearize(const LinearizeOptions& o) {
   }
 
   if (json_out) {
-    json j;
-    j["rpm"] = o.rpm;
-    j["spin_rate_rad_s"] = p.spin_rate;
-    j["dt_s"] = m.dt;
-    j["integrator"] = integrator_name(m.integrator);
-    j["substeps"] = m.substeps;
-    j["units"] = "matrices in the listing's units: ft, slug, lb, A, rad, s; reported gaps and stiffnesses in inches";
-    json state;
-    for (int i = 0; i < 12; ++i) state[lin::plant_state_names()[i]] = p.state[i];
-    j["operating_point"] = {{"equilibrium_gap_in", {p.equilibrium_gap[0] * kIn, p.equilibrium_gap[1] * kIn, p.equilibrium_gap[2] * kIn}},
-                            {"state", state},
-                            {"currents_a", std::vector<double>(p.current.begin(), p.current.end())},
-                            {"max_force_residual_lb", p.max_force_residual},
-                            {"max_torque_residual_lb_ft", p.max_torque_residual},
-                            {"refined_by_newton", p.refined},
-                            {"current_limits_active", p.current_limits_active}};
-    json segments = json::array();
-    for (int i = 0; i < 12; ++i)
-      segments.push_back({{"segment", std::string(1, 'A' + i / 4) + std::to_string(i % 4 + 1)},
-                          {"gap_in", k.segments[i].gap * kIn},
-                          {"current_a", k.segments[i].current},
-                          {"position_stiffness_lb_per_in", k.segments[i].position_stiffness / kIn},
-                          {"current_gain_lb_per_a", k.segments[i].current_gain}});
-    json stations = json::array();
-    for (int st = 0; st < 3; ++st)
-      stations.push_back({{"station", std::string(1, 'A' + st)},
-                          {"position_stiffness_lb_per_in", k.axial[st].position_stiffness / kIn},
-                          {"current_gain_lb_per_a", k.axial[st].current_gain},
-                          {"closed_loop_stiffness_lb_per_in", k.axial[st].closed_loop_stiffness / kIn},
-                          {"closed_loop_damping_lb_s_per_in", k.axial[st].closed_loop_damping / kIn}});
-    j["stiffness"] = {{"segments", segments},
-                      {"axial_stations", stations},
-                      {"radial", {{"krm_lb_per_in", k.radial[0].position_stiffness / kIn},
-                                  {"krb_lb_per_a", k.radial[0].current_gain},
-                                  {"closed_loop_stiffness_lb_per_in", k.radial[0].closed_loop_stiffness / kIn},
-                                  {"closed_loop_damping_lb_s_per_in", k.radial[0].closed_loop_damping / kIn}}},
-                      {"translational_open_lb_per_ft", matrix_json(k.translational_open)},
-                      {"translational_closed_lb_per_ft", matrix_json(k.translational_closed)},
-                      {"tilt_open_lb_ft_per_rad", matrix_json(k.tilt_open)},
-                      {"tilt_closed_lb_ft_per_rad", matrix_json(k.tilt_closed)}};
-    j["continuous"] = {{"state_names", lin::plant_state_names()},
-                       {"input_names", lin::input_names()},
-                       {"output_names", lin::output_names()},
-                       {"disturbance_names", lin::disturbance_names()},
-                       {"A", matrix_json(m.A)},
-                       {"B", matrix_json(m.B)},
-                       {"C", matrix_json(m.C)},
-                       {"D", matrix_json(m.D)},
-                       {"E", matrix_json(m.E)},
-                       {"F", matrix_json(m.F)},
-                       {"Kp", matrix_json(m.position_gain)},
-                       {"Kd", matrix_json(m.rate_gain)},
-                       {"A_closed", matrix_json(m.A_closed)}};
-    j["sampled"] = {{"state_names", m.sampled_layout.names}, {"Phi", matrix_json(m.sampled)},
-                    {"Ad", matrix_json(m.Ad)}, {"Bd", matrix_json(m.Bd)},
-                    {"control_gain_gap", matrix_json(m.control_gain_gap)},
-                    {"control_gain_memory", matrix_json(m.control_gain_memory)}};
-    j["simulation"] = {{"state_names", m.simulation_layout.names}, {"Phi", matrix_json(m.simulation)}};
-    j["neutral_states_left_out"] = {"H3", "TH3"};
-    j["eigenvalues"] = {{"open_loop", modes_json(open_modes, false)},
-                        {"continuous", modes_json(modes[0], false)},
-                        {"sampled", modes_json(modes[1], true)},
-                        {"simulation", modes_json(modes[2], true)}};
-    j["stable"] = {{"continuous", !modes[0].unstable}, {"sampled", !modes[1].unstable}, {"simulation", !modes[2].unstable}};
-    j["integration_artifact"] = modes[1].unstable != modes[2].unstable;
-    j["sensitivity"] = {{"sampled", loops_json(loops_sampled)},
-                        {"continuous", loops_json(loops_continuous)},
-                        {"iso_14839_3_zone_limits", {{"ab", o.zones.limits.ab}, {"bc", o.zones.limits.bc}, {"cd", o.zones.limits.cd}}}};
-    j["transmissibility"] = {{"axial_2rev_sampled", t.axial_sampled},
-                             {"axial_2rev_continuous", t.axial_continuous},
-                             {"radial_3rev_sampled", t.radial_sampled},
-                             {"radial_3rev_continuous", t.radial_continuous},
-                             {"gppp_predicted_in", t.gppp_sampled * kIn},
-                             {"gppp_predicted_continuous_in", t.gppp_continuous * kIn}};
-    std::fprintf(json_out->get(), "%s\n", j.dump(2).c_str());
+    std::fprintf(json_out->get(), "%s\n", lin::to_json(report).dump(2).c_str());
     json_out->flush();
   }
   if (!o.plot_file.empty()) {
@@ -289,16 +171,7 @@ int run_campbell(const CampbellCommandOptions& o) {
   lin::CampbellOptions s = o.sweep;
   s.refine = !o.no_refine;
   s.keep_points = false;
-  if (!std::isfinite(s.rpm_min)) throw InputError("--rpm-min must be a finite number of rev/min");
-  if (!std::isfinite(s.rpm_max)) throw InputError("--rpm-max must be a finite number of rev/min");
-  if (!(s.rpm_max >= s.rpm_min))
-    throw InputError("--rpm-max " + std::to_string(s.rpm_max) + " is below --rpm-min " + std::to_string(s.rpm_min) +
-                     ": must be rpm-min <= rpm-max");
-  if (!std::isfinite(s.rpm_step)) throw InputError("--rpm-step must be a finite number of rev/min > 0");
-  if (!(s.rpm_step > 0.0)) throw InputError("--rpm-step " + std::to_string(s.rpm_step) + " is out of range: must be > 0");
-  if ((s.rpm_max - s.rpm_min) / s.rpm_step > 1e7)
-    throw InputError("--rpm-step is too fine: more than 10 million points from --rpm-min to --rpm-max");
-  if (s.threads < 0 || s.threads > 1024) throw InputError("--threads must be in 0..1024 (0: all cores)");
+  if (std::string why; !lin::IsValid(s, &why)) throw InputError(with_flags(why, {"rpm_min", "rpm_max", "rpm_step", "threads"}));
   std::unique_ptr<OutputFile> csv, js, tr;
   if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
   if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
@@ -314,7 +187,6 @@ int run_campbell(const CampbellCommandOptions& o) {
   if (tr)
     std::fprintf(tr->get(), "rpm,axial_a_sampled,axial_b_sampled,axial_c_sampled,axial_a_continuous,radial_a_sampled,"
                             "radial_a_continuous,gppp_predicted_in,gppp_predicted_continuous_in\n");
-  const auto start = std::chrono::steady_clock::now();
   auto on_point = [&](const lin::CampbellPoint& p) {
     if (csv) {
       std::FILE* f = csv->get();
@@ -349,7 +221,7 @@ int run_campbell(const CampbellCommandOptions& o) {
   } catch (const lin::LinearizationError& e) {
     throw InputError(e.what());
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = r.seconds;
   if (csv) csv->flush();
   if (tr) tr->flush();
 
@@ -367,37 +239,11 @@ int run_campbell(const CampbellCommandOptions& o) {
       std::printf("   %-10s stable over the sweep  [%s]\n", lin::model_name(lin::kAllModels[k]), meaning[k]);
     }
   }
-  const bool artifact = r.first_unstable_rpm[1] != r.first_unstable_rpm[2];
-  if (artifact)
+  if (r.integration_artifact())
     std::printf(" note: the simulation and sampled boundaries differ; the difference is an artifact of the integration "
                 "(%s at dt), not of the hardware\n", integrator_name(c.run.integrator));
   if (js) {
-    json j;
-    json first, boundary, mode;
-    for (int k = 0; k < 3; ++k) {
-      const char* name = lin::model_name(lin::kAllModels[k]);
-      first[name] = optional_json(r.first_unstable_rpm[k]);
-      boundary[name] = optional_json(r.boundary_rpm[k]);
-      mode[name] = r.first_unstable_rpm[k] ? json({{"label", r.first_unstable_mode[k]},
-                                                   {"frequency_hz", r.first_unstable_frequency_hz[k]}})
-                                           : json(nullptr);
-    }
-    j["first_unstable_rpm"] = first;
-    j["stability_boundary_rpm"] = boundary;
-    j["first_unstable_mode"] = mode;
-    j["integration_artifact"] = artifact;
-    j["note"] = artifact ? "the simulation model's boundary differs from the sampled loop's: an artifact of the "
-                           "integration, not of the hardware"
-                         : "the simulation and sampled models agree on the first unstable rpm of the sweep";
-    j["dt_s"] = c.run.time_step;
-    j["integrator"] = integrator_name(c.run.integrator);
-    j["substeps"] = c.run.substeps;
-    j["rpm_min"] = s.rpm_min;
-    j["rpm_max"] = s.rpm_max;
-    j["rpm_step"] = s.rpm_step;
-    j["points"] = r.rpms.size();
-    j["seconds"] = seconds;
-    std::fprintf(js->get(), "%s\n", j.dump(2).c_str());
+    std::fprintf(js->get(), "%s\n", lin::to_json(r).dump(2).c_str());
     js->flush();
   }
   if (!o.plot_file.empty()) {

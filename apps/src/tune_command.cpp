@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -11,6 +12,7 @@
 #include "amcd/apps/output_files.hpp"
 #include "amcd/apps/plot.hpp"
 #include "amcd/apps/zone_options.hpp"
+#include "amcd/optimize/tune_report.hpp"
 #include "amcd/optimize/tuner.hpp"
 
 namespace amcd::apps {
@@ -32,19 +34,6 @@ struct TuneCommandOptions {
   std::string json_file, csv_file, intervals_file, plot_file;
 };
 
-json metrics_json(const opt::Candidate& k) {
-  if (!k.simulated) return json(nullptr);
-  const opt::Metrics& m = k.metrics;
-  return {{"gprms", m.gprms}, {"gppp", m.gppp}, {"saturation_pct", m.saturation_pct}, {"crbar", m.crbar},
-          {"cru", m.cru}, {"touchdown", m.touchdown}};
-}
-
-json values_json(const SimulationCase& c) {
-  json j;
-  for (const auto& name : opt::reported_variables()) j[name] = opt::get_variable(c, name);
-  return j;
-}
-
 std::string describe_metrics(const opt::Candidate& k) {
   if (!k.simulated) return "not simulated (" + k.reason + ")";
   char b[256];
@@ -61,45 +50,36 @@ struct RowsObserver : SimulationObserver {
 
 int run_tune(const TuneCommandOptions& o) {
   const SimulationCase base = build_case(o.case_options);
+  opt::TuneRequest request;
+  for (std::size_t at = 0; at <= o.tune.size();) {  // "kaa,kar" -> {"kaa", "kar"}
+    const std::size_t comma = std::min(o.tune.find(',', at), o.tune.size());
+    request.tune.push_back(o.tune.substr(at, comma - at));
+    at = comma + 1;
+  }
+  request.objective = o.objective;
+  request.bounds = o.bounds;
+  request.algorithm = o.algorithm;
+  request.max_evaluations = o.max_evaluations;
+  request.max_time = o.max_time;
+  request.seed = o.seed;
+  request.threads = o.threads;
+  request.global_fraction = o.global_fraction;
+  request.no_saturation = o.no_saturation;
+  request.allow_supply_limit = o.allow_supply_limit;
+  request.z_margin = o.z_margin;
+  request.iso_zone = o.zone;
+  request.zones = o.zones.limits;
+  request.linear_points = o.linear_points;
+  request.target_damping = o.target_damping;
+  request.target_frequency = o.target_frequency;
   opt::TuneOptions t;
   try {
-    t.variables = opt::parse_design_variables(o.tune);
-    if (!o.bounds.empty()) opt::apply_bounds(o.bounds, t.variables);
-    t.placement = o.objective == "placement";
-    if (!t.placement) t.objective = opt::parse_objective(o.objective);
-    opt::parse_algorithm(o.algorithm, t.minimizer);
+    t = opt::make_tune_options(base, request);
   } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
+    throw InputError(with_flags(e.what(), {"tune", "objective", "bounds", "algorithm", "max_evaluations", "max_time",
+                                           "threads", "global_fraction", "z_margin", "linear_points", "iso_zone",
+                                           "iso_ab", "iso_bc", "iso_cd", "target_damping", "target_frequency"}));
   }
-  if (t.placement) {
-    if (!(std::isfinite(o.target_damping) && o.target_damping > 0.0 && o.target_damping < 1.5))
-      throw InputError("--objective placement needs --target-damping Z with 0 < Z < 1.5");
-    if (!(std::isfinite(o.target_frequency) && o.target_frequency > 0.0 && o.target_frequency < 0.25 / base.run.time_step))
-      throw InputError("--objective placement needs --target-frequency HZ with 0 < HZ < 1/(4 dt)");
-    t.targets = {o.target_damping, o.target_frequency};
-    t.objective = opt::parse_objective("gprms");  // reported alongside; placement itself is the least-squares fit
-  }
-  if (o.max_evaluations < 1 || o.max_evaluations > 1000000)
-    throw InputError("--max-evaluations " + std::to_string(o.max_evaluations) + " is out of range: 1..1000000");
-  if (!(std::isfinite(o.max_time) && o.max_time >= 0.0)) throw InputError("--max-time must be finite and >= 0 (0: no limit)");
-  if (o.threads < 0 || o.threads > 1024) throw InputError("--threads must be in 0..1024 (0: all cores)");
-  if (!(o.global_fraction > 0.0 && o.global_fraction < 1.0)) throw InputError("--global-fraction must be in (0, 1)");
-  if (!(std::isfinite(o.z_margin) && o.z_margin >= 0.0 && o.z_margin < 1.0)) throw InputError("--z-margin must be in [0, 1)");
-  if (o.linear_points < 1 || o.linear_points > 1000) throw InputError("--linear-points must be in 1..1000");
-  if (o.zone != "A" && o.zone != "B" && o.zone != "C" && o.zone != "D" && o.zone != "none")
-    throw InputError("--iso-zone must be A, B, C, D or none");
-  o.zones.check();
-  t.minimizer.max_evaluations = o.max_evaluations;
-  t.minimizer.max_time = o.max_time;
-  t.minimizer.seed = o.seed;
-  t.minimizer.threads = o.threads;
-  t.minimizer.global_fraction = o.global_fraction;
-  t.constraints.no_saturation = o.no_saturation;
-  t.constraints.cru_below_crlim = !o.allow_supply_limit;
-  t.constraints.z_margin = o.z_margin;
-  t.constraints.iso_zone = o.zone == "none" || o.zone == "D" ? 0 : o.zone[0];
-  t.constraints.zone_limits = o.zones.limits;
-  t.constraints.linear_points = o.linear_points;
 
   std::unique_ptr<OutputFile> js, csv, intervals;
   if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
@@ -155,7 +135,7 @@ int run_tune(const TuneCommandOptions& o) {
   try {
     r = opt::tune(base, t, on_candidate);
   } catch (const std::invalid_argument& e) {
-    throw InputError(e.what());
+    throw InputError(with_flags(e.what(), {"objective"}));
   }
   if (csv) csv->flush();
 
@@ -181,36 +161,7 @@ int run_tune(const TuneCommandOptions& o) {
   std::fflush(stdout);
 
   if (js) {
-    json j;
-    j["tuned"] = values_json(r.tuned.c);
-    j["baseline"] = values_json(r.baseline.c);
-    j["metrics"] = {{"baseline", metrics_json(r.baseline)}, {"tuned", metrics_json(r.tuned)}};
-    j["objective"] = t.placement ? "placement" : t.objective.describe();
-    j["objective_value"] = {{"baseline", r.baseline.simulated ? json(r.baseline.objective) : json(nullptr)},
-                            {"tuned", r.tuned.simulated ? json(r.tuned.objective) : json(nullptr)}};
-    j["feasible"] = {{"baseline", r.baseline.feasible}, {"tuned", r.tuned.feasible}};
-    j["infeasible_reason"] = {{"baseline", r.baseline.reason}, {"tuned", r.tuned.reason}};
-    j["linear"] = {{"baseline", {{"max_abs_z", r.baseline.max_abs_z}, {"worst_sensitivity_peak", r.baseline.worst_peak}}},
-                   {"tuned", {{"max_abs_z", r.tuned.max_abs_z}, {"worst_sensitivity_peak", r.tuned.worst_peak}}}};
-    json vars = json::array();
-    for (const auto& v : t.variables) vars.push_back({{"name", v.name}, {"lower", v.lower}, {"upper", v.upper}});
-    j["tuned_variables"] = vars;
-    j["algorithm"] = r.method;
-    j["evaluations"] = r.evaluations;
-    j["nonlinear_runs"] = r.nonlinear_runs;
-    j["linear_rejections"] = r.linear_rejections;
-    j["seconds"] = r.seconds;
-    j["threads"] = r.threads;
-    j["seed"] = o.seed;
-    j["stopped_by_time"] = r.stopped_by_time;
-    j["constraints"] = {{"no_touchdown", true},
-                        {"no_saturation", t.constraints.no_saturation},
-                        {"cru_below_crlim", t.constraints.cru_below_crlim},
-                        {"z_margin", t.constraints.z_margin},
-                        {"iso_zone", o.zone},
-                        {"linear_points", t.constraints.linear_points}};
-    if (t.placement) j["placement_targets"] = {{"damping", t.targets.damping}, {"frequency_hz", t.targets.frequency_hz}};
-    std::fprintf(js->get(), "%s\n", j.dump(2).c_str());
+    std::fprintf(js->get(), "%s\n", opt::to_json(r, t, request).dump(2).c_str());
     js->flush();
   }
   if (intervals) {

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "amcd/model/interrupt.hpp"
@@ -51,9 +54,33 @@ double refine_boundary(const SimulationCase& c, ModelKind kind, double stable_rp
   return 0.5 * (lo + hi);
 }
 
+bool IsValid(const CampbellOptions& o, std::string* why) {
+  auto fail = [&](const std::string& message) {
+    if (why) *why = message;
+    return false;
+  };
+  if (!std::isfinite(o.rpm_min)) return fail("rpm_min must be a finite number of rev/min");
+  if (!std::isfinite(o.rpm_max)) return fail("rpm_max must be a finite number of rev/min");
+  if (!(o.rpm_max >= o.rpm_min))
+    return fail("rpm_max " + std::to_string(o.rpm_max) + " is below rpm_min " + std::to_string(o.rpm_min) +
+                ": must be rpm_min <= rpm_max");
+  if (!std::isfinite(o.rpm_step)) return fail("rpm_step must be a finite number of rev/min > 0");
+  if (!(o.rpm_step > 0.0)) return fail("rpm_step " + std::to_string(o.rpm_step) + " is out of range: must be > 0");
+  if ((o.rpm_max - o.rpm_min) / o.rpm_step > 1e7)
+    return fail("rpm_step is too fine: more than 10 million points from rpm_min to rpm_max");
+  if (o.threads < 0 || o.threads > 1024) return fail("threads must be in 0..1024 (0: all cores)");
+  return true;
+}
+
 CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
                         const std::function<void(const CampbellPoint&)>& on_point) {
+  if (std::string why; !IsValid(o, &why)) throw std::invalid_argument(why);
+  const auto start = std::chrono::steady_clock::now();
   CampbellResult result;
+  result.options = o;
+  result.time_step = c.run.time_step;
+  result.integrator = c.run.integrator;
+  result.substeps = c.run.substeps;
   result.rpms = rpm_grid(o);
   const std::size_t n = result.rpms.size();
   // Validate once on the calling thread so bad input is reported before any work.
@@ -125,6 +152,7 @@ CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
       if (o.keep_points) result.points.push_back(p);
     }
   }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

@@ -53,19 +53,19 @@ std::vector<DesignVariable> parse_design_variables(const std::string& list) {
     const auto& all = design_variables();
     const auto it = std::find_if(all.begin(), all.end(), [&](const DesignVariable& v) { return v.name == name; });
     if (it == all.end())
-      throw std::invalid_argument("--tune: '" + raw + "' is not a design variable (known: " + known_names() + ")");
+      throw std::invalid_argument("tune: '" + raw + "' is not a design variable (known: " + known_names() + ")");
     for (const auto& chosen : out)
-      if (chosen.name == name) throw std::invalid_argument("--tune: '" + raw + "' is given twice");
+      if (chosen.name == name) throw std::invalid_argument("tune: '" + raw + "' is given twice");
     out.push_back(*it);
   }
-  if (out.empty()) throw std::invalid_argument("--tune: give at least one design variable (known: " + known_names() + ")");
+  if (out.empty()) throw std::invalid_argument("tune: give at least one design variable (known: " + known_names() + ")");
   bool common = false, station = false;
   for (const auto& v : out) {
     common = common || v.name == "set_point";
     station = station || v.name.rfind("set_point_", 0) == 0;
   }
   if (common && station)
-    throw std::invalid_argument("--tune: set-point (all stations) and set-point-a/-b/-c exclude each other");
+    throw std::invalid_argument("tune: set-point (all stations) and set-point-a/-b/-c exclude each other");
   return out;
 }
 
@@ -75,7 +75,7 @@ void apply_bounds(const std::string& spec, std::vector<DesignVariable>& variable
     const auto eq = raw.find('=');
     const auto colon = raw.find(':');
     if (eq == std::string::npos || colon == std::string::npos || colon < eq)
-      throw std::invalid_argument("--bounds: '" + raw + "' must read NAME=LOWER:UPPER, e.g. kaa=3000:12000");
+      throw std::invalid_argument("bounds: '" + raw + "' must read NAME=LOWER:UPPER, e.g. kaa=3000:12000");
     const std::string name = normalize(raw.substr(0, eq));
     double lower, upper;
     try {
@@ -86,16 +86,16 @@ void apply_bounds(const std::string& spec, std::vector<DesignVariable>& variable
       upper = std::stod(b, &used);
       if (used != b.size()) throw std::invalid_argument("trailing");
     } catch (const std::exception&) {
-      throw std::invalid_argument("--bounds: '" + raw + "': LOWER and UPPER must be numbers");
+      throw std::invalid_argument("bounds: '" + raw + "': LOWER and UPPER must be numbers");
     }
     auto it = std::find_if(variables.begin(), variables.end(), [&](const DesignVariable& v) { return v.name == name; });
-    if (it == variables.end()) throw std::invalid_argument("--bounds: '" + name + "' is not among the --tune variables");
+    if (it == variables.end()) throw std::invalid_argument("bounds: '" + name + "' is not among the tuned variables");
     if (!(std::isfinite(lower) && std::isfinite(upper) && lower < upper))
-      throw std::invalid_argument("--bounds: " + name + ": need finite LOWER < UPPER");
+      throw std::invalid_argument("bounds: " + name + ": need finite LOWER < UPPER");
     if (it->logarithmic && !(lower > 0.0))
-      throw std::invalid_argument("--bounds: " + name + ": a gain's bounds must be > 0");
+      throw std::invalid_argument("bounds: " + name + ": a gain's bounds must be > 0");
     if (!it->logarithmic && !(std::abs(lower) < 0.14 && std::abs(upper) < 0.14))
-      throw std::invalid_argument("--bounds: " + name + ": a set point must stay inside the nominal gap (|SP| < 0.14 in)");
+      throw std::invalid_argument("bounds: " + name + ": a set point must stay inside the nominal gap (|SP| < 0.14 in)");
     it->lower = lower;
     it->upper = upper;
   }

@@ -9,6 +9,7 @@
 
 #include "amcd/apps/case_options.hpp"
 #include "amcd/linearize/frequency.hpp"
+#include "amcd/linearize/report.hpp"
 
 namespace amcd::apps {
 
@@ -20,13 +21,9 @@ struct ZoneOptions {
     sub.add_option("--iso-bc", limits.bc, "ISO 14839-3 zone B/C limit [default 4 = 12 dB]")->group(group);
     sub.add_option("--iso-cd", limits.cd, "ISO 14839-3 zone C/D limit [default 5 = 14 dB]")->group(group);
   }
-  /// Throws InputError unless 1 < ab < bc < cd, all finite.
+  /// Throws InputError unless 1 < ab < bc < cd, all finite (the library's check).
   void check() const {
-    if (!(std::isfinite(limits.ab) && limits.ab > 1.0 && limits.bc > limits.ab && limits.cd > limits.bc &&
-          std::isfinite(limits.cd)))
-      throw InputError("--iso-ab, --iso-bc, --iso-cd must be finite and increase: 1 < ab < bc < cd (given " +
-                       std::to_string(limits.ab) + ", " + std::to_string(limits.bc) + ", " +
-                       std::to_string(limits.cd) + ")");
+    if (std::string why; !linearize::IsValid(limits, &why)) throw InputError(with_flags(why, {"iso_ab", "iso_bc", "iso_cd"}));
   }
 };
 

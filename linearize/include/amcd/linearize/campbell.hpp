@@ -28,19 +28,30 @@ struct CampbellPoint {
 };
 
 struct CampbellResult {
+  CampbellOptions options;      // as run
+  double time_step = 0.0;       // controller period dt, s
+  Integrator integrator = Integrator::kAdamsBashforth2;
+  int substeps = 1;
+  double seconds = 0.0;         // wall time of the sweep
   std::vector<double> rpms;
   std::vector<CampbellPoint> points;
   std::array<std::optional<double>, 3> first_unstable_rpm;  // first sweep rpm with an unstable mode
   std::array<std::optional<double>, 3> boundary_rpm;        // refined crossing (stable -> unstable)
   std::array<std::string, 3> first_unstable_mode;           // label of the mode that crossed
   std::array<double, 3> first_unstable_frequency_hz{};
+  /// The simulation and the sampled loop disagree on the first unstable rpm: the integrator's doing.
+  bool integration_artifact() const { return first_unstable_rpm[1] != first_unstable_rpm[2]; }
 };
+
+/// False with `why` naming the bad field (rpm_min, rpm_max, rpm_step, threads) and its range.
+bool IsValid(const CampbellOptions& options, std::string* why);
 
 /// The rpm grid rpm_min, rpm_min + step, ... up to rpm_max (inclusive within 1e-9 step).
 std::vector<double> rpm_grid(const CampbellOptions& o);
 
 /// Runs the sweep: blocks of points in parallel, then tracked in rpm order and handed to
-/// `on_point` (if given) as they are finished. Throws like linearize().
+/// `on_point` (if given) as they are finished. Throws std::invalid_argument for bad options
+/// (see IsValid in report.hpp), otherwise like linearize().
 CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
                         const std::function<void(const CampbellPoint&)>& on_point = {});
 

@@ -1,0 +1,59 @@
+// Everything a linearization at one spin rate answers, assembled once for every door (the
+// `amcd linearize` command, the Python module, C++ callers): the operating point, bearing
+// stiffnesses, the three models and their modes, station-loop sensitivity and margins, and the
+// warp transmissibility; and the JSON that `amcd linearize --json` writes.
+// JSON units: matrices in the listing's units (ft, slug, lb, A, rad, s); gaps and stiffnesses
+// in inches as the keys say.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "amcd/linearize/campbell.hpp"
+#include "amcd/linearize/frequency.hpp"
+#include "amcd/linearize/linear_model.hpp"
+#include "amcd/linearize/modes.hpp"
+#include "amcd/linearize/stiffness.hpp"
+
+namespace amcd::linearize {
+
+/// True when 1 < ab < bc < cd, all finite; else `why` says which.
+bool IsValid(const IsoZoneLimits& limits, std::string* why);
+
+struct AnalysisOptions {
+  double rpm = 0.0;        // spin rate of the operating point, rev/min
+  int points = 1200;       // frequency points, 0.01 Hz to the Nyquist frequency (10..100000)
+  IsoZoneLimits zones;     // ISO 14839-3 zone limits of the peak sensitivity
+  /// Names the bad field (rpm, points, zones) and its valid range.
+  bool IsValid(std::string* why) const;
+};
+
+struct LinearizationReport {
+  AnalysisOptions options;
+  LinearModels models;             // operating point and matrices
+  BearingStiffness stiffness;
+  ModalAnalysis open_loop;         // continuous, currents held
+  std::array<ModalAnalysis, 3> modes;  // continuous, sampled, simulation (kAllModels order)
+  std::vector<LoopResponse> loops_sampled, loops_continuous;
+  Transmissibility transmissibility;
+  /// The sampled loop and the simulation disagree on stability: the integrator's doing.
+  bool integration_artifact() const { return modes[1].unstable != modes[2].unstable; }
+};
+
+/// The linearization at options.rpm. Throws std::invalid_argument for bad options or case,
+/// LinearizationError when there is no equilibrium.
+LinearizationReport analyse(const SimulationCase& c, const AnalysisOptions& options);
+
+/// The `amcd linearize --json` document.
+nlohmann::json to_json(const LinearizationReport& report);
+
+/// The `amcd campbell --json` summary.
+nlohmann::json to_json(const CampbellResult& result);
+
+/// A matrix as rows of numbers (-0 written as 0).
+nlohmann::json matrix_json(const Eigen::MatrixXd& m);
+
+}  // namespace amcd::linearize

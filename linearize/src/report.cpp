@@ -1,0 +1,213 @@
+#include "amcd/linearize/report.hpp"
+
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+namespace amcd::linearize {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double kIn = kInchesPerFoot;
+
+json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json modes_json(const ModalAnalysis& a, bool discrete) {
+  json out = json::array();
+  for (const Mode& m : a.modes) {
+    json j{{"label", m.label},
+           {"s", {m.s.real(), m.s.imag()}},
+           {"frequency_hz", m.frequency_hz},
+           {"natural_frequency_hz", m.natural_frequency_hz},
+           {"damping_ratio", m.damping_ratio},
+           {"unstable", m.unstable}};
+    if (discrete) {
+      j["z"] = {m.z.real(), m.z.imag()};
+      j["abs_z"] = std::abs(m.z);
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
+json loops_json(const std::vector<LoopResponse>& loops) {
+  json out = json::array();
+  for (const auto& l : loops)
+    out.push_back({{"loop", l.loop},
+                   {"peak_sensitivity", l.peak},
+                   {"peak_sensitivity_db", 20.0 * std::log10(l.peak)},
+                   {"peak_frequency_hz", l.peak_frequency_hz},
+                   {"iso_zone", std::string(1, l.zone)},
+                   {"gain_margin_upper_db", optional_json(l.gain_margin_upper_db)},
+                   {"gain_margin_lower_db", optional_json(l.gain_margin_lower_db)},
+                   {"phase_margin_deg", optional_json(l.phase_margin_deg)},
+                   {"gain_crossover_hz", optional_json(l.gain_crossover_hz)}});
+  return out;
+}
+
+}  // namespace
+
+json matrix_json(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (int j = 0; j < m.cols(); ++j) row.push_back(m(i, j) == 0.0 ? 0.0 : m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+bool IsValid(const IsoZoneLimits& z, std::string* why) {
+  if (std::isfinite(z.ab) && z.ab > 1.0 && z.bc > z.ab && z.cd > z.bc && std::isfinite(z.cd)) return true;
+  if (why)
+    *why = "iso_ab, iso_bc, iso_cd must be finite and increase: 1 < ab < bc < cd (given " + std::to_string(z.ab) +
+           ", " + std::to_string(z.bc) + ", " + std::to_string(z.cd) + ")";
+  return false;
+}
+
+bool AnalysisOptions::IsValid(std::string* why) const {
+  if (!std::isfinite(rpm)) {
+    if (why) *why = "rpm must be a finite number of rev/min";
+    return false;
+  }
+  if (points < 10 || points > 100000) {
+    if (why) *why = "points " + std::to_string(points) + " is out of range: 10..100000";
+    return false;
+  }
+  return linearize::IsValid(zones, why);
+}
+
+LinearizationReport analyse(const SimulationCase& c, const AnalysisOptions& o) {
+  if (std::string why; !o.IsValid(&why)) throw std::invalid_argument(why);
+  LinearizationReport r;
+  r.options = o;
+  r.models = linearize(c, o.rpm);
+  const LinearModels& m = r.models;
+  r.stiffness = bearing_stiffness(c, m.point);
+  for (int i = 0; i < 3; ++i) r.modes[i] = analyse(model_matrix(m, kAllModels[i]), c);
+  ModelMatrix open{ModelKind::kContinuous, false, m.dt, reduce(m.A, m.continuous_layout.kept), {}};
+  for (int i : m.continuous_layout.kept) open.names.push_back(m.continuous_layout.names[i]);
+  r.open_loop = analyse(open, c);
+  r.loops_sampled = loop_responses(m, ModelKind::kSampled, o.points, o.zones);
+  r.loops_continuous = loop_responses(m, ModelKind::kContinuous, o.points, o.zones);
+  r.transmissibility = transmissibility(m, c);
+  return r;
+}
+
+json to_json(const LinearizationReport& r) {
+  const LinearModels& m = r.models;
+  const OperatingPoint& p = m.point;
+  const BearingStiffness& k = r.stiffness;
+  const auto& modes = r.modes;
+  json j;
+  j["rpm"] = r.options.rpm;
+  j["spin_rate_rad_s"] = p.spin_rate;
+  j["dt_s"] = m.dt;
+  j["integrator"] = integrator_name(m.integrator);
+  j["substeps"] = m.substeps;
+  j["units"] = "matrices in the listing's units: ft, slug, lb, A, rad, s; reported gaps and stiffnesses in inches";
+  json state;
+  for (int i = 0; i < 12; ++i) state[plant_state_names()[i]] = p.state[i];
+  j["operating_point"] = {{"equilibrium_gap_in", {p.equilibrium_gap[0] * kIn, p.equilibrium_gap[1] * kIn, p.equilibrium_gap[2] * kIn}},
+                          {"state", state},
+                          {"currents_a", std::vector<double>(p.current.begin(), p.current.end())},
+                          {"max_force_residual_lb", p.max_force_residual},
+                          {"max_torque_residual_lb_ft", p.max_torque_residual},
+                          {"refined_by_newton", p.refined},
+                          {"current_limits_active", p.current_limits_active}};
+  json segments = json::array();
+  for (int i = 0; i < 12; ++i)
+    segments.push_back({{"segment", std::string(1, 'A' + i / 4) + std::to_string(i % 4 + 1)},
+                        {"gap_in", k.segments[i].gap * kIn},
+                        {"current_a", k.segments[i].current},
+                        {"position_stiffness_lb_per_in", k.segments[i].position_stiffness / kIn},
+                        {"current_gain_lb_per_a", k.segments[i].current_gain}});
+  json stations = json::array();
+  for (int st = 0; st < 3; ++st)
+    stations.push_back({{"station", std::string(1, 'A' + st)},
+                        {"position_stiffness_lb_per_in", k.axial[st].position_stiffness / kIn},
+                        {"current_gain_lb_per_a", k.axial[st].current_gain},
+                        {"closed_loop_stiffness_lb_per_in", k.axial[st].closed_loop_stiffness / kIn},
+                        {"closed_loop_damping_lb_s_per_in", k.axial[st].closed_loop_damping / kIn}});
+  j["stiffness"] = {{"segments", segments},
+                    {"axial_stations", stations},
+                    {"radial", {{"krm_lb_per_in", k.radial[0].position_stiffness / kIn},
+                                {"krb_lb_per_a", k.radial[0].current_gain},
+                                {"closed_loop_stiffness_lb_per_in", k.radial[0].closed_loop_stiffness / kIn},
+                                {"closed_loop_damping_lb_s_per_in", k.radial[0].closed_loop_damping / kIn}}},
+                    {"translational_open_lb_per_ft", matrix_json(k.translational_open)},
+                    {"translational_closed_lb_per_ft", matrix_json(k.translational_closed)},
+                    {"tilt_open_lb_ft_per_rad", matrix_json(k.tilt_open)},
+                    {"tilt_closed_lb_ft_per_rad", matrix_json(k.tilt_closed)}};
+  j["continuous"] = {{"state_names", plant_state_names()},
+                     {"input_names", input_names()},
+                     {"output_names", output_names()},
+                     {"disturbance_names", disturbance_names()},
+                     {"A", matrix_json(m.A)},
+                     {"B", matrix_json(m.B)},
+                     {"C", matrix_json(m.C)},
+                     {"D", matrix_json(m.D)},
+                     {"E", matrix_json(m.E)},
+                     {"F", matrix_json(m.F)},
+                     {"Kp", matrix_json(m.position_gain)},
+                     {"Kd", matrix_json(m.rate_gain)},
+                     {"A_closed", matrix_json(m.A_closed)}};
+  j["sampled"] = {{"state_names", m.sampled_layout.names}, {"Phi", matrix_json(m.sampled)},
+                  {"Ad", matrix_json(m.Ad)}, {"Bd", matrix_json(m.Bd)},
+                  {"control_gain_gap", matrix_json(m.control_gain_gap)},
+                  {"control_gain_memory", matrix_json(m.control_gain_memory)}};
+  j["simulation"] = {{"state_names", m.simulation_layout.names}, {"Phi", matrix_json(m.simulation)}};
+  j["neutral_states_left_out"] = {"H3", "TH3"};
+  j["eigenvalues"] = {{"open_loop", modes_json(r.open_loop, false)},
+                      {"continuous", modes_json(modes[0], false)},
+                      {"sampled", modes_json(modes[1], true)},
+                      {"simulation", modes_json(modes[2], true)}};
+  j["stable"] = {{"continuous", !modes[0].unstable}, {"sampled", !modes[1].unstable}, {"simulation", !modes[2].unstable}};
+  j["integration_artifact"] = r.integration_artifact();
+  const IsoZoneLimits& z = r.options.zones;
+  j["sensitivity"] = {{"sampled", loops_json(r.loops_sampled)},
+                      {"continuous", loops_json(r.loops_continuous)},
+                      {"iso_14839_3_zone_limits", {{"ab", z.ab}, {"bc", z.bc}, {"cd", z.cd}}}};
+  const Transmissibility& t = r.transmissibility;
+  j["transmissibility"] = {{"axial_2rev_sampled", t.axial_sampled},
+                           {"axial_2rev_continuous", t.axial_continuous},
+                           {"radial_3rev_sampled", t.radial_sampled},
+                           {"radial_3rev_continuous", t.radial_continuous},
+                           {"gppp_predicted_in", t.gppp_sampled * kIn},
+                           {"gppp_predicted_continuous_in", t.gppp_continuous * kIn}};
+  return j;
+}
+
+json to_json(const CampbellResult& r) {
+  json j;
+  json first, boundary, mode;
+  for (int k = 0; k < 3; ++k) {
+    const char* name = model_name(kAllModels[k]);
+    first[name] = optional_json(r.first_unstable_rpm[k]);
+    boundary[name] = optional_json(r.boundary_rpm[k]);
+    mode[name] = r.first_unstable_rpm[k]
+                     ? json({{"label", r.first_unstable_mode[k]}, {"frequency_hz", r.first_unstable_frequency_hz[k]}})
+                     : json(nullptr);
+  }
+  const bool artifact = r.integration_artifact();
+  j["first_unstable_rpm"] = first;
+  j["stability_boundary_rpm"] = boundary;
+  j["first_unstable_mode"] = mode;
+  j["integration_artifact"] = artifact;
+  j["note"] = artifact ? "the simulation model's boundary differs from the sampled loop's: an artifact of the "
+                         "integration, not of the hardware"
+                       : "the simulation and sampled models agree on the first unstable rpm of the sweep";
+  j["dt_s"] = r.time_step;
+  j["integrator"] = integrator_name(r.integrator);
+  j["substeps"] = r.substeps;
+  j["rpm_min"] = r.options.rpm_min;
+  j["rpm_max"] = r.options.rpm_max;
+  j["rpm_step"] = r.options.rpm_step;
+  j["points"] = r.rpms.size();
+  j["seconds"] = r.seconds;
+  return j;
+}
+
+}  // namespace amcd::linearize

@@ -1,0 +1,106 @@
+#include "amcd/optimize/tune_report.hpp"
+
+#include <stdexcept>
+
+#include "amcd/linearize/report.hpp"
+
+namespace amcd::optimize {
+
+using nlohmann::json;
+
+TuneOptions make_tune_options(const SimulationCase& base, const TuneRequest& q) {
+  TuneOptions t;
+  std::string list;
+  for (const auto& name : q.tune) list += (list.empty() ? "" : ",") + name;
+  t.variables = parse_design_variables(list);
+  if (!q.bounds.empty()) apply_bounds(q.bounds, t.variables);
+  t.placement = q.objective == "placement";
+  if (!t.placement) t.objective = parse_objective(q.objective);
+  parse_algorithm(q.algorithm, t.minimizer);
+  if (t.placement) {
+    if (!(std::isfinite(q.target_damping) && q.target_damping > 0.0 && q.target_damping < 1.5))
+      throw std::invalid_argument("objective placement needs target_damping Z with 0 < Z < 1.5");
+    if (!(std::isfinite(q.target_frequency) && q.target_frequency > 0.0 && q.target_frequency < 0.25 / base.run.time_step))
+      throw std::invalid_argument("objective placement needs target_frequency HZ with 0 < HZ < 1/(4 dt)");
+    t.targets = {q.target_damping, q.target_frequency};
+    t.objective = parse_objective("gprms");  // reported alongside; placement itself is the least-squares fit
+  }
+  if (q.max_evaluations < 1 || q.max_evaluations > 1000000)
+    throw std::invalid_argument("max_evaluations " + std::to_string(q.max_evaluations) + " is out of range: 1..1000000");
+  if (!(std::isfinite(q.max_time) && q.max_time >= 0.0))
+    throw std::invalid_argument("max_time must be finite and >= 0 (0: no limit)");
+  if (q.threads < 0 || q.threads > 1024) throw std::invalid_argument("threads must be in 0..1024 (0: all cores)");
+  if (!(q.global_fraction > 0.0 && q.global_fraction < 1.0))
+    throw std::invalid_argument("global_fraction must be in (0, 1)");
+  if (!(std::isfinite(q.z_margin) && q.z_margin >= 0.0 && q.z_margin < 1.0))
+    throw std::invalid_argument("z_margin must be in [0, 1)");
+  if (q.linear_points < 1 || q.linear_points > 1000) throw std::invalid_argument("linear_points must be in 1..1000");
+  const std::string& z = q.iso_zone;
+  if (z != "A" && z != "B" && z != "C" && z != "D" && z != "none")
+    throw std::invalid_argument("iso_zone must be A, B, C, D or none");
+  if (std::string why; !linearize::IsValid(q.zones, &why)) throw std::invalid_argument(why);
+  t.minimizer.max_evaluations = q.max_evaluations;
+  t.minimizer.max_time = q.max_time;
+  t.minimizer.seed = q.seed;
+  t.minimizer.threads = q.threads;
+  t.minimizer.global_fraction = q.global_fraction;
+  t.constraints.no_saturation = q.no_saturation;
+  t.constraints.cru_below_crlim = !q.allow_supply_limit;
+  t.constraints.z_margin = q.z_margin;
+  t.constraints.iso_zone = z == "none" || z == "D" ? 0 : z[0];
+  t.constraints.zone_limits = q.zones;
+  t.constraints.linear_points = q.linear_points;
+  return t;
+}
+
+namespace {
+
+json metrics_json(const Candidate& k) {
+  if (!k.simulated) return json(nullptr);
+  const Metrics& m = k.metrics;
+  return {{"gprms", m.gprms}, {"gppp", m.gppp}, {"saturation_pct", m.saturation_pct}, {"crbar", m.crbar},
+          {"cru", m.cru}, {"touchdown", m.touchdown}};
+}
+
+json values_json(const SimulationCase& c) {
+  json j;
+  for (const auto& name : reported_variables()) j[name] = get_variable(c, name);
+  return j;
+}
+
+}  // namespace
+
+json to_json(const TuneResult& r, const TuneOptions& t, const TuneRequest& q) {
+  json j;
+  j["tuned"] = values_json(r.tuned.c);
+  j["baseline"] = values_json(r.baseline.c);
+  j["metrics"] = {{"baseline", metrics_json(r.baseline)}, {"tuned", metrics_json(r.tuned)}};
+  j["objective"] = t.placement ? "placement" : t.objective.describe();
+  j["objective_value"] = {{"baseline", r.baseline.simulated ? json(r.baseline.objective) : json(nullptr)},
+                          {"tuned", r.tuned.simulated ? json(r.tuned.objective) : json(nullptr)}};
+  j["feasible"] = {{"baseline", r.baseline.feasible}, {"tuned", r.tuned.feasible}};
+  j["infeasible_reason"] = {{"baseline", r.baseline.reason}, {"tuned", r.tuned.reason}};
+  j["linear"] = {{"baseline", {{"max_abs_z", r.baseline.max_abs_z}, {"worst_sensitivity_peak", r.baseline.worst_peak}}},
+                 {"tuned", {{"max_abs_z", r.tuned.max_abs_z}, {"worst_sensitivity_peak", r.tuned.worst_peak}}}};
+  json vars = json::array();
+  for (const auto& v : t.variables) vars.push_back({{"name", v.name}, {"lower", v.lower}, {"upper", v.upper}});
+  j["tuned_variables"] = vars;
+  j["algorithm"] = r.method;
+  j["evaluations"] = r.evaluations;
+  j["nonlinear_runs"] = r.nonlinear_runs;
+  j["linear_rejections"] = r.linear_rejections;
+  j["seconds"] = r.seconds;
+  j["threads"] = r.threads;
+  j["seed"] = q.seed;
+  j["stopped_by_time"] = r.stopped_by_time;
+  j["constraints"] = {{"no_touchdown", true},
+                      {"no_saturation", t.constraints.no_saturation},
+                      {"cru_below_crlim", t.constraints.cru_below_crlim},
+                      {"z_margin", t.constraints.z_margin},
+                      {"iso_zone", q.iso_zone},
+                      {"linear_points", t.constraints.linear_points}};
+  if (t.placement) j["placement_targets"] = {{"damping", t.targets.damping}, {"frequency_hz", t.targets.frequency_hz}};
+  return j;
+}
+
+}  // namespace amcd::optimize
