@@ -1,17 +1,13 @@
 #include "amcd/apps/sweep_command.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
-#include <deque>
 #include <fstream>
+#include <map>
 #include <memory>
-#include <mutex>
-#include <random>
-#include <set>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -25,8 +21,6 @@
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/output_files.hpp"
 #include "amcd/apps/plot.hpp"
-#include "amcd/linearize/campbell.hpp"
-#include "amcd/optimize/metrics.hpp"
 
 namespace amcd::apps {
 
@@ -71,45 +65,6 @@ void check_key(const std::string& key, const std::string& at) {
 
 }  // namespace
 
-long Study::cases() const {
-  if (monte_carlo) return count;
-  long n = 1;
-  for (const auto& g : grid) n *= static_cast<long>(g.values.size());
-  return n;
-}
-
-std::vector<std::string> Study::parameter_names() const {
-  std::vector<std::string> out;
-  if (monte_carlo)
-    for (const auto& d : distributions) out.push_back(d.name);
-  else
-    for (const auto& g : grid) out.push_back(g.name);
-  return out;
-}
-
-std::vector<double> Study::parameters(long i) const {
-  std::vector<double> out;
-  if (monte_carlo) {
-    // Each case has its own generator, seeded from (seed, case): the same numbers whoever runs it.
-    std::seed_seq sequence{static_cast<unsigned>(seed & 0xffffffffu), static_cast<unsigned>(seed >> 32),
-                           static_cast<unsigned>(i & 0xffffffff), static_cast<unsigned>(static_cast<unsigned long long>(i) >> 32)};
-    std::mt19937_64 random(sequence);
-    for (const auto& d : distributions) {
-      if (d.normal) out.push_back(std::normal_distribution<double>(d.a, d.b)(random));
-      else out.push_back(std::uniform_real_distribution<double>(d.a, d.b)(random));
-    }
-    return out;
-  }
-  out.resize(grid.size());
-  long rest = i;
-  for (std::size_t k = grid.size(); k-- > 0;) {
-    const long n = static_cast<long>(grid[k].values.size());
-    out[k] = grid[k].values[rest % n];
-    rest /= n;
-  }
-  return out;
-}
-
 Study read_study(const std::string& path) {
   toml::table file;
   try {
@@ -119,8 +74,9 @@ Study read_study(const std::string& path) {
       throw InputError("--study " + path + ": cannot read the file (" + std::string(e.description()) + ")");
     throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
   }
-  Study s;
-  s.path = path;
+  Study study;
+  study.path = path;
+  optimize::StudySpec& s = study.spec;
   for (const auto& [key, node] : in_file_order(file)) {
     if (key == "case") {
       const auto* t = node->as_table();
@@ -130,8 +86,8 @@ Study read_study(const std::string& path) {
       if (!node->as_table()) throw InputError(where(path, *node, key) + ": must be a table");
     } else if (key == "out" || key == "output") {
       const auto* str = node->as_string();
-      if (str) s.out = str->get();
-      else if (const auto* t = node->as_table(); t && (*t)["file"].as_string()) s.out = (*t)["file"].as_string()->get();
+      if (str) study.out = str->get();
+      else if (const auto* t = node->as_table(); t && (*t)["file"].as_string()) study.out = (*t)["file"].as_string()->get();
       else throw InputError(where(path, *node, key) + ": must be a file name string (or a table with file = \"...\")");
     } else {
       throw InputError(where(path, *node, key) + ": unknown section (known: [case], [grid], [monte_carlo], [metrics], out)");
@@ -145,7 +101,7 @@ Study read_study(const std::string& path) {
     for (const auto& [key, node] : in_file_order(*grid)) {
       const std::string at = where(path, *node, "[grid] " + key);
       check_key(key, at);
-      Study::Grid g{key, {}};
+      optimize::StudySpec::GridAxis g{key, {}};
       if (const auto* list = node->as_array()) {
         for (const auto& item : *list) {
           const auto v = number_of(item);
@@ -202,9 +158,19 @@ Study read_study(const std::string& path) {
           throw InputError(at + ": must be { normal = [mean, sd] } or { uniform = [low, high] }");
         const auto a = number_of((*pair)[0]), b = number_of((*pair)[1]);
         if (!a || !b || !std::isfinite(*a) || !std::isfinite(*b)) throw InputError(at + ": the two numbers must be finite");
-        Study::Distribution d{key, kind == "normal", *a, *b};
-        if (d.normal && !(d.b >= 0.0)) throw InputError(at + ": the standard deviation must be >= 0");
-        if (!d.normal && !(d.b > d.a)) throw InputError(at + ": uniform needs low < high");
+        optimize::StudySpec::Distribution d;
+        d.name = key;
+        if (kind == "normal") {
+          if (!(*b >= 0.0)) throw InputError(at + ": the standard deviation must be >= 0");
+          d.kind = optimize::DistributionKind::kNormal;
+          d.mean = *a;
+          d.standard_deviation = *b;
+        } else {
+          if (!(*b > *a)) throw InputError(at + ": uniform needs low < high");
+          d.kind = optimize::DistributionKind::kUniform;
+          d.low = *a;
+          d.high = *b;
+        }
         s.distributions.push_back(d);
       }
     }
@@ -228,10 +194,15 @@ Study read_study(const std::string& path) {
     }
   }
   if (std::string problem = validate_case(s.base); !problem.empty()) throw InputError(path + ": [case]: " + problem);
-  return s;
+  if (std::string why; !s.IsValid(&why)) throw InputError(path + ": " + why);
+  return study;
 }
 
 namespace {
+
+using optimize::CaseResult;
+using optimize::CaseStatus;
+using optimize::StudySpec;
 
 #ifdef AMCD_HAVE_MPI
 const char* const kMpiNote = "";
@@ -239,91 +210,100 @@ const char* const kMpiNote = "";
 const char* const kMpiNote = " (built without MPI: threads only)";
 #endif
 
-const char* const kMetricColumns[] = {"gprms", "gppp", "saturation_pct", "crbar", "cru", "touchdown"};
-const char* const kLinearColumns[] = {"first_unstable_continuous", "first_unstable_sampled", "first_unstable_simulation",
-                                      "sensitivity_peak"};
-
 std::string cell(double v) {
   if (!std::isfinite(v)) return "";
   return format_number(v);
 }
+std::string cell(const std::optional<double>& v) { return v ? cell(*v) : std::string(); }
 
-std::string header_of(const Study& s) {
-  std::string h = "case";
-  for (const auto& n : s.parameter_names()) h += "," + n;
-  for (const char* m : kMetricColumns) h += std::string(",") + m;
-  if (s.linear)
-    for (const char* m : kLinearColumns) h += std::string(",") + m;
-  return h + ",status";
+std::string header_of(const StudySpec& s) {
+  std::string h;
+  for (const auto& c : optimize::study_columns(s)) h += (h.empty() ? "" : ",") + c;
+  return h;
 }
 
-/// One case, start to finish: its row of the output (no newline).
-std::string run_case(const Study& s, long i) {
-  const std::vector<double> values = s.parameters(i);
-  const std::vector<std::string> names = s.parameter_names();
-  std::string row = std::to_string(i);
-  for (double v : values) row += "," + format_number(v);
-  SimulationCase c = s.base;
-  std::string status = "ok";
-  try {
-    for (std::size_t k = 0; k < names.size(); ++k) set_case_parameter(c, names[k], values[k], names[k]);
-  } catch (const ParameterError&) {
-    status = "invalid";
+/// A case's CSV row (no newline): the index, parameters, metrics (empty cells where none),
+/// linear results, status word.
+std::string row_of(const StudySpec& s, const CaseResult& r) {
+  std::string row = std::to_string(r.index);
+  for (double v : r.parameters) row += "," + format_number(v);
+  if (r.metrics) {
+    const optimize::Metrics& m = *r.metrics;
+    row += "," + cell(m.gprms) + "," + cell(m.gppp) + "," + cell(m.saturation_pct) + "," + cell(m.crbar) + "," + cell(m.cru);
+  } else {
+    row += ",,,,,";
   }
-  if (status == "ok")
-    if (!validate_case(c).empty()) status = "invalid";
-  optimize::Metrics m;
-  bool simulated = false;
-  if (status == "ok") {
-    try {
-      const SimulationResult r = simulate(c);
-      m = optimize::metrics_of(r);
-      simulated = true;
-      if (r.status == RunStatus::kTouchdown) status = "touchdown";
-      if (r.status == RunStatus::kDiverged) status = "diverged";
-    } catch (const EquilibriumError&) {
-      status = "no_equilibrium";
-    } catch (const std::exception&) {
-      status = "invalid";
-    }
-  }
-  if (simulated)
-    row += "," + cell(m.gprms) + "," + cell(m.gppp) + "," + cell(m.saturation_pct) + "," + cell(m.crbar) + "," + cell(m.cru) +
-           "," + (m.touchdown ? "1" : "0");
-  else
-    row += std::string(",,,,,,") + (status == "no_equilibrium" ? "1" : "");
+  const std::optional<bool> touchdown = r.touchdown();
+  row += "," + std::string(touchdown ? (*touchdown ? "1" : "0") : "");
   if (s.linear) {
-    std::array<std::optional<double>, 3> first{};
-    double peak = NAN;
-    if (status == "ok" || status == "touchdown" || status == "diverged") {
-      try {
-        linearize::CampbellOptions o;
-        o.rpm_min = std::min(c.run.rpm_initial, c.run.duration > 0 ? c.run.rpm_initial : c.run.rpm_final);
-        o.rpm_max = std::max(c.run.rpm_initial, c.run.duration > 0 ? c.run.rpm_initial : c.run.rpm_final);
-        o.rpm_step = s.linear_rpm_step;
-        o.threads = 1;
-        o.transmissibility = false;
-        o.keep_points = false;
-        const auto r = linearize::campbell(c, o);
-        first = r.first_unstable_rpm;
-        peak = 0.0;
-        for (double rpm : {o.rpm_min, 0.5 * (o.rpm_min + o.rpm_max), o.rpm_max})
-          for (const auto& loop : linearize::loop_responses(linearize::linearize(c, rpm), linearize::ModelKind::kSampled, 300))
-            peak = std::max(peak, loop.peak);
-      } catch (const std::exception&) {
-      }
-    }
-    for (const auto& f : first) row += "," + (f ? cell(*f) : std::string());
-    row += "," + cell(peak);
+    const optimize::CaseLinearResults linear = r.linear.value_or(optimize::CaseLinearResults{});
+    for (const auto& f : linear.first_unstable_rpm) row += "," + cell(f);
+    row += "," + cell(linear.sensitivity_peak);
   }
-  return row + "," + status;
+  return row + "," + optimize::to_string(r.status);
 }
 
-/// Completed rows of an existing output (whole lines with the right cell count), by case.
-std::map<long, std::string> read_done(const std::string& path, const std::string& header, std::size_t cells) {
-  std::map<long, std::string> done;
+std::vector<std::string> cells_of(const std::string& row) {
+  std::vector<std::string> c;
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t end = row.find(',', pos);
+    c.push_back(row.substr(pos, end == std::string::npos ? std::string::npos : end - pos));
+    if (end == std::string::npos) return c;
+    pos = end + 1;
+  }
+}
+
+double number_or_nan(const std::string& text) { return text.empty() ? NAN : std::stod(text); }
+std::optional<double> number_or_none(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  return std::stod(text);
+}
+
+/// A kept row read back into its case, or nullopt unless the row is exactly what this study
+/// writes for that case (a line cut by a kill, another study's row).
+std::optional<CaseResult> parse_row(const StudySpec& s, const std::string& line, std::size_t columns) {
+  const std::vector<std::string> c = cells_of(line);
+  if (c.size() != columns) return std::nullopt;
+  try {
+    CaseResult r;
+    r.index = std::stol(c[0]);
+    if (r.index < 0 || r.index >= s.cases()) return std::nullopt;
+    const std::size_t parameters = s.parameter_names().size();
+    for (std::size_t k = 0; k < parameters; ++k) r.parameters.push_back(std::stod(c[1 + k]));
+    const auto status = optimize::case_status_from_string(c.back());
+    if (!status) return std::nullopt;
+    r.status = *status;
+    const std::size_t m = 1 + parameters;
+    if (r.status == CaseStatus::kOk || r.status == CaseStatus::kTouchdown || r.status == CaseStatus::kDiverged) {
+      optimize::Metrics metrics;
+      metrics.gprms = number_or_nan(c[m]);
+      metrics.gppp = number_or_nan(c[m + 1]);
+      metrics.saturation_pct = number_or_nan(c[m + 2]);
+      metrics.crbar = number_or_nan(c[m + 3]);
+      metrics.cru = number_or_nan(c[m + 4]);
+      metrics.touchdown = c[m + 5] == "1";
+      r.metrics = metrics;
+    }
+    if (s.linear) {
+      optimize::CaseLinearResults linear;
+      for (std::size_t k = 0; k < 3; ++k) linear.first_unstable_rpm[k] = number_or_none(c[m + 6 + k]);
+      linear.sensitivity_peak = number_or_none(c[m + 9]);
+      r.linear = linear;
+    }
+    if (row_of(s, r) != line) return std::nullopt;
+    return r;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+/// Completed rows of an existing output (whole lines this study writes), by case.
+std::map<long, CaseResult> read_done(const std::string& path, const StudySpec& s, const std::string& header) {
+  std::map<long, CaseResult> done;
   std::ifstream in(path, std::ios::binary);
   if (!in) return done;
+  const std::size_t columns = optimize::study_columns(s).size();
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::size_t pos = 0;
   bool header_seen = false;
@@ -340,11 +320,7 @@ std::map<long, std::string> read_done(const std::string& path, const std::string
       header_seen = true;
       continue;
     }
-    if (static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1 != cells) continue;
-    try {
-      done[std::stol(line.substr(0, line.find(',')))] = line;
-    } catch (const std::exception&) {
-    }
+    if (auto r = parse_row(s, line, columns)) done[r->index] = std::move(*r);
   }
   return done;
 }
@@ -355,128 +331,62 @@ struct SweepOptions {
   bool resume = false, no_plot = false;
 };
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double x = p * (v.size() - 1);
-  const std::size_t k = static_cast<std::size_t>(x);
-  return k + 1 < v.size() ? v[k] + (x - k) * (v[k + 1] - v[k]) : v[k];
-}
-
-void summarize(const Study& s, const std::string& out, const std::map<long, std::string>& rows, bool plot) {
-  using nlohmann::json;
-  const std::vector<std::string> names = s.parameter_names();
-  const std::size_t first_metric = 1 + names.size();
-  auto cells_of = [](const std::string& row) {
-    std::vector<std::string> c;
-    std::stringstream in(row);
-    std::string x;
-    while (std::getline(in, x, ',')) c.push_back(x);
-    if (!row.empty() && row.back() == ',') c.push_back("");
-    return c;
-  };
-  std::vector<std::string> metric_names(std::begin(kMetricColumns), std::end(kMetricColumns));
-  if (s.linear) metric_names.insert(metric_names.end(), std::begin(kLinearColumns), std::end(kLinearColumns));
-  json j;
-  j["study"] = s.path;
-  j["cases"] = rows.size();
-  long touchdown = 0, saturated = 0, unstable = 0, simulation_unstable = 0, good = 0, failed = 0;
-  std::map<std::string, std::vector<double>> values;
-  std::map<std::string, std::pair<double, long>> best;
-  for (const auto& [i, row] : rows) {
-    const auto c = cells_of(row);
-    const std::string status = c.back();
-    const bool ok = status == "ok";
-    if (!ok) ++failed;
-    const bool td = c[first_metric + 5] == "1";
-    const bool sat = !c[first_metric + 2].empty() && std::stod(c[first_metric + 2]) > 0.0;
-    bool unst = false;
-    if (s.linear) unst = !c[first_metric + 7].empty();  // sampled loop unstable somewhere in the range
-    if (s.linear) simulation_unstable += !c[first_metric + 8].empty();  // the simulation's own integration
-    touchdown += td || status == "no_equilibrium";
-    saturated += sat;
-    unstable += unst;
-    good += ok && !td && !sat && !unst;
-    for (std::size_t k = 0; k < metric_names.size(); ++k) {
-      const std::string& v = c[first_metric + k];
-      if (v.empty() || metric_names[k] == "touchdown") continue;
-      const double x = std::stod(v);
-      values[metric_names[k]].push_back(x);
-      if (ok && !td && (!best.count(metric_names[k]) || x < best[metric_names[k]].first)) best[metric_names[k]] = {x, i};
-    }
-  }
-  const double n = static_cast<double>(rows.size());
-  if (s.monte_carlo) {
-    j["yield"] = {{"no_touchdown", 1.0 - touchdown / n}, {"no_saturation", 1.0 - saturated / n},
-                  {"stable", s.linear ? json(1.0 - unstable / n) : json(nullptr)},
-                  {"simulation_stable", s.linear ? json(1.0 - simulation_unstable / n) : json(nullptr)},
-                  {"all", good / n}};
-    j["yield_definitions"] = "stable: the sampled closed loop (the hardware) over the case's rpm range; "
-                             "simulation_stable: the simulation's own integration (AB2 at dt); "
-                             "all: no touchdown, no saturation and stable";
-    json pct;
-    for (const auto& [name, v] : values)
-      pct[name] = {{"p05", percentile(v, 0.05)}, {"p50", percentile(v, 0.5)}, {"p95", percentile(v, 0.95)}};
-    j["percentiles"] = pct;
-  } else {
-    json b;
-    for (const auto& [name, p] : best) {
-      json params;
-      const auto vals = s.parameters(p.second);
-      for (std::size_t k = 0; k < names.size(); ++k) params[names[k]] = vals[k];
-      b[name] = {{"case", p.second}, {"value", p.first}, {"parameters", params}};
-    }
-    j["best"] = b;
-  }
-  j["failed_cases"] = failed;
+void report(const Study& study, const std::string& out, const std::vector<CaseResult>& rows, bool plot) {
+  const StudySpec& s = study.spec;
+  optimize::StudySummary summary = optimize::summarize(s, rows);
+  summary.study = study.path;
   const std::string summary_path = out + ".summary.json";
   if (std::FILE* f = std::fopen(summary_path.c_str(), "w")) {
-    std::fprintf(f, "%s\n", j.dump(2).c_str());
+    std::fprintf(f, "%s\n", optimize::to_json(summary).dump(2).c_str());
     std::fclose(f);
   }
-  std::printf(" amcd sweep: %zu cases of %s (%s); summary %s\n", rows.size(), s.path.c_str(),
+  std::printf(" amcd sweep: %ld cases of %s (%s); summary %s\n", summary.cases, study.path.c_str(),
               s.monte_carlo ? "Monte Carlo" : "grid", summary_path.c_str());
+  const double n = static_cast<double>(summary.cases);
   if (s.monte_carlo) {
     char stable_text[96] = "";
     if (s.linear)
       std::snprintf(stable_text, sizeof stable_text, ", stable (sampled loop) %.1f%%, simulation stable %.1f%%",
-                    100 * (1 - unstable / n), 100 * (1 - simulation_unstable / n));
-    std::printf("   yield: no touchdown %.1f%%, no saturation %.1f%%%s, all %.1f%%\n", 100 * (1 - touchdown / n),
-                100 * (1 - saturated / n), stable_text, 100 * good / n);
-    for (const auto& [name, v] : values)
-      std::printf("   %-26s p05 %.5g  p50 %.5g  p95 %.5g\n", name.c_str(), percentile(v, 0.05), percentile(v, 0.5),
-                  percentile(v, 0.95));
+                    100 * (1 - summary.unstable / n), 100 * (1 - summary.simulation_unstable / n));
+    std::printf("   yield: no touchdown %.1f%%, no saturation %.1f%%%s, all %.1f%%\n", 100 * (1 - summary.touchdown / n),
+                100 * (1 - summary.saturated / n), stable_text, 100 * summary.good / n);
+    for (const auto& [name, v] : summary.spread)
+      std::printf("   %-26s p05 %.5g  p50 %.5g  p95 %.5g\n", name.c_str(), v.p05, v.p50, v.p95);
   } else {
-    for (const auto& [name, p] : best) std::printf("   best %-22s %.5g at case %ld\n", name.c_str(), p.first, p.second);
+    for (const auto& [name, b] : summary.best) std::printf("   best %-22s %.5g at case %ld\n", name.c_str(), b.value, b.index);
   }
   if (!plot) return;
   // Pictures: heat maps over the first two grid parameters, or histograms of the Monte Carlo metrics.
+  const std::vector<std::string> names = s.parameter_names();
+  const std::vector<std::string> columns = optimize::study_columns(s);
+  const std::size_t first_metric = 1 + names.size();
   const std::string stem = out.size() > 4 && out.substr(out.size() - 4) == ".csv" ? out.substr(0, out.size() - 4) : out;
   const std::string data = gnuplot_quote(out);
   std::string script = "set datafile separator ','\nset terminal pngcairo size 1200,800\n";
   const int shown = 5;  // gprms .. cru
   if (!s.monte_carlo && names.size() >= 2) {
     script += "set output " + gnuplot_quote(stem + "_heatmaps.png") + "\nset multiplot layout 2,3 title 'amcd sweep: " +
-              s.path + "' noenhanced\nset view map\nset xlabel '" + names[0] + "' noenhanced\nset ylabel '" + names[1] +
+              study.path + "' noenhanced\nset view map\nset xlabel '" + names[0] + "' noenhanced\nset ylabel '" + names[1] +
               "' noenhanced\n";
     for (int k = 0; k < shown; ++k)
-      script += "set title '" + metric_names[k] + "' noenhanced\nsplot " + data + " skip 1 using 2:3:" +
+      script += "set title '" + columns[first_metric + k] + "' noenhanced\nsplot " + data + " skip 1 using 2:3:" +
                 std::to_string(first_metric + k + 1) + " with points pt 5 ps 2 palette notitle\n";
     script += "unset multiplot\n";
   } else {
     script += "set output " + gnuplot_quote(stem + (s.monte_carlo ? "_histograms.png" : "_metrics.png")) +
-              "\nset multiplot layout 2,3 title 'amcd sweep: " + s.path + "' noenhanced\nset style fill solid 0.6\n";
+              "\nset multiplot layout 2,3 title 'amcd sweep: " + study.path + "' noenhanced\nset style fill solid 0.6\n";
     for (int k = 0; k < shown; ++k) {
-      const auto& v = values[metric_names[k]];
-      if (v.empty()) continue;
+      const std::string& metric = columns[first_metric + k];
+      const auto spread = summary.spread.find(metric);
+      if (spread == summary.spread.end()) continue;
       if (s.monte_carlo) {
-        const double lo = *std::min_element(v.begin(), v.end()), hi = *std::max_element(v.begin(), v.end());
+        const double lo = spread->second.minimum, hi = spread->second.maximum;
         const double width = hi > lo ? (hi - lo) / 30 : 1.0;
-        script += "set title '" + metric_names[k] + "' noenhanced\nbin(x)=" + format_number(width) + "*(floor(x/" +
+        script += "set title '" + metric + "' noenhanced\nbin(x)=" + format_number(width) + "*(floor(x/" +
                   format_number(width) + ")+0.5)\nplot " + data + " skip 1 using (bin(column(" + std::to_string(first_metric + k + 1) +
                   "))):(1.0) smooth freq with boxes notitle\n";
       } else {
-        script += "set title '" + metric_names[k] + "' noenhanced\nset xlabel '" + names[0] + "' noenhanced\nplot " + data +
+        script += "set title '" + metric + "' noenhanced\nset xlabel '" + names[0] + "' noenhanced\nplot " + data +
                   " skip 1 using 2:" + std::to_string(first_metric + k + 1) + " with linespoints notitle\n";
       }
     }
@@ -496,30 +406,29 @@ int run_sweep(const SweepOptions& o) {
     ~Finalize() { MPI_Finalize(); }
   } finalize;
 #endif
-  const Study s = read_study(o.study);
-  const std::string out = !o.out.empty() ? o.out : s.out;
+  const Study study = read_study(o.study);
+  const StudySpec& s = study.spec;
+  const std::string out = !o.out.empty() ? o.out : study.out;
   if (out.empty()) throw InputError("--out FILE.csv is required (or out = \"FILE.csv\" in the study)");
   if (o.threads < 0 || o.threads > 1024) throw InputError("--threads must be in 0..1024 (0: all cores)");
   const std::string header = header_of(s);
-  const std::size_t cells = static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1;
   const long total = s.cases();
 
   // Rank 0 owns the file: what is already done (--resume), then the header.
-  std::map<long, std::string> done;
+  std::map<long, CaseResult> done;
   std::unique_ptr<OutputFile> file;
   if (rank == 0) {
-    if (o.resume) done = read_done(out, header, cells);
+    if (o.resume) done = read_done(out, s, header);
     file = std::make_unique<OutputFile>(out, "--out");
     std::fprintf(file->get(), "%s\n", header.c_str());
-    for (const auto& [i, row] : done) std::fprintf(file->get(), "%s\n", row.c_str());
+    for (const auto& [i, r] : done) std::fprintf(file->get(), "%s\n", row_of(s, r).c_str());
     file->flush();
     std::fprintf(stderr, "amcd sweep: %ld cases, %zu already done, %d rank(s)%s\n", total, done.size(), size,
                  kMpiNote);
   }
   // Every rank learns which cases are done.
   std::vector<char> is_done(static_cast<std::size_t>(total), 0);
-  for (const auto& [i, row] : done)
-    if (i >= 0 && i < total) is_done[i] = 1;
+  for (const auto& [i, r] : done) is_done[i] = 1;
 #ifdef AMCD_HAVE_MPI
   if (size > 1) MPI_Bcast(is_done.data(), static_cast<int>(total), MPI_CHAR, 0, MPI_COMM_WORLD);
 #endif
@@ -529,32 +438,10 @@ int run_sweep(const SweepOptions& o) {
   long todo_all = 0;
   for (char d : is_done) todo_all += !d;
 
-  // Workers compute; the main thread writes (rank 0) or sends (others): MPI from one thread only.
-  std::mutex lock;
-  std::condition_variable ready;
-  std::deque<std::string> results;
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> running{0};
-  int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, mine.size()))));
-  running = threads;
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t)
-    pool.emplace_back([&]() {
-      for (std::size_t k; (k = next.fetch_add(1)) < mine.size();) {
-        std::string row = run_case(s, mine[k]);
-        std::lock_guard<std::mutex> g(lock);
-        results.push_back(std::move(row));
-        ready.notify_one();
-      }
-      std::lock_guard<std::mutex> g(lock);
-      --running;
-      ready.notify_one();
-    });
+  // The library's workers compute; this thread writes (rank 0) or sends (others): MPI from one thread only.
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   long written = 0;
-  int ranks_finished = 1;  // rank 0 counts itself when its workers are done
   auto write_row = [&](const std::string& row) {
     std::fprintf(file->get(), "%s\n", row.c_str());
     file->flush();
@@ -568,72 +455,76 @@ int run_sweep(const SweepOptions& o) {
                    total, rate, (todo_all - written) / std::max(rate, 1e-9));
     }
   };
-  bool local_done = false;
-  while (true) {
-    std::deque<std::string> batch;
-    {
-      std::unique_lock<std::mutex> g(lock);
-      ready.wait_for(g, std::chrono::milliseconds(20), [&] { return !results.empty() || running == 0; });
-      batch.swap(results);
-      local_done = running == 0 && results.empty();
-    }
-    for (const std::string& row : batch) {
-      if (rank == 0) {
-        write_row(row);
-      } else {
+  int ranks_finished = 1;  // rank 0 counts itself when its workers are done
 #ifdef AMCD_HAVE_MPI
-        MPI_Send(row.data(), static_cast<int>(row.size()), MPI_CHAR, 0, 1, MPI_COMM_WORLD);
-#endif
-      }
-    }
-#ifdef AMCD_HAVE_MPI
-    if (rank == 0 && size > 1) {  // rows and end-of-work notes from the other ranks
+  // Rows (tag 1) and end-of-work notes (tag 2) from the other ranks.
+  auto receive = [&](bool wait) {
+    while (true) {
       int flag = 1;
-      while (flag) {
-        MPI_Status st;
-        MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-        if (!flag) break;
-        int n = 0;
-        MPI_Get_count(&st, MPI_CHAR, &n);
-        std::string row(static_cast<std::size_t>(n), '\0');
-        MPI_Recv(row.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        if (st.MPI_TAG == 1) write_row(row);
-        else ++ranks_finished;
-      }
+      MPI_Status st;
+      if (wait) MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+      else MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+      if (!flag) return;
+      int n = 0;
+      MPI_Get_count(&st, MPI_CHAR, &n);
+      std::string row(static_cast<std::size_t>(n), '\0');
+      MPI_Recv(row.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (st.MPI_TAG == 1) write_row(row);
+      else ++ranks_finished;
+      if (wait) return;
     }
+  };
 #endif
-    if (local_done) {
-      if (rank != 0) {
+  optimize::StudyRunOptions run;
+  run.threads = o.threads;
+  run.cases = mine;
+  run.keep_results = false;
 #ifdef AMCD_HAVE_MPI
-        char none = 0;
-        MPI_Send(&none, 0, MPI_CHAR, 0, 2, MPI_COMM_WORLD);
+  if (rank == 0 && size > 1) run.on_wait = [&] { receive(false); };
 #endif
-        break;
-      }
-      if (ranks_finished >= size) break;
+  const optimize::StudyResult result = optimize::run_study(s, run, [&](const CaseResult& r) {
+    const std::string row = row_of(s, r);
+    if (rank == 0) {
+      write_row(row);
+    } else {
+#ifdef AMCD_HAVE_MPI
+      MPI_Send(row.data(), static_cast<int>(row.size()), MPI_CHAR, 0, 1, MPI_COMM_WORLD);
+#endif
     }
+  });
+#ifdef AMCD_HAVE_MPI
+  if (rank != 0) {
+    char none = 0;
+    MPI_Send(&none, 0, MPI_CHAR, 0, 2, MPI_COMM_WORLD);
+  } else {
+    while (ranks_finished < size) receive(true);
   }
-  for (auto& t : pool) t.join();
+#endif
   if (rank != 0) return kExitOk;
 
   // The finished file, sorted by case: the same bytes however the work was split.
   file.reset();
-  std::map<long, std::string> all = read_done(out, header, cells);
+  const std::map<long, CaseResult> all = read_done(out, s, header);
+  std::vector<CaseResult> rows;
+  rows.reserve(all.size());
   {
     const std::string tmp = out + ".sorting";
     std::FILE* f = std::fopen(tmp.c_str(), "w");
     if (!f) throw InputError("--out " + out + ": cannot write " + tmp);
     std::fprintf(f, "%s\n", header.c_str());
-    for (const auto& [i, row] : all) std::fprintf(f, "%s\n", row.c_str());
+    for (const auto& [i, r] : all) {
+      std::fprintf(f, "%s\n", row_of(s, r).c_str());
+      rows.push_back(r);
+    }
     std::fclose(f);
     std::rename(tmp.c_str(), out.c_str());
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::fprintf(stderr, "amcd sweep: %ld cases computed in %.1f s (%.2f cases/s) on %d rank(s) x %d thread(s)\n", written,
-               seconds, written / std::max(seconds, 1e-9), size, threads);
+               seconds, written / std::max(seconds, 1e-9), size, result.threads);
   if (static_cast<long>(all.size()) != total)
     throw std::runtime_error("the output has " + std::to_string(all.size()) + " of " + std::to_string(total) + " cases");
-  summarize(s, out, all, !o.no_plot);
+  report(study, out, rows, !o.no_plot);
   return kExitOk;
 }
 

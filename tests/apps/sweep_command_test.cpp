@@ -1,11 +1,15 @@
 // `amcd sweep`: identical results however the work is split (threads, MPI ranks), resume
-// after a kill, bad study files.
+// after a kill, bad study files, and the files are the study library's results.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <csignal>
+#include <cmath>
 #include <fstream>
+#include <set>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -127,6 +131,63 @@ TEST(SweepCommand, KilledSweepResumedEndsWithTheSameOutput) {
   ASSERT_EQ(run_amcd("sweep --study " + study + " --out " + part + " --resume --no-plot").status, 0);
   EXPECT_EQ(slurp(part), text);
   for (const auto& p : {study, full, part}) std::remove(p.c_str());
+}
+
+// The command and the library are two doors onto one engine: the CSV and the summary the
+// command writes are the library's results for the spec read_study() reads.
+TEST(SweepCommand, CsvAndSummaryAreTheLibrarysResults) {
+  const std::string study = temp_path("door.toml"), out = temp_path("door.csv");
+  write(study, R"([case]
+dt = 0.002
+print_interval = 1
+rpm_final = 30
+
+[monte_carlo]
+count = 8
+seed = 3
+kaa = { normal = [3000, 3000] }
+axial_warp = { uniform = [0.0, 0.12] }
+
+[metrics]
+linear = true
+linear_rpm_step = 15
+)");
+  const auto r = run_amcd("sweep --study " + study + " --out " + out + " --threads 2 --no-plot");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const apps::Study spec = apps::read_study(study);
+  EXPECT_EQ(spec.path, study);
+  const optimize::StudyResult run = optimize::run_study(spec.spec);
+  ASSERT_EQ(run.cases.size(), 8u);
+
+  std::ifstream in(out);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  const auto columns = optimize::study_columns(spec.spec);
+  std::string header;
+  for (const auto& c : columns) header += (header.empty() ? "" : ",") + c;
+  EXPECT_EQ(line, header);
+  std::set<std::string> statuses;
+  for (const optimize::CaseResult& c : run.cases) {
+    ASSERT_TRUE(std::getline(in, line));
+    const auto cells = testing::split(line);  // the status word ends every row
+    const auto values = optimize::study_values(spec.spec, c);
+    ASSERT_EQ(cells.size(), values.size()) << line;
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      if (const auto* word = std::get_if<std::string>(&values[k])) {
+        EXPECT_EQ(cells[k], *word);
+        statuses.insert(*word);
+      } else if (std::isnan(std::get<double>(values[k]))) {
+        EXPECT_EQ(cells[k], "") << columns[k] << " of case " << c.index;
+      } else {
+        EXPECT_EQ(std::stod(cells[k]), std::get<double>(values[k])) << columns[k] << " of case " << c.index;
+      }
+    }
+  }
+  EXPECT_GE(statuses.size(), 2u) << "the draw should mix statuses";
+  optimize::StudySummary summary = optimize::summarize(spec.spec, run.cases);
+  summary.study = study;
+  EXPECT_EQ(nlohmann::json::parse(slurp(out + ".summary.json")), optimize::to_json(summary));
+  for (const auto& p : {study, out, out + ".summary.json"}) std::remove(p.c_str());
 }
 
 TEST(SweepCommand, BadStudyFilesAreRefusedWithExitTwo) {

@@ -1,44 +1,23 @@
 // `amcd sweep`: grid and Monte Carlo studies of full nonlinear runs, on threads and (when
-// built with MPI) across ranks, streamed to a CSV that --resume completes.
+// built with MPI) across ranks, streamed to a CSV that --resume completes. The study engine
+// (cases, runs, statuses, summary) is amcd/optimize/study.hpp; this door reads the TOML
+// study file, writes the files, resumes, moves rows between MPI ranks and plots.
 #pragma once
 
 #include <functional>
-#include <map>
-#include <optional>
 #include <string>
-#include <vector>
 
 #include <CLI/CLI.hpp>
 
-#include "amcd/model/parameters.hpp"
+#include "amcd/optimize/study.hpp"
 
 namespace amcd::apps {
 
-/// A study file: the base case, the varied parameters and the metrics.
+/// A study file: the spec it describes, where it came from and where it asks its output to go.
 struct Study {
-  std::string path;
-  SimulationCase base;
-  bool monte_carlo = false;
-  struct Grid {
-    std::string name;             // case key (underscores)
-    std::vector<double> values;   // file units (inches for lengths)
-  };
-  std::vector<Grid> grid;         // in file order; case index runs row-major, first slowest
-  struct Distribution {
-    std::string name;
-    bool normal = true;           // else uniform
-    double a = 0.0, b = 0.0;      // normal: mean, sd; uniform: low, high
-  };
-  std::vector<Distribution> distributions;
-  long count = 0;                 // Monte Carlo cases
-  unsigned long long seed = 1;
-  bool linear = false;            // also first unstable rpm per model and the sensitivity peak
-  double linear_rpm_step = 50.0;
-  std::string out;                // from the file, if given
-  long cases() const;
-  std::vector<std::string> parameter_names() const;
-  /// Parameter values of case i (file units), independent of who computes it.
-  std::vector<double> parameters(long i) const;
+  std::string path;           // the study file
+  optimize::StudySpec spec;
+  std::string out;            // from the file's out = "FILE.csv", if given
 };
 
 /// Reads a study file; throws InputError naming the file, line and key.

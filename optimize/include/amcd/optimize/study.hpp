@@ -1,0 +1,173 @@
+// Studies of full nonlinear runs: a grid (every combination of listed values) or a Monte
+// Carlo sample (count cases drawn from per-parameter distributions) around a base case.
+// Each case is simulated (optionally also linearized over its rpm range); the results are
+// typed (a status, the metrics, the linear results) and a summary gives counts, yields,
+// best cases and percentiles. Parameter values are in file units (inches for lengths,
+// degrees for phases, the listing's units otherwise); rpm in rev/min.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "amcd/model/parameters.hpp"
+#include "amcd/optimize/metrics.hpp"
+
+namespace amcd::optimize {
+
+enum class DistributionKind { kNormal, kUniform };
+
+struct StudySpec {
+  SimulationCase base;       // every case starts from it
+  bool monte_carlo = false;  // false: grid
+
+  struct GridAxis {
+    std::string name;            // case key (underscores), e.g. "kaa"
+    std::vector<double> values;  // file units
+  };
+  std::vector<GridAxis> grid;  // case index runs row-major over the axes, the first slowest
+
+  struct Distribution {
+    std::string name;  // case key (underscores)
+    DistributionKind kind = DistributionKind::kNormal;
+    double mean = 0.0, standard_deviation = 0.0;  // kNormal, file units
+    double low = 0.0, high = 0.0;                 // kUniform, file units
+  };
+  std::vector<Distribution> distributions;  // Monte Carlo, in this order per case
+  long count = 0;                           // Monte Carlo cases
+  unsigned long long seed = 1;              // Monte Carlo: case i draws from a generator seeded by (seed, i)
+
+  bool linear = false;            // also the first unstable rpm per linear model and the sensitivity peak
+  double linear_rpm_step = 50.0;  // rev/min between the linear sweep's points
+
+  /// Number of cases: the product of the axis sizes, or count.
+  long cases() const;
+  /// The varied parameters' names, in axis (or distribution) order.
+  std::vector<std::string> parameter_names() const;
+  /// Parameter values of case i (0 <= i < cases()), file units: the same numbers whoever
+  /// computes them, in whatever order. Throws std::out_of_range for another i.
+  std::vector<double> parameters(long i) const;
+  /// True if the spec can be run; else false and *why (if given) names the parameter and
+  /// its valid range.
+  bool IsValid(std::string* why) const;
+};
+
+enum class CaseStatus {
+  kOk,             // simulated to the end
+  kInvalid,        // the parameters make no valid case (out of range, or the run refused it)
+  kTouchdown,      // the rim hit a pole face
+  kDiverged,       // the run became non-finite
+  kNoEquilibrium,  // no equilibrium gap for these parameters: the rim cannot be held
+};
+/// "ok", "invalid", "touchdown", "diverged", "no_equilibrium" (the CSV's status words).
+const char* to_string(CaseStatus status);
+/// The status named by its word, or nullopt.
+std::optional<CaseStatus> case_status_from_string(std::string_view word);
+
+/// Linear results over the case's rpm range (rpm_initial..rpm_final, or rpm_initial alone
+/// for a constant-speed run). Absent values: stable throughout, or not computed.
+struct CaseLinearResults {
+  // First sweep rpm with an unstable mode, rev/min: continuous, sampled (the hardware's
+  // loop), simulation (the simulation's own integration).
+  std::array<std::optional<double>, 3> first_unstable_rpm;
+  std::optional<double> sensitivity_peak;  // largest |S| of the sampled loops at the range's ends and middle
+};
+
+struct CaseResult {
+  long index = 0;
+  std::vector<double> parameters;  // file units, in parameter_names() order
+  CaseStatus status = CaseStatus::kOk;
+  std::optional<Metrics> metrics;           // when simulated (ok, touchdown, diverged)
+  std::optional<CaseLinearResults> linear;  // when the spec asks for linear results
+  /// The touchdown column: the run's touchdown flag, true for no equilibrium, absent for
+  /// an invalid case.
+  std::optional<bool> touchdown() const;
+};
+
+/// One case, start to finish. A bad case is a status, not an exception; throws
+/// amcd::Interrupted if a stop was requested during the run, std::out_of_range for an index
+/// outside 0..cases()-1.
+CaseResult run_study_case(const StudySpec& spec, long index);
+
+struct StudyRunOptions {
+  int threads = 0;                        // worker threads; 0: all hardware threads
+  std::optional<std::vector<long>> cases;  // the case indices to run, handed out in this order; absent: all
+  bool keep_results = true;               // false: only the callback sees each case (very large studies)
+  /// Called on the calling thread about every 20 ms while cases run (an MPI transport polls here).
+  std::function<void()> on_wait;
+};
+
+struct StudyResult {
+  std::vector<CaseResult> cases;  // sorted by index (empty unless keep_results)
+  long computed = 0;              // cases run
+  int threads = 1;                // worker threads used
+  double seconds = 0.0;           // wall time
+};
+
+/// Runs the cases on worker threads. `on_case` (may be empty) is called on the calling
+/// thread for each finished case, in the order they finish. Checks amcd::check_interrupt()
+/// before each case; an exception from a worker (amcd::Interrupted included) or from
+/// `on_case` stops the handing out of cases, and is rethrown here once the workers have
+/// stopped. Throws ParameterError if the spec is not valid (see IsValid).
+StudyResult run_study(const StudySpec& spec, const StudyRunOptions& options = {},
+                      const std::function<void(const CaseResult&)>& on_case = {});
+
+/// The CSV columns: case, the parameter names, gprms, gppp, saturation_pct, crbar, cru,
+/// touchdown, [first_unstable_continuous, first_unstable_sampled, first_unstable_simulation,
+/// sensitivity_peak when linear], status.
+std::vector<std::string> study_columns(const StudySpec& spec);
+
+/// A case's values in study_columns() order: numbers as double (NaN where the CSV cell is
+/// empty; touchdown 1 or 0), the status as its word.
+std::vector<std::variant<double, std::string>> study_values(const StudySpec& spec, const CaseResult& result);
+
+struct StudySummary {
+  std::string study;  // what the study is called (its file's path); set by the caller, "" otherwise
+  bool monte_carlo = false, linear = false;
+  std::vector<std::string> parameter_names;
+  long cases = 0;
+  long failed_cases = 0;                  // status other than ok
+  std::map<CaseStatus, long> status_counts;
+  long touchdown = 0;                     // touchdown flag set, or no equilibrium
+  long saturated = 0;                     // saturation_pct > 0
+  long unstable = 0;                      // sampled loop unstable somewhere in the range (linear)
+  long simulation_unstable = 0;           // the simulation's own integration unstable (linear)
+  long good = 0;                          // ok, no touchdown, no saturation, stable
+
+  struct Yield {  // fractions of the cases, 0..1
+    double no_touchdown = 0.0, no_saturation = 0.0;
+    std::optional<double> stable, simulation_stable;  // when linear
+    double all = 0.0;
+  };
+  Yield yield;
+
+  struct Spread {  // of one metric column over the cases that have a value
+    long count = 0;
+    double minimum = 0.0, maximum = 0.0;
+    double p05 = 0.0, p50 = 0.0, p95 = 0.0;  // linear interpolation between order statistics
+  };
+  std::map<std::string, Spread> spread;  // by column name (touchdown excluded)
+
+  struct Best {  // the smallest value among the ok cases without touchdown
+    long index = 0;
+    double value = 0.0;
+    std::vector<double> parameters;  // in parameter_names order
+  };
+  std::map<std::string, Best> best;  // by column name (touchdown excluded)
+};
+
+/// Summary of a study's results (any order; of several results for one index, the last counts).
+StudySummary summarize(const StudySpec& spec, const std::vector<CaseResult>& results);
+
+/// The summary as `amcd sweep` writes it: study, cases, failed_cases, and yield,
+/// yield_definitions, percentiles (Monte Carlo) or best (grid).
+nlohmann::json to_json(const StudySummary& summary);
+
+}  // namespace amcd::optimize

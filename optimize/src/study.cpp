@@ -1,0 +1,437 @@
+#include "amcd/optimize/study.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "amcd/linearize/campbell.hpp"
+#include "amcd/linearize/frequency.hpp"
+#include "amcd/linearize/linear_model.hpp"
+#include "amcd/model/case_parameters.hpp"
+#include "amcd/model/interrupt.hpp"
+#include "amcd/model/simulator.hpp"
+
+namespace amcd::optimize {
+
+namespace {
+
+constexpr long kMaximumCases = 100000000L;  // 1e8
+
+const char* const kMetricColumns[] = {"gprms", "gppp", "saturation_pct", "crbar", "cru", "touchdown"};
+const char* const kLinearColumns[] = {"first_unstable_continuous", "first_unstable_sampled", "first_unstable_simulation",
+                                      "sensitivity_peak"};
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A present, finite value (what the CSV writes as a non-empty cell), else NaN.
+double value_or_nan(const std::optional<double>& v) { return v && std::isfinite(*v) ? *v : kNaN; }
+double finite_or_nan(double v) { return std::isfinite(v) ? v : kNaN; }
+
+/// A numeric case parameter named by its canonical key (underscores).
+bool known_parameter(const std::string& name) {
+  const CaseParameter* p = find_case_parameter(name);
+  return p && name == p->key;
+}
+
+std::string known_parameters() {
+  std::string known;
+  for (const CaseParameter& p : case_parameters()) known += (known.empty() ? "" : ", ") + std::string(p.key);
+  return known;
+}
+
+bool fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+double percentile(const std::vector<double>& sorted, double p) {
+  const double x = p * (sorted.size() - 1);
+  const std::size_t k = static_cast<std::size_t>(x);
+  return k + 1 < sorted.size() ? sorted[k] + (x - k) * (sorted[k + 1] - sorted[k]) : sorted[k];
+}
+
+CaseLinearResults linear_results(const StudySpec& spec, const SimulationCase& c) {
+  CaseLinearResults out;
+  try {
+    linearize::CampbellOptions o;
+    o.rpm_min = std::min(c.run.rpm_initial, c.run.duration > 0 ? c.run.rpm_initial : c.run.rpm_final);
+    o.rpm_max = std::max(c.run.rpm_initial, c.run.duration > 0 ? c.run.rpm_initial : c.run.rpm_final);
+    o.rpm_step = spec.linear_rpm_step;
+    o.threads = 1;
+    o.transmissibility = false;
+    o.keep_points = false;
+    const auto r = linearize::campbell(c, o);
+    out.first_unstable_rpm = r.first_unstable_rpm;
+    out.sensitivity_peak = 0.0;
+    for (double rpm : {o.rpm_min, 0.5 * (o.rpm_min + o.rpm_max), o.rpm_max})
+      for (const auto& loop : linearize::loop_responses(linearize::linearize(c, rpm), linearize::ModelKind::kSampled, 300))
+        out.sensitivity_peak = std::max(*out.sensitivity_peak, loop.peak);
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const std::exception&) {
+    // No linear model here (no equilibrium at some rpm): what was found so far stands.
+  }
+  return out;
+}
+
+}  // namespace
+
+long StudySpec::cases() const {
+  if (monte_carlo) return count;
+  long n = 1;
+  for (const auto& axis : grid) n *= static_cast<long>(axis.values.size());
+  return n;
+}
+
+std::vector<std::string> StudySpec::parameter_names() const {
+  std::vector<std::string> out;
+  if (monte_carlo)
+    for (const auto& d : distributions) out.push_back(d.name);
+  else
+    for (const auto& axis : grid) out.push_back(axis.name);
+  return out;
+}
+
+std::vector<double> StudySpec::parameters(long i) const {
+  if (i < 0 || i >= cases())
+    throw std::out_of_range("study case " + std::to_string(i) + " is outside 0.." + std::to_string(cases() - 1));
+  std::vector<double> out;
+  if (monte_carlo) {
+    // Each case has its own generator, seeded from (seed, case): the same numbers whoever runs it.
+    std::seed_seq sequence{static_cast<unsigned>(seed & 0xffffffffu), static_cast<unsigned>(seed >> 32),
+                           static_cast<unsigned>(i & 0xffffffff), static_cast<unsigned>(static_cast<unsigned long long>(i) >> 32)};
+    std::mt19937_64 random(sequence);
+    for (const auto& d : distributions) {
+      if (d.kind == DistributionKind::kNormal)
+        out.push_back(std::normal_distribution<double>(d.mean, d.standard_deviation)(random));
+      else
+        out.push_back(std::uniform_real_distribution<double>(d.low, d.high)(random));
+    }
+    return out;
+  }
+  out.resize(grid.size());
+  long rest = i;
+  for (std::size_t k = grid.size(); k-- > 0;) {
+    const long n = static_cast<long>(grid[k].values.size());
+    out[k] = grid[k].values[rest % n];
+    rest /= n;
+  }
+  return out;
+}
+
+bool StudySpec::IsValid(std::string* why) const {
+  if (std::string problem = validate_case(base); !problem.empty()) return fail(why, "base case: " + problem);
+  if (!(linear_rpm_step > 0.0) || !std::isfinite(linear_rpm_step))
+    return fail(why, "linear_rpm_step = " + describe_value(linear_rpm_step) + " must be a finite number > 0 (rev/min)");
+  if (monte_carlo) {
+    if (!grid.empty()) return fail(why, "a Monte Carlo study has distributions, not grid axes");
+    if (count < 1 || count > kMaximumCases) return fail(why, "count = " + std::to_string(count) + " must be in 1..1e8");
+    if (distributions.empty()) return fail(why, "the Monte Carlo study varies nothing (no distributions)");
+    for (const auto& d : distributions) {
+      if (!known_parameter(d.name)) return fail(why, d.name + ": unknown parameter (known: " + known_parameters() + ")");
+      if (d.kind == DistributionKind::kNormal) {
+        if (!std::isfinite(d.mean) || !std::isfinite(d.standard_deviation))
+          return fail(why, d.name + ": the normal distribution's mean and standard deviation must be finite");
+        if (!(d.standard_deviation >= 0.0))
+          return fail(why, d.name + ": the standard deviation " + describe_value(d.standard_deviation) + " must be >= 0");
+      } else {
+        if (!std::isfinite(d.low) || !std::isfinite(d.high))
+          return fail(why, d.name + ": the uniform distribution's low and high must be finite");
+        if (!(d.high > d.low))
+          return fail(why, d.name + ": uniform needs low < high (given " + describe_value(d.low) + ", " +
+                               describe_value(d.high) + ")");
+      }
+    }
+    return true;
+  }
+  if (!distributions.empty()) return fail(why, "a grid study has grid axes, not distributions");
+  if (grid.empty()) return fail(why, "the grid varies nothing (no axes)");
+  double total = 1.0;
+  for (const auto& axis : grid) {
+    if (!known_parameter(axis.name)) return fail(why, axis.name + ": unknown parameter (known: " + known_parameters() + ")");
+    if (axis.values.empty()) return fail(why, axis.name + ": empty list of values");
+    for (double v : axis.values) {  // each value must make a valid case
+      SimulationCase probe = base;
+      try {
+        set_case_parameter(probe, axis.name, v);
+      } catch (const ParameterError& e) {
+        return fail(why, e.what());
+      }
+    }
+    total *= static_cast<double>(axis.values.size());
+  }
+  if (total > static_cast<double>(kMaximumCases)) return fail(why, "the grid has more than 1e8 cases");
+  return true;
+}
+
+const char* to_string(CaseStatus status) {
+  switch (status) {
+    case CaseStatus::kOk: return "ok";
+    case CaseStatus::kInvalid: return "invalid";
+    case CaseStatus::kTouchdown: return "touchdown";
+    case CaseStatus::kDiverged: return "diverged";
+    case CaseStatus::kNoEquilibrium: return "no_equilibrium";
+  }
+  return "invalid";
+}
+
+std::optional<CaseStatus> case_status_from_string(std::string_view word) {
+  for (CaseStatus s : {CaseStatus::kOk, CaseStatus::kInvalid, CaseStatus::kTouchdown, CaseStatus::kDiverged,
+                       CaseStatus::kNoEquilibrium})
+    if (word == to_string(s)) return s;
+  return std::nullopt;
+}
+
+std::optional<bool> CaseResult::touchdown() const {
+  if (metrics) return metrics->touchdown;
+  if (status == CaseStatus::kNoEquilibrium) return true;
+  return std::nullopt;
+}
+
+CaseResult run_study_case(const StudySpec& spec, long index) {
+  CaseResult result;
+  result.index = index;
+  result.parameters = spec.parameters(index);
+  const std::vector<std::string> names = spec.parameter_names();
+  SimulationCase c = spec.base;
+  try {
+    for (std::size_t k = 0; k < names.size(); ++k) set_case_parameter(c, names[k], result.parameters[k]);
+  } catch (const ParameterError&) {
+    result.status = CaseStatus::kInvalid;
+  }
+  if (result.status == CaseStatus::kOk && !validate_case(c).empty()) result.status = CaseStatus::kInvalid;
+  if (result.status == CaseStatus::kOk) {
+    try {
+      const SimulationResult r = simulate(c);
+      result.metrics = metrics_of(r);
+      if (r.status == RunStatus::kTouchdown) result.status = CaseStatus::kTouchdown;
+      if (r.status == RunStatus::kDiverged) result.status = CaseStatus::kDiverged;
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const EquilibriumError&) {
+      result.status = CaseStatus::kNoEquilibrium;
+    } catch (const std::exception&) {
+      result.status = CaseStatus::kInvalid;
+    }
+  }
+  if (spec.linear) {
+    result.linear.emplace();
+    if (result.metrics) *result.linear = linear_results(spec, c);
+  }
+  return result;
+}
+
+StudyResult run_study(const StudySpec& spec, const StudyRunOptions& options,
+                      const std::function<void(const CaseResult&)>& on_case) {
+  if (std::string why; !spec.IsValid(&why)) throw ParameterError("study: " + why);
+  if (options.threads < 0) throw ParameterError("study: threads = " + std::to_string(options.threads) + " must be >= 0");
+  const long total = spec.cases();
+  std::vector<long> todo;
+  if (options.cases) {
+    todo = *options.cases;
+    for (long i : todo)
+      if (i < 0 || i >= total)
+        throw ParameterError("study: case " + std::to_string(i) + " is outside 0.." + std::to_string(total - 1));
+  } else {
+    todo.resize(static_cast<std::size_t>(total));
+    for (long i = 0; i < total; ++i) todo[static_cast<std::size_t>(i)] = i;
+  }
+
+  StudyResult out;
+  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, todo.size()))));
+  out.threads = threads;
+  const auto start = std::chrono::steady_clock::now();
+
+  // Workers compute; the calling thread hands each finished case to on_case.
+  std::mutex lock;
+  std::condition_variable ready;
+  std::deque<CaseResult> finished;
+  std::exception_ptr failure;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  int running = threads;
+  auto work = [&]() {
+    try {
+      for (std::size_t k; !stop && (k = next.fetch_add(1)) < todo.size();) {
+        check_interrupt();
+        CaseResult r = run_study_case(spec, todo[k]);
+        std::lock_guard<std::mutex> g(lock);
+        finished.push_back(std::move(r));
+        ready.notify_one();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> g(lock);
+      if (!failure) failure = std::current_exception();
+      stop = true;
+    }
+    std::lock_guard<std::mutex> g(lock);
+    --running;
+    ready.notify_one();
+  };
+  std::vector<std::thread> pool;
+  auto stop_and_join = [&]() {
+    stop = true;
+    for (auto& t : pool)
+      if (t.joinable()) t.join();
+  };
+  try {
+    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+    bool done = false;
+    while (!done) {
+      std::deque<CaseResult> batch;
+      {
+        std::unique_lock<std::mutex> g(lock);
+        ready.wait_for(g, std::chrono::milliseconds(20), [&] { return !finished.empty() || running == 0; });
+        batch.swap(finished);
+        done = running == 0;
+      }
+      for (CaseResult& r : batch) {
+        ++out.computed;
+        if (on_case) on_case(r);
+        if (options.keep_results) out.cases.push_back(std::move(r));
+      }
+      if (options.on_wait) options.on_wait();
+    }
+  } catch (...) {
+    stop_and_join();
+    throw;
+  }
+  stop_and_join();
+  if (failure) std::rethrow_exception(failure);
+  std::sort(out.cases.begin(), out.cases.end(), [](const CaseResult& a, const CaseResult& b) { return a.index < b.index; });
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+std::vector<std::string> study_columns(const StudySpec& spec) {
+  std::vector<std::string> columns = {"case"};
+  for (const auto& name : spec.parameter_names()) columns.push_back(name);
+  for (const char* m : kMetricColumns) columns.push_back(m);
+  if (spec.linear)
+    for (const char* m : kLinearColumns) columns.push_back(m);
+  columns.push_back("status");
+  return columns;
+}
+
+std::vector<std::variant<double, std::string>> study_values(const StudySpec& spec, const CaseResult& r) {
+  std::vector<std::variant<double, std::string>> values;
+  values.emplace_back(static_cast<double>(r.index));
+  for (double v : r.parameters) values.emplace_back(v);
+  if (r.metrics) {
+    const Metrics& m = *r.metrics;
+    for (double v : {m.gprms, m.gppp, m.saturation_pct, m.crbar, m.cru}) values.emplace_back(finite_or_nan(v));
+  } else {
+    for (int k = 0; k < 5; ++k) values.emplace_back(kNaN);
+  }
+  const std::optional<bool> touchdown = r.touchdown();
+  values.emplace_back(touchdown ? (*touchdown ? 1.0 : 0.0) : kNaN);
+  if (spec.linear) {
+    const CaseLinearResults linear = r.linear.value_or(CaseLinearResults{});
+    for (const auto& f : linear.first_unstable_rpm) values.emplace_back(value_or_nan(f));
+    values.emplace_back(value_or_nan(linear.sensitivity_peak));
+  }
+  values.emplace_back(std::string(to_string(r.status)));
+  return values;
+}
+
+StudySummary summarize(const StudySpec& spec, const std::vector<CaseResult>& results) {
+  // By case index, later duplicates replacing earlier ones.
+  std::map<long, const CaseResult*> by_index;
+  for (const CaseResult& r : results) by_index[r.index] = &r;
+
+  StudySummary s;
+  s.monte_carlo = spec.monte_carlo;
+  s.linear = spec.linear;
+  s.parameter_names = spec.parameter_names();
+  s.cases = static_cast<long>(by_index.size());
+  const std::vector<std::string> columns = study_columns(spec);
+  const std::size_t first_metric = 1 + s.parameter_names.size();
+  std::map<std::string, std::vector<double>> values;
+  for (const auto& [index, result] : by_index) {
+    const CaseResult& r = *result;
+    ++s.status_counts[r.status];
+    const bool ok = r.status == CaseStatus::kOk;
+    const bool touchdown = r.touchdown().value_or(false);
+    const bool saturated = r.metrics && std::isfinite(r.metrics->saturation_pct) && r.metrics->saturation_pct > 0.0;
+    const CaseLinearResults linear = r.linear.value_or(CaseLinearResults{});
+    const bool unstable = spec.linear && !std::isnan(value_or_nan(linear.first_unstable_rpm[1]));
+    s.failed_cases += !ok;
+    s.touchdown += touchdown;
+    s.saturated += saturated;
+    s.unstable += unstable;
+    s.simulation_unstable += spec.linear && !std::isnan(value_or_nan(linear.first_unstable_rpm[2]));
+    s.good += ok && !touchdown && !saturated && !unstable;
+    const auto row = study_values(spec, r);
+    for (std::size_t k = first_metric; k + 1 < columns.size(); ++k) {
+      const double x = std::get<double>(row[k]);
+      if (std::isnan(x) || columns[k] == "touchdown") continue;
+      values[columns[k]].push_back(x);
+      auto best = s.best.find(columns[k]);
+      if (ok && !touchdown && (best == s.best.end() || x < best->second.value))
+        s.best[columns[k]] = {index, x, r.parameters};
+    }
+  }
+  const double n = static_cast<double>(s.cases);
+  s.yield.no_touchdown = 1.0 - s.touchdown / n;
+  s.yield.no_saturation = 1.0 - s.saturated / n;
+  if (spec.linear) {
+    s.yield.stable = 1.0 - s.unstable / n;
+    s.yield.simulation_stable = 1.0 - s.simulation_unstable / n;
+  }
+  s.yield.all = s.good / n;
+  for (auto& [name, v] : values) {
+    std::sort(v.begin(), v.end());
+    StudySummary::Spread& spread = s.spread[name];
+    spread.count = static_cast<long>(v.size());
+    spread.minimum = v.front();
+    spread.maximum = v.back();
+    spread.p05 = percentile(v, 0.05);
+    spread.p50 = percentile(v, 0.5);
+    spread.p95 = percentile(v, 0.95);
+  }
+  return s;
+}
+
+nlohmann::json to_json(const StudySummary& s) {
+  using nlohmann::json;
+  json j;
+  j["study"] = s.study;
+  j["cases"] = s.cases;
+  if (s.monte_carlo) {
+    j["yield"] = {{"no_touchdown", s.yield.no_touchdown},
+                  {"no_saturation", s.yield.no_saturation},
+                  {"stable", s.yield.stable ? json(*s.yield.stable) : json(nullptr)},
+                  {"simulation_stable", s.yield.simulation_stable ? json(*s.yield.simulation_stable) : json(nullptr)},
+                  {"all", s.yield.all}};
+    j["yield_definitions"] = "stable: the sampled closed loop (the hardware) over the case's rpm range; "
+                             "simulation_stable: the simulation's own integration (AB2 at dt); "
+                             "all: no touchdown, no saturation and stable";
+    json percentiles;  // null when no metric has a value
+    for (const auto& [name, spread] : s.spread)
+      percentiles[name] = {{"p05", spread.p05}, {"p50", spread.p50}, {"p95", spread.p95}};
+    j["percentiles"] = percentiles;
+  } else {
+    json best;  // null when no case qualifies
+    for (const auto& [name, b] : s.best) {
+      json parameters;
+      for (std::size_t k = 0; k < s.parameter_names.size() && k < b.parameters.size(); ++k)
+        parameters[s.parameter_names[k]] = b.parameters[k];
+      best[name] = {{"case", b.index}, {"value", b.value}, {"parameters", parameters}};
+    }
+    j["best"] = best;
+  }
+  j["failed_cases"] = s.failed_cases;
+  return j;
+}
+
+}  // namespace amcd::optimize
