@@ -9,6 +9,7 @@ add_library(amcd_cli
   src/sweep_command.cpp
   src/plot.cpp)
 target_include_directories(amcd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(amcd_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the Python module
 target_link_libraries(amcd_cli PUBLIC amcd_model amcd_linearize amcd_optimize CLI11::CLI11 tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json)
 

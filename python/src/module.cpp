@@ -1,0 +1,537 @@
+// The `amcd` Python module: a door onto the libraries, like the command line. It converts
+// arguments, calls the library and converts the result; it decides nothing of its own.
+//   Case       amcd::SimulationCase through the by-name parameter table (case-file keys, file units)
+//   simulate   amcd::simulate; tables as numpy columns named as the CSV headers (model/columns.hpp)
+//   linearize  amcd::linearize::analyse + to_json (the `amcd linearize --json` document)
+//   campbell   amcd::linearize::campbell + to_json (the `amcd campbell --json` summary)
+//   tune       amcd::optimize::make_tune_options + tune + to_json (the `amcd tune --json` report)
+//   fit_warp   amcd::optimize::read_measured + make_fit_options + fit_warp + to_json (`fit-warp --json`)
+//   sweep      amcd::apps::read_study + optimize::run_study + summarize + to_json (`sweep`'s summary),
+//              plus the case table (study_columns/study_values) as numpy columns
+// Long calls release the GIL and stop on Ctrl-C (interruptible.hpp).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "amcd/apps/case_options.hpp"
+#include "amcd/apps/sweep_command.hpp"
+#include "amcd/linearize/campbell.hpp"
+#include "amcd/linearize/linear_model.hpp"
+#include "amcd/linearize/report.hpp"
+#include "amcd/model/case_parameters.hpp"
+#include "amcd/model/columns.hpp"
+#include "amcd/model/equilibrium.hpp"
+#include "amcd/model/interrupt.hpp"
+#include "amcd/model/parameters.hpp"
+#include "amcd/model/simulator.hpp"
+#include "amcd/optimize/fit_report.hpp"
+#include "amcd/optimize/measured_data.hpp"
+#include "amcd/optimize/study.hpp"
+#include "amcd/optimize/tune_report.hpp"
+#include "interruptible.hpp"
+#include "json_to_python.hpp"
+
+namespace py = pybind11;
+
+namespace amcd::python {
+
+namespace {
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;  // as the parameter table converts phases
+
+// ------------------------------------------------------------------ Case by key
+
+std::string known_keys() {
+  std::string known;
+  for (const auto& k : case_keys()) known += (known.empty() ? "" : ", ") + k;
+  return known;
+}
+
+bool is_case_key(const std::string& key) {
+  for (const auto& k : case_keys())
+    if (k == key) return true;
+  return false;
+}
+
+std::string python_repr(py::handle value) { return py::repr(value).cast<std::string>(); }
+
+/// A real number (int, float, numpy scalar; not bool, not str), else ValueError naming `key`.
+double number(py::handle value, const std::string& key) {
+  PyObject* v = value.ptr();
+  if (PyBool_Check(v) || PyUnicode_Check(v) || PyBytes_Check(v) ||
+      !(PyFloat_Check(v) || PyLong_Check(v) || PyObject_HasAttrString(v, "__float__")))
+    throw py::value_error(key + ": must be a number (given " + python_repr(value) + ")");
+  const double x = PyFloat_AsDouble(v);
+  if (x == -1.0 && PyErr_Occurred()) throw py::error_already_set();
+  return x;
+}
+
+py::object get_value(const SimulationCase& c, const std::string& key) {
+  if (key == "integrator") return py::str(integrator_name(c.run.integrator));
+  if (key == "substeps") return py::int_(c.run.substeps);
+  if (key == "fix_radial") return py::bool_(c.plant.radial_resolution == RadialResolution::kConsistent);
+  if (key == "warp_harmonics") {
+    py::list list;
+    const WarpParameters& w = c.plant.warp;
+    for (int i = 0; i < w.harmonic_count; ++i)
+      list.append(py::make_tuple(w.harmonics[i].order, w.harmonics[i].amplitude * kInchesPerFoot,
+                                 w.harmonics[i].phase / kDegree));
+    return list;
+  }
+  if (!find_case_parameter(key) || !is_case_key(key))
+    throw py::attribute_error("amcd.Case has no key '" + key + "' (known keys: " + known_keys() + ")");
+  return py::float_(get_case_parameter(c, key));
+}
+
+/// Sets one case key from a Python value; on any error `c` is unchanged.
+void set_value(SimulationCase& c, const std::string& key, py::handle value) {
+  if (key == "integrator") {
+    if (!py::isinstance<py::str>(value))
+      throw py::value_error("integrator: must be a string, \"ab2\" or \"rk4\" (given " + python_repr(value) + ")");
+    set_integrator(c, value.cast<std::string>(), "integrator");
+  } else if (key == "substeps") {
+    set_substeps(c, number(value, key), "substeps");
+  } else if (key == "fix_radial") {
+    const std::string type = py::str(py::type::handle_of(value).attr("__name__"));
+    if (!PyBool_Check(value.ptr()) && type != "bool_")
+      throw py::value_error("fix_radial: must be a bool (given " + python_repr(value) + ")");
+    c.plant.radial_resolution = value.cast<bool>() ? RadialResolution::kConsistent : RadialResolution::kListing;
+  } else if (key == "warp_harmonics") {
+    const std::string shape = "warp_harmonics: must be a list of (order, amplitude_in, phase_deg) triples";
+    if (py::isinstance<py::str>(value) || !py::isinstance<py::sequence>(value))
+      throw py::value_error(shape + " (given " + python_repr(value) + ")");
+    SimulationCase updated = c;
+    updated.plant.warp.harmonic_count = 0;
+    for (py::handle item : value.cast<py::sequence>()) {
+      if (py::isinstance<py::str>(item) || !py::isinstance<py::sequence>(item) || py::len(item) != 3)
+        throw py::value_error(shape + " (given the entry " + python_repr(item) + ")");
+      const py::sequence t = item.cast<py::sequence>();
+      add_warp_harmonic(updated, number(t[0], key), number(t[1], key), number(t[2], key), "warp_harmonics");
+    }
+    c = updated;
+  } else if (is_case_key(key)) {
+    set_case_parameter(c, key, number(value, key));
+  } else {
+    throw py::value_error(key + ": unknown case key (known keys: " + known_keys() + ")");
+  }
+}
+
+/// Applies keyword arguments in the case files' order rule: the general set point before the
+/// per-station ones, whatever order they are given in.
+void set_values(SimulationCase& c, const py::kwargs& values) {
+  for (int pass = 0; pass < 2; ++pass)
+    for (auto item : values) {
+      const std::string key = py::str(item.first);
+      if ((pass == 0) == (key == "set_point")) set_value(c, key, item.second);
+    }
+}
+
+SimulationCase make_case(const py::object& config, const py::kwargs& values) {
+  SimulationCase c;
+  if (!config.is_none()) apps::apply_case_file(py::str(config), c);
+  set_values(c, values);
+  return c;
+}
+
+std::string case_repr(const SimulationCase& c) {
+  const SimulationCase defaults;
+  std::string text;
+  for (const auto& key : case_keys()) {
+    const py::object value = get_value(c, key), base = get_value(defaults, key);
+    if (value.equal(base)) continue;
+    std::string shown = python_repr(value);
+    if (py::isinstance<py::float_>(value)) shown = describe_value(value.cast<double>());
+    text += (text.empty() ? "" : ", ") + key + "=" + shown;
+  }
+  return "amcd.Case(" + text + ")";
+}
+
+// ------------------------------------------------------------------ simulate
+
+const char* status_name(RunStatus s) {
+  switch (s) {
+    case RunStatus::kCompleted: return "completed";
+    case RunStatus::kTouchdown: return "touchdown";
+    case RunStatus::kDiverged: return "diverged";
+  }
+  return "unknown";
+}
+
+/// Keeps the history samples; runs on the worker thread, touches no Python object.
+class HistoryCollector : public SimulationObserver {
+ public:
+  explicit HistoryCollector(long every) : every_(every) {}
+  long history_every() const override { return every_; }
+  void on_sample(const SampleRecord& s) override { rows.push_back(history_values(s)); }
+  std::vector<std::array<double, kHistoryColumnCount>> rows;
+
+ private:
+  long every_;
+};
+
+template <std::size_t N>
+py::dict columns_dict(const std::vector<Column>& columns, const std::vector<std::array<double, N>>& rows) {
+  py::dict out;
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  for (std::size_t k = 0; k < N; ++k) {
+    if (columns[k].count) {
+      py::array_t<std::int64_t> a(n);
+      auto v = a.mutable_unchecked<1>();
+      for (py::ssize_t i = 0; i < n; ++i) v(i) = static_cast<std::int64_t>(rows[i][k]);
+      out[columns[k].name] = std::move(a);
+    } else {
+      py::array_t<double> a(n);
+      auto v = a.mutable_unchecked<1>();
+      for (py::ssize_t i = 0; i < n; ++i) v(i) = rows[i][k];
+      out[columns[k].name] = std::move(a);
+    }
+  }
+  return out;
+}
+
+/// What simulate() returns to Python, converted once with the GIL held.
+struct PySimulationResult {
+  std::string status;
+  py::dict intervals, history, touchdown;  // touchdown empty when the run completed
+  std::array<double, 3> equilibrium_gap_in{};
+  bool last_row_partial = false;
+  long samples = 0;
+};
+
+PySimulationResult simulate_case(const SimulationCase& c, long history_every) {
+  if (history_every < 0)
+    throw py::value_error("history_every = " + std::to_string(history_every) +
+                          " is out of range: 0 (no history) or a whole number >= 1");
+  HistoryCollector history(history_every);
+  const SimulationCase run_case = c;
+  SimulationResult r = run_interruptible([&] { return simulate(run_case, &history); });
+
+  PySimulationResult out;
+  out.status = status_name(r.status);
+  std::vector<std::array<double, kIntervalColumnCount>> rows;
+  rows.reserve(r.rows.size());
+  for (const IntervalRow& row : r.rows) rows.push_back(interval_values(row));
+  out.intervals = columns_dict(interval_columns(), rows);
+  if (history_every > 0) out.history = columns_dict(history_columns(), history.rows);
+  for (int i = 0; i < 3; ++i) out.equilibrium_gap_in[i] = r.equilibrium_gap[i] * kInchesPerFoot;
+  out.last_row_partial = r.last_row_partial;
+  out.samples = r.samples;
+  if (r.status != RunStatus::kCompleted) {
+    const TouchdownEvent& t = r.touchdown;
+    out.touchdown["time"] = t.time;
+    out.touchdown["rpm"] = t.rpm;
+    if (r.status == RunStatus::kTouchdown) {
+      out.touchdown["station"] = std::string(1, static_cast<char>('A' + t.station));
+      out.touchdown["point"] = t.point;
+      out.touchdown["gap_in"] = t.gap * kInchesPerFoot;
+      out.touchdown["description"] = t.describe();
+    }
+  }
+  return out;
+}
+
+py::list columns_list(const std::vector<Column>& columns) {
+  py::list out;
+  for (const Column& c : columns) out.append(py::make_tuple(c.name, c.unit, c.description));
+  return out;
+}
+
+// ------------------------------------------------------------------ linearize, campbell
+
+py::object linearize_case(const SimulationCase& c, double rpm, int points, double iso_ab, double iso_bc,
+                          double iso_cd) {
+  linearize::AnalysisOptions options;
+  options.rpm = rpm;
+  options.points = points;
+  options.zones = {iso_ab, iso_bc, iso_cd};
+  if (std::string why; !options.IsValid(&why)) throw py::value_error(why);
+  const SimulationCase run_case = c;
+  const nlohmann::json j = run_interruptible([&] { return linearize::to_json(linearize::analyse(run_case, options)); });
+  return to_python(j);
+}
+
+py::object campbell_case(const SimulationCase& c, double rpm_min, double rpm_max, double rpm_step, int threads,
+                         bool refine, bool transmissibility) {
+  linearize::CampbellOptions options;
+  options.rpm_min = rpm_min;
+  options.rpm_max = rpm_max;
+  options.rpm_step = rpm_step;
+  options.threads = threads;
+  options.refine = refine;
+  options.transmissibility = transmissibility;
+  if (std::string why; !linearize::IsValid(options, &why)) throw py::value_error(why);
+  const SimulationCase run_case = c;
+  const nlohmann::json j = run_interruptible([&] { return linearize::to_json(linearize::campbell(run_case, options)); });
+  return to_python(j);
+}
+
+// ------------------------------------------------------------------ tune, fit_warp, sweep
+
+/// Bounds as `amcd tune --bounds` takes them: "kaa=3000:12000,kar=10:80", or a dict
+/// {"kaa": (3000, 12000), ...} written in that form.
+std::string bounds_text(const py::object& bounds) {
+  if (bounds.is_none()) return "";
+  if (py::isinstance<py::str>(bounds)) return bounds.cast<std::string>();
+  if (!py::isinstance<py::dict>(bounds))
+    throw py::value_error("bounds: a dict {name: (lower, upper)} or a string \"kaa=3000:12000,...\"");
+  std::string text;
+  for (auto item : bounds.cast<py::dict>()) {
+    const std::string name = py::str(item.first);
+    if (py::isinstance<py::str>(item.second) || !py::isinstance<py::sequence>(item.second) || py::len(item.second) != 2)
+      throw py::value_error("bounds: " + name + " must be (lower, upper)");
+    const py::sequence range = item.second.cast<py::sequence>();
+    text += (text.empty() ? "" : ",") + name + "=" + describe_value(number(range[0], "bounds: " + name)) + ":" +
+            describe_value(number(range[1], "bounds: " + name));
+  }
+  return text;
+}
+
+py::object tune_case(const SimulationCase& c, const std::vector<std::string>& tune, const std::string& objective,
+                     const py::object& bounds, const std::string& algorithm, int max_evaluations, double max_time,
+                     unsigned seed, int threads, double global_fraction, bool no_saturation, bool allow_supply_limit,
+                     double z_margin, const std::string& iso_zone, double iso_ab, double iso_bc, double iso_cd,
+                     int linear_points, double target_damping, double target_frequency) {
+  optimize::TuneRequest request;
+  request.tune = tune;
+  request.objective = objective;
+  request.bounds = bounds_text(bounds);
+  request.algorithm = algorithm;
+  request.max_evaluations = max_evaluations;
+  request.max_time = max_time;
+  request.seed = seed;
+  request.threads = threads;
+  request.global_fraction = global_fraction;
+  request.no_saturation = no_saturation;
+  request.allow_supply_limit = allow_supply_limit;
+  request.z_margin = z_margin;
+  request.iso_zone = iso_zone;
+  request.zones = {iso_ab, iso_bc, iso_cd};
+  request.linear_points = linear_points;
+  request.target_damping = target_damping;
+  request.target_frequency = target_frequency;
+  const SimulationCase base = c;
+  const optimize::TuneOptions options = optimize::make_tune_options(base, request);
+  const nlohmann::json j = run_interruptible([&] {
+    const optimize::TuneResult result = optimize::tune(base, options);
+    check_interrupt();  // a stopped tuning ends with every candidate failed: not a result
+    return optimize::to_json(result, options, request);
+  });
+  return to_python(j);
+}
+
+py::object fit_warp_case(const SimulationCase& c, const std::vector<std::string>& data,
+                         const std::vector<std::string>& fit, const std::vector<std::string>& columns,
+                         const std::vector<int>& harmonics, bool fit_phase, double noise, double noise_current,
+                         double noise_relative, bool rpm_initial_given, int threads, int max_iterations) {
+  if (data.empty()) throw py::value_error("data: give at least one measured-data file");
+  optimize::FitRequest request;
+  request.fit = fit;
+  request.harmonics = harmonics;
+  request.fit_phase = fit_phase;
+  request.noise = noise;
+  request.noise_current = noise_current;
+  request.noise_relative = noise_relative;
+  request.rpm_initial_given = rpm_initial_given;
+  request.threads = threads;
+  request.max_iterations = max_iterations;
+  const optimize::WarpFitOptions options = optimize::make_fit_options(request);
+  SimulationCase base = c;
+  base.run.duration = 0.0;  // as `amcd fit-warp`: the spin schedule comes from the data
+  std::vector<optimize::MeasuredRun> runs;
+  for (const std::string& path : data) runs.push_back(optimize::read_measured(path, columns));
+  const nlohmann::json j = run_interruptible([&] {
+    const optimize::WarpFitResult result = optimize::fit_warp(base, runs, options);
+    check_interrupt();
+    return optimize::to_json(result);
+  });
+  return to_python(j);
+}
+
+py::object sweep_study(const std::string& path, int threads) {
+  const apps::Study study = apps::read_study(path);
+  optimize::StudyRunOptions run;
+  run.threads = threads;
+  const optimize::StudyResult result = run_interruptible([&] { return optimize::run_study(study.spec, run); });
+  optimize::StudySummary summary = optimize::summarize(study.spec, result.cases);
+  summary.study = study.path;
+  py::dict out = to_python(optimize::to_json(summary)).cast<py::dict>();
+  // The case table as `amcd sweep --out` writes it, one numpy column per CSV column (the
+  // status column as a list of words).
+  const std::vector<std::string> names = optimize::study_columns(study.spec);
+  std::vector<std::vector<std::variant<double, std::string>>> values;
+  for (const optimize::CaseResult& r : result.cases) values.push_back(optimize::study_values(study.spec, r));
+  py::dict rows;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const bool words = !values.empty() && std::holds_alternative<std::string>(values[0][k]);
+    if (words) {
+      py::list column;
+      for (const auto& v : values) column.append(std::get<std::string>(v[k]));
+      rows[py::str(names[k])] = column;
+    } else {
+      py::array_t<double> column(static_cast<py::ssize_t>(values.size()));
+      auto a = column.mutable_unchecked<1>();
+      for (std::size_t i = 0; i < values.size(); ++i) a(static_cast<py::ssize_t>(i)) = std::get<double>(values[i][k]);
+      rows[py::str(names[k])] = column;
+    }
+  }
+  out["rows"] = rows;
+  out["threads"] = result.threads;
+  out["seconds"] = result.seconds;
+  return out;
+}
+
+}  // namespace
+
+}  // namespace amcd::python
+
+PYBIND11_MODULE(_amcd, m) {
+  using namespace amcd;
+  using namespace amcd::python;
+  m.doc() = "The AMCD workbench: the nonlinear simulation of NASA's AMCD magnetic-bearing rim, its "
+            "linearization and analyses (the same libraries as the amcd command line).";
+  m.attr("__version__") = AMCD_VERSION;
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const apps::InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const EquilibriumError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const linearize::LinearizationError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const optimize::DataError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const Interrupted& e) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
+    }
+  });
+
+  py::class_<SimulationCase>(m, "Case", R"doc(
+A simulation case: the listing's defaults, then an optional case file (config=), then keyword
+arguments. Keys are the case-file keys (amcd.case_keys()) in file units: inches for lengths,
+degrees for phases, the listing's units otherwise. Every key is also an attribute:
+case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.)doc")
+      .def(py::init(&make_case), py::arg("config") = py::none())
+      .def("__getattr__", [](const SimulationCase& c, const std::string& key) { return get_value(c, key); })
+      .def("__setattr__", [](SimulationCase& c, const std::string& key, py::handle value) { set_value(c, key, value); })
+      .def("__dir__",
+           [](py::object self) {
+             py::list names = py::module_::import("builtins").attr("object").attr("__dir__")(self);
+             for (const auto& k : case_keys()) names.append(k);
+             return names;
+           })
+      .def("__repr__", &case_repr)
+      .def("get", &get_value, py::arg("key"), "The value of one key (file units).")
+      .def("set", &set_value, py::arg("key"), py::arg("value"), "Sets one key (file units); ValueError if bad.")
+      .def(
+          "update", [](SimulationCase& c, const py::kwargs& values) { set_values(c, values); },
+          "Sets several keys: case.update(kaa=6000, kar=30).")
+      .def(
+          "to_dict",
+          [](const SimulationCase& c) {
+            py::dict d;
+            for (const auto& k : case_keys()) d[py::str(k)] = get_value(c, k);
+            return d;
+          },
+          "Every key and its value, in amcd.case_keys() order.")
+      .def("copy", [](const SimulationCase& c) { return c; })
+      .def("__copy__", [](const SimulationCase& c) { return c; })
+      .def("__deepcopy__", [](const SimulationCase& c, py::object) { return c; })
+      .def(
+          "validate", [](const SimulationCase& c) { return validate_case(c); },
+          "\"\" if the case can run, else the problem (naming the key and its range).");
+
+  m.def("case_keys", &case_keys, "Every key a case accepts, as in case files.");
+  m.def(
+      "case_parameters",
+      [] {
+        py::list out;
+        for (const CaseParameter& p : case_parameters())
+          out.append(py::dict(py::arg("key") = p.key, py::arg("description") = p.description,
+                              py::arg("unit") = p.unit, py::arg("range") = range_text(p.range)));
+        return out;
+      },
+      "The numeric keys with description, unit and valid range.");
+  m.def(
+      "interval_columns", [] { return columns_list(interval_columns()); },
+      "(name, unit, description) of each interval-table column (the --csv header).");
+  m.def(
+      "history_columns", [] { return columns_list(history_columns()); },
+      "(name, unit, description) of each history column (the --history header).");
+
+  py::class_<PySimulationResult>(m, "SimulationResult", "What amcd.simulate returns.")
+      .def_readonly("status", &PySimulationResult::status, "\"completed\", \"touchdown\" or \"diverged\"")
+      .def_readonly("intervals", &PySimulationResult::intervals,
+                    "dict: --csv column name -> numpy array, one entry per print interval (report units)")
+      .def_readonly("history", &PySimulationResult::history,
+                    "dict: --history column name -> numpy array, every history_every-th sample (empty if 0)")
+      .def_readonly("touchdown", &PySimulationResult::touchdown,
+                    "time, rpm (and station, point, gap_in, description) of a touchdown or divergence; empty if completed")
+      .def_readonly("equilibrium_gap_in", &PySimulationResult::equilibrium_gap_in,
+                    "X30 of stations A, B, C, in")
+      .def_readonly("last_row_partial", &PySimulationResult::last_row_partial,
+                    "the last interval row is a partial one (the run stopped inside it)")
+      .def_readonly("samples", &PySimulationResult::samples, "controller samples taken")
+      .def("__repr__", [](const PySimulationResult& r) {
+        return "<amcd.SimulationResult " + r.status + ", " + std::to_string(py::len(r.intervals["TIME"])) +
+               " intervals, " + std::to_string(r.samples) + " samples>";
+      });
+
+  m.def("simulate", &simulate_case, py::arg("case"), py::arg("history_every") = 0, R"doc(
+Runs the nonlinear simulation (as `amcd simulate`). history_every = N > 0 also keeps every N-th
+sample (the first included) in result.history. Releases the GIL; Ctrl-C stops it.)doc");
+
+  const linearize::IsoZoneLimits zones;
+  m.def("linearize", &linearize_case, py::arg("case"), py::arg("rpm") = 0.0, py::arg("points") = 1200,
+        py::arg("iso_ab") = zones.ab, py::arg("iso_bc") = zones.bc, py::arg("iso_cd") = zones.cd, R"doc(
+The linearization at `rpm` (rev/min): a dict with the keys of `amcd linearize --json`, matrices
+as 2-D numpy arrays (e.g. lin["continuous"]["A"]).)doc");
+
+  const linearize::CampbellOptions campbell_defaults;
+  m.def("campbell", &campbell_case, py::arg("case"), py::arg("rpm_min") = campbell_defaults.rpm_min,
+        py::arg("rpm_max") = campbell_defaults.rpm_max, py::arg("rpm_step") = campbell_defaults.rpm_step,
+        py::arg("threads") = campbell_defaults.threads, py::arg("refine") = campbell_defaults.refine,
+        py::arg("transmissibility") = campbell_defaults.transmissibility, R"doc(
+Eigenvalues versus spin rate: a dict with the keys of `amcd campbell --json` (the first unstable
+rpm and the refined stability boundary of each model). Releases the GIL; Ctrl-C stops it.)doc");
+
+  const optimize::TuneRequest tune_defaults;
+  m.def("tune", &tune_case, py::arg("case"), py::arg("tune"), py::arg("objective") = tune_defaults.objective,
+        py::arg("bounds") = py::none(), py::arg("algorithm") = tune_defaults.algorithm,
+        py::arg("max_evaluations") = tune_defaults.max_evaluations, py::arg("max_time") = tune_defaults.max_time,
+        py::arg("seed") = tune_defaults.seed, py::arg("threads") = tune_defaults.threads,
+        py::arg("global_fraction") = tune_defaults.global_fraction,
+        py::arg("no_saturation") = tune_defaults.no_saturation,
+        py::arg("allow_supply_limit") = tune_defaults.allow_supply_limit,
+        py::arg("z_margin") = tune_defaults.z_margin, py::arg("iso_zone") = tune_defaults.iso_zone,
+        py::arg("iso_ab") = zones.ab, py::arg("iso_bc") = zones.bc, py::arg("iso_cd") = zones.cd,
+        py::arg("linear_points") = tune_defaults.linear_points,
+        py::arg("target_damping") = tune_defaults.target_damping,
+        py::arg("target_frequency") = tune_defaults.target_frequency, R"doc(
+Tunes the design variables `tune` (kaa, kar, kra, krr, set_point, set_point_a/_b/_c) as `amcd tune`
+does, every candidate run in the nonlinear simulation: a dict with the keys of `amcd tune --json`.
+bounds: {"kaa": (3000, 12000)} or "kaa=3000:12000". Releases the GIL; Ctrl-C stops it.)doc");
+
+  const optimize::FitRequest fit_defaults;
+  m.def("fit_warp", &fit_warp_case, py::arg("case"), py::arg("data"), py::arg("fit") = fit_defaults.fit,
+        py::arg("columns") = std::vector<std::string>{}, py::arg("harmonics") = fit_defaults.harmonics,
+        py::arg("fit_phase") = fit_defaults.fit_phase, py::arg("noise") = fit_defaults.noise,
+        py::arg("noise_current") = fit_defaults.noise_current, py::arg("noise_relative") = fit_defaults.noise_relative,
+        py::arg("rpm_initial_given") = fit_defaults.rpm_initial_given, py::arg("threads") = fit_defaults.threads,
+        py::arg("max_iterations") = fit_defaults.max_iterations, R"doc(
+Fits the rim warp to measured data files (simulate's --csv or --history format) as `amcd fit-warp`:
+a dict with the keys of `amcd fit-warp --json`. columns: only these measured columns (default all).
+rpm_initial_given: start from the case's rpm_initial instead of the data's first RPM.)doc");
+
+  m.def("sweep", &sweep_study, py::arg("study"), py::arg("threads") = 0, R"doc(
+Runs a study file (grid or Monte Carlo, as `amcd sweep --study`): the summary dict `amcd sweep`
+writes, plus "rows" (the case table: column name -> numpy array, status as a list of words),
+"threads" and "seconds". Releases the GIL; Ctrl-C stops it.)doc");
+}

@@ -1,0 +1,118 @@
+"""linearize, campbell, tune, fit_warp and sweep against the CLI's --json for the same case."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import amcd
+
+
+def same(mine, theirs, path="", skip=()):
+    """Python value from the module == JSON value from the CLI (arrays as nested lists), exactly."""
+    if isinstance(theirs, dict):
+        assert isinstance(mine, dict), path
+        assert set(mine) >= set(theirs), f"{path}: missing {set(theirs) - set(mine)}"
+        for key in theirs:
+            if key not in skip:
+                same(mine[key], theirs[key], f"{path}/{key}", skip)
+    elif isinstance(theirs, list):
+        if isinstance(mine, np.ndarray):
+            assert mine.dtype == np.float64, path
+            assert mine.shape == np.asarray(theirs, dtype=float).shape, path
+            assert np.array_equal(mine, np.asarray(theirs, dtype=float)), path
+        else:
+            assert isinstance(mine, list) and len(mine) == len(theirs), path
+            for i, (a, b) in enumerate(zip(mine, theirs)):
+                same(a, b, f"{path}[{i}]", skip)
+    elif isinstance(theirs, float) and math.isnan(theirs):
+        assert math.isnan(mine), path
+    else:
+        assert mine == theirs and type(mine) is type(theirs) or (
+            isinstance(theirs, (int, float)) and not isinstance(theirs, bool) and mine == theirs), path
+
+
+def test_linearize_equals_cli_json(run_cli, tmp_path):
+    out = tmp_path / "lin.json"
+    run_cli("linearize", "--rpm", 500, "--kar", 25, "--json", out, check_status=0)
+    cli = json.loads(out.read_text())
+    lin = amcd.linearize(amcd.Case(kar=25), rpm=500)
+    assert set(lin) == set(cli)
+    same(lin, cli)
+    # The eigenvalues, one by one, and the continuous model as numpy matrices.
+    for model in ("open_loop", "continuous", "sampled", "simulation"):
+        assert [m["label"] for m in lin["eigenvalues"][model]] == [m["label"] for m in cli["eigenvalues"][model]]
+        got = np.array([m["s"] for m in lin["eigenvalues"][model]])
+        assert np.array_equal(got, np.array([m["s"] for m in cli["eigenvalues"][model]]))
+    cont = lin["continuous"]
+    n = len(cont["state_names"])
+    assert cont["A"].shape == (n, n)
+    assert cont["B"].shape[0] == n and cont["C"].shape[1] == n
+    assert cont["D"].shape == (cont["C"].shape[0], cont["B"].shape[1])
+    # A different spin rate gives a different model.
+    assert not np.array_equal(amcd.linearize(amcd.Case(kar=25), rpm=1500)["continuous"]["A"], cont["A"])
+
+
+def test_linearize_bad_options_raise_value_error():
+    with pytest.raises(ValueError, match="points"):
+        amcd.linearize(amcd.Case(), rpm=0, points=3)
+    with pytest.raises(ValueError, match="iso_ab"):
+        amcd.linearize(amcd.Case(), rpm=0, iso_ab=0.5)
+
+
+def test_campbell_equals_cli_json(run_cli, tmp_path):
+    out = tmp_path / "campbell.json"
+    args = ["--dt", 0.002, "--rpm-min", 0, "--rpm-max", 2000, "--rpm-step", 100]
+    run_cli("campbell", *args, "--json", out, check_status=0)
+    cli = json.loads(out.read_text())
+    cam = amcd.campbell(amcd.Case(dt=0.002), rpm_min=0, rpm_max=2000, rpm_step=100)
+    assert set(cam) == set(cli)
+    same(cam, cli, skip=("seconds",))
+    assert cam["points"] == 21
+    with pytest.raises(ValueError, match="rpm_step"):
+        amcd.campbell(amcd.Case(), rpm_min=0, rpm_max=100, rpm_step=0)
+
+
+def test_tune_equals_cli_json(run_cli, tmp_path):
+    out = tmp_path / "tune.json"
+    short = ["--rpm-final", 100, "--dt", 0.002]
+    run_cli("tune", *short, "--tune", "kaa,kar", "--objective", "gprms", "--max-evaluations", 8, "--threads", 1,
+            "--json", out)
+    cli = json.loads(out.read_text())
+    t = amcd.tune(amcd.Case(rpm_final=100, dt=0.002), tune=["kaa", "kar"], objective="gprms", max_evaluations=8,
+                  threads=1)
+    assert set(t) == set(cli)
+    same(t, cli, skip=("seconds",))
+    with pytest.raises(ValueError, match="tune"):
+        amcd.tune(amcd.Case(), tune=["no_such_variable"], max_evaluations=2)
+
+
+def test_fit_warp_equals_cli_json(run_cli, tmp_path):
+    data = tmp_path / "lab.csv"
+    short = ["--rpm-final", 200, "--dt", 0.002]
+    run_cli("synth-data", *short, "--axial-warp", 0.004, "--noise", 1e-5, "--out", data, check_status=0)
+    out = tmp_path / "fit.json"
+    run_cli("fit-warp", *short, "--data", data, "--fit", "axial", "--threads", 1, "--json", out, check_status=0)
+    cli = json.loads(out.read_text())
+    f = amcd.fit_warp(amcd.Case(rpm_final=200, dt=0.002), data=[str(data)], fit=["axial"], threads=1)
+    assert set(f) == set(cli)
+    same(f, cli, skip=("seconds",))
+    with pytest.raises(ValueError):
+        amcd.fit_warp(amcd.Case(), data=[str(tmp_path / "missing.csv")])
+
+
+def test_sweep_equals_cli_summary(run_cli, tmp_path):
+    study = tmp_path / "study.toml"
+    study.write_text("[case]\nrpm_final = 100.0\ndt = 0.002\n\n[grid]\nkaa = [5000.0, 6000.0]\nkar = [20.0, 30.0]\n")
+    out = tmp_path / "study.csv"
+    run_cli("sweep", "--study", study, "--out", out, "--threads", 1, "--no-plot", check_status=0)
+    cli = json.loads((tmp_path / "study.csv.summary.json").read_text())
+    s = amcd.sweep(str(study), threads=1)
+    same(s, cli, skip=("seconds",))
+    assert s["cases"] == 4
+    rows = s["rows"]
+    assert isinstance(rows["gppp"], np.ndarray) and len(rows["gppp"]) == 4
+    assert sorted(set(rows["kaa"])) == [5000.0, 6000.0]
+    with pytest.raises(ValueError):
+        amcd.sweep(str(tmp_path / "missing.toml"))
