@@ -88,3 +88,17 @@ TEST(CaseOptions, UnreadableCaseFileIsReported) {
 
 }  // namespace
 }  // namespace amcd::apps
+
+namespace amcd::apps {
+namespace {
+
+TEST(CaseOptions, LibraryFieldNamesBecomeFlags) {
+  EXPECT_EQ(with_flags("rpm_step 0 is out of range", {"rpm_step"}), "--rpm-step 0 is out of range");
+  EXPECT_EQ(with_flags("rpm_max 1 is below rpm_min 2", {"rpm_min", "rpm_max"}), "--rpm-max 1 is below --rpm-min 2");
+  // Whole words only: a longer name or a word that contains the field stays as it is.
+  EXPECT_EQ(with_flags("rpm_step_x and tuned", {"rpm_step", "tune"}), "rpm_step_x and tuned");
+  EXPECT_EQ(with_flags("tune: 'kxx' is not a design variable", {"tune"}), "--tune: 'kxx' is not a design variable");
+}
+
+}  // namespace
+}  // namespace amcd::apps
