@@ -270,7 +270,9 @@ TEST(Study, TouchdownStatusIsTheRunsOwn) {
 }
 
 TEST(Study, InterruptStopsTheStudyWithoutRecordingAStatus) {
-  const StudySpec s = grid_spec({{"kaa", {4000, 5000, 6000, 7000, 8000, 9000}}});
+  std::vector<double> gains;
+  for (int k = 0; k < 40; ++k) gains.push_back(4000 + 100 * k);
+  const StudySpec s = grid_spec({{"kaa", gains}});  // 40 cases: far more than finish before the first callback
   clear_interrupt();
   request_interrupt();
   StudyRunOptions two;
@@ -288,11 +290,11 @@ TEST(Study, InterruptStopsTheStudyWithoutRecordingAStatus) {
                            request_interrupt();
                          }),
                Interrupted);
-  EXPECT_LT(seen, 6);
+  EXPECT_LT(seen, 40);
   clear_interrupt();
   // An exception from the callback reaches the caller too, the workers stopped.
   EXPECT_THROW(run_study(s, two, [](const CaseResult&) { throw std::runtime_error("disk full"); }), std::runtime_error);
-  EXPECT_EQ(run_study(s, two).cases.size(), 6u) << "nothing left behind";
+  EXPECT_EQ(run_study(s, two).cases.size(), 40u) << "nothing left behind";
 }
 
 double percentile_of(std::vector<double> v, double p) {
