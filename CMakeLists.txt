@@ -10,8 +10,10 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # The golden match depends on IEEE double arithmetic in the listing's order:
-# no fused multiply-add contraction, no fast-math reassociation.
+# no fused multiply-add contraction, no fast-math reassociation. Everything in-tree gets it here;
+# amcd_model also carries it PUBLIC so an installed package's consumers get it too.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+include(GNUInstallDirs)
 
 option(AMCD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(AMCD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
@@ -34,6 +36,8 @@ add_subdirectory(model)
 add_subdirectory(linearize)
 add_subdirectory(optimize)
 add_subdirectory(apps)
+# `cmake --install`: the libraries, headers, `amcd` and the find_package(amcd) config.
+include(cmake/amcdInstall.cmake)
 
 if(AMCD_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -29,4 +29,26 @@ target_compile_definitions(amcd_tests PRIVATE
   AMCD_BINARY="$<TARGET_FILE:amcd>")
 add_dependencies(amcd_tests amcd)
 include(GoogleTest)
-gtest_discover_tests(amcd_tests DISCOVERY_TIMEOUT 60)
+# Parameterized tests name their instances from their arguments (test_support.hpp's test_name);
+# NO_PRETTY_VALUES keeps an instance without a name at its index, never its value's bytes.
+gtest_discover_tests(amcd_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+
+# The installed C++ package: a project outside the tree (tests/package/consumer) is built
+# against `cmake --install` of this build and must print the CLI's GPPP column exactly; with
+# Clang as well when this build is GCC's, for the headers' compiler guards.
+set(amcd_package_consumers "package.consumer=${CMAKE_CXX_COMPILER}")
+find_program(AMCD_CLANGXX NAMES clang++)
+if(AMCD_CLANGXX AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND amcd_package_consumers "package.consumer_clang=${AMCD_CLANGXX}")
+endif()
+foreach(consumer IN LISTS amcd_package_consumers)
+  string(REGEX REPLACE "=.*" "" name "${consumer}")
+  string(REGEX REPLACE "^[^=]*=" "" compiler "${consumer}")
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DAMCD_BUILD_DIR=${PROJECT_BINARY_DIR} -DCONFIG=$<CONFIG>
+      -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name} -DCONSUMER_CXX_COMPILER=${compiler}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.cmake)
+  # One at a time: both write the build's install manifests.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600 RESOURCE_LOCK amcd_install)
+endforeach()

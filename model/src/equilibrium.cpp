@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "amcd/model/bearings.hpp"
+#include "quad_precision.hpp"
 
 namespace amcd {
 
@@ -21,7 +22,7 @@ EquilibriumSolution solve_equilibrium_gap(const PlantParameters& plant,
   // gfortran -fdefault-real-8 (the golden outputs) those are promoted to 16-byte reals
   // while the REAL parameters are 8-byte. Quad arithmetic here reproduces the golden
   // X30 to the last bit; the result is returned rounded plus its low part.
-  using Quad = __float128;
+  using Quad = detail::Quad;  // binary128; see quad_precision.hpp
   const BearingParameters& b = plant.bearing;
   const double twelve_k1 = 12.0 * b.axial_force_constant;  // 12.*K1, both REAL: 8-byte product
   const double weight = plant.rim.weight();

@@ -8,6 +8,7 @@
 
 #include "amcd/model/interrupt.hpp"
 #include "amcd/model/step.hpp"
+#include "quad_precision.hpp"
 
 namespace amcd {
 
@@ -160,7 +161,8 @@ std::string validate_case(const SimulationCase& c) {
 namespace {
 // a + (hi + lo) rounded once to double, as the listing's REAL = DOUBLE PRECISION sum does.
 double add_extended(double a, double hi, double lo) {
-  return static_cast<double>(static_cast<__float128>(a) + (static_cast<__float128>(hi) + lo));
+  using detail::Quad;
+  return static_cast<double>(static_cast<Quad>(a) + (static_cast<Quad>(hi) + lo));
 }
 }  // namespace
 
@@ -189,7 +191,16 @@ StateVector<double> initial_state(const SimulationCase& c, const std::array<doub
   return x;
 }
 
-__attribute__((target_clones("avx2", "default")))
+// GCC on x86-64 Linux builds an AVX2 clone of the run beside the default one and picks it at
+// load time (glibc ifunc); other compilers build the default only. Same results either way
+// (no FMA contraction, no reassociation).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define AMCD_TARGET_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define AMCD_TARGET_CLONES
+#endif
+
+AMCD_TARGET_CLONES
 SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer) {
   if (std::string problem = validate_case(c); !problem.empty()) throw std::invalid_argument(problem);
   check_interrupt();

@@ -11,8 +11,15 @@
 
 // The physics functions are small and called once per step; forcing them inline keeps
 // the simulator's step one straight vectorizable block (and lets per-CPU clones of the
-// step include them).
+// step include them). GCC and Clang spell it as an attribute, MSVC as __forceinline; any
+// other compiler gets a plain inline (same results, possibly slower).
+#if defined(__GNUC__) || defined(__clang__)
 #define AMCD_PHYSICS inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define AMCD_PHYSICS __forceinline
+#else
+#define AMCD_PHYSICS inline
+#endif
 
 namespace amcd {
 

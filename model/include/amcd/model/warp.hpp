@@ -9,6 +9,7 @@
 
 #include "amcd/model/geometry.hpp"
 #include "amcd/model/parameters.hpp"
+#include "amcd/model/state.hpp"  // AMCD_PHYSICS
 
 namespace amcd {
 

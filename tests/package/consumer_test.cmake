@@ -1,0 +1,112 @@
+# The installed C++ package, tried as another project would (ctest: package.consumer):
+#   1. `cmake --install` this build into a fresh prefix under the build tree,
+#   2. configure and build tests/package/consumer against it (find_package(amcd)),
+#   3. run the consumer and the installed `amcd simulate --csv` on the same short case,
+#   4. require the consumer's GPPP of every print interval to equal the CLI's, as printed.
+# cmake -DAMCD_BUILD_DIR=<build> -DCONSUMER_SOURCE=<dir> -DWORK_DIR=<dir> [-DCONFIG=<cfg>]
+#       [-DCONSUMER_CXX_COMPILER=<c++>] -P consumer_test.cmake
+cmake_minimum_required(VERSION 3.25)
+foreach(required AMCD_BUILD_DIR CONSUMER_SOURCE WORK_DIR)
+  if(NOT DEFINED ${required})
+    message(FATAL_ERROR "consumer_test.cmake: -D${required}=... is required")
+  endif()
+endforeach()
+if(NOT CONFIG)
+  set(CONFIG Release)
+endif()
+
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL 0)
+    string(JOIN " " command ${ARGN})
+    message(FATAL_ERROR "failed (${status}): ${command}\n${out}\n${err}")
+  endif()
+  set(run_output "${out}" PARENT_SCOPE)
+endfunction()
+
+set(prefix ${WORK_DIR}/prefix)
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+
+# 1. Install (only the C++ package's components, so nothing lands outside the prefix).
+foreach(component Runtime Development)
+  run(${CMAKE_COMMAND} --install ${AMCD_BUILD_DIR} --prefix ${prefix} --config ${CONFIG} --component ${component})
+endforeach()
+foreach(file lib/cmake/amcd/amcdConfig.cmake lib/cmake/amcd/amcdConfigVersion.cmake
+             lib/cmake/amcd/amcdTargets.cmake include/amcd/model/simulator.hpp
+             include/amcd/linearize/linear_model.hpp include/amcd/optimize/tuner.hpp bin/amcd)
+  if(NOT EXISTS ${prefix}/${file})
+    message(FATAL_ERROR "not installed: <prefix>/${file}")
+  endif()
+endforeach()
+foreach(library amcd_model amcd_linearize amcd_optimize)
+  file(GLOB found ${prefix}/lib/*${library}.*)
+  if(NOT found)
+    message(FATAL_ERROR "not installed: the ${library} library in <prefix>/lib")
+  endif()
+endforeach()
+
+# 2. Configure and build the consumer against the prefix only.
+set(compiler_option "")
+if(CONSUMER_CXX_COMPILER)
+  set(compiler_option -DCMAKE_CXX_COMPILER=${CONSUMER_CXX_COMPILER})
+endif()
+run(${CMAKE_COMMAND} -S ${CONSUMER_SOURCE} -B ${WORK_DIR}/build -DCMAKE_BUILD_TYPE=${CONFIG}
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF ${compiler_option})
+file(STRINGS ${WORK_DIR}/build/CMakeCache.txt amcd_dir REGEX "^amcd_DIR:")
+if(NOT amcd_dir STREQUAL "amcd_DIR:PATH=${prefix}/lib/cmake/amcd")
+  message(FATAL_ERROR "the consumer found amcd elsewhere than the prefix: ${amcd_dir}")
+endif()
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/build --config ${CONFIG} --parallel 2)
+
+# 3. Run both on the same case.
+find_program(consumer NAMES consumer PATHS ${WORK_DIR}/build ${WORK_DIR}/build/${CONFIG} NO_DEFAULT_PATH REQUIRED)
+run(${consumer})
+string(STRIP "${run_output}" consumer_output)
+string(REPLACE "\n" ";" consumer_gppp "${consumer_output}")
+execute_process(COMMAND ${prefix}/bin/amcd simulate --rpm-final 100 --dt 0.002 --report none --csv ${WORK_DIR}/cli.csv
+                WORKING_DIRECTORY ${WORK_DIR} RESULT_VARIABLE status ERROR_VARIABLE err)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "the installed amcd simulate failed (${status}): ${err}")
+endif()
+file(STRINGS ${WORK_DIR}/cli.csv lines)
+set(cli_gppp "")
+set(column -1)
+foreach(line IN LISTS lines)
+  if(line MATCHES "^#")
+    continue()
+  endif()
+  string(REPLACE "," ";" fields "${line}")
+  if(column EQUAL -1)
+    list(FIND fields GPPP column)
+    if(column EQUAL -1)
+      message(FATAL_ERROR "no GPPP column in the CLI's CSV header: ${line}")
+    endif()
+    continue()
+  endif()
+  list(GET fields ${column} value)
+  list(APPEND cli_gppp "${value}")
+endforeach()
+
+# 4. The same numbers, bit for bit as printed (%.16E).
+list(LENGTH cli_gppp cli_rows)
+list(LENGTH consumer_gppp consumer_rows)
+if(cli_rows LESS 5)
+  message(FATAL_ERROR "the CLI's CSV has only ${cli_rows} print intervals")
+endif()
+if(NOT cli_rows EQUAL consumer_rows)
+  message(FATAL_ERROR "the consumer printed ${consumer_rows} intervals, the CLI ${cli_rows}")
+endif()
+math(EXPR last "${cli_rows} - 1")
+foreach(i RANGE ${last})
+  list(GET cli_gppp ${i} expected)
+  list(GET consumer_gppp ${i} actual)
+  if(NOT actual STREQUAL expected)
+    message(FATAL_ERROR "interval ${i}: the consumer's GPPP ${actual} differs from the CLI's ${expected}")
+  endif()
+endforeach()
+list(GET cli_gppp ${last} final)
+if(final MATCHES "^[-]?0\\.0+E[+]00$")
+  message(FATAL_ERROR "the last interval's GPPP is zero: the comparison would prove nothing")
+endif()
+message(STATUS "package.consumer: ${cli_rows} print intervals, GPPP identical to amcd simulate (last ${final} in)")
