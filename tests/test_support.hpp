@@ -66,6 +66,20 @@ inline Table read_csv(const std::string& path, bool lenient = false) {
 
 inline Table read_csv_lenient(const std::string& path) { return read_csv(path, true); }
 
+// A GoogleTest parameter name from free text: runs of characters other than letters and digits
+// become one '_' ("direct-l+bobyqa" -> "direct_l_bobyqa", "0.0015" -> "0_0015"). Parameterized
+// tests name their instances with it so ctest names are stable and readable.
+inline std::string test_name(const std::string& text) {
+  std::string name;
+  for (const char ch : text) {
+    const bool keep = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9');
+    if (keep) name += ch;
+    else if (!name.empty() && name.back() != '_') name += '_';
+  }
+  while (!name.empty() && name.back() == '_') name.pop_back();
+  return name;
+}
+
 inline std::string data_path(const std::string& name) { return std::string(AMCD_TEST_DATA_DIR) + "/" + name; }
 
 inline std::string temp_path(const std::string& name) {

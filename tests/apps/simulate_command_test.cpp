@@ -77,9 +77,13 @@ TEST(SimulateCommand, TouchdownExitsThreeAndKeepsEveryCompletedIntervalAndThePar
 }
 
 struct BadInput {
+  const char* name;      // the test instance's name: what is wrong
   const char* args;
   const char* fragment;  // the message names the option or file
 };
+
+// GoogleTest prints the parameter in failure messages and --gtest_list_tests: its options, not its bytes.
+void PrintTo(const BadInput& b, std::ostream* os) { *os << b.args; }
 
 class SimulateBadInput : public ::testing::TestWithParam<BadInput> {};
 
@@ -92,20 +96,25 @@ TEST_P(SimulateBadInput, ExitsTwoWithAMessageNamingTheOption) {
 
 INSTANTIATE_TEST_SUITE_P(
     Classes, SimulateBadInput,
-    ::testing::Values(BadInput{"--dt abc", "--dt"}, BadInput{"--dt 0", "--dt"}, BadInput{"--dt -0.001", "--dt"},
-                      BadInput{"--print-interval 0", "--print-interval"},
-                      BadInput{"--print-interval -5", "--print-interval"}, BadInput{"--kaa inf", "--kaa"},
-                      BadInput{"--axial-warp nan", "--axial-warp"}, BadInput{"--kar -1", "--kar"},
-                      BadInput{"--krr -2", "--krr"}, BadInput{"--set-point 0.2", "set-point"},
-                      BadInput{"--set-point-c -0.15", "set-point-c"}, BadInput{"--substeps 0", "--substeps"},
-                      BadInput{"--integrator euler", "--integrator"}, BadInput{"--history-every 0", "--history-every"},
-                      BadInput{"--config /nonexistent/case.toml", "/nonexistent/case.toml"},
-                      BadInput{"--csv /nonexistent/dir/out.csv", "--csv /nonexistent/dir/out.csv"},
-                      BadInput{"--history /nonexistent/dir/h.csv", "--history"},
-                      BadInput{"--spin-torque 0", "--duration"},
-                      BadInput{"--kaa 0 --bias-current 0", "did not converge"},
-                      BadInput{"--no-such-option 3", "no-such-option"}),
-    [](const auto& info) { return "case" + std::to_string(info.index); });
+    ::testing::Values(BadInput{"dt_not_a_number", "--dt abc", "--dt"}, BadInput{"dt_zero", "--dt 0", "--dt"},
+                      BadInput{"dt_negative", "--dt -0.001", "--dt"},
+                      BadInput{"print_interval_zero", "--print-interval 0", "--print-interval"},
+                      BadInput{"print_interval_negative", "--print-interval -5", "--print-interval"},
+                      BadInput{"kaa_infinite", "--kaa inf", "--kaa"},
+                      BadInput{"axial_warp_nan", "--axial-warp nan", "--axial-warp"},
+                      BadInput{"kar_negative", "--kar -1", "--kar"}, BadInput{"krr_negative", "--krr -2", "--krr"},
+                      BadInput{"set_point_beyond_gap", "--set-point 0.2", "set-point"},
+                      BadInput{"set_point_c_beyond_gap", "--set-point-c -0.15", "set-point-c"},
+                      BadInput{"substeps_zero", "--substeps 0", "--substeps"},
+                      BadInput{"integrator_unknown", "--integrator euler", "--integrator"},
+                      BadInput{"history_every_zero", "--history-every 0", "--history-every"},
+                      BadInput{"config_missing", "--config /nonexistent/case.toml", "/nonexistent/case.toml"},
+                      BadInput{"csv_directory_missing", "--csv /nonexistent/dir/out.csv", "--csv /nonexistent/dir/out.csv"},
+                      BadInput{"history_directory_missing", "--history /nonexistent/dir/h.csv", "--history"},
+                      BadInput{"spin_torque_zero_without_duration", "--spin-torque 0", "--duration"},
+                      BadInput{"equilibrium_not_converging", "--kaa 0 --bias-current 0", "did not converge"},
+                      BadInput{"option_unknown", "--no-such-option 3", "no-such-option"}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 TEST(SimulateCommand, MalformedCaseFileNamesTheLine) {
   const std::string path = temp_path("malformed.toml");

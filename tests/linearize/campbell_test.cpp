@@ -6,6 +6,7 @@
 
 #include "amcd/linearize/campbell.hpp"
 #include "amcd/model/simulator.hpp"
+#include "test_support.hpp"
 
 namespace amcd::linearize {
 namespace {
@@ -61,7 +62,12 @@ TEST_P(SimulationBoundary, MatchesTheNonlinearSimulatorWithinOnePercent) {
   EXPECT_GT(nonlinear_growth(dt, 1.01 * *boundary), 2.0) << "dt " << dt << " boundary " << *boundary;
 }
 
-INSTANTIATE_TEST_SUITE_P(SamplePeriods, SimulationBoundary, ::testing::Values(0.0015, 0.002, 0.0025));
+INSTANTIATE_TEST_SUITE_P(SamplePeriods, SimulationBoundary, ::testing::Values(0.0015, 0.002, 0.0025),
+                         [](const auto& info) {  // dt_1_5ms, dt_2_0ms, dt_2_5ms
+                           char ms[32];
+                           std::snprintf(ms, sizeof ms, "%.1f", info.param * 1000.0);
+                           return "dt_" + amcd::testing::test_name(ms) + "ms";
+                         });
 
 TEST(Campbell, GoldenG4LosesStabilityNear1015Rpm) {
   // The golden case g4 (dt 0.002): the listing's run turns unstable near 1015 rpm.

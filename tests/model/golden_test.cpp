@@ -67,6 +67,9 @@ double worst_difference(const testing::Table& golden, const std::vector<Interval
   return worst;
 }
 
+// GoogleTest prints the parameter in failure messages and --gtest_list_tests: its file, not its bytes.
+void PrintTo(const GoldenCase& g, std::ostream* os) { *os << g.file; }
+
 class Golden : public ::testing::TestWithParam<GoldenCase> {};
 
 TEST_P(Golden, ReproducesEveryRowAndColumn) {

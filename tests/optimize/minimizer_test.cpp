@@ -5,6 +5,7 @@
 #include <mutex>
 
 #include "amcd/optimize/minimizer.hpp"
+#include "test_support.hpp"
 
 namespace amcd::optimize {
 namespace {
@@ -37,7 +38,12 @@ TEST_P(ClosedForm, FindsTheKnownMinimum) {
 INSTANTIATE_TEST_SUITE_P(Algorithms, ClosedForm,
                          ::testing::Combine(::testing::Values("direct-l+bobyqa", "crs2+sbplx", "isres+cobyla", "bobyqa",
                                                               "direct+neldermead"),
-                                            ::testing::Values(1, 2)));
+                                            ::testing::Values(1, 2)),
+                         [](const auto& info) {  // direct_l_bobyqa_1_thread, ..., direct_neldermead_2_threads
+                           const int threads = std::get<1>(info.param);
+                           return amcd::testing::test_name(std::get<0>(info.param)) + "_" + std::to_string(threads) +
+                                  (threads == 1 ? "_thread" : "_threads");
+                         });
 
 TEST(Minimizer, MinimumOnTheBoundaryIsFound) {
   // f = (u0 + 1)^2 + (u1 - 0.4)^2: constrained minimum at u0 = 0 on the box's face.

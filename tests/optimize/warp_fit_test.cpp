@@ -56,7 +56,13 @@ TEST_P(IntervalFit, AxialAmplitudeWithinThreePercentAndFiveSigma) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Truths, IntervalFit,
-                         ::testing::Values(std::make_tuple(0.006, 11ul), std::make_tuple(0.0035, 12ul)));
+                         ::testing::Values(std::make_tuple(0.006, 11ul), std::make_tuple(0.0035, 12ul)),
+                         [](const auto& info) {  // axial_0_006_in_seed_11, axial_0_0035_in_seed_12
+                           char inches[32];
+                           std::snprintf(inches, sizeof inches, "%g", std::get<0>(info.param));
+                           return "axial_" + amcd::testing::test_name(inches) + "_in_seed_" +
+                                  std::to_string(std::get<1>(info.param));
+                         });
 
 TEST(WarpFit, EstimatedNoiseGivesAnHonestStandardDeviation) {
   const std::string path = temp_path("intervals_estimated.csv");
