@@ -5,10 +5,13 @@ add_library(amcd_optimize
   src/minimizer.cpp
   src/tuner.cpp
   src/measured_data.cpp
-  src/warp_fit.cpp)
+  src/warp_fit.cpp
+  src/tune_report.cpp
+  src/fit_report.cpp
+  src/study.cpp)
 add_library(amcd::optimize ALIAS amcd_optimize)
 target_include_directories(amcd_optimize PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(amcd_optimize PROPERTIES EXPORT_NAME optimize POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(amcd_optimize PUBLIC amcd_linearize amcd_model Ceres::ceres ${AMCD_NLOPT_TARGET})
+target_link_libraries(amcd_optimize PUBLIC amcd_linearize amcd_model Ceres::ceres ${AMCD_NLOPT_TARGET} nlohmann_json::nlohmann_json)

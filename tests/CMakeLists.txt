@@ -13,9 +13,12 @@ add_executable(amcd_tests
   linearize/modes_test.cpp
   linearize/frequency_test.cpp
   linearize/campbell_test.cpp
+  linearize/report_test.cpp
   optimize/minimizer_test.cpp
   optimize/tuner_test.cpp
   optimize/warp_fit_test.cpp
+  optimize/request_test.cpp
+  optimize/study_test.cpp
   apps/case_options_test.cpp
   apps/simulate_command_test.cpp
   apps/linearize_command_test.cpp

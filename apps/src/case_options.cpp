@@ -31,14 +31,11 @@ std::string with_flags(std::string message, const std::vector<std::string>& fiel
   auto word = [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'; };
   for (const std::string& field : fields) {
     const std::string flag = option_name(field.c_str());
-    for (std::size_t at = message.find(field); at != std::string::npos; at = message.find(field, at)) {
+    for (std::size_t at = message.find(field); at != std::string::npos; at = message.find(field, at + 1)) {
       const std::size_t end = at + field.size();
-      if ((at > 0 && word(message[at - 1])) || (end < message.size() && word(message[end]))) {
-        at = end;
-        continue;
-      }
-      message.replace(at, field.size(), flag);
-      at += flag.size();
+      if ((at > 0 && word(message[at - 1])) || (end < message.size() && word(message[end]))) continue;
+      message.replace(at, field.size(), flag);  // the first whole-word occurrence names the option
+      break;
     }
   }
   return message;

@@ -48,8 +48,7 @@ struct FitOptions {
 };
 
 int run_fit(const FitOptions& o) {
-  SimulationCase base = build_case(o.case_options, false);  // the schedule comes from the data
-  base.run.duration = 0.0;
+  const SimulationCase base = build_case(o.case_options, false);  // fit_warp takes the schedule from the data
   opt::FitRequest request;
   request.fit = split_list(o.fit);
   for (const std::string& h : split_list(o.harmonics)) {
@@ -88,7 +87,7 @@ int run_fit(const FitOptions& o) {
     for (const std::string& path : o.data) runs.push_back(opt::read_measured(path, split_list(o.columns)));
     r = opt::fit_warp(base, runs, w);
   } catch (const opt::DataError& e) {
-    throw InputError(e.what());
+    throw InputError(with_flags(e.what(), {"dt", "spin_torque", "rpm_initial", "harmonics"}));
   }
 
   std::printf(" amcd fit-warp: %zu run(s), %d simulations, %d Ceres iterations, %s; linear solver %s\n", runs.size(),

@@ -44,7 +44,7 @@ bool contains(const std::vector<std::string>& v, const std::string& s) { return 
 
 MeasuredRun read_measured(const std::string& path, const std::vector<std::string>& only) {
   std::ifstream in(path);
-  if (!in) throw DataError("--data " + path + ": cannot read the file");
+  if (!in) throw DataError(path + ": cannot read the file");
   MeasuredRun r;
   r.path = path;
   std::vector<std::string> header;
@@ -85,8 +85,8 @@ MeasuredRun read_measured(const std::string& path, const std::vector<std::string
         }
       for (const auto& want : only)
         if (!contains(header, want))
-          throw DataError(where(line_number) + "--columns names " + want + ", which this file does not have");
-      if (r.columns.empty()) throw DataError(where(line_number) + "none of the --columns is in this file");
+          throw DataError(where(line_number) + "columns names " + want + ", which this file does not have");
+      if (r.columns.empty()) throw DataError(where(line_number) + "none of the requested columns is in this file");
       r.values.assign(r.columns.size(), {});
       continue;
     }

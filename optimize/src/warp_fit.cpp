@@ -208,14 +208,14 @@ RunModel build_run(const SimulationCase& base, const MeasuredRun& d, const WarpF
         throw DataError(at_line(d, i) + "TIME " + std::to_string(d.time[i]) + " breaks the print interval " +
                         std::to_string(interval) + " s of the first two rows (expected " + std::to_string(expected) + ")");
     }
-    if (interval < dt) throw DataError(at_line(d, 1) + "the print interval (TIME step) is shorter than --dt");
+    if (interval < dt) throw DataError(at_line(d, 1) + "the print interval (TIME step) is shorter than dt");
     m.c.run.print_interval = interval;
     m.c.run.duration = span;  // the run ends at the data's last row (its last RPM under the spin torque)
   } else {
     for (std::size_t i = 0; i < d.time.size(); ++i) {
       const double k = std::round((d.time[i] - t0) / dt);
       if (std::abs(d.time[i] - t0 - k * dt) > 1e-6 * dt + 1e-9)
-        throw DataError(at_line(d, i) + "TIME " + std::to_string(d.time[i]) + " is not a whole number of --dt " +
+        throw DataError(at_line(d, i) + "TIME " + std::to_string(d.time[i]) + " is not a whole number of dt " +
                         std::to_string(dt) + " s after the first row");
       m.sample_index.push_back(static_cast<long>(k));
     }
@@ -368,26 +368,26 @@ void starting_guess(FitContext& f, std::vector<double>& theta) {
 }  // namespace
 
 WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<MeasuredRun>& data, const WarpFitOptions& o) {
-  if (data.empty()) throw DataError("give at least one --data FILE");
+  if (data.empty()) throw DataError("give at least one data file");
   FitContext f;
   f.base = base_in;
   f.specs = parameter_specs(o);
-  if (f.specs.empty()) throw DataError("--fit: nothing to fit");
+  if (f.specs.empty()) throw DataError("fit: nothing to fit");
   // Extra harmonics join the case's warp.
   if (!o.harmonics.empty()) {
     if (o.harmonics.size() > static_cast<std::size_t>(WarpParameters::kMaxHarmonics))
-      throw DataError("--harmonics: at most 4 extra harmonics");
+      throw DataError("harmonics: at most 4 extra harmonics");
     f.base.plant.warp.harmonic_count = static_cast<int>(o.harmonics.size());
     for (std::size_t h = 0; h < o.harmonics.size(); ++h) {
       if (o.harmonics[h] < 1 || o.harmonics[h] > kMaxWarpOrder || o.harmonics[h] == 2)
-        throw DataError("--harmonics: orders are 1..8 other than 2 (the listing's 2/rev is axial_warp)");
+        throw DataError("harmonics: orders are 1..8 other than 2 (the listing's 2/rev is axial_warp)");
       f.base.plant.warp.harmonics[h] = {o.harmonics[h], 0.0, 0.0};
     }
   }
   f.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   for (const MeasuredRun& d : data) {
     if (o.fit_offsets && d.kind != DataKind::kHistory)
-      throw DataError(d.path + ": --fit offsets applies to time histories (sensor offsets), not per-interval tables");
+      throw DataError(d.path + ": fit offsets applies to time histories (sensor offsets), not per-interval tables");
     f.runs.push_back(build_run(f.base, d, o));
   }
   const int k = static_cast<int>(f.specs.size());
@@ -453,7 +453,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
       ++f.evaluations;
       if (!p.ok)
         throw DataError(m.data->path + ": the run cannot be simulated over the data's span with the starting warp "
-                        "(touchdown or divergence); check --dt, the gains and the data's rpm range");
+                        "(touchdown or divergence); check dt, the gains and the data's rpm range");
       if (!m.data->rpm.empty()) {
         double worst = 0.0;
         std::size_t row = 0;
@@ -465,7 +465,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
           throw DataError(at_line(*m.data, row) + "measured RPM " + std::to_string(m.data->rpm[row]) +
                           " but the simulation from RPM " + std::to_string(m.c.run.rpm_initial) + " with spin torque " +
                           std::to_string(m.c.plant.spin_torque) + " lb ft gives " + std::to_string(p.rpm[row]) +
-                          ": the fit cannot reproduce this spin schedule; set --spin-torque (or --rpm-initial)");
+                          ": the fit cannot reproduce this spin schedule; set spin_torque (or rpm_initial)");
       }
     }
   }
@@ -615,7 +615,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
       }
     }
   } else {
-    result.covariance_note = "the covariance is rank deficient: the data do not determine every free parameter (try fewer --fit parameters or more data)";
+    result.covariance_note = "the covariance is rank deficient: the data do not determine every free parameter (try fewer fitted parameters or more data)";
   }
   if (o.fit_offsets)
     for (std::size_t r = 0; r < f.runs.size(); ++r)
@@ -680,7 +680,7 @@ class SynthWriter : public SimulationObserver {
 
 int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw DataError("--out " + path + ": cannot write the file");
+  if (!f) throw DataError(path + ": cannot write the file");
   std::fprintf(f, "# amcd synth-data: simulated %s, axial warp %.9g in, radial warp %.9g in, phases %.9g/%.9g deg; "
                   "noise %g in + %g*|value|, currents %g A, seed %lu\n",
                o.kind == DataKind::kIntervals ? "per-interval table" : "time history", c.plant.warp.axial_amplitude * 12,

@@ -341,8 +341,7 @@ py::object fit_warp_case(const SimulationCase& c, const std::vector<std::string>
   request.threads = threads;
   request.max_iterations = max_iterations;
   const optimize::WarpFitOptions options = optimize::make_fit_options(request);
-  SimulationCase base = c;
-  base.run.duration = 0.0;  // as `amcd fit-warp`: the spin schedule comes from the data
+  const SimulationCase& base = c;  // fit_warp takes each run's spin schedule from its data
   std::vector<optimize::MeasuredRun> runs;
   for (const std::string& path : data) runs.push_back(optimize::read_measured(path, columns));
   const nlohmann::json j = run_interruptible([&] {

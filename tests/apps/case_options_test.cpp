@@ -98,6 +98,8 @@ TEST(CaseOptions, LibraryFieldNamesBecomeFlags) {
   // Whole words only: a longer name or a word that contains the field stays as it is.
   EXPECT_EQ(with_flags("rpm_step_x and tuned", {"rpm_step", "tune"}), "rpm_step_x and tuned");
   EXPECT_EQ(with_flags("tune: 'kxx' is not a design variable", {"tune"}), "--tune: 'kxx' is not a design variable");
+  // Only the first occurrence names the option; later ones are prose.
+  EXPECT_EQ(with_flags("fit: nothing to fit", {"fit"}), "--fit: nothing to fit");
 }
 
 }  // namespace

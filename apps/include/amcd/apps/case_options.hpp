@@ -28,7 +28,7 @@ inline constexpr int kExitBadInput = 2;   // bad option, case file, output file,
 inline constexpr int kExitTouchdown = 3;  // the rim hit a pole face or the run diverged
 
 /// A library message naming option fields (rpm_step, iso_ab) rewritten with their command-line
-/// flags (--rpm-step, --iso-ab): each whole-word occurrence of a listed field.
+/// flags (--rpm-step, --iso-ab): the first whole-word occurrence of each listed field.
 std::string with_flags(std::string message, const std::vector<std::string>& fields);
 
 /// Everything `simulate`-style commands read before building a case.
