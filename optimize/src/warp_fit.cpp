@@ -1,6 +1,9 @@
 #include "amcd/optimize/warp_fit.hpp"
 
+#include "amcd/model/case_parameters.hpp"
+
 #include <algorithm>
+#include <cassert>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -49,13 +52,21 @@ std::vector<ParameterSpec> parameter_specs(const WarpFitOptions& o) {
   return p;
 }
 
+// The warp amplitudes and phases go through the case's parameter table (model/case_parameters);
+// the extra harmonics, which the table does not hold by name, are set here.
+const CaseParameter* case_parameter(const std::string& key) {
+  const CaseParameter* p = find_case_parameter(key);
+  assert(p);  // axial_warp, axial_warp_phase, radial_warp, radial_warp_phase are table keys
+  return p;
+}
+
 double get_parameter(const SimulationCase& c, const ParameterSpec& s) {
   const WarpParameters& w = c.plant.warp;
   switch (s.kind) {
-    case ParameterKind::kAxial: return w.axial_amplitude * kInchesPerFoot;
-    case ParameterKind::kAxialPhase: return w.axial_phase / kDegree;
-    case ParameterKind::kRadial: return w.radial_amplitude * kInchesPerFoot;
-    case ParameterKind::kRadialPhase: return w.radial_phase / kDegree;
+    case ParameterKind::kAxial:
+    case ParameterKind::kAxialPhase:
+    case ParameterKind::kRadial:
+    case ParameterKind::kRadialPhase: return get_case_parameter(c, s.name);
     case ParameterKind::kHarmonic: return w.harmonics[s.harmonic].amplitude * kInchesPerFoot;
     case ParameterKind::kHarmonicPhase: return w.harmonics[s.harmonic].phase / kDegree;
   }
@@ -65,10 +76,10 @@ double get_parameter(const SimulationCase& c, const ParameterSpec& s) {
 void set_parameter(SimulationCase& c, const ParameterSpec& s, double v) {
   WarpParameters& w = c.plant.warp;
   switch (s.kind) {
-    case ParameterKind::kAxial: w.axial_amplitude = v / kInchesPerFoot; break;
-    case ParameterKind::kAxialPhase: w.axial_phase = v * kDegree; break;
-    case ParameterKind::kRadial: w.radial_amplitude = v / kInchesPerFoot; break;
-    case ParameterKind::kRadialPhase: w.radial_phase = v * kDegree; break;
+    case ParameterKind::kAxial:
+    case ParameterKind::kAxialPhase:
+    case ParameterKind::kRadial:
+    case ParameterKind::kRadialPhase: case_parameter(s.name)->set(c, v); break;
     case ParameterKind::kHarmonic: w.harmonics[s.harmonic].amplitude = v / kInchesPerFoot; break;
     case ParameterKind::kHarmonicPhase: w.harmonics[s.harmonic].phase = v * kDegree; break;
   }
