@@ -76,10 +76,18 @@ int run_fit(const FitOptions& o) {
     throw InputError(with_flags(e.what(), {"fit", "harmonics", "noise", "noise_current", "noise_relative", "threads",
                                            "max_iterations"}));
   }
+  // Option combinations and output paths first: nothing is opened (or emptied) before they pass.
+  if (!o.plot_file.empty() && o.csv_file.empty()) throw InputError("--plot needs --csv FILE (the plot reads that table)");
+  std::vector<std::pair<std::string, std::string>> inputs{{"--config", o.case_options.config_file}};
+  for (const std::string& path : o.data) inputs.emplace_back("--data", path);
+  for (const auto& [option, path] : std::vector<std::pair<std::string, std::string>>{
+           {"--json", o.json_file}, {"--csv", o.csv_file}, {"--plot", o.plot_file}}) {
+    check_output_path({option, path}, inputs);
+    inputs.emplace_back(option, path);  // and the outputs differ from each other
+  }
   std::unique_ptr<OutputFile> js, csv;
   if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
   if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
-  if (!o.plot_file.empty() && !csv) throw InputError("--plot needs --csv FILE (the plot reads that table)");
 
   std::vector<opt::MeasuredRun> runs;
   opt::WarpFitResult r;
@@ -106,8 +114,8 @@ int run_fit(const FitOptions& o) {
   if (!r.covariance_note.empty()) std::printf(" note: %s\n", r.covariance_note.c_str());
 
   if (js) {
-    std::fprintf(js->get(), "%s\n", opt::to_json(r).dump(2).c_str());
-    js->flush();
+    js->write(opt::to_json(r).dump(2) + "\n");
+    js->commit();
   }
   if (csv) {
     std::FILE* f = csv->get();
@@ -126,7 +134,7 @@ int run_fit(const FitOptions& o) {
                        format_number(fit.fitted[c][i] - d.values[c][i]).c_str());
         }
     }
-    csv->flush();
+    csv->commit();
   }
   if (!o.plot_file.empty()) {
     OutputFile probe(o.plot_file, "--plot");
@@ -168,14 +176,17 @@ int run_synth(const SynthCommandOptions& o) {
   if (o.history_every < 1) throw InputError("--history-every must be a whole number >= 1");
   s.noise = o.noise, s.noise_relative = o.noise_relative, s.noise_current = o.noise_current;
   s.seed = o.seed, s.history_every = o.history_every;
-  { OutputFile probe(o.out, "--out"); }
+  check_output_path({"--out", o.out}, {{"--config", o.case_options.config_file}});
+  OutputFile out(o.out, "--out");  // a temporary file beside --out, renamed into place when complete
   int rows = 0;
   try {
-    rows = opt::write_synthetic_data(c, s, o.out);
+    rows = opt::write_synthetic_data(c, s, out.get());
   } catch (const opt::DataError& e) {
+    out.commit();  // a touchdown: the rows up to it are kept (a failed write is still exit 2)
     std::fprintf(stderr, "amcd synth-data: %s\n", e.what());
     return kExitTouchdown;
   }
+  out.commit();
   std::printf(" amcd synth-data: %d rows (%s) written to %s\n", rows, o.kind.c_str(), o.out.c_str());
   return kExitOk;
 }

@@ -58,10 +58,16 @@ int run_linearize(const LinearizeOptions& o) {
   analysis.points = o.points;
   analysis.zones = o.zones.limits;
   if (std::string why; !analysis.IsValid(&why)) throw InputError(with_flags(why, {"rpm", "points", "iso_ab", "iso_bc", "iso_cd"}));
+  // Option combinations and output paths first: nothing is opened before they pass.
+  if (!o.plot_file.empty() && o.sensitivity_file.empty())
+    throw InputError("--plot needs --sensitivity FILE (the plot reads that table)");
+  const std::string& config = o.case_options.config_file;
+  check_output_path({"--json", o.json_file}, {{"--config", config}, {"--sensitivity", o.sensitivity_file}, {"--plot", o.plot_file}});
+  check_output_path({"--sensitivity", o.sensitivity_file}, {{"--config", config}, {"--plot", o.plot_file}});
+  check_output_path({"--plot", o.plot_file}, {{"--config", config}});
   std::unique_ptr<OutputFile> json_out, sens_out;
   if (!o.json_file.empty()) json_out = std::make_unique<OutputFile>(o.json_file, "--json");
   if (!o.sensitivity_file.empty()) sens_out = std::make_unique<OutputFile>(o.sensitivity_file, "--sensitivity");
-  if (!o.plot_file.empty() && !sens_out) throw InputError("--plot needs --sensitivity FILE (the plot reads that table)");
 
   lin::LinearizationReport report;
   try {
@@ -135,12 +141,12 @@ int run_linearize(const LinearizeOptions& o) {
           std::fprintf(f, ",%s,%s", format_number(l.sensitivity[i]).c_str(), format_number(l.loop_gain[i]).c_str());
       std::fprintf(f, "\n");
     }
-    sens_out->flush();
+    sens_out->commit();
   }
 
   if (json_out) {
-    std::fprintf(json_out->get(), "%s\n", lin::to_json(report).dump(2).c_str());
-    json_out->flush();
+    json_out->write(lin::to_json(report).dump(2) + "\n");
+    json_out->commit();
   }
   if (!o.plot_file.empty()) {
     OutputFile probe(o.plot_file, "--plot");  // writable?
@@ -172,11 +178,19 @@ int run_campbell(const CampbellCommandOptions& o) {
   s.refine = !o.no_refine;
   s.keep_points = false;
   if (std::string why; !lin::IsValid(s, &why)) throw InputError(with_flags(why, {"rpm_min", "rpm_max", "rpm_step", "threads"}));
+  // Option combinations and output paths first: nothing is opened before they pass.
+  if (!o.plot_file.empty() && o.csv_file.empty()) throw InputError("--plot needs --csv FILE (the plot reads that table)");
+  const std::string& config = o.case_options.config_file;
+  check_output_path({"--csv", o.csv_file}, {{"--config", config}, {"--json", o.json_file},
+                                            {"--transmissibility", o.transmissibility_file}, {"--plot", o.plot_file}});
+  check_output_path({"--json", o.json_file}, {{"--config", config}, {"--transmissibility", o.transmissibility_file},
+                                              {"--plot", o.plot_file}});
+  check_output_path({"--transmissibility", o.transmissibility_file}, {{"--config", config}, {"--plot", o.plot_file}});
+  check_output_path({"--plot", o.plot_file}, {{"--config", config}});
   std::unique_ptr<OutputFile> csv, js, tr;
   if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
   if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
   if (!o.transmissibility_file.empty()) tr = std::make_unique<OutputFile>(o.transmissibility_file, "--transmissibility");
-  if (!o.plot_file.empty() && !csv) throw InputError("--plot needs --csv FILE (the plot reads that table)");
   if (csv) {
     std::fprintf(csv->get(), "# amcd campbell: dt %g s, integrator %s x%d; s in 1/s and rad/s, z for the discrete models;"
                              " neutral spin states left out\n",
@@ -205,6 +219,8 @@ int run_campbell(const CampbellCommandOptions& o) {
                        m.unstable ? 1 : 0);
         }
       }
+      csv->flush();  // readable as it grows (in the temporary file); errors are checked after the sweep
+      csv->keep_partial();
     }
     if (tr) {
       const lin::Transmissibility& t = p.transmissibility;
@@ -222,8 +238,9 @@ int run_campbell(const CampbellCommandOptions& o) {
     throw InputError(e.what());
   }
   const double seconds = r.seconds;
-  if (csv) csv->flush();
-  if (tr) tr->flush();
+  // The tables into place (a failed write: exit 2, the previous files left as they were).
+  if (csv) csv->commit();
+  if (tr) tr->commit();
 
   std::printf(" AMCD modes versus spin rate: %zu rpm points %g..%g by %g, dt %g s, integrator %s x%d (%.3f s)\n",
               r.rpms.size(), s.rpm_min, s.rpm_max, s.rpm_step, c.run.time_step, integrator_name(c.run.integrator),
@@ -243,8 +260,8 @@ int run_campbell(const CampbellCommandOptions& o) {
     std::printf(" note: the simulation and sampled boundaries differ; the difference is an artifact of the integration "
                 "(%s at dt), not of the hardware\n", integrator_name(c.run.integrator));
   if (js) {
-    std::fprintf(js->get(), "%s\n", lin::to_json(r).dump(2).c_str());
-    js->flush();
+    js->write(lin::to_json(r).dump(2) + "\n");
+    js->commit();
   }
   if (!o.plot_file.empty()) {
     OutputFile probe(o.plot_file, "--plot");

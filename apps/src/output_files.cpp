@@ -4,28 +4,195 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <vector>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "amcd/apps/case_options.hpp"
 #include "amcd/model/columns.hpp"
 
 namespace amcd::apps {
 
-OutputFile::OutputFile(const std::string& path, const std::string& option) : path_(path), option_(option) {
-  file_ = std::fopen(path.c_str(), "w");
-  if (!file_) throw InputError(option + " " + path + ": cannot write the file (" + std::strerror(errno) + ")");
+namespace {
+
+std::string os_error(int error) { return std::strerror(error ? error : EIO); }
+
+}  // namespace
+
+OutputFile::OutputFile(const std::string& path, const std::string& option, Mode mode)
+    : path_(path), option_(option), working_(path) {
+  if (path.empty()) throw InputError(option + ": an empty file name");
+  struct stat st {};
+  const bool exists = ::stat(path.c_str(), &st) == 0;
+  if (exists && S_ISDIR(st.st_mode)) throw InputError(option + " " + path + ": is a directory, not a file");
+  in_place_ = mode == Mode::kAppend || (exists && !S_ISREG(st.st_mode));
+  if (in_place_) {
+    file_ = std::fopen(path.c_str(), mode == Mode::kAppend ? "a" : "w");
+    if (!file_) throw InputError(option + " " + path + ": cannot write the file (" + os_error(errno) + ")");
+    return;
+  }
+  // A symbolic link stays one: the file it points to is replaced.
+  target_ = path;
+  struct stat link {};
+  if (exists && ::lstat(path.c_str(), &link) == 0 && S_ISLNK(link.st_mode)) {
+    std::error_code ec;
+    const auto resolved = std::filesystem::canonical(path, ec);
+    if (!ec) target_ = resolved.string();
+  }
+  const std::filesystem::path p(target_);
+  const std::filesystem::path dir = p.parent_path();
+  working_ = ((dir.empty() ? std::filesystem::path(".") : dir) /
+              ("." + p.filename().string() + ".tmp." + std::to_string(::getpid())))
+                 .string();
+  const int fd = ::open(working_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, exists ? (st.st_mode & 07777) : 0666);
+  if (fd < 0) {
+    const int e = errno;
+    throw InputError(option + " " + path + ": cannot write the file (" + os_error(e) + ")");
+  }
+  if (exists) (void)::fchmod(fd, st.st_mode & 07777);  // keep the old file's permissions
+  file_ = ::fdopen(fd, "w");
+  if (!file_) {
+    const int e = errno;
+    ::close(fd);
+    ::unlink(working_.c_str());
+    throw InputError(option + " " + path + ": cannot write the file (" + os_error(e) + ")");
+  }
 }
 
 OutputFile::~OutputFile() {
-  if (file_) std::fclose(file_);
+  if (!file_) return;
+  if (keep_partial_ && !error_) {
+    try {
+      commit();
+      return;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "amcd: %s\n", e.what());
+    }
+    if (!file_) return;
+  }
+  std::fclose(file_);
+  file_ = nullptr;
+  if (!in_place_) ::unlink(working_.c_str());
 }
 
-void OutputFile::flush() {
-  if (file_) std::fflush(file_);
+void OutputFile::record_error(int error) noexcept {
+  if (!error_) error_ = error ? error : EIO;
+}
+
+void OutputFile::flush() noexcept {
+  if (!file_) return;
+  errno = 0;
+  if (std::fflush(file_) != 0 || std::ferror(file_)) record_error(errno);
+}
+
+void OutputFile::write(const std::string& text) noexcept {
+  if (!file_) return;
+  errno = 0;
+  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) record_error(errno);
+}
+
+void OutputFile::fail(const std::string& what, int error) {
+  record_error(error);
+  throw OutputError(option_ + " " + path_ + ": " + what + " (" + os_error(error) + ")" +
+                    (in_place_ ? "" : "; the previous file, if any, is left as it was"));
+}
+
+void OutputFile::check() {
+  if (!file_) return;
+  flush();
+  if (error_) fail("write failed", error_);
+}
+
+void OutputFile::commit() {
+  if (!file_) return;
+  check();
+  std::FILE* f = file_;
+  file_ = nullptr;  // closed below whatever happens
+  errno = 0;
+  // fsync: the bytes are on the disk before the name points at them (a device need not sync).
+  if (!in_place_ && ::fsync(::fileno(f)) != 0) {
+    const int e = errno;
+    std::fclose(f);
+    ::unlink(working_.c_str());
+    fail("write failed (fsync)", e);
+  }
+  errno = 0;
+  if (std::fclose(f) != 0) {
+    const int e = errno;
+    if (!in_place_) ::unlink(working_.c_str());
+    fail("write failed (close)", e);
+  }
+  if (!in_place_ && std::rename(working_.c_str(), target_.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(working_.c_str());
+    fail("cannot move " + working_ + " into place", e);
+  }
+  committed_ = true;
+}
+
+OutputLock::OutputLock(const std::string& path, const std::string& option) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) return;  // a device: nothing to protect
+  const std::string lock_path = path + ".lock";
+  fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd_ < 0) {
+    const int e = errno;
+    throw InputError(option + " " + path + ": cannot create the lock file " + lock_path + " (" + os_error(e) + ")");
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (e == EWOULDBLOCK)
+      throw InputError(option + " " + path + ": another run is writing this file (it holds the lock " + lock_path +
+                       "); wait for it to finish or give another " + option);
+    throw InputError(option + " " + path + ": cannot lock " + lock_path + " (" + os_error(e) + ")");
+  }
+}
+
+OutputLock& OutputLock::operator=(OutputLock&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = other.fd_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  if (a.empty() || b.empty()) return false;
+  struct stat sa {}, sb {};
+  const bool ea = ::stat(a.c_str(), &sa) == 0, eb = ::stat(b.c_str(), &sb) == 0;
+  if (ea && eb) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  if (ea != eb) return false;  // one exists, the other not: different files
+  std::error_code ec1, ec2;
+  const auto ca = std::filesystem::weakly_canonical(a, ec1), cb = std::filesystem::weakly_canonical(b, ec2);
+  return !ec1 && !ec2 && ca == cb;
+}
+
+void check_output_path(const std::pair<std::string, std::string>& output,
+                       const std::vector<std::pair<std::string, std::string>>& others) {
+  const auto& [option, path] = output;
+  if (path.empty()) return;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw InputError(option + " " + path + ": is a directory, not a file");
+  for (const auto& [other_option, other_path] : others)
+    if (same_file(path, other_path))
+      throw InputError(option + " " + path + " and " + other_option + " " + other_path +
+                       " are the same file: give the output another name (nothing was written)");
 }
 
 std::string format_number(double v) {
-  if (!std::isfinite(v)) return "nan-refused";  // never reached: runs stop before a non-finite value
+  if (!std::isfinite(v)) return "";  // an empty cell: a diverged run's partial row (never text in a number column)
   if (v == 0.0) v = 0.0;  // no "-0"
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.16E", v);

@@ -87,9 +87,13 @@ class Writer : public SimulationObserver {
   void on_interval(const IntervalRow& r) override {
     if (csv_) {
       write_interval_row(csv_->get(), r);
-      csv_->flush();
+      csv_->keep_partial();  // from the first row on, a later failure keeps the completed rows
+      csv_->check();         // a failed write stops the run (exit 2)
     }
-    if (history_) history_->flush();
+    if (history_) {
+      history_->keep_partial();
+      history_->check();
+    }
     if (o_.report == "seed") {
       std::printf("  TIME  = %10.3f  RPM  = %10.3f\n", r.time, r.rpm);
       std::printf(" GPBAR = %10.3E  GPRMS = %10.3E  GPL   = %10.3E  GPU   = %10.3E\n", r.gpbar, r.gprms, r.gpl, r.gpu);
@@ -125,6 +129,9 @@ int run_simulate(const SimulateOptions& o) {
                                             " is out of range: must be a whole number >= 1");
   if (o.report != "seed" && o.report != "table" && o.report != "none")
     throw InputError("--report " + o.report + ": must be seed, table or none");
+  // Outputs: never an input, never each other, never a directory; checked before anything is opened.
+  check_output_path({"--csv", o.csv_file}, {{"--config", o.case_options.config_file}, {"--history", o.history_file}});
+  check_output_path({"--history", o.history_file}, {{"--config", o.case_options.config_file}});
   std::unique_ptr<OutputFile> csv, history;
   if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
   if (!o.history_file.empty()) history = std::make_unique<OutputFile>(o.history_file, "--history");
@@ -138,8 +145,9 @@ int run_simulate(const SimulateOptions& o) {
     throw InputError(e.what());
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (csv) csv->flush();
-  if (history) history->flush();
+  // Into place: a touchdown (exit 3) keeps every completed interval and the partial one.
+  if (csv) csv->commit();
+  if (history) history->commit();
 
   // Summary: the answer first.
   const IntervalRow* worst_gppp = nullptr;

@@ -336,9 +336,10 @@ void report(const Study& study, const std::string& out, const std::vector<CaseRe
   optimize::StudySummary summary = optimize::summarize(s, rows);
   summary.study = study.path;
   const std::string summary_path = out + ".summary.json";
-  if (std::FILE* f = std::fopen(summary_path.c_str(), "w")) {
-    std::fprintf(f, "%s\n", optimize::to_json(summary).dump(2).c_str());
-    std::fclose(f);
+  {
+    OutputFile f(summary_path, "summary");  // checked and renamed into place; a failure is exit 2
+    f.write(optimize::to_json(summary).dump(2) + "\n");
+    f.commit();
   }
   std::printf(" amcd sweep: %ld cases of %s (%s); summary %s\n", summary.cases, study.path.c_str(),
               s.monte_carlo ? "Monte Carlo" : "grid", summary_path.c_str());
@@ -414,15 +415,28 @@ int run_sweep(const SweepOptions& o) {
   const std::string header = header_of(s);
   const long total = s.cases();
 
-  // Rank 0 owns the file: what is already done (--resume), then the header.
+  // The output and its summary: not the study, not a directory (checked on every rank, before the run).
+  check_output_path({"--out", out}, {{"--study", o.study}});
+  check_output_path({"summary", out + ".summary.json"}, {{"--study", o.study}, {"--out", out}});
+
+  // Rank 0 owns the file. It holds an advisory lock (flock on OUT.lock beside it, kept for the
+  // whole run) so a second sweep on the same --out is refused at once; then the header and what
+  // is already done (--resume) go through a temporary file renamed over --out (the kept rows
+  // are never truncated), and the new rows are appended to --out as they finish (readable,
+  // and what a --resume after a kill continues from).
   std::map<long, CaseResult> done;
   std::unique_ptr<OutputFile> file;
+  OutputLock lock;
   if (rank == 0) {
+    lock = OutputLock(out, "--out");
     if (o.resume) done = read_done(out, s, header);
-    file = std::make_unique<OutputFile>(out, "--out");
-    std::fprintf(file->get(), "%s\n", header.c_str());
-    for (const auto& [i, r] : done) std::fprintf(file->get(), "%s\n", row_of(s, r).c_str());
-    file->flush();
+    {
+      OutputFile start(out, "--out");
+      start.write(header + "\n");
+      for (const auto& [i, r] : done) start.write(row_of(s, r) + "\n");
+      start.commit();
+    }
+    file = std::make_unique<OutputFile>(out, "--out", OutputFile::Mode::kAppend);
     std::fprintf(stderr, "amcd sweep: %ld cases, %zu already done, %d rank(s)%s\n", total, done.size(), size,
                  kMpiNote);
   }
@@ -443,8 +457,8 @@ int run_sweep(const SweepOptions& o) {
   auto last = start;
   long written = 0;
   auto write_row = [&](const std::string& row) {
-    std::fprintf(file->get(), "%s\n", row.c_str());
-    file->flush();
+    file->write(row + "\n");
+    file->check();  // a failed write (a full disk) stops the sweep: exit 2, the rows before it kept
     ++written;
     const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - last).count() >= 1.0 || written == todo_all) {
@@ -503,21 +517,21 @@ int run_sweep(const SweepOptions& o) {
   if (rank != 0) return kExitOk;
 
   // The finished file, sorted by case: the same bytes however the work was split.
+  // The rewrite goes to a temporary file renamed over the streamed one only when complete and
+  // checked: a failure here (a full disk) is exit 2 and leaves the streamed rows as they were.
+  file->commit();
   file.reset();
   const std::map<long, CaseResult> all = read_done(out, s, header);
   std::vector<CaseResult> rows;
   rows.reserve(all.size());
   {
-    const std::string tmp = out + ".sorting";
-    std::FILE* f = std::fopen(tmp.c_str(), "w");
-    if (!f) throw InputError("--out " + out + ": cannot write " + tmp);
-    std::fprintf(f, "%s\n", header.c_str());
+    OutputFile sorted(out, "--out");
+    sorted.write(header + "\n");
     for (const auto& [i, r] : all) {
-      std::fprintf(f, "%s\n", row_of(s, r).c_str());
+      sorted.write(row_of(s, r) + "\n");
       rows.push_back(r);
     }
-    std::fclose(f);
-    std::rename(tmp.c_str(), out.c_str());
+    sorted.commit();
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::fprintf(stderr, "amcd sweep: %ld cases computed in %.1f s (%.2f cases/s) on %d rank(s) x %d thread(s)\n", written,

@@ -81,11 +81,19 @@ int run_tune(const TuneCommandOptions& o) {
                                            "iso_ab", "iso_bc", "iso_cd", "target_damping", "target_frequency"}));
   }
 
+  // Option combinations and output paths first: nothing is opened before they pass.
+  if (!o.plot_file.empty() && o.intervals_file.empty())
+    throw InputError("--plot needs --intervals FILE (the plot reads that table)");
+  const std::string& config = o.case_options.config_file;
+  check_output_path({"--json", o.json_file}, {{"--config", config}, {"--csv", o.csv_file},
+                                              {"--intervals", o.intervals_file}, {"--plot", o.plot_file}});
+  check_output_path({"--csv", o.csv_file}, {{"--config", config}, {"--intervals", o.intervals_file}, {"--plot", o.plot_file}});
+  check_output_path({"--intervals", o.intervals_file}, {{"--config", config}, {"--plot", o.plot_file}});
+  check_output_path({"--plot", o.plot_file}, {{"--config", config}});
   std::unique_ptr<OutputFile> js, csv, intervals;
   if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
   if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
   if (!o.intervals_file.empty()) intervals = std::make_unique<OutputFile>(o.intervals_file, "--intervals");
-  if (!o.plot_file.empty() && !intervals) throw InputError("--plot needs --intervals FILE (the plot reads that table)");
   if (csv) {
     std::fprintf(csv->get(), "# amcd tune: every candidate as evaluated (set points in inches); objective %s\n",
                  t.placement ? "placement" : t.objective.describe().c_str());
@@ -116,7 +124,8 @@ int run_tune(const TuneCommandOptions& o) {
       std::string reason = k.reason;
       for (char& ch : reason) if (ch == ',' || ch == '\n') ch = ';';
       std::fprintf(f, ",%s,%s,%s,%s\n", num(k.max_abs_z).c_str(), num(k.worst_peak).c_str(), num(k.seconds).c_str(), reason.c_str());
-      csv->flush();
+      csv->flush();  // readable as it grows (in the temporary file); errors are checked after the search
+      csv->keep_partial();
     }
     const auto now = std::chrono::steady_clock::now();
     if (std::chrono::duration<double>(now - last_progress).count() >= 1.0 || done == o.max_evaluations) {
@@ -137,7 +146,7 @@ int run_tune(const TuneCommandOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw InputError(with_flags(e.what(), {"objective"}));
   }
-  if (csv) csv->flush();
+  if (csv) csv->commit();  // every candidate, into place (a failed write: exit 2)
 
   // Report: the answer first.
   const char* unit[7] = {"A/ft", "A*s/ft", "A/ft", "A*s/ft", "in", "in", "in"};
@@ -161,8 +170,8 @@ int run_tune(const TuneCommandOptions& o) {
   std::fflush(stdout);
 
   if (js) {
-    std::fprintf(js->get(), "%s\n", opt::to_json(r, t, request).dump(2).c_str());
-    js->flush();
+    js->write(opt::to_json(r, t, request).dump(2) + "\n");
+    js->commit();
   }
   if (intervals) {
     // The candidates' own runs; one the linear checks rejected is simulated here for the table.
@@ -184,7 +193,7 @@ int run_tune(const TuneCommandOptions& o) {
                    format_number(a[i].gppp).c_str(), format_number(a[i].gprms).c_str(),
                    format_number(a[i].crbar).c_str(), format_number(b[i].gppp).c_str(),
                    format_number(b[i].gprms).c_str(), format_number(b[i].crbar).c_str());
-    intervals->flush();
+    intervals->commit();
   }
   if (!o.plot_file.empty()) {
     OutputFile probe(o.plot_file, "--plot");

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +16,8 @@
 #include <thread>
 
 #include <ceres/ceres.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "amcd/linearize/frequency.hpp"
 #include "amcd/model/simulator.hpp"
@@ -689,9 +694,7 @@ class SynthWriter : public SimulationObserver {
 };
 }  // namespace
 
-int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw DataError(path + ": cannot write the file");
+int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, std::FILE* f) {
   std::fprintf(f, "# amcd synth-data: simulated %s, axial warp %.9g in, radial warp %.9g in, phases %.9g/%.9g deg; "
                   "noise %g in + %g*|value|, currents %g A, seed %lu\n",
                o.kind == DataKind::kIntervals ? "per-interval table" : "time history", c.plant.warp.axial_amplitude * 12,
@@ -702,16 +705,46 @@ int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, const s
   else
     std::fprintf(f, "TIME,RPM,GAA,GAB,GAC,GRA,GRB,GRC\n");
   SynthWriter w(f, o);
-  SimulationResult r;
-  try {
-    r = simulate(c, &w);
-  } catch (...) {
-    std::fclose(f);
-    throw;
-  }
-  std::fclose(f);
+  const SimulationResult r = simulate(c, &w);
   if (r.status != RunStatus::kCompleted) throw DataError("the synthetic run touched down or diverged: no data written beyond it");
   return w.rows;
+}
+
+int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, const std::string& path) {
+  // A temporary file beside `path`, renamed into place once written and checked: a failed
+  // write (a full disk) leaves the previous file as it was.
+  const std::filesystem::path p(path);
+  const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  struct stat st {};
+  const bool in_place = ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode);  // a device, a FIFO: written directly
+  const std::string tmp =
+      in_place ? path : (dir / ("." + p.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) throw DataError(path + ": cannot write the file (" + std::strerror(errno) + ")");
+  auto finish = [&]() {  // flush, sync, close and rename; throws DataError naming the file
+    int error = 0;
+    if (std::fflush(f) != 0 || std::ferror(f)) error = errno ? errno : EIO;
+    if (!error && !in_place && ::fsync(::fileno(f)) != 0) error = errno;
+    if (std::fclose(f) != 0 && !error) error = errno ? errno : EIO;
+    if (!error && !in_place && std::rename(tmp.c_str(), path.c_str()) != 0) error = errno;
+    if (error) {
+      if (!in_place) std::remove(tmp.c_str());
+      throw DataError(path + ": write failed (" + std::strerror(error) + "); the previous file, if any, is left as it was");
+    }
+  };
+  int rows = 0;
+  try {
+    rows = write_synthetic_data(c, o, f);
+  } catch (const DataError&) {
+    finish();  // a touchdown: what was written up to it is kept, as before
+    throw;
+  } catch (...) {
+    std::fclose(f);
+    if (!in_place) std::remove(tmp.c_str());
+    throw;
+  }
+  finish();
+  return rows;
 }
 
 }  // namespace amcd::optimize

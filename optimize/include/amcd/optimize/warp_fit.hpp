@@ -10,6 +10,7 @@
 // the residual variance when the noise was estimated.
 #pragma once
 
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
@@ -82,6 +83,11 @@ struct SynthOptions {
   unsigned long seed = 1;
   long history_every = 1;
 };
+/// Into `path` through a temporary file beside it, renamed into place when written; a failed
+/// write throws DataError naming the file and the OS error and leaves the previous file.
 int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, const std::string& path);
+/// Into an open stream (the caller owns and checks it). Throws DataError, after writing the
+/// rows up to it, if the run touches down or diverges.
+int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, std::FILE* out);
 
 }  // namespace amcd::optimize
