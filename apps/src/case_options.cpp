@@ -5,6 +5,7 @@
 #include <functional>
 #include <sstream>
 
+#include "amcd/apps/input_files.hpp"
 #include "amcd/model/case_parameters.hpp"
 #include "amcd/model/simulator.hpp"
 
@@ -130,18 +131,8 @@ void apply_case_table(const toml::table& table, const std::string& source, Simul
 }
 
 void apply_case_file(const std::string& path, SimulationCase& c) {
-  toml::table table;
-  try {
-    table = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    const auto& where = e.source();
-    if (where.begin.line == 0 && where.path == nullptr)
-      msg << "--config " << path << ": cannot read the file (" << e.description() << ")";
-    else
-      msg << path << ":" << where.begin.line << ": malformed TOML: " << e.description();
-    throw InputError(msg.str());
-  }
+  // A regular file of at most 16 MiB, nested at most 64 levels (checked before parsing).
+  const toml::table table = parse_toml_input(path, "--config");
   apply_case_table(table, path, c);
 }
 

@@ -1,5 +1,6 @@
 // amcd: controller design workbench for the AMCD laboratory model.
-// Exit status: 0 done, 1 internal error, 2 bad input, 3 touchdown (rim hit a pole face).
+// Exit status: 0 done, 1 internal error (a bug), 2 bad input (options, files, no equilibrium, gains
+// the solvers cannot handle), 3 touchdown (rim hit a pole face) or a diverged run.
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -13,6 +14,9 @@
 #include "amcd/apps/simulate_command.hpp"
 #include "amcd/apps/sweep_command.hpp"
 #include "amcd/apps/tune_command.hpp"
+#include "amcd/linearize/linear_model.hpp"
+#include "amcd/model/equilibrium.hpp"
+#include "amcd/optimize/measured_data.hpp"
 
 int main(int argc, char** argv) {
   using namespace amcd::apps;
@@ -45,7 +49,16 @@ int main(int argc, char** argv) {
     } catch (const InputError& e) {
       std::fprintf(stderr, "amcd %s: %s\n", sub->get_name().c_str(), e.what());
       return kExitBadInput;
-    } catch (const std::invalid_argument& e) {
+    } catch (const std::invalid_argument& e) {  // ParameterError and the libraries' range checks
+      std::fprintf(stderr, "amcd %s: %s\n", sub->get_name().c_str(), e.what());
+      return kExitBadInput;
+    } catch (const amcd::EquilibriumError& e) {  // the case has no equilibrium: a property of the input
+      std::fprintf(stderr, "amcd %s: %s\n", sub->get_name().c_str(), e.what());
+      return kExitBadInput;
+    } catch (const amcd::linearize::LinearizationError& e) {
+      std::fprintf(stderr, "amcd %s: %s\n", sub->get_name().c_str(), e.what());
+      return kExitBadInput;
+    } catch (const amcd::optimize::DataError& e) {
       std::fprintf(stderr, "amcd %s: %s\n", sub->get_name().c_str(), e.what());
       return kExitBadInput;
     } catch (const std::exception& e) {

@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -19,6 +23,7 @@
 #endif
 
 #include "amcd/apps/case_options.hpp"
+#include "amcd/apps/input_files.hpp"
 #include "amcd/apps/output_files.hpp"
 #include "amcd/apps/plot.hpp"
 
@@ -66,14 +71,8 @@ void check_key(const std::string& key, const std::string& at) {
 }  // namespace
 
 Study read_study(const std::string& path) {
-  toml::table file;
-  try {
-    file = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    if (e.source().begin.line == 0 && e.source().path == nullptr)
-      throw InputError("--study " + path + ": cannot read the file (" + std::string(e.description()) + ")");
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": malformed TOML: " + std::string(e.description()));
-  }
+  // A regular file of at most 16 MiB, nested at most 64 levels (checked before parsing).
+  const toml::table file = parse_toml_input(path, "--study");
   Study study;
   study.path = path;
   optimize::StudySpec& s = study.spec;
@@ -118,8 +117,9 @@ Study read_study(const std::string& path) {
         const double a = get("from"), b = get("to"), step = get("step");
         if (!(step > 0.0)) throw InputError(at + ": step must be > 0");
         if (b < a) throw InputError(at + ": empty range (to < from)");
-        const long n = static_cast<long>(std::floor((b - a) / step + 1e-9)) + 1;
-        if (n > 1000000) throw InputError(at + ": more than a million values");
+        const double count = std::floor((b - a) / step + 1e-9) + 1;  // checked before it becomes an integer
+        if (!(count <= 1000000)) throw InputError(at + ": more than a million values");
+        const long n = static_cast<long>(count);
         for (long i = 0; i < n; ++i) g.values.push_back(a + i * step);
       } else {
         throw InputError(at + ": must be a list of values or { from = A, to = B, step = S }");
@@ -132,7 +132,13 @@ Study read_study(const std::string& path) {
       s.grid.push_back(std::move(g));
     }
     if (s.grid.empty()) throw InputError(path + ": [grid] varies nothing");
-    if (s.cases() > 100000000L) throw InputError(path + ": the grid has more than 1e8 cases");
+    if (s.cases() > 100000000L) {
+      double product = 1.0;
+      for (const auto& axis : s.grid) product *= static_cast<double>(axis.values.size());
+      char figure[32];
+      std::snprintf(figure, sizeof figure, "%.6g", product);
+      throw InputError(path + ": the grid has " + figure + " cases, more than the limit of 1e8");
+    }
   } else {
     s.monte_carlo = true;
     bool have_count = false;
@@ -254,62 +260,105 @@ std::vector<std::string> cells_of(const std::string& row) {
   }
 }
 
-double number_or_nan(const std::string& text) { return text.empty() ? NAN : std::stod(text); }
-std::optional<double> number_or_none(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  return std::stod(text);
+/// A number cell as this program writes it: empty (nullopt in *value), or a finite number
+/// and nothing else. False for anything else (text, "nan", "1e999", "2x").
+bool number_cell(const std::string& text, std::optional<double>* value) {
+  value->reset();
+  if (text.empty()) return true;
+  if (std::isspace(static_cast<unsigned char>(text[0]))) return false;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
 }
 
-/// A kept row read back into its case, or nullopt unless the row is exactly what this study
-/// writes for that case (a line cut by a kill, another study's row).
-std::optional<CaseResult> parse_row(const StudySpec& s, const std::string& line, std::size_t columns) {
+/// Why a kept row cannot be kept, or "" for a good row read into *r. `out_of_range` is set
+/// for a well-formed case number outside the study.
+std::string check_row(const StudySpec& s, const std::string& line, std::size_t columns, CaseResult* r,
+                      bool* out_of_range) {
+  *out_of_range = false;
   const std::vector<std::string> c = cells_of(line);
-  if (c.size() != columns) return std::nullopt;
-  try {
-    CaseResult r;
-    r.index = std::stol(c[0]);
-    if (r.index < 0 || r.index >= s.cases()) return std::nullopt;
-    const std::size_t parameters = s.parameter_names().size();
-    for (std::size_t k = 0; k < parameters; ++k) r.parameters.push_back(std::stod(c[1 + k]));
-    const auto status = optimize::case_status_from_string(c.back());
-    if (!status) return std::nullopt;
-    r.status = *status;
-    const std::size_t m = 1 + parameters;
-    if (r.status == CaseStatus::kOk || r.status == CaseStatus::kTouchdown || r.status == CaseStatus::kDiverged) {
-      optimize::Metrics metrics;
-      metrics.gprms = number_or_nan(c[m]);
-      metrics.gppp = number_or_nan(c[m + 1]);
-      metrics.saturation_pct = number_or_nan(c[m + 2]);
-      metrics.crbar = number_or_nan(c[m + 3]);
-      metrics.cru = number_or_nan(c[m + 4]);
-      metrics.touchdown = c[m + 5] == "1";
-      r.metrics = metrics;
-    }
-    if (s.linear) {
-      optimize::CaseLinearResults linear;
-      for (std::size_t k = 0; k < 3; ++k) linear.first_unstable_rpm[k] = number_or_none(c[m + 6 + k]);
-      linear.sensitivity_peak = number_or_none(c[m + 9]);
-      r.linear = linear;
-    }
-    if (row_of(s, r) != line) return std::nullopt;
-    return r;
-  } catch (const std::exception&) {
-    return std::nullopt;
+  if (c.size() != columns)
+    return "has " + std::to_string(c.size()) + " cells, this study writes " + std::to_string(columns);
+  const long total = s.cases();
+  const std::string& index_text = c[0];
+  const bool digits = !index_text.empty() && index_text.size() <= 18 &&
+                      std::all_of(index_text.begin(), index_text.end(), [](char ch) { return ch >= '0' && ch <= '9'; }) &&
+                      (index_text == "0" || index_text[0] != '0');
+  if (!digits) return "the case number '" + index_text + "' is not a whole number";
+  r->index = std::stol(index_text);
+  if (r->index >= total) {
+    *out_of_range = true;
+    return "case " + index_text + " is outside this study's 0.." + std::to_string(total - 1);
   }
+  const std::vector<std::string> names = s.parameter_names();
+  const std::vector<double> expected = s.parameters(r->index);
+  r->parameters.clear();
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::string want = format_number(expected[k]);
+    if (c[1 + k] != want)
+      return names[k] + " is '" + c[1 + k] + "' but case " + index_text + " of this study has " + want;
+    r->parameters.push_back(expected[k]);
+  }
+  const auto status = optimize::case_status_from_string(c.back());
+  if (!status) return "the status '" + c.back() + "' is not one of ok, invalid, touchdown, diverged, no_equilibrium";
+  r->status = *status;
+  const std::vector<std::string> all = optimize::study_columns(s);
+  std::vector<std::optional<double>> numbers(c.size());
+  for (std::size_t k = 1 + names.size(); k + 1 < c.size(); ++k)
+    if (!number_cell(c[k], &numbers[k])) return all[k] + " is '" + c[k] + "', not a finite number or an empty cell";
+  const std::size_t m = 1 + names.size();
+  if (c[m + 5] != "" && c[m + 5] != "0" && c[m + 5] != "1") return "touchdown is '" + c[m + 5] + "', not 0, 1 or empty";
+  r->metrics.reset();
+  if (r->status == CaseStatus::kOk || r->status == CaseStatus::kTouchdown || r->status == CaseStatus::kDiverged) {
+    optimize::Metrics metrics;
+    metrics.gprms = numbers[m].value_or(NAN);
+    metrics.gppp = numbers[m + 1].value_or(NAN);
+    metrics.saturation_pct = numbers[m + 2].value_or(NAN);
+    metrics.crbar = numbers[m + 3].value_or(NAN);
+    metrics.cru = numbers[m + 4].value_or(NAN);
+    metrics.touchdown = c[m + 5] == "1";
+    r->metrics = metrics;
+  }
+  r->linear.reset();
+  if (s.linear) {
+    optimize::CaseLinearResults linear;
+    for (std::size_t k = 0; k < 3; ++k) linear.first_unstable_rpm[k] = numbers[m + 6 + k];
+    linear.sensitivity_peak = numbers[m + 9];
+    r->linear = linear;
+  }
+  if (row_of(s, *r) != line) return "is not the row this study writes for case " + index_text + " (status " + c.back() + ")";
+  return "";
 }
 
-/// Completed rows of an existing output (whole lines this study writes), by case.
+/// Completed rows of an existing output (whole lines this study writes), by case. Each kept
+/// row is checked completely (check_row); a bad one is reported with its line and left out
+/// (its case is recomputed), as are all rows of a case that appears twice.
 std::map<long, CaseResult> read_done(const std::string& path, const StudySpec& s, const std::string& header) {
   std::map<long, CaseResult> done;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return done;
+  // A regular file only (a FIFO or directory is refused, not waited on or read); no size limit
+  // beyond the file's own.
+  const std::optional<std::string> content = read_input_file_if_exists(path, "--resume --out", std::size_t{1} << 46);
+  if (!content) return done;
+  const std::string& text = *content;
   const std::size_t columns = optimize::study_columns(s).size();
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::map<long, long> line_of;  // case -> line of its kept row
+  std::set<long> duplicated;  // cases with two rows: none kept
+  auto note = [&](long line, const std::string& what) {
+    std::fprintf(stderr, "amcd sweep: --resume: %s:%ld: %s\n", path.c_str(), line, what.c_str());
+  };
   std::size_t pos = 0;
+  long line_number = 0;
   bool header_seen = false;
   while (pos < text.size()) {
     const std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) break;  // a partial last line: the run was killed mid-write
+    ++line_number;
+    if (end == std::string::npos) {  // a partial last line: the run was killed mid-write
+      note(line_number, "an unfinished last line: its case is recomputed");
+      break;
+    }
     const std::string line = text.substr(pos, end - pos);
     pos = end + 1;
     if (line.empty() || line[0] == '#') continue;
@@ -320,7 +369,26 @@ std::map<long, CaseResult> read_done(const std::string& path, const StudySpec& s
       header_seen = true;
       continue;
     }
-    if (auto r = parse_row(s, line, columns)) done[r->index] = std::move(*r);
+    CaseResult r;
+    bool out_of_range = false;
+    if (const std::string why = check_row(s, line, columns, &r, &out_of_range); !why.empty()) {
+      note(line_number, why + (out_of_range ? ": row dropped" : ": the row is not kept, its case is recomputed"));
+      continue;
+    }
+    if (duplicated.count(r.index)) {
+      note(line_number, "case " + std::to_string(r.index) + " appears again: recomputed");
+      continue;
+    }
+    if (const auto seen = line_of.find(r.index); seen != line_of.end()) {
+      note(line_number, "case " + std::to_string(r.index) + " appears again (first on line " +
+                            std::to_string(seen->second) + "): neither row is kept, the case is recomputed");
+      duplicated.insert(r.index);
+      done.erase(r.index);
+      line_of.erase(seen);
+      continue;
+    }
+    line_of[r.index] = line_number;
+    done[r.index] = std::move(r);
   }
   return done;
 }

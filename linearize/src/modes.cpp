@@ -89,8 +89,13 @@ ModalAnalysis analyse(const ModelMatrix& m, const SimulationCase& c) {
   }
   // Similarity scaling to common units (ft, ft/s) before the eigen-solve: S M S^-1.
   const Eigen::MatrixXd scaled = scale.asDiagonal() * m.matrix * scale.cwiseInverse().asDiagonal();
+  // Bad input, not a fault: absurd gains (--kra 1.8e308) make the matrix overflow.
+  const char* gains = "; check the gains KAA, KAR, KRA, KRR (and the bearing constants) are within a physical range";
+  if (!scaled.allFinite())
+    throw LinearizationError(std::string("the linear model's state matrix is not finite") + gains);
   Eigen::EigenSolver<Eigen::MatrixXd> solver(scaled, true);
-  if (solver.info() != Eigen::Success) throw LinearizationError("the eigenvalue solver did not converge");
+  if (solver.info() != Eigen::Success)
+    throw LinearizationError(std::string("the eigenvalue solver did not converge on the linear model") + gains);
   ModalAnalysis out;
   out.growth = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < n; ++k) {

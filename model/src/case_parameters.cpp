@@ -29,6 +29,8 @@ const std::vector<CaseParameter>& case_parameters() {
        ParameterRange::kNonNegative, [](const C& c) { return c.run.duration; }, [](C& c, double v) { c.run.duration = v; }},
       {"touchdown_gap", "|axial gap| at which the rim touches a pole face, in (default XBARO)", "in", ParameterRange::kPositive,
        [](const C& c) { return c.run.touchdown_gap * kIn; }, [](C& c, double v) { c.run.touchdown_gap = v / kIn; }},
+      {"max_samples", "work bound: a run estimated to take more controller samples than this is refused", "samples",
+       ParameterRange::kPositive, [](const C& c) { return c.run.max_samples; }, [](C& c, double v) { c.run.max_samples = v; }},
       // Warp.
       {"axial_warp", "WAL: axial 2/rev rim warp amplitude, in", "in", ParameterRange::kFinite,
        [](const C& c) { return c.plant.warp.axial_amplitude * kIn; },

@@ -155,6 +155,39 @@ std::string validate_case(const SimulationCase& c) {
              std::to_string(r.rpm_initial) +
              " is never reached with spin-torque <= 0: give a positive spin torque or --duration S";
   }
+  // The work bound, before the run starts: the simulated time (duration, or the spin-up's
+  // (rpm_final - rpm_initial)*(2pi/60)*INA3/T3), rounded up to a print, over dt.
+  if (!std::isfinite(r.max_samples) || !(r.max_samples >= 1.0))
+    return range_message("max-samples", r.max_samples, "finite and >= 1");
+  {
+    double run_time = r.duration;
+    if (r.duration == 0.0) {
+      const double spin_change = std::abs(r.rpm_final - r.rpm_initial) * 2.0 * 3.14159265358979323846 / 60.0;
+      const bool up = r.rpm_final > r.rpm_initial && p.spin_torque > 0.0;
+      const bool down = r.rpm_final < r.rpm_initial && p.spin_torque < 0.0;
+      run_time = up || down ? spin_change * p.rim.inertia_polar / std::abs(p.spin_torque) : 0.0;
+    }
+    const double prints = std::ceil(run_time / r.print_interval);  // after the one at TIME = 0
+    const double samples = prints * r.print_interval / r.time_step + 1.0;
+    if (!(samples <= r.max_samples)) {
+      char buffer[400];
+      std::snprintf(buffer, sizeof buffer,
+                    "max-samples: the run would take about %.3g controller samples (%.6g s simulated at dt = %.6g s, "
+                    "printed every %.6g s), more than the limit of %.6g: shorten the run or raise --max-samples "
+                    "(max_samples in a case file)",
+                    samples, prints * r.print_interval, r.time_step, r.print_interval, r.max_samples);
+      return buffer;
+    }
+    constexpr double kMaxPrintRows = 1e7;
+    if (!(prints + 1.0 <= kMaxPrintRows)) {
+      char buffer[300];
+      std::snprintf(buffer, sizeof buffer,
+                    "print-interval (s) = %.6g: the run would print about %.3g rows (%.6g s simulated), more than the "
+                    "limit of %.3g: give a longer print interval",
+                    r.print_interval, prints + 1.0, run_time, kMaxPrintRows);
+      return buffer;
+    }
+  }
   return "";
 }
 

@@ -3,8 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <cerrno>
+#include <cstring>
 #include <sstream>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace amcd::optimize {
 
@@ -40,11 +45,48 @@ std::string cell_text(double v) {
 
 bool contains(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
 
+// The file's content: a regular file only (a FIFO, directory or device is refused without
+// waiting on it), at most kMaxDataFileBytes.
+std::string read_data_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) {
+    const int e = errno;
+    if (e == ENOENT) throw DataError("--data " + path + ": no such file");
+    throw DataError("--data " + path + ": cannot open the file (" + std::strerror(e) + ")");
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw DataError("--data " + path + ": cannot read the file (" + std::strerror(errno) + ")");
+  if (!S_ISREG(st.st_mode))
+    throw DataError("--data " + path + ": is " +
+                    (S_ISDIR(st.st_mode) ? "a directory" : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
+                                           : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+                                                                                         : "not a regular file") +
+                    ", not a regular file");
+  if (static_cast<unsigned long long>(st.st_size) > kMaxDataFileBytes)
+    throw DataError("--data " + path + ": the file is " + std::to_string(st.st_size) + " bytes, more than the limit of " +
+                    std::to_string(kMaxDataFileBytes));
+  std::string text(static_cast<std::size_t>(st.st_size), '\0');
+  std::size_t have = 0;
+  while (have < text.size()) {  // a file that grows meanwhile is read as it was at fstat
+    const ssize_t n = ::read(fd, text.data() + have, text.size() - have);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw DataError("--data " + path + ": cannot read the file (" + std::strerror(errno) + ")");
+    if (n == 0) break;
+    have += static_cast<std::size_t>(n);
+  }
+  text.resize(have);
+  return text;
+}
+
 }  // namespace
 
 MeasuredRun read_measured(const std::string& path, const std::vector<std::string>& only) {
-  std::ifstream in(path);
-  if (!in) throw DataError(path + ": cannot read the file");
+  const std::string content = read_data_file(path);
+  std::size_t at = 0;
   MeasuredRun r;
   r.path = path;
   std::vector<std::string> header;
@@ -53,8 +95,14 @@ MeasuredRun read_measured(const std::string& path, const std::vector<std::string
   int time_col = -1, rpm_col = -1;
   std::vector<int> value_cols;
   auto where = [&](int line) { return path + ":" + std::to_string(line) + ": "; };
-  while (std::getline(in, text)) {
+  while (at < content.size()) {
+    const std::size_t end = std::min(content.find('\n', at), content.size());
     ++line_number;
+    if (end - at > kMaxDataLineBytes)
+      throw DataError(where(line_number) + "the line is longer than the limit of " + std::to_string(kMaxDataLineBytes) +
+                      " bytes");
+    text.assign(content, at, end - at);
+    at = end + 1;
     if (!text.empty() && text.back() == '\r') text.pop_back();
     if (text.empty() || text[0] == '#') continue;
     if (header.empty()) {
@@ -106,6 +154,9 @@ MeasuredRun read_measured(const std::string& path, const std::vector<std::string
       if (cell.empty() || used != cell.size())
         throw DataError(where(line_number) + "column " + header[col] + ": '" + cell + "' is not a number");
       if (!std::isfinite(v)) throw DataError(where(line_number) + "column " + header[col] + ": value is not finite");
+      if (!(std::abs(v) <= kMaxDataMagnitude))
+        throw DataError(where(line_number) + "column " + header[col] + ": " + cell_text(v) + " is beyond +-" +
+                        cell_text(kMaxDataMagnitude) + " (gaps in in, currents in A, TIME in s, RPM in rev/min)");
       return v;
     };
     const double t = number(time_col);

@@ -87,8 +87,10 @@ CaseLinearResults linear_results(const StudySpec& spec, const SimulationCase& c)
 
 long StudySpec::cases() const {
   if (monte_carlo) return count;
+  // Saturates at the largest long instead of overflowing (65,536 values on four axes would).
   long n = 1;
-  for (const auto& axis : grid) n *= static_cast<long>(axis.values.size());
+  for (const auto& axis : grid)
+    if (__builtin_mul_overflow(n, static_cast<long>(axis.values.size()), &n)) return std::numeric_limits<long>::max();
   return n;
 }
 

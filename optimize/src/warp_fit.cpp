@@ -488,6 +488,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
 
   const bool sparse = f.runs.size() > 1 || o.fit_offsets;
   std::vector<std::vector<double>> offsets(f.runs.size());
+  bool covariance_scaled = true;  // the last solve's Jacobian was fit for the covariance
   auto solve = [&](int iterations) {
     ceres::Problem problem;
     for (std::size_t r = 0; r < f.runs.size(); ++r) {
@@ -526,7 +527,21 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
       for (auto& off : offsets) blocks.emplace_back(off.data(), off.data());
     std::vector<double> cov_shared(k * k);
     std::vector<std::vector<double>> cov_offsets(f.runs.size());
-    result.covariance_ok = covariance.Compute(blocks, &problem) &&
+    // Guard: Eigen's SVD under the covariance can crash on non-finite or overflowing entries
+    // (one measured value of 1e300); such a Jacobian gets a note instead of a covariance.
+    bool scaled = true;
+    {
+      double cost = 0.0;
+      std::vector<double> residuals;
+      ceres::CRSMatrix jacobian;
+      scaled = problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, &residuals, nullptr, &jacobian) &&
+               std::isfinite(cost);
+      constexpr double kLargest = 1e100;  // squares and products stay far from overflow
+      for (double v : residuals) scaled = scaled && std::isfinite(v) && std::abs(v) <= kLargest;
+      for (double v : jacobian.values) scaled = scaled && std::isfinite(v) && std::abs(v) <= kLargest;
+    }
+    covariance_scaled = scaled;
+    result.covariance_ok = scaled && covariance.Compute(blocks, &problem) &&
                            covariance.GetCovarianceBlock(z.data(), z.data(), cov_shared.data());
     if (result.covariance_ok && o.fit_offsets)
       for (std::size_t r = 0; r < f.runs.size(); ++r) {
@@ -630,6 +645,8 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
         result.correlation(a, b) = d > 0 ? cov[a * k + b] / d : (a == b ? 1.0 : 0.0);
       }
     }
+  } else if (!covariance_scaled) {
+    result.covariance_note = "no covariance: the residuals or their Jacobian are not finite or beyond 1e100 at the fit's end (check the data's magnitudes and units)";
   } else {
     result.covariance_note = "the covariance is rank deficient: the data do not determine every free parameter (try fewer fitted parameters or more data)";
   }

@@ -93,6 +93,9 @@ struct RunParameters {
   // Set-point step, ft: added to SPA, SPB, SPC at TIME = 0, after the equilibrium (solved for the
   // unstepped set points) and the controller memory are set. Not in the listing (0 there).
   std::array<double, 3> set_point_step{};
+  // Work bound: a case whose run would take more controller samples than this (estimated before
+  // it starts from dt, print_interval and duration or the spin-up time) is refused. Not in the listing.
+  double max_samples = 2e8;
 };
 
 /// A complete simulation case.

@@ -6,6 +6,7 @@
 // Lines starting with '#' are comments; other columns are ignored.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,7 +34,14 @@ struct MeasuredRun {
 const std::vector<std::string>& interval_columns();  // GPPP, GPRMS, GPBAR, GPL, GPU, CRBAR
 const std::vector<std::string>& history_columns();   // GAA, GAB, GAC, GRA, GRB, GRC
 
-/// Reads and checks a file; `only` (if not empty) restricts the fitted columns.
+/// Input limits: a regular file of at most 256 MiB, lines of at most 1 MiB, every value read
+/// (TIME s, RPM rev/min, gaps in, currents A) finite and within +-1e6.
+inline constexpr std::size_t kMaxDataFileBytes = std::size_t{256} << 20;
+inline constexpr std::size_t kMaxDataLineBytes = std::size_t{1} << 20;
+inline constexpr double kMaxDataMagnitude = 1e6;
+
+/// Reads and checks a file; `only` (if not empty) restricts the fitted columns. Throws
+/// DataError naming the file (and line); a FIFO, directory or device is refused at once.
 MeasuredRun read_measured(const std::string& path, const std::vector<std::string>& only = {});
 
 }  // namespace amcd::optimize

@@ -47,7 +47,8 @@ struct StudySpec {
   bool linear = false;            // also the first unstable rpm per linear model and the sensitivity peak
   double linear_rpm_step = 50.0;  // rev/min between the linear sweep's points
 
-  /// Number of cases: the product of the axis sizes, or count.
+  /// Number of cases: the product of the axis sizes (saturated at the largest long if that
+  /// overflows; IsValid refuses more than 1e8), or count.
   long cases() const;
   /// The varied parameters' names, in axis (or distribution) order.
   std::vector<std::string> parameter_names() const;
