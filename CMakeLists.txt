@@ -17,6 +17,7 @@ include(GNUInstallDirs)
 
 option(AMCD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(AMCD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(AMCD_BUILD_FUZZERS "Also build libFuzzer binaries of the fuzz targets (Clang only; the replay executables are always built with the tests)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)

@@ -38,6 +38,9 @@ include(GoogleTest)
 # NO_PRETTY_VALUES keeps an instance without a name at its index, never its value's bytes.
 gtest_discover_tests(amcd_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
+# Fuzz targets for the parsers, replayed on their seed corpus (tests/fuzz/).
+add_subdirectory(fuzz)
+
 # The installed C++ package: a project outside the tree (tests/package/consumer) is built
 # against `cmake --install` of this build and must print the CLI's GPPP column exactly; with
 # Clang as well when this build is GCC's, for the headers' compiler guards.

@@ -612,6 +612,11 @@ int run_sweep(const SweepOptions& o) {
 
 }  // namespace
 
+std::string check_kept_row(const optimize::StudySpec& s, const std::string& line, optimize::CaseResult* r,
+                           bool* out_of_range) {
+  return check_row(s, line, optimize::study_columns(s).size(), r, out_of_range);
+}
+
 std::function<int()> add_sweep_command(CLI::App& app) {
   auto o = std::make_shared<SweepOptions>();
   CLI::App* sub = app.add_subcommand(

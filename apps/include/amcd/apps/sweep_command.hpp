@@ -23,6 +23,13 @@ struct Study {
 /// Reads a study file; throws InputError naming the file, line and key.
 Study read_study(const std::string& path);
 
+/// The check --resume makes of each kept row of an existing output (one line, no newline):
+/// "" for a row this study writes, read into *r; otherwise why it is not kept, with
+/// *out_of_range set for a well-formed case number outside the study. Exposed for the fuzz
+/// target (tests/fuzz/resume_rows_fuzz.cpp).
+std::string check_kept_row(const optimize::StudySpec& s, const std::string& line, optimize::CaseResult* r,
+                           bool* out_of_range);
+
 std::function<int()> add_sweep_command(CLI::App& app);
 
 }  // namespace amcd::apps
