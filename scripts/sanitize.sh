@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Builds the whole suite with GCC's AddressSanitizer and UndefinedBehaviorSanitizer in its own
+# build directory (build-sanitize beside build), RelWithDebInfo, and runs ctest there. Any
+# sanitizer report aborts the process that made it (abort_on_error, -fno-sanitize-recover=all),
+# so the test that ran it fails. Leaks inside Open MPI's own libraries are suppressed
+# (scripts/lsan.supp); amcd's never are.
+#   bash scripts/sanitize.sh [extra ctest arguments, e.g. -R fuzz]
+# Left out: the Python module and the benchmarks (AMCD_BUILD_PYTHON/BENCHMARKS=OFF: an
+# ASan-built extension would need libasan preloaded into the interpreter) and the package
+# test with Clang (package.consumer_clang: Clang's ASan runtime cannot link GCC's
+# instrumented libraries). The GCC package test builds its consumer with the same flags.
+# Environment: JOBS (build and test jobs; default nproc), AMCD_SANITIZE_BUILD (build dir).
+set -euo pipefail
+top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${AMCD_SANITIZE_BUILD:-$top/build-sanitize}"
+jobs="${JOBS:-$(nproc)}"
+
+flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+# Through the environment so that CMake projects configured by the tests (the package
+# consumer) are built the same way.
+export CXX="${CXX:-g++}" CXXFLAGS="$flags" LDFLAGS="-fsanitize=address,undefined"
+
+export ASAN_OPTIONS="abort_on_error=1:halt_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:detect_invalid_pointer_pairs=0"
+export UBSAN_OPTIONS="abort_on_error=1:halt_on_error=1:print_stacktrace=1"
+export LSAN_OPTIONS="suppressions=$top/scripts/lsan.supp:print_suppressions=0"
+
+cmake -S "$top" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$CXX" \
+  -DAMCD_BUILD_PYTHON=OFF -DAMCD_BUILD_BENCHMARKS=OFF
+cmake --build "$build" -j"$jobs"
+ctest --test-dir "$build" -j"$jobs" --output-on-failure -E '^package\.consumer_clang$' "$@"
