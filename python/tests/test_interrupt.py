@@ -11,7 +11,7 @@ import pytest
 import amcd
 
 SHORT = dict(rpm_final=100, dt=0.002)
-LONG = dict(duration=1e5)  # tens of seconds of work unless it stops
+LONG = dict(duration=5e4)  # 1e8 samples, about ten seconds of work unless it stops (under the 2e8 work bound)
 
 
 def send_sigint_after(seconds):
