@@ -7,7 +7,7 @@
 #   bash scripts/sanitize.sh [extra ctest arguments, e.g. -R fuzz]
 # Left out: the Python module and the benchmarks (AMCD_BUILD_PYTHON/BENCHMARKS=OFF: an
 # ASan-built extension would need libasan preloaded into the interpreter) and the package
-# test with Clang (package.consumer_clang: Clang's ASan runtime cannot link GCC's
+# test with Clang (package.consumer_clang: it would mix Clang's sanitizer runtime with GCC's
 # instrumented libraries). The GCC package test builds its consumer with the same flags.
 # Environment: JOBS (build and test jobs; default nproc), AMCD_SANITIZE_BUILD (build dir).
 set -euo pipefail
