@@ -95,13 +95,13 @@ void apply_case_table(const toml::table& table, const std::string& source, Simul
       for (const auto& item : *list) {
         const auto* triple = item.as_array();
         if (!triple || triple->size() != 3) throw InputError(where + ": each entry must be [order, amplitude_in, phase_deg]");
-        std::string spec;
+        double v[3];
         for (std::size_t i = 0; i < 3; ++i) {
-          const auto v = (*triple)[i].value<double>();
-          if (!v) throw InputError(where + ": entries must be numbers");
-          spec += (i ? "," : "") + describe_value(*v);
+          const auto value = (*triple)[i].value<double>();
+          if (!value) throw InputError(where + ": entries must be numbers");
+          v[i] = *value;
         }
-        add_warp_harmonic(c, spec, where);
+        add_warp_harmonic(c, v[0], v[1], v[2], where);  // the file's numbers, not a rounded text of them
       }
     } else if (key == "fix_radial") {
       const auto* b = node->as_boolean();

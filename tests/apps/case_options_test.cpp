@@ -92,6 +92,17 @@ TEST(CaseOptions, UnreadableCaseFileIsReported) {
 namespace amcd::apps {
 namespace {
 
+TEST(CaseOptions, WarpHarmonicsFromACaseFileKeepEveryDigit) {
+  const std::string path = testing::temp_path("harmonics.toml");
+  std::ofstream(path) << "warp_harmonics = [[3, 0.0012345678901, 12.345678901]]\n";
+  SimulationCase c;
+  apply_case_file(path, c);
+  ASSERT_EQ(c.plant.warp.harmonic_count, 1);
+  EXPECT_EQ(c.plant.warp.harmonics[0].order, 3);
+  EXPECT_EQ(c.plant.warp.harmonics[0].amplitude, 0.0012345678901 / kInchesPerFoot);
+  EXPECT_EQ(c.plant.warp.harmonics[0].phase, 12.345678901 * (3.14159265358979323846 / 180.0));
+}
+
 TEST(CaseOptions, LibraryFieldNamesBecomeFlags) {
   EXPECT_EQ(with_flags("rpm_step 0 is out of range", {"rpm_step"}), "--rpm-step 0 is out of range");
   EXPECT_EQ(with_flags("rpm_max 1 is below rpm_min 2", {"rpm_min", "rpm_max"}), "--rpm-max 1 is below --rpm-min 2");
