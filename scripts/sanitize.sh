@@ -20,7 +20,10 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-po
 # consumer) are built the same way.
 export CXX="${CXX:-g++}" CXXFLAGS="$flags" LDFLAGS="-fsanitize=address,undefined"
 
-export ASAN_OPTIONS="abort_on_error=1:halt_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:detect_invalid_pointer_pairs=0"
+# fast_unwind_on_malloc=0 and Open MPI keeping its plug-ins loaded after MPI_Finalize let leak
+# stacks resolve to Open MPI's libraries, so the suppressions can match them.
+export OMPI_MCA_mca_base_component_disable_dlclose=1
+export ASAN_OPTIONS="abort_on_error=1:halt_on_error=1:detect_leaks=1:fast_unwind_on_malloc=0:strict_string_checks=1:check_initialization_order=1:detect_invalid_pointer_pairs=0"
 export UBSAN_OPTIONS="abort_on_error=1:halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$top/scripts/lsan.supp:print_suppressions=0"
 
