@@ -7,10 +7,13 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace amcd::testing {
 
@@ -85,6 +88,32 @@ inline std::string data_path(const std::string& name) { return std::string(AMCD_
 inline std::string temp_path(const std::string& name) {
   const char* dir = std::getenv("TMPDIR");
   return std::string(dir ? dir : "/tmp") + "/amcd_test_" + std::to_string(::getpid()) + "_" + name;
+}
+
+/// Starts `amcd sweep --study STUDY --out OUT --threads 1 --no-plot` in a child process,
+/// stdout and stderr discarded; returns its pid (the caller waits for or kills it).
+inline pid_t start_sweep(const std::string& study, const std::string& out) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    execl(AMCD_BINARY, AMCD_BINARY, "sweep", "--study", study.c_str(), "--out", out.c_str(), "--threads", "1",
+          "--no-plot", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+/// Polls `path` every 2 ms, at most `polls` times, until it has at least `lines` lines.
+inline void wait_for_lines(const std::string& path, int lines, int polls) {
+  for (int i = 0; i < polls; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::ifstream in(path);
+    int count = 0;
+    std::string line;
+    while (std::getline(in, line)) ++count;
+    if (count >= lines) return;
+  }
 }
 
 struct CommandResult {

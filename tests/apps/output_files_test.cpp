@@ -245,23 +245,8 @@ TEST(OutputFiles, ASecondSweepOnTheSameOutIsRefusedAtOnce) {
   std::string grid = kGrid;  // 1,604 cases: several seconds on one thread, longer than a second start-up
   grid.replace(grid.find("step = 50"), 9, "step = 10");
   write(study, grid);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::freopen("/dev/null", "w", stderr);
-    std::freopen("/dev/null", "w", stdout);
-    execl(AMCD_BINARY, AMCD_BINARY, "sweep", "--study", study.c_str(), "--out", out.c_str(), "--threads", "1",
-          "--no-plot", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // Wait until the first sweep has written a few rows (so it holds the lock).
-  for (int i = 0; i < 3000; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    std::ifstream in(out);
-    int lines = 0;
-    std::string line;
-    while (std::getline(in, line)) ++lines;
-    if (lines >= 3) break;
-  }
+  const pid_t pid = testing::start_sweep(study, out);
+  testing::wait_for_lines(out, 3, 3000);  // the first sweep has written a few rows, so it holds the lock
   const auto second = run_amcd("sweep --study " + study + " --out " + out + " --threads 1 --no-plot");
   int status = 0;
   waitpid(pid, &status, 0);

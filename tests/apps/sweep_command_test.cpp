@@ -102,22 +102,8 @@ TEST(SweepCommand, KilledSweepResumedEndsWithTheSameOutput) {
   write(study, monte_carlo(24));
   ASSERT_EQ(run_amcd("sweep --study " + study + " --out " + full + " --no-plot").status, 0);
   // Kill a single-threaded run once it has written a few rows.
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::freopen("/dev/null", "w", stderr);
-    std::freopen("/dev/null", "w", stdout);
-    execl(AMCD_BINARY, AMCD_BINARY, "sweep", "--study", study.c_str(), "--out", part.c_str(), "--threads", "1", "--no-plot",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  for (int i = 0; i < 2000; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    std::ifstream in(part);
-    int lines = 0;
-    std::string line;
-    while (std::getline(in, line)) ++lines;
-    if (lines >= 4) break;
-  }
+  const pid_t pid = testing::start_sweep(study, part);
+  testing::wait_for_lines(part, 4, 2000);
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
