@@ -103,24 +103,30 @@ TEST(LinearModel, PlantJacobiansAgreeWithCentralDifferences) {
   }
 }
 
-void check_step_jacobian(const SimulationCase& c) {
-  const LinearModels m = linearize(c, 700.0);
+// The simulation step's fixed point z0 = (x0, [f_prev = f(x0),] e_prev = e(x0)), with the gaps
+// of the rim's mean shape (the warp plays no part in the model).
+Eigen::VectorXd step_fixed_point(const SimulationCase& c, const LinearModels& m) {
   const int n = static_cast<int>(m.simulation.rows());
-  // The fixed point: x0, f_prev = f(x0), e_prev = e(x0).
   Eigen::VectorXd z0 = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < 12; ++i) z0[i] = m.point.state[i];
   const bool ab2 = c.run.integrator == Integrator::kAdamsBashforth2;
   if (ab2)
     for (int i = 0; i < 12; ++i) z0[12 + i] = m.point.derivative[i];
-  const Gaps<double> g0 = bearing_gaps(c.plant, m.point.state);  // warp plays no part in the model
   SimulationCase flat = c;
   flat.plant.warp.axial_amplitude = flat.plant.warp.radial_amplitude = 0.0;
   const Gaps<double> gf = bearing_gaps(flat.plant, m.point.state);
-  (void)g0;
   for (int st = 0; st < 3; ++st) {
     z0[(ab2 ? 24 : 12) + st] = gf.axial[st] - c.controller.set_point[st];
     z0[(ab2 ? 27 : 15) + st] = gf.radial[st];
   }
+  return z0;
+}
+
+void check_step_jacobian(const SimulationCase& c) {
+  const LinearModels m = linearize(c, 700.0);
+  const int n = static_cast<int>(m.simulation.rows());
+  const bool ab2 = c.run.integrator == Integrator::kAdamsBashforth2;
+  const Eigen::VectorXd z0 = step_fixed_point(c, m);
   Eigen::MatrixXd numeric(n, n);
   for (int k = 0; k < n; ++k) {
     // The step is linear in f_prev (AB2), so a large step there costs no truncation error.
@@ -172,15 +178,8 @@ double step_model_mismatch(SimulationCase c, double set_point_step /* ft */) {
   c.run.print_interval = 0.5;
   const LinearModels m = linearize(c, rpm);
   const int n = static_cast<int>(m.simulation.rows());
-  const bool ab2 = c.run.integrator == Integrator::kAdamsBashforth2;
-  Eigen::VectorXd z0(n);
-  z0.head(12) = Eigen::Map<const Eigen::VectorXd>(m.point.state.data(), 12);
-  if (ab2) z0.segment(12, 12) = Eigen::Map<const Eigen::VectorXd>(m.point.derivative.data(), 12);
+  const Eigen::VectorXd z0 = step_fixed_point(c, m);
   const Gaps<double> g0 = bearing_gaps(c.plant, m.point.state);
-  for (int st = 0; st < 3; ++st) {
-    z0[(ab2 ? 24 : 12) + st] = g0.axial[st] - c.controller.set_point[st];
-    z0[(ab2 ? 27 : 15) + st] = g0.radial[st];
-  }
   SimulationCase stepped = c;
   stepped.controller.set_point[0] += set_point_step;
   const Eigen::VectorXd gamma = simulation_step(stepped, z0) - simulation_step(c, z0);  // Gamma * dSP
