@@ -1,15 +1,12 @@
 // The ISO 14839-3 zone limits as command-line options (--iso-ab, --iso-bc, --iso-cd), shared
-// by `linearize` and `tune`.
+// by `linearize` and `tune` (the libraries validate them: linearize::IsValid(IsoZoneLimits)).
 #pragma once
 
-#include <cmath>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
-#include "amcd/apps/case_options.hpp"
 #include "amcd/linearize/frequency.hpp"
-#include "amcd/linearize/report.hpp"
 
 namespace amcd::apps {
 
@@ -20,10 +17,6 @@ struct ZoneOptions {
         ->group(group);
     sub.add_option("--iso-bc", limits.bc, "ISO 14839-3 zone B/C limit [default 4 = 12 dB]")->group(group);
     sub.add_option("--iso-cd", limits.cd, "ISO 14839-3 zone C/D limit [default 5 = 14 dB]")->group(group);
-  }
-  /// Throws InputError unless 1 < ab < bc < cd, all finite (the library's check).
-  void check() const {
-    if (std::string why; !linearize::IsValid(limits, &why)) throw InputError(with_flags(why, {"iso_ab", "iso_bc", "iso_cd"}));
   }
 };
 
