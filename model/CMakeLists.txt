@@ -1,6 +1,7 @@
 # The nonlinear AMCD plant and the listing's simulator; depends on nothing else here.
 add_library(amcd_model
   src/case_parameters.cpp
+  src/controller_blocks.cpp
   src/equilibrium.cpp
   src/interrupt.cpp
   src/simulator.cpp)
