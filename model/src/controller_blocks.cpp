@@ -281,19 +281,21 @@ bool IsValid(const BlockDescription& block, const BlockCheckContext& cx, std::st
 }
 
 bool LoopDescription::IsValid(const BlockCheckContext& cx, std::string* why) const {
-  int path = 0, zero_power = 0;
+  int path = 0, zero_power = 0, gain_blocks = 0;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     const BlockDescription& b = blocks[i];
     if (b.kind == BlockKind::kZeroPower)
       ++zero_power;
     else
       ++path;
+    if (b.kind == BlockKind::kPd || b.kind == BlockKind::kPid) ++gain_blocks;
     for (std::size_t j = 0; j < i; ++j)
       if (blocks[j].display_name() == b.display_name())
         return fail(why, "two blocks named '" + b.display_name() + "' in one loop: give the second a name");
     if (!blocks::IsValid(b, cx, why)) return false;
   }
-  if (path == 0) return fail(why, "a loop needs at least one block between the error and the command");
+  if (gain_blocks == 0)
+    return fail(why, "a loop needs a pd or pid block (the gain from the gap error, ft, to the current, A)");
   if (path > kMaxBlocksPerLoop)
     return fail(why, "a loop holds at most " + std::to_string(kMaxBlocksPerLoop) + " blocks, not " + std::to_string(path));
   if (zero_power > 1) return fail(why, "a loop holds at most one zero_power block");

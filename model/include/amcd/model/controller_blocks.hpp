@@ -205,7 +205,8 @@ struct BlockCheckContext {
 bool IsValid(const BlockDescription& block, const BlockCheckContext& context, std::string* why);
 
 /// A loop's blocks in signal order from the error to the command. A zero_power block, if any,
-/// is the loop's outer set-point loop, not on that path (at most one, axial loops only).
+/// is the loop's outer set-point loop, not on that path (at most one, axial loops only). The path
+/// needs a pd or pid block (the gain from ft to A); names must differ within a loop.
 struct LoopDescription {
   std::vector<BlockDescription> blocks;
   bool IsValid(const BlockCheckContext& context, std::string* why) const;
@@ -445,6 +446,25 @@ struct LoopState {
 
 /// Prepares a described loop for dt (no validation: call IsValid first).
 DiscreteLoop discretize(const LoopDescription& loop, double sample_period);
+
+/// The states a block uses in its BlockState (x[0..n-1]), in the order of its discrete state-space
+/// form: pd 1, pid 2, filters their order, synchronous 2, zero_power 1.
+inline int state_count(const DiscreteBlock& d) {
+  switch (d.kind) {
+    case BlockKind::kPd: return 1;
+    case BlockKind::kPid: return 2;
+    case BlockKind::kSynchronous: return 2;
+    case BlockKind::kZeroPower: return 1;
+    default: return d.order;
+  }
+}
+/// The path's states (zero_power excluded): loop_state_space's state vector is block 0's
+/// x[0..n0-1], then block 1's, ... in path order.
+inline int state_count(const DiscreteLoop& loop) {
+  int n = 0;
+  for (int k = 0; k < loop.path_length; ++k) n += state_count(loop.path[k]);
+  return n;
+}
 
 /// The loop's command (A) for this sample's error (ft). A block flagged parallel takes the same
 /// input as the block before it and the two outputs are summed.
