@@ -1,6 +1,7 @@
 # Command-line support shared by the subcommands (case options, output files), and `amcd`.
 add_library(amcd_cli
   src/case_options.cpp
+  src/controller_table.cpp
   src/input_files.cpp
   src/output_files.cpp
   src/simulate_command.cpp

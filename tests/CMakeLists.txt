@@ -7,6 +7,7 @@ add_executable(amcd_tests
   model/integrator_test.cpp
   model/bearings_test.cpp
   model/controller_test.cpp
+  model/controller_blocks_test.cpp
   model/statistics_test.cpp
   model/warp_test.cpp
   linearize/linear_model_test.cpp
@@ -20,6 +21,7 @@ add_executable(amcd_tests
   optimize/request_test.cpp
   optimize/study_test.cpp
   apps/case_options_test.cpp
+  apps/controller_table_test.cpp
   apps/simulate_command_test.cpp
   apps/linearize_command_test.cpp
   apps/tune_command_test.cpp

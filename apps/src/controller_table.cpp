@@ -1,0 +1,295 @@
+#include "amcd/apps/controller_table.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "amcd/apps/input_files.hpp"
+
+namespace amcd::apps {
+
+namespace {
+
+using blocks::BlockDescription;
+using blocks::BlockKind;
+using blocks::ControllerDescription;
+using blocks::LoopDescription;
+
+std::string where(const std::string& source, const toml::node& node, const std::string& key) {
+  std::ostringstream s;
+  s << source << ":" << node.source().begin.line << ": key '" << key << "'";
+  return s.str();
+}
+
+std::optional<double> number_of(const toml::node& n) {
+  if (const auto* f = n.as_floating_point()) return f->get();
+  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+  return std::nullopt;
+}
+
+std::string known_blocks() {
+  std::string s;
+  for (BlockKind k : {BlockKind::kPd, BlockKind::kPid, BlockKind::kLeadLag, BlockKind::kNotch, BlockKind::kLowPass,
+                      BlockKind::kSynchronous, BlockKind::kZeroPower})
+    s += (s.empty() ? "" : ", ") + std::string(blocks::block_kind_name(k));
+  return s;
+}
+
+std::string known_fields(BlockKind kind) {
+  std::string s = "type, name, parallel";
+  for (const blocks::BlockField& f : blocks::block_fields(kind)) s += std::string(", ") + f.name;
+  if (kind == BlockKind::kPid) s += ", anti_windup";
+  if (kind == BlockKind::kLowPass) s += ", order";
+  if (kind == BlockKind::kSynchronous) s += ", target";
+  return s;
+}
+
+const blocks::BlockField* find_field(BlockKind kind, const std::string& name) {
+  for (const blocks::BlockField& f : blocks::block_fields(kind))
+    if (name == f.name) return &f;
+  return nullptr;
+}
+
+struct Reader {
+  const std::string& source;
+  const SimulationCase& c;
+  blocks::BlockCheckContext check;
+
+  /// Sets one numeric field of `b` from the file (file units).
+  void set_number(BlockDescription& b, const std::string& key, const toml::node& node, const std::string& at) const {
+    const blocks::BlockField* f = find_field(b.kind, key);
+    if (!f)
+      throw InputError(where(source, node, at) + ": unknown key for a " + blocks::block_kind_name(b.kind) +
+                       " block (known keys: " + known_fields(b.kind) + ")");
+    const std::optional<double> v = number_of(node);
+    if (!v) throw InputError(where(source, node, at) + ": must be a number, " + f->unit);
+    f->set(b, *v);
+  }
+
+  /// One block table of a block list; `group` 0 axial, 1 radial.
+  BlockDescription block(const toml::table& t, const std::string& at, int group) const {
+    const toml::node* type = t.get("type");
+    if (!type) throw InputError(where(source, t, at) + ": a block needs type = one of " + known_blocks());
+    const auto* type_name = type->as_string();
+    if (!type_name) throw InputError(where(source, *type, at + ".type") + ": must be a string, one of " + known_blocks());
+    const std::optional<BlockKind> kind = blocks::block_kind_from_name(type_name->get());
+    if (!kind)
+      throw InputError(where(source, *type, at + ".type") + ": unknown block '" + type_name->get() +
+                       "' (known blocks: " + known_blocks() + ")");
+    BlockDescription b;
+    b.kind = *kind;
+    // Defaults from the case: the PD gains of the group, the warp's harmonic.
+    const ControllerParameters& k = c.controller;
+    const double kp = group == 0 ? k.axial_position_gain : k.radial_position_gain;
+    const double kd = group == 0 ? k.axial_rate_gain : k.radial_rate_gain;
+    b.pd = {kp, kd};
+    b.pid.kp = kp;
+    b.pid.kd = kd;
+    b.synchronous.harmonic = group == 0 ? 2.0 : 3.0;
+    // Keys whose meaning the others depend on first.
+    if (const toml::node* n = t.get("target")) {
+      const auto* s = n->as_string();
+      const std::string v = s ? s->get() : "";
+      if (b.kind != BlockKind::kSynchronous)
+        throw InputError(where(source, *n, at + ".target") + ": only a synchronous block has a target");
+      if (v == "gap_error") {
+        b.synchronous.target = blocks::SynchronousTarget::kGapError;
+      } else if (v == "current") {
+        b.synchronous.target = blocks::SynchronousTarget::kCurrent;
+        b.synchronous.max_amplitude = 0.01 / kInchesPerFoot;  // 0.01 in
+      } else {
+        throw InputError(where(source, *n, at + ".target") + ": must be \"gap_error\" or \"current\"");
+      }
+    }
+    bool has_frequency = false, has_harmonic = false;
+    for (auto&& [key_view, node] : t) {
+      const std::string key(key_view.str());
+      const std::string key_at = at + "." + key;
+      if (key == "type" || key == "target") continue;
+      if (key == "name") {
+        const auto* s = node.as_string();
+        if (!s || s->get().empty() || s->get().find('.') != std::string::npos)
+          throw InputError(where(source, node, key_at) + ": must be a nonempty string without '.'");
+        b.name = s->get();
+      } else if (key == "parallel") {
+        const auto* v = node.as_boolean();
+        if (!v) throw InputError(where(source, node, key_at) + ": must be a boolean (true or false)");
+        b.parallel = v->get();
+      } else if (key == "anti_windup" && b.kind == BlockKind::kPid) {
+        const auto* s = node.as_string();
+        const std::string v = s ? s->get() : "";
+        if (v == "clamping")
+          b.pid.anti_windup = blocks::AntiWindup::kClamping;
+        else if (v == "back_calculation")
+          b.pid.anti_windup = blocks::AntiWindup::kBackCalculation;
+        else
+          throw InputError(where(source, node, key_at) + ": must be \"clamping\" or \"back_calculation\"");
+      } else if (key == "order" && b.kind == BlockKind::kLowPass) {
+        const auto* i = node.as_integer();
+        if (!i || (i->get() != 1 && i->get() != 2)) throw InputError(where(source, node, key_at) + ": must be 1 or 2");
+        b.low_pass.order = static_cast<int>(i->get());
+      } else {
+        set_number(b, key, node, key_at);
+        if (b.kind == BlockKind::kNotch && key == "frequency") has_frequency = true;
+        if (b.kind == BlockKind::kNotch && key == "harmonic") has_harmonic = true;
+      }
+    }
+    if (b.kind == BlockKind::kNotch) {
+      if (has_frequency && has_harmonic)
+        throw InputError(where(source, t, at) + ": a notch takes frequency (fixed, Hz) or harmonic (n x rev), not both");
+      if (has_harmonic) b.notch.centre = blocks::NotchCentre::kSpinHarmonic;
+    }
+    if (b.kind == BlockKind::kSynchronous && !t.get("gain"))
+      throw InputError(where(source, t, at) + ": a synchronous block needs its adaptation gain (gain = ..., "
+                       "A/(ft*s) for target \"gap_error\", 1/s for \"current\")");
+    if (b.kind == BlockKind::kZeroPower) {
+      if (group != 0)
+        throw InputError(where(source, *type, at + ".type") + ": zero_power belongs to an axial loop (radial loops have no set point)");
+      if (!(c.plant.bearing.bias_current > 0.0))
+        throw InputError(where(source, *type, at + ".type") +
+                         ": zero_power needs the permanent magnets' bias (bias_current = " +
+                         (std::ostringstream() << c.plant.bearing.bias_current).str() +
+                         " A): without it no gap carries the rim at zero current");
+      const double limit = c.plant.bearing.nominal_gap;
+      for (const char* field : {"set_point_min", "set_point_max"}) {
+        const double v = std::string(field) == "set_point_min" ? b.zero_power.set_point_min : b.zero_power.set_point_max;
+        if (!(std::abs(v) < limit)) {
+          const toml::node* n = t.get(field);
+          std::ostringstream m;
+          m << ": " << v * kInchesPerFoot << " in must lie inside the nominal gap, -" << limit * kInchesPerFoot << " to "
+            << limit * kInchesPerFoot << " in";
+          throw InputError(where(source, n ? *n : t, at + "." + field) + m.str());
+        }
+      }
+    }
+    validate(b, t, at);
+    return b;
+  }
+
+  /// IsValid on the block; the message points at the line of the field it names.
+  void validate(const BlockDescription& b, const toml::table& t, const std::string& at) const {
+    std::string why;
+    if (blocks::IsValid(b, check, &why)) return;
+    const std::string prefix = b.display_name() + ".";
+    const toml::node* at_node = &t;
+    std::string key = at;
+    if (why.rfind(prefix, 0) == 0) {
+      const std::string rest = why.substr(prefix.size());
+      const std::string field = rest.substr(0, rest.find_first_of(" :,"));
+      if (const toml::node* n = t.get(field)) {
+        at_node = n;
+        key = at + "." + field;
+      }
+    }
+    throw InputError(where(source, *at_node, key) + ": " + why);
+  }
+
+  std::vector<BlockDescription> block_list(const toml::node& node, const std::string& at, int group) const {
+    const auto* list = node.as_array();
+    if (!list || list->empty())
+      throw InputError(where(source, node, at) + ": must be a nonempty array of block tables ([[" + at + "]])");
+    std::vector<BlockDescription> out;
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const std::string item_at = at + "[" + std::to_string(i + 1) + "]";
+      const auto* t = (*list)[i].as_table();
+      if (!t) throw InputError(where(source, (*list)[i], item_at) + ": must be a table (type = ..., ...)");
+      out.push_back(block(*t, item_at, group));
+    }
+    // Unnamed blocks of one kind: the second is KIND2, the third KIND3 (the by-name prefix).
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (!out[i].name.empty()) continue;
+      int count = 1;
+      for (std::size_t j = 0; j < i; ++j)
+        if (out[j].kind == out[i].kind) ++count;
+      if (count > 1) out[i].name = std::string(blocks::block_kind_name(out[i].kind)) + std::to_string(count);
+    }
+    if (out.front().parallel) {
+      const auto* t = (*list)[0].as_table();
+      throw InputError(where(source, t->get("parallel") ? *t->get("parallel") : (*list)[0], at + "[1].parallel") +
+                       ": the first block has no block before it to run in parallel with");
+    }
+    return out;
+  }
+
+  void check_loop(const LoopDescription& loop, const toml::node& node, const std::string& at) const {
+    std::string why;
+    if (!loop.IsValid(check, &why)) throw InputError(where(source, node, at) + ": " + why);
+  }
+};
+
+const char* const kStations[3] = {"A", "B", "C"};
+
+}  // namespace
+
+std::optional<ControllerDescription> read_controller_table(const toml::table& case_table, const std::string& source,
+                                                           const SimulationCase& c) {
+  const toml::node* root = case_table.get("controller");
+  if (!root) return std::nullopt;
+  const toml::table* controller = root->as_table();
+  if (!controller) throw InputError(where(source, *root, "controller") + ": must be a table ([controller.axial], [controller.radial])");
+  Reader r{source, c, {c.run.time_step, std::max(std::abs(c.run.rpm_initial), std::abs(c.run.rpm_final)) / 60.0}};
+  if (!(c.run.time_step > 0.0)) throw InputError(source + ": controller tables need dt > 0");
+  ControllerDescription out = ControllerDescription::listing(c.controller.axial_position_gain, c.controller.axial_rate_gain,
+                                                             c.controller.radial_position_gain, c.controller.radial_rate_gain);
+  for (auto&& [key_view, node] : *controller) {
+    const std::string key(key_view.str());
+    const std::string at = "controller." + key;
+    int group;
+    if (key == "axial")
+      group = 0;
+    else if (key == "radial")
+      group = 1;
+    else
+      throw InputError(where(source, node, at) + ": unknown key (known keys: axial, radial)");
+    const toml::table* t = node.as_table();
+    if (!t) throw InputError(where(source, node, at) + ": must be a table");
+    // The group's block list, for every loop of the group.
+    std::vector<BlockDescription> group_blocks = out.loops[group * 3].blocks;
+    if (const toml::node* list = t->get("block")) group_blocks = r.block_list(*list, at + ".block", group);
+    for (int st = 0; st < 3; ++st) out.loops[group * 3 + st].blocks = group_blocks;
+    for (auto&& [sub_view, sub] : *t) {
+      const std::string sub_key(sub_view.str());
+      if (sub_key == "block") continue;
+      const std::string sub_at = at + "." + sub_key;
+      int station = -1;
+      for (int st = 0; st < 3; ++st)
+        if (sub_key == kStations[st]) station = st;
+      if (station < 0)
+        throw InputError(where(source, sub, sub_at) + ": unknown key (known keys: block, A, B, C)");
+      const toml::table* loop_table = sub.as_table();
+      if (!loop_table) throw InputError(where(source, sub, sub_at) + ": must be a table (one station's loop)");
+      LoopDescription& loop = out.loops[group * 3 + station];
+      if (const toml::node* list = loop_table->get("block")) loop.blocks = r.block_list(*list, sub_at + ".block", group);
+      // BLOCK = { FIELD = value } overrides one field of the group's block for this station.
+      for (auto&& [name_view, fields] : *loop_table) {
+        const std::string name(name_view.str());
+        if (name == "block") continue;
+        const std::string name_at = sub_at + "." + name;
+        auto found = std::find_if(loop.blocks.begin(), loop.blocks.end(),
+                                  [&](const BlockDescription& b) { return b.display_name() == name; });
+        if (found == loop.blocks.end()) {
+          std::string names;
+          for (const BlockDescription& b : loop.blocks) names += (names.empty() ? "" : ", ") + b.display_name();
+          throw InputError(where(source, fields, name_at) + ": no block of that name in this loop (blocks: " + names +
+                           "; a new list is [[" + sub_at + ".block]])");
+        }
+        const toml::table* ft = fields.as_table();
+        if (!ft) throw InputError(where(source, fields, name_at) + ": must be a table of the block's fields");
+        for (auto&& [field_view, value] : *ft) r.set_number(*found, std::string(field_view.str()), value, name_at + "." + std::string(field_view.str()));
+        r.validate(*found, *ft, name_at);
+      }
+      r.check_loop(loop, sub, sub_at);
+    }
+    for (int st = 0; st < 3; ++st) r.check_loop(out.loops[group * 3 + st], node, at);
+  }
+  std::string why;
+  if (!out.IsValid(r.check, &why)) throw InputError(where(source, *root, "controller") + ": " + why);
+  return out;
+}
+
+std::optional<ControllerDescription> read_controller_file(const std::string& path, const SimulationCase& c) {
+  const toml::table table = parse_toml_input(path, "--config");
+  return read_controller_table(table, path, c);
+}
+
+}  // namespace amcd::apps
