@@ -263,6 +263,9 @@ bool IsValid(const BlockDescription& block, const BlockCheckContext& cx, std::st
           !finite_at_least(q.gain, 0.0, n + "gain", q.target == SynchronousTarget::kGapError ? "A/(ft*s)" : "1/s", why) ||
           !finite_above(q.max_amplitude, 0.0, n + "max_amplitude", "", why))
         return false;
+      if (q.harmonic != std::round(q.harmonic))
+        return fail(why, n + "harmonic = " + number(q.harmonic) +
+                             ": must be a whole number per revolution (the rim angle TH3 wraps at 360 deg)");
       if (!std::isfinite(q.phase)) return fail(why, n + "phase: must be finite");
       const double top = q.harmonic * spin;
       return below_nyquist(top, n + "harmonic", cx, why,

@@ -600,6 +600,9 @@ TEST(ControllerBlocks, ValidationNamesTheField) {
   EXPECT_NE(why.find("notch.width"), std::string::npos) << why;
   EXPECT_FALSE(IsValid(pid(5965.0, -1.0, 20.0), cx, &why));
   EXPECT_NE(why.find("pid.ki"), std::string::npos) << why;
+  EXPECT_FALSE(IsValid(synchronous(SynchronousTarget::kGapError, 2.5, 1e4, 0.0), cx, &why));
+  EXPECT_NE(why.find("synchronous.harmonic"), std::string::npos) << why;
+  EXPECT_TRUE(IsValid(synchronous(SynchronousTarget::kGapError, 2.0, 1e4, 0.0), cx, &why)) << why;
   BlockDescription z;
   z.kind = BlockKind::kZeroPower;
   z.zero_power = {1e-3, 0.01, 0.005};

@@ -139,7 +139,7 @@ enum class SynchronousTarget {
 /// phase = 180 deg - arg G(j n Omega); the time constant of convergence is about 2/(gain*|G|).
 struct SynchronousParameters {
   SynchronousTarget target = SynchronousTarget::kGapError;
-  double harmonic = 2.0;          // n per revolution (2 axial warp, 3 radial warp), > 0
+  double harmonic = 2.0;          // n per revolution (2 axial warp, 3 radial warp), a whole number > 0
   double gain = 1.0e4;            // adaptation gain mu: A/(ft*s) for kGapError, 1/s for kCurrent (>= 0)
   double phase = 0.0;             // adaptation phase advance, rad
   double max_amplitude = 5.0;     // bound on each weight: A (kGapError) or ft (kCurrent), > 0
