@@ -16,6 +16,7 @@ target_link_libraries(amcd_cli PUBLIC amcd_model amcd_linearize amcd_optimize CL
 
 add_executable(amcd src/main.cpp)
 target_link_libraries(amcd PRIVATE amcd_cli)
+target_compile_definitions(amcd PRIVATE AMCD_VERSION="${PROJECT_VERSION}")  # `amcd --version`
 
 # MPI is optional: with it `amcd sweep` splits its cases across ranks.
 find_package(MPI COMPONENTS CXX QUIET)

@@ -32,11 +32,18 @@ target_link_libraries(amcd_tests PRIVATE amcd_cli amcd_linearize amcd_optimize n
 target_compile_definitions(amcd_tests PRIVATE
   AMCD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   AMCD_BINARY="$<TARGET_FILE:amcd>")
+# `amcd --version` is checked against the project's version.
+set_property(SOURCE apps/simulate_command_test.cpp APPEND PROPERTY COMPILE_DEFINITIONS AMCD_PROJECT_VERSION="${PROJECT_VERSION}")
 add_dependencies(amcd_tests amcd)
 include(GoogleTest)
 # Parameterized tests name their instances from their arguments (test_support.hpp's test_name);
 # NO_PRETTY_VALUES keeps an instance without a name at its index, never its value's bytes.
 gtest_discover_tests(amcd_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+
+# Every `amcd ...` command of the README's sh blocks, run as shown (tests/apps/readme_commands_test.sh).
+add_test(NAME apps.readme_commands
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/readme_commands_test.sh $<TARGET_FILE:amcd> ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(apps.readme_commands PROPERTIES TIMEOUT 900)
 
 # Fuzz targets for the parsers, replayed on their seed corpus (tests/fuzz/).
 add_subdirectory(fuzz)

@@ -87,7 +87,7 @@ void apply_case_table(const toml::table& table, const std::string& source, Simul
       const auto* s = node->as_string();
       if (!s) throw InputError(where + ": must be a string, \"ab2\" or \"rk4\"");
       set_integrator(c, s->get(), where);
-    } else if (key == "warp_harmonics") {
+    } else if (key == "warp_harmonics" || key == "warp_harmonic") {  // the option is --warp-harmonic
       // warp_harmonics = [[order, amplitude_in, phase_deg], ...]
       const auto* list = node->as_array();
       if (!list) throw InputError(where + ": must be an array of [order, amplitude_in, phase_deg] arrays");
@@ -133,6 +133,19 @@ void apply_case_table(const toml::table& table, const std::string& source, Simul
 void apply_case_file(const std::string& path, SimulationCase& c) {
   // A regular file of at most 16 MiB, nested at most 64 levels (checked before parsing).
   const toml::table table = parse_toml_input(path, "--config");
+  // A study file (amcd sweep --study) is a case file too: its [case] table is the case, the
+  // study's other sections are for sweep.
+  if (const toml::table* study_case = table["case"].as_table()) {
+    for (auto&& [k, node] : table) {
+      const std::string key(k.str());
+      if (key != "case" && key != "grid" && key != "monte_carlo" && key != "metrics" && key != "out" && key != "output")
+        throw InputError(toml_where(path, node, key) +
+                         ": a file with a [case] table is a study file; its sections are [case], [grid], [monte_carlo], "
+                         "[metrics] and out (put case keys inside [case])");
+    }
+    apply_case_table(*study_case, path, c);
+    return;
+  }
   apply_case_table(table, path, c);
 }
 

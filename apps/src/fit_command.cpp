@@ -10,6 +10,7 @@
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/output_files.hpp"
 #include "amcd/apps/plot.hpp"
+#include "amcd/model/case_parameters.hpp"
 #include "amcd/optimize/fit_report.hpp"
 #include "amcd/optimize/warp_fit.hpp"
 
@@ -47,7 +48,19 @@ struct FitOptions {
   bool fit_phase = false;
 };
 
+// Case options fit-warp cannot honour: each run's schedule is the data's. Not listed in its help.
+const char* const kScheduleFromData[][2] = {
+    {"--print-interval", "the print interval is the data's TIME step (per-interval tables) or its span (histories)"},
+    {"--duration", "each run lasts as long as its data"},
+    {"--rpm-final", "each run ends at its data's last row"},
+};
+
 int run_fit(const FitOptions& o) {
+  // Not an error (a script may pass the synthetic case's options to both synth-data and
+  // fit-warp), but never silent.
+  for (const auto& [option, why] : kScheduleFromData)
+    if (option_given(o.case_options, option))
+      std::fprintf(stderr, "amcd fit-warp: note: %s is not used: %s\n", option, why);
   const SimulationCase base = build_case(o.case_options, false);  // fit_warp takes the schedule from the data
   opt::FitRequest request;
   request.fit = split_list(o.fit);
@@ -112,6 +125,17 @@ int run_fit(const FitOptions& o) {
   std::printf(" residual RMS %.4g (normalized by the noise%s), %.4E raw\n", r.residual_rms,
               r.noise_estimated ? ", estimated from the residuals" : "", r.residual_rms_raw);
   if (!r.covariance_note.empty()) std::printf(" note: %s\n", r.covariance_note.c_str());
+  // A fitted parameter given as a case option is a start value the fit may replace: say so.
+  const auto& table = case_parameters();
+  for (const auto& p : r.parameters)
+    for (std::size_t i = 0; i < table.size(); ++i)
+      if (p.name == table[i].key && o.case_options.options[i] && o.case_options.options[i]->count() > 0 &&
+          std::abs(o.case_options.values[i] - p.start) > 1e-12 * std::max(1.0, std::abs(p.start)))
+        std::printf(" note: %s %g %s is not the fit's start: the fit starts from %g %s, %s\n",
+                    o.case_options.options[i]->get_name().c_str(), o.case_options.values[i], p.unit.c_str(), p.start,
+                    p.unit.c_str(),
+                    p.unit == "in" ? "the linear warp transmissibility's estimate from the data"
+                                   : "the start the fit derives from the data");
 
   if (js) {
     js->write(opt::to_json(r).dump(2) + "\n");
@@ -138,21 +162,8 @@ int run_fit(const FitOptions& o) {
   }
   if (!o.plot_file.empty()) {
     OutputFile probe(o.plot_file, "--plot");
-    const bool intervals = runs.front().kind == opt::DataKind::kIntervals;
-    const std::string d = gnuplot_quote(o.csv_file);
-    std::string plots;
-    for (const std::string& col : runs.front().columns) {
-      if (!plots.empty()) plots += ", ";
-      const std::string x = intervals ? "5" : "4";
-      plots += d + " skip 2 using " + x + ":(strcol(6) eq '" + col + "' ? $7 : 1/0) with points pt 7 ps 0.4 title '" + col +
-               " measured', " + d + " skip 2 using " + x + ":(strcol(6) eq '" + col + "' ? $8 : 1/0) with lines lw 2 title '" +
-               col + " fitted'";
-    }
-    const std::string script = "set terminal pngcairo size 1000,600\nset output " + gnuplot_quote(o.plot_file) +
-                               "\nset datafile separator ','\nset grid\nset key outside right\nset xlabel '" +
-                               (intervals ? "RPM" : "TIME (s)") + "'\nset ylabel 'in (A for CRBAR)'\nset title 'amcd fit-warp: " +
-                               "data and fit (first run: " + runs.front().path + ")' noenhanced\nplot " + plots + "\n";
-    if (std::string e = run_gnuplot(script); !e.empty()) std::fprintf(stderr, "amcd fit-warp: --plot: %s\n", e.c_str());
+    const FitPlot picture = fit_plot(runs, r, o.plot_file);
+    if (std::string e = run_gnuplot(picture.script); !e.empty()) std::fprintf(stderr, "amcd fit-warp: --plot: %s\n", e.c_str());
   }
   return kExitOk;
 }
@@ -163,6 +174,7 @@ struct SynthCommandOptions {
   double noise = 0.0, noise_relative = 0.0, noise_current = 0.0;
   unsigned long seed = 1;
   long history_every = 1;
+  CLI::Option* history_every_option = nullptr;
 };
 
 int run_synth(const SynthCommandOptions& o) {
@@ -174,6 +186,8 @@ int run_synth(const SynthCommandOptions& o) {
   for (auto [v, name] : {std::pair{o.noise, "--noise"}, {o.noise_relative, "--noise-relative"}, {o.noise_current, "--noise-current"}})
     if (!(std::isfinite(v) && v >= 0.0)) throw InputError(std::string(name) + " must be finite and >= 0");
   if (o.history_every < 1) throw InputError("--history-every must be a whole number >= 1");
+  if (o.history_every_option && o.history_every_option->count() > 0 && s.kind != opt::DataKind::kHistory)
+    throw InputError("--history-every applies to --kind history (a per-interval table has one row per print)");
   s.noise = o.noise, s.noise_relative = o.noise_relative, s.noise_current = o.noise_current;
   s.seed = o.seed, s.history_every = o.history_every;
   check_output_path({"--out", o.out}, {{"--config", o.case_options.config_file}});
@@ -193,12 +207,97 @@ int run_synth(const SynthCommandOptions& o) {
 
 }  // namespace
 
+FitPlot fit_plot(const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitResult& r, const std::string& file) {
+  FitPlot plot;
+  plot.file = file;
+  if (runs.empty()) return plot;
+  const bool intervals = runs.front().kind == opt::DataKind::kIntervals;
+  const std::vector<std::string>& columns = runs.front().columns;
+  const std::size_t n = columns.size();
+  const std::size_t per_row = std::min<std::size_t>(n, 3);
+  const std::size_t blocks = (n + per_row - 1) / per_row;
+  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+  auto unit_of = [](const std::string& column) { return column == "CRBAR" ? std::string("A") : std::string("in"); };
+  std::string& g = plot.script;
+  // The data inline: one block per run and column, "x measured fitted residual".
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const opt::MeasuredRun& d = runs[k];
+    for (std::size_t c = 0; c < d.columns.size(); ++c) {
+      g += "$d" + std::to_string(k) + "_" + d.columns[c] + " << EOD\n";
+      for (std::size_t i = 0; i < d.time.size(); ++i) {
+        const double x = intervals ? (d.rpm.empty() ? r.runs[k].model_rpm[i] : d.rpm[i]) : d.time[i];
+        const double fitted = r.runs[k].fitted[c][i];
+        g += format_number(x) + " " + format_number(d.values[c][i]) + " " + format_number(fitted) + " " +
+             format_number(fitted - d.values[c][i]) + "\n";
+      }
+      g += "EOD\n";
+    }
+  }
+  std::string estimates;
+  for (const auto& p : r.parameters) {
+    char b[160];
+    if (p.stddev) std::snprintf(b, sizeof b, "%s %.4g +- %.2g %s", p.name.c_str(), p.value, *p.stddev, p.unit.c_str());
+    else std::snprintf(b, sizeof b, "%s %.4g %s", p.name.c_str(), p.value, p.unit.c_str());
+    estimates += (estimates.empty() ? "" : ", ") + std::string(b);
+  }
+  const std::string source = runs.size() == 1 ? runs.front().path : std::to_string(runs.size()) + " runs";
+  char size[64];
+  std::snprintf(size, sizeof size, "%d,%d", static_cast<int>(420 * per_row + 80), static_cast<int>(330 * blocks + 60));
+  g = "set terminal pngcairo size " + std::string(size) + " font ',10'\nset output " + gnuplot_quote(file) +
+      "\nset termoption noenhanced\n" + g;
+  g += "set multiplot title " + gnuplot_quote("amcd fit-warp: " + source + ": " + estimates) + "\n";
+  g += "set grid\nset format y '%.3g'\nset key top left opaque box\n";
+  const std::string xlabel = intervals ? "spin rate RPM (rev/min)" : "TIME (s)";
+  // Panel geometry by hand (screen fractions): per block of up to three columns, the data panel
+  // (70% of the block's height) above its residuals (30%), sharing the x axis.
+  const double top_margin = 0.06;
+  const double block_height = (1.0 - top_margin) / static_cast<double>(blocks);
+  const double width = 1.0 / static_cast<double>(per_row);
+  for (std::size_t c = 0; c < n; ++c) {
+    const std::string& column = columns[c];
+    const std::size_t block = c / per_row, slot = c % per_row;
+    const double block_top = 1.0 - top_margin - block * block_height;
+    const double split = block_top - 0.68 * block_height;
+    char geometry[256];
+    std::snprintf(geometry, sizeof geometry,
+                  "set lmargin at screen %.4f\nset rmargin at screen %.4f\nset tmargin at screen %.4f\nset bmargin at screen %.4f\n",
+                  (slot + 0.19) * width, (slot + 0.97) * width, block_top - 0.035, split);
+    g += geometry;
+    const std::string title = column + " (" + unit_of(column) + ")";
+    plot.panels.push_back(title);
+    g += "set title " + gnuplot_quote(title) + "\nset xlabel ''\nset format x ''\nset ylabel " +
+         gnuplot_quote(column + " (" + unit_of(column) + ")") + "\nplot ";
+    std::string residuals = "plot ";
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const std::string block_name = "$d" + std::to_string(k) + "_" + column;
+      const std::string run = runs.size() == 1 ? "" : " (run " + std::to_string(k + 1) + ")";
+      const std::string colour = colours[k % 6];
+      const std::string measured = "measured" + run, fitted = "fitted" + run;
+      if (c == 0) plot.legend.push_back(measured), plot.legend.push_back(fitted);
+      if (k > 0) g += ", ", residuals += ", ";
+      g += block_name + " using 1:2 with points pt 7 ps 0.5 lc rgb '" + colour + "' title " + gnuplot_quote(measured) + ", " +
+           block_name + " using 1:3 with lines lw 2 lc rgb '" + colour + "' title " + gnuplot_quote(fitted);
+      residuals += block_name + " using 1:4 with points pt 7 ps 0.4 lc rgb '" + colour + "' notitle";
+    }
+    g += "\n";
+    std::snprintf(geometry, sizeof geometry, "set tmargin at screen %.4f\nset bmargin at screen %.4f\n", split,
+                  block_top - block_height + 0.06);
+    g += geometry;
+    g += "unset title\nset format x '%g'\nset xlabel " + gnuplot_quote(xlabel) + "\nset ylabel " +
+         gnuplot_quote("residual (" + unit_of(column) + ")") + "\n" +
+         residuals + ", 0 with lines lc rgb 'black' notitle\n";
+  }
+  g += "unset multiplot\n";
+  return plot;
+}
+
 std::function<int()> add_fit_warp_command(CLI::App& app) {
   auto o = std::make_shared<FitOptions>();
   CLI::App* sub = app.add_subcommand(
       "fit-warp", "Fit rim-warp amplitudes (phases, extra harmonics, sensor offsets) to measured data with Ceres; "
                   "every residual from the nonlinear simulation of the run");
   add_case_options(*sub, o->case_options);
+  for (const auto& [option, why] : kScheduleFromData) sub->get_option(option)->group("");  // not listed (a note if given)
   sub->add_option("--data", o->data,
                   "measured CSV (repeat for several runs): a per-interval table (TIME, RPM, GPPP, GPRMS, GPBAR, GPL, GPU, "
                   "CRBAR) or a time history (TIME, GAA..GRC, optional RPM)")
@@ -227,13 +326,14 @@ std::function<int()> add_synth_data_command(CLI::App& app) {
       "synth-data", "Synthetic lab data: the simulation of a case with known warp plus seeded Gaussian measurement noise, "
                     "in simulate's --csv or --history format");
   add_case_options(*sub, o->case_options);
-  sub->add_option("--out", o->out, "output CSV")->required()->group("Output");
+  sub->add_option("--out,--csv", o->out, "output CSV (--csv is the same option)")->required()->group("Output");
   sub->add_option("--kind", o->kind, "intervals (per-interval table) or history (per-sample sensors) [default intervals]")->group("Output");
   sub->add_option("--noise", o->noise, "noise standard deviation added to the gap columns, in [default 0]")->group("Noise");
   sub->add_option("--noise-relative", o->noise_relative, "noise as a fraction of each value [default 0]")->group("Noise");
   sub->add_option("--noise-current", o->noise_current, "noise added to the current columns, A [default 0]")->group("Noise");
   sub->add_option("--seed", o->seed, "seed of the noise [default 1]")->group("Noise");
-  sub->add_option("--history-every", o->history_every, "history: every N-th sample [default 1]")->group("Output");
+  o->history_every_option =
+      sub->add_option("--history-every", o->history_every, "history: every N-th sample [default 1]")->group("Output");
   return [o]() { return run_synth(*o); };
 }
 

@@ -16,6 +16,7 @@ struct SimulateOptions {
   CaseOptions case_options;
   std::string csv_file, history_file, report = "seed";
   long history_every = 1;
+  CLI::Option* history_every_option = nullptr;
 };
 
 void print_case_header(const SimulationCase& c) {
@@ -127,6 +128,8 @@ int run_simulate(const SimulateOptions& o) {
   const SimulationCase c = build_case(o.case_options);
   if (o.history_every < 1) throw InputError("--history-every " + std::to_string(o.history_every) +
                                             " is out of range: must be a whole number >= 1");
+  if (o.history_every_option && o.history_every_option->count() > 0 && o.history_file.empty())
+    throw InputError("--history-every applies to --history FILE (no history is written)");
   if (o.report != "seed" && o.report != "table" && o.report != "none")
     throw InputError("--report " + o.report + ": must be seed, table or none");
   // Outputs: never an input, never each other, never a directory; checked before anything is opened.
@@ -201,7 +204,8 @@ std::function<int()> add_simulate_command(CLI::App& app) {
   sub->add_option("--history", options->history_file,
                   "write per-sample values: TIME,RPM,GAA..GRC (in),IAA..IRC (A),CR (A),X3 (in),TH1,TH2 (rad)")
       ->group("Output");
-  sub->add_option("--history-every", options->history_every, "write every N-th sample to --history [default 1]")
+  options->history_every_option =
+      sub->add_option("--history-every", options->history_every, "write every N-th sample to --history [default 1]")
       ->group("Output");
   sub->add_option("--report", options->report, "stdout report: seed (the listing's printout), table, none [default seed]")
       ->group("Output");

@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
@@ -202,6 +203,298 @@ Study read_study(const std::string& path) {
   if (std::string problem = validate_case(s.base); !problem.empty()) throw InputError(path + ": [case]: " + problem);
   if (std::string why; !s.IsValid(&why)) throw InputError(path + ": " + why);
   return study;
+}
+
+
+namespace {
+
+using optimize::CaseResult;
+using optimize::CaseStatus;
+using optimize::StudySpec;
+
+// Labels of the study's metric columns for pictures: what each is, with its unit.
+std::string metric_label(const std::string& column) {
+  static const std::map<std::string, std::string> labels = {
+      {"gprms", "GPRMS, largest (in)"},
+      {"gppp", "GPPP, largest (in)"},
+      {"saturation_pct", "driver saturation CNG + CPS, mean (%)"},
+      {"crbar", "CRBAR, mean supply current (A)"},
+      {"cru", "CRU, largest supply current (A)"},
+      {"sensitivity_peak", "peak sensitivity |S|, largest of six loops"},
+      {"first_unstable_continuous", "first unstable rpm, continuous (rev/min)"},
+      {"first_unstable_sampled", "first unstable rpm, sampled (rev/min)"},
+      {"first_unstable_simulation", "first unstable rpm, simulation (rev/min)"},
+  };
+  const auto it = labels.find(column);
+  return it != labels.end() ? it->second : column;
+}
+
+// A study parameter with its unit, "kaa (A/ft)".
+std::string parameter_label(const std::string& key) {
+  const CaseParameter* p = find_case_parameter(key);
+  return p && p->unit && *p->unit ? key + " (" + p->unit + ")" : key;
+}
+
+// A number as a short tick label or legend figure.
+std::string short_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+// Text for a single-quoted gnuplot string (enhanced text off where it is used).
+std::string gp_text(const std::string& text) { return gnuplot_quote(text); }
+
+// The metric columns a picture shows: gprms .. cru, and the sensitivity peak with [metrics] linear.
+std::vector<std::pair<std::string, std::size_t>> shown_metrics(const StudySpec& s) {
+  const std::vector<std::string> columns = optimize::study_columns(s);
+  std::vector<std::pair<std::string, std::size_t>> out;
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const std::string& c = columns[k];
+    if (c == "gprms" || c == "gppp" || c == "saturation_pct" || c == "crbar" || c == "cru" || c == "sensitivity_peak")
+      out.emplace_back(c, k);
+  }
+  return out;
+}
+
+double value_of(const StudySpec& s, const CaseResult& r, std::size_t column) {
+  const auto values = optimize::study_values(s, r);
+  if (column >= values.size()) return NAN;
+  const double* v = std::get_if<double>(&values[column]);
+  return v ? *v : NAN;
+}
+
+// "i v" tick list for gnuplot: at most about `most` labels, every k-th value.
+std::string tick_list(const std::vector<double>& values, std::size_t most) {
+  const std::size_t every = std::max<std::size_t>(1, (values.size() + most - 1) / most);
+  std::string t;
+  for (std::size_t i = 0; i < values.size(); i += every)
+    t += (t.empty() ? "" : ", ") + std::string("\"") + short_number(values[i]) + "\" " + std::to_string(i);
+  return "(" + t + ")";
+}
+
+// A gnuplot range "[lo:hi]" around the finite values of `v`, widened when they are all equal
+// (gnuplot warns on an empty range); "" when no value is finite.
+std::string range_of(const std::vector<double>& v) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double x : v)
+    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  if (!(lo <= hi)) return "";
+  if (hi == lo) {
+    const double pad = lo != 0.0 ? std::abs(lo) * 0.05 : 1.0;
+    lo -= pad, hi += pad;
+  }
+  return "[" + format_number(lo) + ":" + format_number(hi) + "]";
+}
+
+}  // namespace
+
+std::string default_plot_file(const optimize::StudySpec& s, const std::string& out) {
+  const std::string stem = out.size() > 4 && out.substr(out.size() - 4) == ".csv" ? out.substr(0, out.size() - 4) : out;
+  if (s.monte_carlo) return stem + "_histograms.png";
+  return stem + (s.grid.size() >= 2 ? "_heatmaps.png" : "_metrics.png");
+}
+
+SweepPlot sweep_plot(const Study& study, const std::string& file, const std::vector<optimize::CaseResult>& rows,
+                     const optimize::StudySummary& summary) {
+  const StudySpec& s = study.spec;
+  SweepPlot plot;
+  plot.file = file;
+  const auto metrics = shown_metrics(s);
+  std::string& g = plot.script;
+  g = "set terminal pngcairo size 1500,950 font ',10'\nset output " + gp_text(file) +
+      "\nset encoding utf8\nset termoption noenhanced\n";
+  auto panel = [&](const std::string& title) {
+    plot.panels.push_back(title);
+    g += "set title " + gp_text(title) + "\n";
+  };
+  auto legend = [&](const std::string& title) {
+    plot.legend.push_back(title);
+    return gp_text(title);
+  };
+  const std::string kind = s.monte_carlo ? "Monte Carlo" : "grid";
+  const std::string heading = "amcd sweep: " + study.path + " (" + kind + ", " + std::to_string(summary.cases) + " cases)";
+
+  if (!s.monte_carlo && s.grid.size() >= 2) {
+    // Heat maps: one filled cell per grid node of the first two parameters (cells of equal size,
+    // centred on the nodes, ticks at the nodes' values); further parameters at their first value.
+    const auto& ax = s.grid[0];
+    const auto& ay = s.grid[1];
+    const std::size_t nx = ax.values.size(), ny = ay.values.size();
+    std::string fixed;
+    for (std::size_t a = 2; a < s.grid.size(); ++a)
+      fixed += (fixed.empty() ? "" : ", ") + s.grid[a].name + " = " + short_number(s.grid[a].values.front());
+    std::vector<const CaseResult*> cell(nx * ny, nullptr);
+    for (const CaseResult& r : rows) {
+      bool first_of_rest = true;
+      for (std::size_t a = 2; a < s.grid.size(); ++a) first_of_rest = first_of_rest && r.parameters[a] == s.grid[a].values.front();
+      if (!first_of_rest) continue;
+      const auto i = std::find(ax.values.begin(), ax.values.end(), r.parameters[0]) - ax.values.begin();
+      const auto j = std::find(ay.values.begin(), ay.values.end(), r.parameters[1]) - ay.values.begin();
+      if (i < static_cast<long>(nx) && j < static_cast<long>(ny)) cell[j * nx + i] = &r;
+    }
+    bool any_failed = false;
+    std::string failed = "$failed << EOD\n";
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        const CaseResult* r = cell[j * nx + i];
+        const std::optional<bool> touchdown = r ? r->touchdown() : std::nullopt;
+        if (r && (r->status != CaseStatus::kOk || touchdown.value_or(false))) {
+          failed += std::to_string(i) + " " + std::to_string(j) + "\n";
+          any_failed = true;
+        }
+      }
+    failed += "EOD\n";
+    if (any_failed) g += failed;
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      g += "$m" + std::to_string(m) + " << EOD\n";
+      for (std::size_t j = 0; j < ny; ++j) {
+        for (std::size_t i = 0; i < nx; ++i) {
+          const CaseResult* r = cell[j * nx + i];
+          const double v = r ? value_of(s, *r, metrics[m].second) : NAN;
+          g += std::to_string(i) + " " + std::to_string(j) + " " + (std::isfinite(v) ? format_number(v) : "NaN") + "\n";
+        }
+        g += "\n";
+      }
+      g += "EOD\n";
+    }
+    g += "set multiplot layout 2,3 title " + gp_text(heading + (fixed.empty() ? "" : "; " + fixed)) +
+         " margins 0.05,0.93,0.07,0.91 spacing 0.13,0.13\n";
+    g += "set xlabel " + gp_text(parameter_label(ax.name)) + "\nset ylabel " + gp_text(parameter_label(ay.name)) + "\n";
+    g += "set xrange [-0.5:" + std::to_string(nx - 0.5) + "]\nset yrange [-0.5:" + std::to_string(ny - 0.5) + "]\n";
+    g += "set xtics " + tick_list(ax.values, 8) + "\nset ytics " + tick_list(ay.values, 10) + "\n";
+    g += "set tics out nomirror\nset palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n";
+    g += "set format cb '%.3g'\nunset grid\n";
+    g += any_failed ? "set key at screen 0.99, screen 0.02 bottom right opaque box\n" : "unset key\n";
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      std::vector<double> values;
+      for (const CaseResult* r : cell) values.push_back(r ? value_of(s, *r, metrics[m].second) : NAN);
+      panel(metric_label(metrics[m].first));
+      const std::string range = range_of(values);
+      if (range.empty()) {  // no case has a value: say so rather than draw an empty map
+        g += "set label 1 'no case has a value' at graph 0.5, graph 0.5 center\nplot [0:1] [0:1] NaN notitle\nunset label 1\n";
+        continue;
+      }
+      double lo = INFINITY, hi = -INFINITY;
+      for (double v : values)
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+      const bool equal = lo == hi;  // one colour: the value is written on the map
+      if (equal) g += "set label 2 " + gp_text("every case: " + short_number(lo)) + " at graph 0.5, graph 0.5 center front\n";
+      g += "set cbrange " + range + "\nplot $m" + std::to_string(m) + " using 1:2:3 with image notitle";
+      if (any_failed)
+        g += ", $failed using 1:2 with points pt 2 ps 2.5 lw 2 lc rgb 'red' title " +
+             (m == 0 ? legend("touchdown or failed case") : std::string("''"));
+      g += equal ? "\nunset label 2\n" : "\n";
+    }
+    g += "unset multiplot\n";
+    return plot;
+  }
+
+  if (!s.monte_carlo) {
+    // One parameter: each metric against it.
+    const auto& ax = s.grid[0];
+    g += "set multiplot layout 2,3 title " + gp_text(heading) + " margins 0.07,0.98,0.08,0.91 spacing 0.09,0.13\nset grid\nset xlabel " + gp_text(parameter_label(ax.name)) +
+         "\nset format y '%.3g'\n";
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      std::vector<double> values;
+      g += "$m" + std::to_string(m) + " << EOD\n";
+      for (const CaseResult& r : rows) {
+        const double v = value_of(s, r, metrics[m].second);
+        values.push_back(v);
+        g += format_number(r.parameters[0]) + " " + (std::isfinite(v) ? format_number(v) : "NaN") + "\n";
+      }
+      g += "EOD\n";
+      panel(metric_label(metrics[m].first));
+      g += "set ylabel " + gp_text(metric_label(metrics[m].first)) + "\n";
+      const std::string range = range_of(values);
+      if (range.empty()) {
+        g += "set label 1 'no case has a value' at graph 0.5, graph 0.5 center\nplot [0:1] [0:1] NaN notitle\nunset label 1\n";
+        continue;
+      }
+      g += "set xrange " + range_of(ax.values) + "\nset yrange " + range + "\nset offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n";
+      g += "plot $m" + std::to_string(m) + " using 1:2 with linespoints pt 7 notitle\n";
+    }
+    g += "unset multiplot\n";
+    return plot;
+  }
+
+  // Monte Carlo: a histogram of each metric over the cases that have it (30 bins from the
+  // smallest to the largest value), with the pass/fail limit where the yield has one
+  // (saturation: none allowed) or the run has one (CRU against the supply limit CRLIM).
+  g += "set multiplot layout 2,3 title " + gp_text(heading) + " margins 0.05,0.98,0.1,0.91 spacing 0.07,0.16\nset grid ytics\nset style fill solid 0.6 border -1\n";
+  g += "set ylabel 'cases'\nset format x '%.3g'\nset key top right opaque box\nset xtics rotate by 30 right\n";
+  const double crlim = get_case_parameter(s.base, "crlim");
+  bool crlim_varied = false;
+  for (const auto& d : s.distributions) crlim_varied = crlim_varied || d.name == "crlim";
+  for (std::size_t m = 0; m < metrics.size(); ++m) {
+    const std::string& name = metrics[m].first;
+    std::vector<double> v;
+    for (const CaseResult& r : rows)
+      if (const double x = value_of(s, r, metrics[m].second); std::isfinite(x)) v.push_back(x);
+    panel(metric_label(name));
+    g += "set xlabel " + gp_text(metric_label(name)) + "\n";
+    if (v.empty()) {
+      g += "set label 1 'no case has a value' at graph 0.5, graph 0.5 center\nplot [0:1] [0:1] NaN notitle\nunset label 1\n";
+      continue;
+    }
+    const auto [lo_it, hi_it] = std::minmax_element(v.begin(), v.end());
+    double lo = *lo_it, hi = *hi_it;
+    std::optional<double> limit;
+    std::string limit_title;
+    if (name == "saturation_pct") {
+      limit = 0.0;
+      char b[160];
+      std::snprintf(b, sizeof b, "pass: no saturation, 0 %% (%.1f%% of cases)", 100 * summary.yield.no_saturation);
+      limit_title = b;
+    } else if (name == "cru") {
+      limit = crlim;
+      long below = 0;
+      for (double x : v) below += x < crlim;
+      char b[160];
+      std::snprintf(b, sizeof b, "CRLIM %s A%s (%.1f%% of cases below)", short_number(crlim).c_str(),
+                    crlim_varied ? " (base case)" : "", 100.0 * below / static_cast<double>(v.size()));
+      limit_title = b;
+    }
+    if (limit) lo = std::min(lo, *limit), hi = std::max(hi, *limit);
+    const int bins = 30;
+    double width = (hi - lo) / bins;
+    if (!(width > 0.0)) width = std::max(std::abs(hi) * 0.02, 1e-12), lo -= width * bins / 2, hi = lo + width * bins;
+    std::vector<long> count(bins, 0);
+    for (double x : v) count[std::min(bins - 1, static_cast<int>((x - lo) / width))]++;
+    const long top = *std::max_element(count.begin(), count.end());
+    g += "$h" + std::to_string(m) + " << EOD\n";
+    for (int b = 0; b < bins; ++b) g += format_number(lo + (b + 0.5) * width) + " " + std::to_string(count[b]) + "\n";
+    g += "EOD\n";
+    const long ceiling = top + std::max(1L, top / 5);  // room above the tallest bar for the key
+    if (limit)
+      g += "$l" + std::to_string(m) + " << EOD\n" + format_number(*limit) + " 0\n" + format_number(*limit) + " " +
+           std::to_string(ceiling) + "\nEOD\n";
+    g += "set xrange [" + format_number(lo - width) + ":" + format_number(hi + width) + "]\nset yrange [0:" + std::to_string(ceiling) + "]\nset boxwidth " + format_number(width * 0.9) + " absolute\n";
+    g += "plot $h" + std::to_string(m) + " using 1:2 with boxes lc rgb '#3b6fb6' title " +
+         legend(metric_label(name) + ": " + std::to_string(v.size()) + " cases");
+    if (limit) {
+      g += ", $l" + std::to_string(m) + " using 1:2 with lines lw 2 dt 2 lc rgb 'red' title " + legend(limit_title);
+    }
+    g += "\n";
+  }
+  // The yield (what passes), as bars: the summary's fractions.
+  std::vector<std::pair<std::string, double>> yield = {{"no touchdown", summary.yield.no_touchdown},
+                                                       {"no saturation", summary.yield.no_saturation}};
+  if (summary.yield.stable) yield.emplace_back("stable (sampled)", *summary.yield.stable);
+  yield.emplace_back("all", summary.yield.all);
+  if (metrics.size() < 6) {
+    g += "$yield << EOD\n";
+    for (std::size_t k = 0; k < yield.size(); ++k)
+      g += std::to_string(k) + " " + format_number(100 * yield[k].second) + " \"" + yield[k].first + "\"\n";
+    g += "EOD\n";
+    panel("yield: cases that pass (%)");
+    g += "set xlabel ''\nset ylabel 'cases that pass (%)'\nset xrange [-0.6:" + std::to_string(yield.size() - 0.4) +
+         "]\nset yrange [0:105]\nset xtics norotate\nset boxwidth 0.6 relative\n"
+         "plot $yield using 1:2:xtic(3) with boxes lc rgb '#5ec962' notitle, $yield using 1:2:(sprintf('%.1f', $2)) "
+         "with labels offset 0,0.8 notitle\n";
+  }
+  g += "unset multiplot\n";
+  return plot;
 }
 
 namespace {
@@ -394,18 +687,18 @@ std::map<long, CaseResult> read_done(const std::string& path, const StudySpec& s
 }
 
 struct SweepOptions {
-  std::string study, out;
+  std::string study, out, json_file, plot_file;
   int threads = 0;
-  bool resume = false, no_plot = false;
+  bool resume = false, no_plot = false, quiet = false;
 };
 
-void report(const Study& study, const std::string& out, const std::vector<CaseResult>& rows, bool plot) {
+void report(const Study& study, const std::string& summary_path, const std::string& plot_file,
+            const std::vector<CaseResult>& rows, bool plot) {
   const StudySpec& s = study.spec;
   optimize::StudySummary summary = optimize::summarize(s, rows);
   summary.study = study.path;
-  const std::string summary_path = out + ".summary.json";
   {
-    OutputFile f(summary_path, "summary");  // checked and renamed into place; a failure is exit 2
+    OutputFile f(summary_path, "--json");  // checked and renamed into place; a failure is exit 2
     f.write(optimize::to_json(summary).dump(2) + "\n");
     f.commit();
   }
@@ -425,43 +718,8 @@ void report(const Study& study, const std::string& out, const std::vector<CaseRe
     for (const auto& [name, b] : summary.best) std::printf("   best %-22s %.5g at case %ld\n", name.c_str(), b.value, b.index);
   }
   if (!plot) return;
-  // Pictures: heat maps over the first two grid parameters, or histograms of the Monte Carlo metrics.
-  const std::vector<std::string> names = s.parameter_names();
-  const std::vector<std::string> columns = optimize::study_columns(s);
-  const std::size_t first_metric = 1 + names.size();
-  const std::string stem = out.size() > 4 && out.substr(out.size() - 4) == ".csv" ? out.substr(0, out.size() - 4) : out;
-  const std::string data = gnuplot_quote(out);
-  std::string script = "set datafile separator ','\nset terminal pngcairo size 1200,800\n";
-  const int shown = 5;  // gprms .. cru
-  if (!s.monte_carlo && names.size() >= 2) {
-    script += "set output " + gnuplot_quote(stem + "_heatmaps.png") + "\nset multiplot layout 2,3 title 'amcd sweep: " +
-              study.path + "' noenhanced\nset view map\nset xlabel '" + names[0] + "' noenhanced\nset ylabel '" + names[1] +
-              "' noenhanced\n";
-    for (int k = 0; k < shown; ++k)
-      script += "set title '" + columns[first_metric + k] + "' noenhanced\nsplot " + data + " skip 1 using 2:3:" +
-                std::to_string(first_metric + k + 1) + " with points pt 5 ps 2 palette notitle\n";
-    script += "unset multiplot\n";
-  } else {
-    script += "set output " + gnuplot_quote(stem + (s.monte_carlo ? "_histograms.png" : "_metrics.png")) +
-              "\nset multiplot layout 2,3 title 'amcd sweep: " + study.path + "' noenhanced\nset style fill solid 0.6\n";
-    for (int k = 0; k < shown; ++k) {
-      const std::string& metric = columns[first_metric + k];
-      const auto spread = summary.spread.find(metric);
-      if (spread == summary.spread.end()) continue;
-      if (s.monte_carlo) {
-        const double lo = spread->second.minimum, hi = spread->second.maximum;
-        const double width = hi > lo ? (hi - lo) / 30 : 1.0;
-        script += "set title '" + metric + "' noenhanced\nbin(x)=" + format_number(width) + "*(floor(x/" +
-                  format_number(width) + ")+0.5)\nplot " + data + " skip 1 using (bin(column(" + std::to_string(first_metric + k + 1) +
-                  "))):(1.0) smooth freq with boxes notitle\n";
-      } else {
-        script += "set title '" + metric + "' noenhanced\nset xlabel '" + names[0] + "' noenhanced\nplot " + data +
-                  " skip 1 using 2:" + std::to_string(first_metric + k + 1) + " with linespoints notitle\n";
-      }
-    }
-    script += "unset multiplot\n";
-  }
-  if (std::string e = run_gnuplot(script); !e.empty()) std::fprintf(stderr, "amcd sweep: plot: %s\n", e.c_str());
+  const SweepPlot picture = sweep_plot(study, plot_file, rows, summary);
+  if (std::string e = run_gnuplot(picture.script); !e.empty()) std::fprintf(stderr, "amcd sweep: --plot: %s\n", e.c_str());
 }
 
 int run_sweep(const SweepOptions& o) {
@@ -483,9 +741,14 @@ int run_sweep(const SweepOptions& o) {
   const std::string header = header_of(s);
   const long total = s.cases();
 
-  // The output and its summary: not the study, not a directory (checked on every rank, before the run).
+  // The output, its summary and picture: not the study, not a directory, not each other
+  // (checked on every rank, before the run).
+  const std::string summary_path = !o.json_file.empty() ? o.json_file : out + ".summary.json";
+  const std::string plot_file = !o.plot_file.empty() ? o.plot_file : default_plot_file(s, out);
+  if (o.no_plot && !o.plot_file.empty()) throw InputError("--plot and --no-plot exclude each other");
   check_output_path({"--out", out}, {{"--study", o.study}});
-  check_output_path({"summary", out + ".summary.json"}, {{"--study", o.study}, {"--out", out}});
+  check_output_path({"--json", summary_path}, {{"--study", o.study}, {"--out", out}});
+  if (!o.no_plot) check_output_path({"--plot", plot_file}, {{"--study", o.study}, {"--out", out}, {"--json", summary_path}});
 
   // Rank 0 owns the file. It holds an advisory lock (flock on OUT.lock beside it, kept for the
   // whole run) so a second sweep on the same --out is refused at once; then the header and what
@@ -505,8 +768,9 @@ int run_sweep(const SweepOptions& o) {
       start.commit();
     }
     file = std::make_unique<OutputFile>(out, "--out", OutputFile::Mode::kAppend);
-    std::fprintf(stderr, "amcd sweep: %ld cases, %zu already done, %d rank(s)%s\n", total, done.size(), size,
-                 kMpiNote);
+    if (!o.quiet)
+      std::fprintf(stderr, "amcd sweep: %ld cases, %zu already done, %d rank(s)%s\n", total, done.size(), size,
+                   kMpiNote);
   }
   // Every rank learns which cases are done.
   std::vector<char> is_done(static_cast<std::size_t>(total), 0);
@@ -529,7 +793,7 @@ int run_sweep(const SweepOptions& o) {
     file->check();  // a failed write (a full disk) stops the sweep: exit 2, the rows before it kept
     ++written;
     const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last).count() >= 1.0 || written == todo_all) {
+    if (!o.quiet && (std::chrono::duration<double>(now - last).count() >= 1.0 || written == todo_all)) {
       last = now;
       const double elapsed = std::chrono::duration<double>(now - start).count();
       const double rate = written / std::max(elapsed, 1e-9);
@@ -602,11 +866,12 @@ int run_sweep(const SweepOptions& o) {
     sorted.commit();
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::fprintf(stderr, "amcd sweep: %ld cases computed in %.1f s (%.2f cases/s) on %d rank(s) x %d thread(s)\n", written,
-               seconds, written / std::max(seconds, 1e-9), size, result.threads);
+  if (!o.quiet)
+    std::fprintf(stderr, "amcd sweep: %ld cases computed in %.1f s (%.2f cases/s) on %d rank(s) x %d thread(s)\n",
+                 written, seconds, written / std::max(seconds, 1e-9), size, result.threads);
   if (static_cast<long>(all.size()) != total)
     throw std::runtime_error("the output has " + std::to_string(all.size()) + " of " + std::to_string(total) + " cases");
-  report(study, out, rows, !o.no_plot);
+  report(study, summary_path, plot_file, rows, !o.no_plot);
   return kExitOk;
 }
 
@@ -623,10 +888,17 @@ std::function<int()> add_sweep_command(CLI::App& app) {
       "sweep", "Grid or Monte Carlo study of full nonlinear runs (TOML study file), on threads and MPI ranks, streamed to "
                "a CSV that --resume completes; summary, heat maps or histograms");
   sub->add_option("--study", o->study, "study file: [case], [grid] or [monte_carlo], [metrics]")->required();
-  sub->add_option("--out", o->out, "output CSV: case, the varied parameters, gprms,gppp,saturation_pct,crbar,cru,touchdown,...");
+  sub->add_option("--out,--csv", o->out,
+                  "output CSV: case, the varied parameters, gprms,gppp,saturation_pct,crbar,cru,touchdown,... "
+                  "(--csv is the same option)");
+  sub->add_option("--json", o->json_file, "write the summary here [default: OUT.summary.json]");
+  sub->add_option("--plot", o->plot_file,
+                  "PNG of the heat maps (grid) or histograms (Monte Carlo) [default: OUT without .csv + _heatmaps.png, "
+                  "_histograms.png or _metrics.png]");
   sub->add_option("--threads", o->threads, "worker threads per rank [default 0: all cores]");
   sub->add_flag("--resume", o->resume, "keep the cases already in --out and compute only the missing ones");
   sub->add_flag("--no-plot", o->no_plot, "skip the heat maps / histograms");
+  sub->add_flag("--quiet", o->quiet, "no progress on stderr (errors and notes on kept rows stay)");
   return [o]() { return run_sweep(*o); };
 }
 

@@ -28,7 +28,7 @@ struct TuneCommandOptions {
   int max_evaluations = 200, threads = 0, linear_points = 5;
   double max_time = 0.0, global_fraction = 0.6, z_margin = 0.0;
   unsigned seed = 1;
-  bool no_saturation = false, allow_supply_limit = false;
+  bool no_saturation = false, allow_supply_limit = false, quiet = false;
   double target_damping = NAN, target_frequency = NAN;
   ZoneOptions zones;
   std::string json_file, csv_file, intervals_file, plot_file;
@@ -128,6 +128,7 @@ int run_tune(const TuneCommandOptions& o) {
       csv->keep_partial();
     }
     const auto now = std::chrono::steady_clock::now();
+    if (o.quiet) return;
     if (std::chrono::duration<double>(now - last_progress).count() >= 1.0 || done == o.max_evaluations) {
       last_progress = now;
       const double elapsed = std::chrono::duration<double>(now - start).count();
@@ -159,6 +160,12 @@ int run_tune(const TuneCommandOptions& o) {
     const std::string& name = opt::reported_variables()[i];
     std::printf(" %-12s %14.6g %14.6g %s\n", name.c_str(), opt::get_variable(r.baseline.c, name),
                 opt::get_variable(r.tuned.c, name), unit[i]);
+  }
+  for (const opt::VariableOnBound& b : r.on_bound) {
+    const auto& names = opt::reported_variables();
+    const std::size_t i = std::find(names.begin(), names.end(), b.name) - names.begin();
+    std::printf(" %s ended on its %s bound %g %s: the optimum may lie beyond it (widen --bounds %s=LO:HI)\n",
+                b.name.c_str(), b.bound.c_str(), b.limit, i < names.size() ? unit[i] : "", b.name.c_str());
   }
   std::printf(" baseline: %s\n tuned:    %s\n", describe_metrics(r.baseline).c_str(), describe_metrics(r.tuned).c_str());
   if (r.tuned.simulated && r.baseline.simulated && !t.placement)
@@ -233,7 +240,8 @@ std::function<int()> add_tune_command(CLI::App& app) {
       "tune", "Tune PD gains and set points (NLopt global search + local polish, or Ceres mode placement); every "
               "candidate is checked by the linear models and run in the nonlinear simulation");
   add_case_options(*sub, o->case_options);
-  sub->add_option("--tune", o->tune, "design variables: kaa,kar,kra,krr,set-point or set-point-a,-b,-c")->required()->group("Tuning");
+  sub->add_option("--tune", o->tune, "design variables, the case-file keys (dashes or underscores): kaa,kar,kra,krr, set_point (all stations) or "
+                  "set_point_a,set_point_b,set_point_c")->required()->group("Tuning");
   sub->add_option("--objective", o->objective,
                   "gprms|gppp|saturation|crbar|cru, a weighted sum such as gprms=1,cru=0.0001 (weights in the metrics' "
                   "units), or placement [default gprms]")
@@ -255,6 +263,7 @@ std::function<int()> add_tune_command(CLI::App& app) {
       ->group("Constraints");
   o->zones.add(*sub, "Constraints");
   sub->add_option("--linear-points", o->linear_points, "rpm points of the linear checks from rpm-initial to rpm-final [default 5]")->group("Constraints");
+  sub->add_flag("--quiet", o->quiet, "no progress on stderr (errors and the stdout report stay)")->group("Output");
   sub->add_option("--json", o->json_file, "write the report: tuned, baseline, metrics {baseline, tuned}, ...")->group("Output");
   sub->add_option("--csv", o->csv_file, "write every evaluation as it finishes (the history)")->group("Output");
   sub->add_option("--intervals", o->intervals_file, "write the baseline's and the tuned candidate's per-interval GPPP, GPRMS, CRBAR")->group("Output");

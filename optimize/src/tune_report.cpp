@@ -25,6 +25,9 @@ TuneOptions make_tune_options(const SimulationCase& base, const TuneRequest& q) 
     t.targets = {q.target_damping, q.target_frequency};
     t.objective = parse_objective("gprms");  // reported alongside; placement itself is the least-squares fit
   }
+  if (!t.placement && (std::isfinite(q.target_damping) || std::isfinite(q.target_frequency)))
+    throw std::invalid_argument("target_damping and target_frequency apply to objective placement only (objective is " +
+                                q.objective + ")");
   if (q.max_evaluations < 1 || q.max_evaluations > 1000000)
     throw std::invalid_argument("max_evaluations " + std::to_string(q.max_evaluations) + " is out of range: 1..1000000");
   if (!(std::isfinite(q.max_time) && q.max_time >= 0.0))
@@ -83,8 +86,17 @@ json to_json(const TuneResult& r, const TuneOptions& t, const TuneRequest& q) {
   j["linear"] = {{"baseline", {{"max_abs_z", r.baseline.max_abs_z}, {"worst_sensitivity_peak", r.baseline.worst_peak}}},
                  {"tuned", {{"max_abs_z", r.tuned.max_abs_z}, {"worst_sensitivity_peak", r.tuned.worst_peak}}}};
   json vars = json::array();
-  for (const auto& v : t.variables) vars.push_back({{"name", v.name}, {"lower", v.lower}, {"upper", v.upper}});
+  for (const auto& v : t.variables) {
+    json bound = nullptr;  // "lower" or "upper" when the tuned value ended on that bound
+    for (const VariableOnBound& b : r.on_bound)
+      if (b.name == v.name) bound = b.bound;
+    vars.push_back({{"name", v.name}, {"lower", v.lower}, {"upper", v.upper}, {"on_bound", bound}});
+  }
   j["tuned_variables"] = vars;
+  json on_bound = json::array();  // the tuned variables that ended on a bound of the search
+  for (const VariableOnBound& b : r.on_bound)
+    on_bound.push_back({{"name", b.name}, {"bound", b.bound}, {"value", b.value}, {"limit", b.limit}});
+  j["on_bound"] = on_bound;
   j["algorithm"] = r.method;
   j["evaluations"] = r.evaluations;
   j["nonlinear_runs"] = r.nonlinear_runs;

@@ -156,8 +156,21 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
     r.tuned = r.baseline;  // evaluated from scratch above; the simulation is deterministic
     r.method += " (baseline kept: nothing better found)";
   }
+  r.on_bound = variables_on_bound(o.variables, r.tuned.values);
   r.seconds = seconds_since(start);
   return r;
+}
+
+std::vector<VariableOnBound> variables_on_bound(const std::vector<DesignVariable>& variables,
+                                                const std::vector<double>& values) {
+  std::vector<VariableOnBound> out;
+  for (std::size_t i = 0; i < variables.size() && i < values.size(); ++i) {
+    const DesignVariable& v = variables[i];
+    const double unit = to_unit(v, values[i]);
+    if (unit <= kOnBoundTolerance) out.push_back({v.name, "lower", values[i], v.lower});
+    else if (unit >= 1.0 - kOnBoundTolerance) out.push_back({v.name, "upper", values[i], v.upper});
+  }
+  return out;
 }
 
 namespace {

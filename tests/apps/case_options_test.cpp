@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "test_support.hpp"
 
@@ -101,6 +102,52 @@ TEST(CaseOptions, WarpHarmonicsFromACaseFileKeepEveryDigit) {
   EXPECT_EQ(c.plant.warp.harmonics[0].order, 3);
   EXPECT_EQ(c.plant.warp.harmonics[0].amplitude, 0.0012345678901 / kInchesPerFoot);
   EXPECT_EQ(c.plant.warp.harmonics[0].phase, 12.345678901 * (3.14159265358979323846 / 180.0));
+}
+
+// The README's rule: every case option's case-file key is its long name with underscores
+// (--warp-harmonic -> warp_harmonic; warp_harmonics is accepted too).
+TEST(CaseOptions, EveryCaseOptionHasTheCaseFileKeyItsNameGives) {
+  CLI::App app;
+  CaseOptions o;
+  add_case_options(app, o);
+  const SimulationCase defaults;
+  int checked = 0;
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->get_group() != "Case" || option->get_name() == "--config") continue;
+    std::string key = option->get_name().substr(2);
+    for (char& ch : key)
+      if (ch == '-') ch = '_';
+    std::ostringstream line;
+    line.precision(17);
+    if (key == "integrator") line << key << " = \"rk4\"";
+    else if (key == "fix_radial") line << key << " = true";
+    else if (key == "substeps") line << key << " = 2";
+    else if (key == "warp_harmonic") line << key << " = [[3, 0.001, 10]]";
+    else line << key << " = " << get_case_parameter(defaults, key);  // a numeric parameter: its default
+    const std::string path = write_file("rule.toml", line.str() + "\n");
+    SimulationCase c;
+    EXPECT_NO_THROW(apply_case_file(path, c)) << line.str();
+    ++checked;
+  }
+  EXPECT_EQ(checked, static_cast<int>(case_parameters().size()) + 4);  // the table, integrator, substeps, fix_radial, harmonics
+  SimulationCase c;
+  apply_case_file(write_file("singular.toml", "warp_harmonic = [[3, 0.001, 10]]\n"), c);
+  EXPECT_EQ(c.plant.warp.harmonic_count, 1);
+  EXPECT_EQ(c.plant.warp.harmonics[0].order, 3);
+}
+
+// A study file's [case] table is a case file: `simulate --config study.toml` runs its base case.
+TEST(CaseOptions, AStudyFileIsACaseFileThroughItsCaseTable) {
+  const std::string study = write_file("study_as_case.toml",
+                                       "out = \"x.csv\"\n[case]\nkaa = 7100\nrpm_final = 250\nintegrator = \"rk4\"\n"
+                                       "[grid]\nkar = [10, 20]\n[metrics]\nlinear = true\n");
+  const SimulationCase c = parse({"--config", study});
+  EXPECT_DOUBLE_EQ(c.controller.axial_position_gain, 7100);
+  EXPECT_DOUBLE_EQ(c.run.rpm_final, 250);
+  EXPECT_EQ(c.run.integrator, Integrator::kRungeKutta4);
+  EXPECT_DOUBLE_EQ(c.controller.axial_rate_gain, SimulationCase{}.controller.axial_rate_gain);  // [grid] is sweep's
+  // Case keys beside a [case] table are a mistake, named with the line.
+  expect_error("kaa = 6000\n[case]\nkar = 30\n", ":1: key 'kaa': a file with a [case] table is a study file");
 }
 
 TEST(CaseOptions, LibraryFieldNamesBecomeFlags) {

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "amcd/apps/fit_command.hpp"
 #include "test_support.hpp"
 
 namespace amcd {
@@ -87,6 +88,58 @@ TEST(FitWarpCommand, BadDataNamesTheFileAndLineAndExitsTwo) {
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
   }
   std::remove(f.c_str());
+}
+
+// The fit's picture: one panel per fitted column with measured and fitted in its legend and the
+// residuals below; gnuplot quiet on stderr. And the start value: a fitted amplitude given as an
+// option is replaced by the data's estimate, which the report says.
+TEST(FitWarpCommand, PlotHasOnePanelPerSensorWithMeasuredAndFittedAndTheStartIsExplained) {
+  const std::string data = temp_path("plot_h.csv"), csv = temp_path("plot_h_fit.csv"), png = temp_path("plot_h.png");
+  ASSERT_EQ(run_amcd("synth-data --kind history --dt 0.0005 --spin-torque 0 --rpm-initial 600 --duration 0.5 "
+                     "--print-interval 0.5 --axial-warp 0.004 --radial-warp 0.002 --noise 0.0001 --seed 5 "
+                     "--history-every 4 --csv " + data).status, 0);  // --csv: synth-data's --out
+  const auto r = run_amcd("fit-warp --data " + data + " --dt 0.0005 --spin-torque 0 --fit axial,radial --noise 0.0001 "
+                          "--axial-warp 0.001 --threads 2 --csv " + csv + " --plot " + png);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // no gnuplot warning
+  EXPECT_EQ(slurp(png).substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_NE(r.out.find("note: --axial-warp 0.001 in is not the fit's start"), std::string::npos) << r.out;
+
+  const optimize::MeasuredRun run = optimize::read_measured(data, {});
+  SimulationCase base;
+  base.run.time_step = 0.0005;
+  base.plant.spin_torque = 0.0;
+  optimize::WarpFitOptions w;
+  w.fit_radial = true;
+  w.noise = 0.0001;
+  w.threads = 2;
+  const optimize::WarpFitResult fit = optimize::fit_warp(base, {run}, w);
+  const apps::FitPlot plot = apps::fit_plot({run}, fit, png);
+  EXPECT_EQ(plot.panels, (std::vector<std::string>{"GAA (in)", "GAB (in)", "GAC (in)", "GRA (in)", "GRB (in)", "GRC (in)"}));
+  EXPECT_EQ(plot.legend, (std::vector<std::string>{"measured", "fitted"}));
+  for (const char* column : {"GAA", "GRC"})
+    EXPECT_NE(plot.script.find(std::string("$d0_") + column + " using 1:4"), std::string::npos) << column;  // residuals
+  EXPECT_NE(plot.script.find("set ylabel 'residual (in)'"), std::string::npos);
+  EXPECT_NE(plot.script.find("set xlabel 'TIME (s)'"), std::string::npos);
+  // Two runs: each in its own colour, named in the legend.
+  const apps::FitPlot two = apps::fit_plot({run, run}, optimize::fit_warp(base, {run, run}, w), png);
+  EXPECT_EQ(two.legend, (std::vector<std::string>{"measured (run 1)", "fitted (run 1)", "measured (run 2)", "fitted (run 2)"}));
+  for (const auto& p : {data, csv, png}) std::remove(p.c_str());
+}
+
+TEST(FitWarpCommand, ScheduleOptionsTakenFromTheDataDrawANote) {
+  const std::string data = temp_path("note.csv");
+  ASSERT_EQ(run_amcd("synth-data --dt 0.002 --print-interval 2 --rpm-initial 300 --rpm-final 400 --out " + data).status, 0);
+  const auto r = run_amcd("fit-warp --data " + data + " --dt 0.002 --print-interval 2 --rpm-final 400 --threads 1");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("note: --print-interval is not used"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("note: --rpm-final is not used"), std::string::npos) << r.err;
+  const auto help = run_amcd("fit-warp --help");
+  EXPECT_EQ(help.out.find("--print-interval"), std::string::npos);  // not offered
+  const auto synth = run_amcd("synth-data --history-every 5 --out " + data);
+  EXPECT_EQ(synth.status, 2);
+  EXPECT_NE(synth.err.find("--history-every applies to --kind history"), std::string::npos) << synth.err;
+  std::remove(data.c_str());
 }
 
 }  // namespace

@@ -11,6 +11,7 @@ namespace {
 
 using testing::read_csv;
 using testing::run_amcd;
+using testing::slurp;
 using testing::temp_path;
 
 TEST(SimulateCommand, ReproducesGoldenG5ThroughTheCommandLine) {
@@ -133,6 +134,54 @@ TEST(SimulateCommand, HelpListsTheContractOptions) {
                              "--spin-torque", "--fix-radial", "--integrator", "--substeps", "--duration", "--config",
                              "--csv", "--history", "--history-every"})
     EXPECT_NE(r.out.find(option), std::string::npos) << option;
+}
+
+// The command line as a whole (apps/src/main.cpp): the version, and misspelled names answered
+// with the closest valid one.
+TEST(CommandLine, VersionIsTheProjectVersion) {
+  const auto r = run_amcd("--version");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, std::string("amcd ") + AMCD_PROJECT_VERSION + "\n");
+}
+
+TEST(CommandLine, MisspelledNamesAreAnsweredWithTheClosestValidOne) {
+  struct Case {
+    const char* args;
+    const char* expected;
+  };
+  for (const Case& c : {Case{"simulte", "unknown subcommand 'simulte'; did you mean 'simulate'?"},
+                        Case{"fit-wrap --data x.csv", "unknown subcommand 'fit-wrap'; did you mean 'fit-warp'?"},
+                        Case{"simulate --kaaa 5000", "amcd simulate: unknown option '--kaaa'; did you mean '--kaa'?"},
+                        Case{"simulate --rpm-finale=100", "unknown option '--rpm-finale'; did you mean '--rpm-final'?"},
+                        Case{"tune --tune kaa --max-evaluation 3", "did you mean '--max-evaluations'?"},
+                        Case{"sweep --study s.toml --resme", "unknown option '--resme'; did you mean '--resume'?"}}) {
+    const auto r = run_amcd(c.args);
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.args << "\n" << r.err;
+  }
+  // A bad value of a valid option keeps CLI11's message (it names the option).
+  const auto bad_value = run_amcd("simulate --kaa abc");
+  EXPECT_EQ(bad_value.status, 2);
+  EXPECT_NE(bad_value.err.find("--kaa"), std::string::npos) << bad_value.err;
+  EXPECT_EQ(bad_value.err.find("did you mean"), std::string::npos) << bad_value.err;
+}
+
+// Options that cannot apply are errors, never silently ignored.
+TEST(SimulateCommand, HistoryEveryWithoutHistoryIsAnError) {
+  const auto r = run_amcd("simulate --rpm-final 10 --history-every 5 --report none");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--history-every applies to --history"), std::string::npos) << r.err;
+}
+
+// A study file runs as a case file: its [case] table.
+TEST(SimulateCommand, AStudyFileRunsItsCaseTable) {
+  const std::string study = temp_path("study_case.toml"), a = temp_path("study_case_a.csv"), b = temp_path("study_case_b.csv");
+  std::ofstream(study) << "out = \"x.csv\"\n[case]\ndt = 0.001\nprint_interval = 2\nrpm_final = 20\nkaa = 7000\n"
+                          "[grid]\nkar = [10, 20]\n";
+  ASSERT_EQ(run_amcd("simulate --config " + study + " --report none --csv " + a).status, 0);
+  ASSERT_EQ(run_amcd("simulate --dt 0.001 --print-interval 2 --rpm-final 20 --kaa 7000 --report none --csv " + b).status, 0);
+  EXPECT_EQ(slurp(a), slurp(b));
+  for (const auto& p : {study, a, b}) std::remove(p.c_str());
 }
 
 }  // namespace

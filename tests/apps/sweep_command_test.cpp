@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "amcd/apps/sweep_command.hpp"
+#include "amcd/model/case_parameters.hpp"
 #include "test_support.hpp"
 
 namespace amcd {
@@ -210,6 +211,74 @@ TEST(SweepCommand, BadStudyFilesAreRefusedWithExitTwo) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("header"), std::string::npos) << r.err;
   for (const auto& p : {study, out}) std::remove(p.c_str());
+}
+
+// The pictures: a grid's heat maps are filled cells on the grid nodes with the parameters'
+// names and units and the nodes' values as ticks; a failed case is crossed out and named in
+// the legend. gnuplot writes nothing on stderr (no warnings), and --quiet leaves stderr empty.
+TEST(SweepCommand, GridHeatMapsAreFilledCellsWithNamedAxesAndNoGnuplotWarnings) {
+  const std::string study = temp_path("heat.toml"), out = temp_path("heat.csv"), png = temp_path("heat_heatmaps.png");
+  write(study, kGrid);
+  const auto r = run_amcd("sweep --study " + study + " --csv " + out + " --threads 2 --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // no progress (--quiet) and no gnuplot warning
+  EXPECT_EQ(slurp(png).substr(0, 8), "\x89PNG\r\n\x1a\n");
+
+  const apps::Study s = apps::read_study(study);
+  const optimize::StudyResult result = optimize::run_study(s.spec);
+  const optimize::StudySummary summary = optimize::summarize(s.spec, result.cases);
+  const apps::SweepPlot plot = apps::sweep_plot(s, png, result.cases, summary);
+  EXPECT_EQ(plot.panels, (std::vector<std::string>{"GPRMS, largest (in)", "GPPP, largest (in)",
+                                                   "driver saturation CNG + CPS, mean (%)", "CRBAR, mean supply current (A)",
+                                                   "CRU, largest supply current (A)"}));
+  EXPECT_TRUE(plot.legend.empty());  // every case ok: nothing to mark
+  EXPECT_NE(plot.script.find("with image"), std::string::npos);
+  EXPECT_NE(plot.script.find("set xlabel 'kaa (A/ft)'"), std::string::npos) << plot.script;
+  EXPECT_NE(plot.script.find("set ylabel 'kar (A*s/ft)'"), std::string::npos);
+  EXPECT_NE(plot.script.find("set xtics (\"4000\" 0, \"6000\" 1, \"8000\" 2)"), std::string::npos);
+  EXPECT_NE(plot.script.find("set ytics (\"10\" 0, \"25\" 1, \"40\" 2)"), std::string::npos);
+  EXPECT_NE(plot.script.find("set xrange [-0.5:2.5"), std::string::npos);  // cells centred on the nodes
+
+  std::vector<optimize::CaseResult> rows = result.cases;
+  rows[4].status = optimize::CaseStatus::kTouchdown;
+  const apps::SweepPlot marked = apps::sweep_plot(s, png, rows, optimize::summarize(s.spec, rows));
+  EXPECT_EQ(marked.legend, std::vector<std::string>{"touchdown or failed case"});
+  EXPECT_NE(marked.script.find("$failed << EOD\n1 1\nEOD"), std::string::npos);  // case 4 = kaa 6000, kar 25
+  for (const auto& p : {study, out, out + ".summary.json", png}) std::remove(p.c_str());
+}
+
+// Monte Carlo histograms: the metric with its unit on x, cases on y, the pass/fail limits
+// drawn and named (saturation: only 0 % passes; CRU: the supply limit CRLIM).
+TEST(SweepCommand, MonteCarloHistogramsHaveAxisLabelsAndTheLimitsInTheLegend) {
+  const std::string study = temp_path("hist.toml"), out = temp_path("hist.csv"), png = temp_path("hist.png");
+  write(study, monte_carlo(8));
+  const auto r = run_amcd("sweep --study " + study + " --out " + out + " --plot " + png + " --json " + out + ".json --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(slurp(png).substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_TRUE(nlohmann::json::parse(slurp(out + ".json")).contains("yield"));  // --json: the summary
+
+  const apps::Study s = apps::read_study(study);
+  const optimize::StudyResult result = optimize::run_study(s.spec);
+  const optimize::StudySummary summary = optimize::summarize(s.spec, result.cases);
+  const apps::SweepPlot plot = apps::sweep_plot(s, png, result.cases, summary);
+  long unsaturated = 0, below_crlim = 0;
+  const double crlim = get_case_parameter(s.spec.base, "crlim");
+  for (const auto& c : result.cases) {
+    unsaturated += c.metrics->saturation_pct == 0.0;
+    below_crlim += c.metrics->cru < crlim;
+  }
+  char saturation[96], supply[96];
+  std::snprintf(saturation, sizeof saturation, "pass: no saturation, 0 %% (%.1f%% of cases)", 100.0 * unsaturated / 8);
+  std::snprintf(supply, sizeof supply, "CRLIM %g A (%.1f%% of cases below)", crlim, 100.0 * below_crlim / 8);
+  EXPECT_EQ(plot.legend, (std::vector<std::string>{"GPRMS, largest (in): 8 cases", "GPPP, largest (in): 8 cases",
+                                                   "driver saturation CNG + CPS, mean (%): 8 cases", saturation,
+                                                   "CRBAR, mean supply current (A): 8 cases",
+                                                   "CRU, largest supply current (A): 8 cases", supply}));
+  EXPECT_EQ(plot.panels.back(), "yield: cases that pass (%)");
+  EXPECT_NE(plot.script.find("set xlabel 'CRU, largest supply current (A)'"), std::string::npos);
+  EXPECT_NE(plot.script.find("set ylabel 'cases'"), std::string::npos);
+  for (const auto& p : {study, out, out + ".json", png}) std::remove(p.c_str());
 }
 
 }  // namespace

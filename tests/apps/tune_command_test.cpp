@@ -1,6 +1,7 @@
 // `amcd tune` end to end: the JSON contract, the history CSV, bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -67,11 +68,64 @@ TEST(TuneCommand, BadInputIsRefusedWithExitTwo) {
                                  "tune --tune kaa --bounds kaa=5:1", "tune --tune kaa --algorithm magic",
                                  "tune --tune kaa,kar --objective placement", "tune --tune kaa --max-evaluations 0",
                                  "tune --tune kaa --iso-zone Q", "tune --tune set-point --objective placement --target-damping 0.5 --target-frequency 20",
-                                 "tune --tune kaa --json /nonexistent/dir/t.json", "tune --tune kaa --z-margin 2"}) {
+                                 "tune --tune kaa --json /nonexistent/dir/t.json", "tune --tune kaa --z-margin 2",
+                                 "tune --tune kaa --target-damping 0.5"}) {
     const auto r = run_amcd(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << args;
   }
+}
+
+// A variable that ends on a bound of its search box is named in the JSON (on_bound, and in its
+// tuned_variables entry) and in the report; checked here against the box computed from the
+// JSON's own bounds (gains on a log scale: within 0.1% of the box's log width).
+TEST(TuneCommand, AVariableEndingOnItsBoundIsReported) {
+  const std::string js = temp_path("bound.json");
+  // KAR's box starts at the listing's 20.2 A*s/ft and the GPRMS falls as KAR grows: the search
+  // ends at the upper bound 24.
+  const auto r = run_amcd(std::string("tune ") + kShortCase +
+                          "--tune kaa,kar --bounds kar=20.2:24 --max-evaluations 12 --seed 2 --quiet --json " + js);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // --quiet: no progress
+  const json j = json::parse(slurp(js));
+  ASSERT_TRUE(j["on_bound"].is_array());
+  int on_bound = 0;
+  for (const json& v : j["tuned_variables"]) {
+    const std::string name = v["name"];
+    const double value = j["tuned"][name], lower = v["lower"], upper = v["upper"];
+    const double unit = (std::log(value) - std::log(lower)) / (std::log(upper) - std::log(lower));  // gains: log scale
+    const char* expected = unit <= 1e-3 ? "lower" : unit >= 1 - 1e-3 ? "upper" : nullptr;
+    if (!expected) {
+      EXPECT_TRUE(v["on_bound"].is_null()) << name << " " << value;
+      continue;
+    }
+    ++on_bound;
+    EXPECT_EQ(v["on_bound"], expected) << name;
+    bool listed = false;
+    for (const json& b : j["on_bound"])
+      if (b["name"] == name) {
+        listed = true;
+        EXPECT_EQ(b["bound"], expected);
+        EXPECT_EQ(b["value"].get<double>(), value);
+        EXPECT_EQ(b["limit"].get<double>(), std::string(expected) == "lower" ? lower : upper);
+      }
+    EXPECT_TRUE(listed) << name;
+    EXPECT_NE(r.out.find(name + " ended on its " + expected + " bound"), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(static_cast<int>(j["on_bound"].size()), on_bound);
+  EXPECT_GE(on_bound, 1) << j.dump(2);  // the case above is built to end on KAR's upper bound
+  std::remove(js.c_str());
+}
+
+TEST(TuneCommand, TuneNamesAreTheCaseFileKeysInEitherSpelling) {
+  const std::string a = temp_path("keys_a.json"), b = temp_path("keys_b.json");
+  const std::string args = std::string("tune ") + kShortCase + "--max-evaluations 4 --seed 4 --quiet --json ";
+  ASSERT_EQ(run_amcd(args + a + " --tune set_point_a --bounds set_point_a=0.02:0.03").status, 0);
+  ASSERT_EQ(run_amcd(args + b + " --tune set-point-a --bounds set-point-a=0.02:0.03").status, 0);
+  EXPECT_EQ(json::parse(slurp(a))["tuned"], json::parse(slurp(b))["tuned"]);
+  EXPECT_EQ(json::parse(slurp(a))["tuned_variables"][0]["name"], "set_point_a");
+  std::remove(a.c_str());
+  std::remove(b.c_str());
 }
 
 }  // namespace

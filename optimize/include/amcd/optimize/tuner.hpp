@@ -64,8 +64,24 @@ struct Candidate {
 /// Linear checks, then the nonlinear run. Never throws for a bad candidate.
 Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& options, const std::vector<double>& values);
 
+/// A tuned variable whose final value lies on a bound of its search range: within
+/// kOnBoundTolerance of it in the optimizer's unit box (the log scale for gains). The optimum
+/// may lie beyond it: widen the bound (--bounds) or accept the limit.
+inline constexpr double kOnBoundTolerance = 1e-3;  // fraction of the unit box
+struct VariableOnBound {
+  std::string name;    // as in tuned_variables (kaa, kar, set_point_a, ...)
+  std::string bound;   // "lower" or "upper"
+  double value = 0.0;  // the tuned value, report units (A/ft, A s/ft, in)
+  double limit = 0.0;  // the bound it sits on, same units
+};
+
+/// The tuned variables of `values` (one per variable, report units) that lie on a bound.
+std::vector<VariableOnBound> variables_on_bound(const std::vector<DesignVariable>& variables,
+                                                const std::vector<double>& values);
+
 struct TuneResult {
   Candidate baseline, tuned;        // tuned: the best candidate, re-simulated from scratch
+  std::vector<VariableOnBound> on_bound;  // tuned variables that ended on a bound (empty: none)
   int evaluations = 0, nonlinear_runs = 0, linear_rejections = 0;
   double seconds = 0.0;
   bool stopped_by_time = false;
