@@ -1,5 +1,6 @@
 #include "amcd/apps/fit_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -35,7 +36,7 @@ std::vector<std::string> split_list(const std::string& s) {
 
 bool option_given(const CaseOptions& o, const std::string& name) {
   for (CLI::Option* opt : o.options)
-    if (opt && opt->get_name() == name && opt->count() > 0) return true;
+    if (opt && opt->check_name(name) && opt->count() > 0) return true;  // (get_name() is "" for a hidden option)
   return false;
 }
 
@@ -242,31 +243,49 @@ FitPlot fit_plot(const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitRe
   }
   const std::string source = runs.size() == 1 ? runs.front().path : std::to_string(runs.size()) + " runs";
   char size[64];
-  std::snprintf(size, sizeof size, "%d,%d", static_cast<int>(420 * per_row + 80), static_cast<int>(330 * blocks + 60));
+  std::snprintf(size, sizeof size, "%d,%d", static_cast<int>(440 * per_row + 40), static_cast<int>(380 * blocks + 50));
   g = "set terminal pngcairo size " + std::string(size) + " font ',10'\nset output " + gnuplot_quote(file) +
       "\nset termoption noenhanced\n" + g;
   g += "set multiplot title " + gnuplot_quote("amcd fit-warp: " + source + ": " + estimates) + "\n";
-  g += "set grid\nset format y '%.3g'\nset key top left opaque box\n";
+  g += "set grid\nset autoscale xfix\n";
   const std::string xlabel = intervals ? "spin rate RPM (rev/min)" : "TIME (s)";
   // Panel geometry by hand (screen fractions): per block of up to three columns, the data panel
-  // (70% of the block's height) above its residuals (30%), sharing the x axis.
-  const double top_margin = 0.06;
+  // (the upper 62% of the block) above its residuals, sharing the x axis.
+  const double top_margin = 0.05;
   const double block_height = (1.0 - top_margin) / static_cast<double>(blocks);
   const double width = 1.0 / static_cast<double>(per_row);
   for (std::size_t c = 0; c < n; ++c) {
     const std::string& column = columns[c];
     const std::size_t block = c / per_row, slot = c % per_row;
     const double block_top = 1.0 - top_margin - block * block_height;
-    const double split = block_top - 0.68 * block_height;
-    char geometry[256];
+    const double data_top = block_top - 0.05 * block_height, split = block_top - 0.60 * block_height;
+    const double block_bottom = block_top - block_height + 0.13 * block_height;
+    // The residual strip: symmetric about zero, three ticks (-a, 0, a), a a round number.
+    double largest = 0.0;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const auto& d = runs[k];
+      const auto at = std::find(d.columns.begin(), d.columns.end(), column) - d.columns.begin();
+      if (at >= static_cast<long>(d.columns.size())) continue;
+      for (std::size_t i = 0; i < d.time.size(); ++i)
+        if (std::isfinite(r.runs[k].fitted[at][i] - d.values[at][i]))
+          largest = std::max(largest, std::abs(r.runs[k].fitted[at][i] - d.values[at][i]));
+    }
+    if (!(largest > 0.0)) largest = 1e-9;
+    const double decade = std::pow(10.0, std::floor(std::log10(largest)));
+    double tick = decade;
+    for (double f : {5.0, 2.0, 1.0})
+      if (f * decade <= largest) { tick = f * decade; break; }
+    char geometry[512];
     std::snprintf(geometry, sizeof geometry,
                   "set lmargin at screen %.4f\nset rmargin at screen %.4f\nset tmargin at screen %.4f\nset bmargin at screen %.4f\n",
-                  (slot + 0.19) * width, (slot + 0.97) * width, block_top - 0.035, split);
+                  (slot + 0.2) * width, (slot + 0.97) * width, data_top, split + 0.01);
     g += geometry;
     const std::string title = column + " (" + unit_of(column) + ")";
     plot.panels.push_back(title);
-    g += "set title " + gnuplot_quote(title) + "\nset xlabel ''\nset format x ''\nset ylabel " +
-         gnuplot_quote(column + " (" + unit_of(column) + ")") + "\nplot ";
+    g += "set label 3 " + gnuplot_quote(column) + " at graph 0, graph 1.04 left font ',12'\n";
+    g += "set key at graph 1, graph 1.01 bottom right horizontal nobox noopaque\n";
+    g += "set xlabel ''\nset format x ''\nset format y '%.3g'\nset autoscale y\nset ytics autofreq\nset ylabel " +
+         gnuplot_quote(title) + "\nplot ";
     std::string residuals = "plot ";
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const std::string block_name = "$d" + std::to_string(k) + "_" + column;
@@ -279,13 +298,13 @@ FitPlot fit_plot(const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitRe
            block_name + " using 1:3 with lines lw 2 lc rgb '" + colour + "' title " + gnuplot_quote(fitted);
       residuals += block_name + " using 1:4 with points pt 7 ps 0.4 lc rgb '" + colour + "' notitle";
     }
-    g += "\n";
-    std::snprintf(geometry, sizeof geometry, "set tmargin at screen %.4f\nset bmargin at screen %.4f\n", split,
-                  block_top - block_height + 0.06);
+    g += "\nunset label 3\nunset key\n";
+    std::snprintf(geometry, sizeof geometry,
+                  "set tmargin at screen %.4f\nset bmargin at screen %.4f\nset yrange [%.6g:%.6g]\nset ytics (%.6g, 0, %.6g)\n",
+                  split - 0.005, block_bottom, -1.25 * largest, 1.25 * largest, -tick, tick);
     g += geometry;
-    g += "unset title\nset format x '%g'\nset xlabel " + gnuplot_quote(xlabel) + "\nset ylabel " +
-         gnuplot_quote("residual (" + unit_of(column) + ")") + "\n" +
-         residuals + ", 0 with lines lc rgb 'black' notitle\n";
+    g += "set format x '%g'\nset format y '%.2g'\nset xlabel " + gnuplot_quote(xlabel) + "\nset ylabel " +
+         gnuplot_quote("residual (" + unit_of(column) + ")") + "\n" + residuals + ", 0 with lines lc rgb 'black' notitle\n";
   }
   g += "unset multiplot\n";
   return plot;

@@ -444,14 +444,14 @@ SweepPlot sweep_plot(const Study& study, const std::string& file, const std::vec
     if (name == "saturation_pct") {
       limit = 0.0;
       char b[160];
-      std::snprintf(b, sizeof b, "pass: no saturation, 0 %% (%.1f%% of cases)", 100 * summary.yield.no_saturation);
+      std::snprintf(b, sizeof b, "pass: 0 %% (%.1f%% of cases)", 100 * summary.yield.no_saturation);
       limit_title = b;
     } else if (name == "cru") {
       limit = crlim;
       long below = 0;
       for (double x : v) below += x < crlim;
       char b[160];
-      std::snprintf(b, sizeof b, "CRLIM %s A%s (%.1f%% of cases below)", short_number(crlim).c_str(),
+      std::snprintf(b, sizeof b, "CRLIM %s A%s: %.1f%% of cases below", short_number(crlim).c_str(),
                     crlim_varied ? " (base case)" : "", 100.0 * below / static_cast<double>(v.size()));
       limit_title = b;
     }
@@ -465,13 +465,13 @@ SweepPlot sweep_plot(const Study& study, const std::string& file, const std::vec
     g += "$h" + std::to_string(m) + " << EOD\n";
     for (int b = 0; b < bins; ++b) g += format_number(lo + (b + 0.5) * width) + " " + std::to_string(count[b]) + "\n";
     g += "EOD\n";
-    const long ceiling = top + std::max(1L, top / 5);  // room above the tallest bar for the key
+    const long ceiling = top + std::max(2L, (top * 2 + 2) / 3);  // room above the tallest bar for the key
     if (limit)
       g += "$l" + std::to_string(m) + " << EOD\n" + format_number(*limit) + " 0\n" + format_number(*limit) + " " +
            std::to_string(ceiling) + "\nEOD\n";
     g += "set xrange [" + format_number(lo - width) + ":" + format_number(hi + width) + "]\nset yrange [0:" + std::to_string(ceiling) + "]\nset boxwidth " + format_number(width * 0.9) + " absolute\n";
     g += "plot $h" + std::to_string(m) + " using 1:2 with boxes lc rgb '#3b6fb6' title " +
-         legend(metric_label(name) + ": " + std::to_string(v.size()) + " cases");
+         legend(std::to_string(v.size()) + " cases");
     if (limit) {
       g += ", $l" + std::to_string(m) + " using 1:2 with lines lw 2 dt 2 lc rgb 'red' title " + legend(limit_title);
     }
@@ -489,7 +489,7 @@ SweepPlot sweep_plot(const Study& study, const std::string& file, const std::vec
     g += "EOD\n";
     panel("yield: cases that pass (%)");
     g += "set xlabel ''\nset ylabel 'cases that pass (%)'\nset xrange [-0.6:" + std::to_string(yield.size() - 0.4) +
-         "]\nset yrange [0:105]\nset xtics norotate\nset boxwidth 0.6 relative\n"
+         "]\nset yrange [0:105]\nset xtics norotate center\nset boxwidth 0.6 relative\nunset key\n"
          "plot $yield using 1:2:xtic(3) with boxes lc rgb '#5ec962' notitle, $yield using 1:2:(sprintf('%.1f', $2)) "
          "with labels offset 0,0.8 notitle\n";
   }

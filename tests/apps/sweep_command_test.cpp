@@ -269,12 +269,11 @@ TEST(SweepCommand, MonteCarloHistogramsHaveAxisLabelsAndTheLimitsInTheLegend) {
     below_crlim += c.metrics->cru < crlim;
   }
   char saturation[96], supply[96];
-  std::snprintf(saturation, sizeof saturation, "pass: no saturation, 0 %% (%.1f%% of cases)", 100.0 * unsaturated / 8);
-  std::snprintf(supply, sizeof supply, "CRLIM %g A (%.1f%% of cases below)", crlim, 100.0 * below_crlim / 8);
-  EXPECT_EQ(plot.legend, (std::vector<std::string>{"GPRMS, largest (in): 8 cases", "GPPP, largest (in): 8 cases",
-                                                   "driver saturation CNG + CPS, mean (%): 8 cases", saturation,
-                                                   "CRBAR, mean supply current (A): 8 cases",
-                                                   "CRU, largest supply current (A): 8 cases", supply}));
+  std::snprintf(saturation, sizeof saturation, "pass: 0 %% (%.1f%% of cases)", 100.0 * unsaturated / 8);
+  std::snprintf(supply, sizeof supply, "CRLIM %g A: %.1f%% of cases below", crlim, 100.0 * below_crlim / 8);
+  // Panels in order: GPRMS, GPPP, saturation (with its limit), CRBAR, CRU (with CRLIM).
+  EXPECT_EQ(plot.legend, (std::vector<std::string>{"8 cases", "8 cases", "8 cases", saturation, "8 cases", "8 cases", supply}));
+  EXPECT_EQ(plot.panels.size(), 6u);
   EXPECT_EQ(plot.panels.back(), "yield: cases that pass (%)");
   EXPECT_NE(plot.script.find("set xlabel 'CRU, largest supply current (A)'"), std::string::npos);
   EXPECT_NE(plot.script.find("set ylabel 'cases'"), std::string::npos);

@@ -81,10 +81,10 @@ TEST(TuneCommand, BadInputIsRefusedWithExitTwo) {
 // JSON's own bounds (gains on a log scale: within 0.1% of the box's log width).
 TEST(TuneCommand, AVariableEndingOnItsBoundIsReported) {
   const std::string js = temp_path("bound.json");
-  // KAR's box starts at the listing's 20.2 A*s/ft and the GPRMS falls as KAR grows: the search
-  // ends at the upper bound 24.
+  // KAR's box starts at the listing's 20.2 A*s/ft, and on this short run (0 to 10 rpm) the GPRMS
+  // grows with KAR: the best candidate is on the lower bound.
   const auto r = run_amcd(std::string("tune ") + kShortCase +
-                          "--tune kaa,kar --bounds kar=20.2:24 --max-evaluations 12 --seed 2 --quiet --json " + js);
+                          "--tune kar --bounds kar=20.2:40 --max-evaluations 12 --seed 2 --quiet --json " + js);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");  // --quiet: no progress
   const json j = json::parse(slurp(js));
@@ -113,7 +113,7 @@ TEST(TuneCommand, AVariableEndingOnItsBoundIsReported) {
     EXPECT_NE(r.out.find(name + " ended on its " + expected + " bound"), std::string::npos) << r.out;
   }
   EXPECT_EQ(static_cast<int>(j["on_bound"].size()), on_bound);
-  EXPECT_GE(on_bound, 1) << j.dump(2);  // the case above is built to end on KAR's upper bound
+  EXPECT_EQ(on_bound, 1) << j.dump(2);  // the case above is built to end on KAR's lower bound
   std::remove(js.c_str());
 }
 
