@@ -225,7 +225,8 @@ FitPlot fit_plot(const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitRe
     const opt::MeasuredRun& d = runs[k];
     for (std::size_t c = 0; c < d.columns.size(); ++c) {
       g += "$d" + std::to_string(k) + "_" + d.columns[c] + " << EOD\n";
-      for (std::size_t i = 0; i < d.time.size(); ++i) {
+      // A per-interval table's first row (the one-sample print at TIME = 0) is not fitted: not drawn.
+      for (std::size_t i = intervals ? 1 : 0; i < d.time.size(); ++i) {
         const double x = intervals ? (d.rpm.empty() ? r.runs[k].model_rpm[i] : d.rpm[i]) : d.time[i];
         const double fitted = r.runs[k].fitted[c][i];
         g += format_number(x) + " " + format_number(d.values[c][i]) + " " + format_number(fitted) + " " +
@@ -243,7 +244,8 @@ FitPlot fit_plot(const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitRe
   }
   const std::string source = runs.size() == 1 ? runs.front().path : std::to_string(runs.size()) + " runs";
   char size[64];
-  std::snprintf(size, sizeof size, "%d,%d", static_cast<int>(440 * per_row + 40), static_cast<int>(380 * blocks + 50));
+  const int height = static_cast<int>(380 * blocks + 60);
+  std::snprintf(size, sizeof size, "%d,%d", static_cast<int>(440 * per_row + 40), height);
   g = "set terminal pngcairo size " + std::string(size) + " font ',10'\nset output " + gnuplot_quote(file) +
       "\nset termoption noenhanced\n" + g;
   g += "set multiplot title " + gnuplot_quote("amcd fit-warp: " + source + ": " + estimates) + "\n";
@@ -251,7 +253,7 @@ FitPlot fit_plot(const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitRe
   const std::string xlabel = intervals ? "spin rate RPM (rev/min)" : "TIME (s)";
   // Panel geometry by hand (screen fractions): per block of up to three columns, the data panel
   // (the upper 62% of the block) above its residuals, sharing the x axis.
-  const double top_margin = 0.05;
+  const double top_margin = 55.0 / height;  // the figure's title, above the panels' keys
   const double block_height = (1.0 - top_margin) / static_cast<double>(blocks);
   const double width = 1.0 / static_cast<double>(per_row);
   for (std::size_t c = 0; c < n; ++c) {
@@ -266,7 +268,7 @@ FitPlot fit_plot(const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitRe
       const auto& d = runs[k];
       const auto at = std::find(d.columns.begin(), d.columns.end(), column) - d.columns.begin();
       if (at >= static_cast<long>(d.columns.size())) continue;
-      for (std::size_t i = 0; i < d.time.size(); ++i)
+      for (std::size_t i = intervals ? 1 : 0; i < d.time.size(); ++i)
         if (std::isfinite(r.runs[k].fitted[at][i] - d.values[at][i]))
           largest = std::max(largest, std::abs(r.runs[k].fitted[at][i] - d.values[at][i]));
     }
