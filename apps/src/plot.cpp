@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <string>
+#include <vector>
 
 namespace amcd::apps {
 
@@ -12,6 +14,29 @@ std::string gnuplot_quote(const std::string& path) {
     else out += ch;
   }
   return out + "'";
+}
+
+std::vector<std::string> gnuplot_legend(const std::string& script) {
+  std::vector<std::string> entries;
+  std::size_t start = 0;
+  while (start < script.size()) {
+    std::size_t end = script.find('\n', start);
+    if (end == std::string::npos) end = script.size();
+    const std::string line = script.substr(start, end - start);
+    start = end + 1;
+    if (line.rfind("plot ", 0) != 0) continue;
+    for (std::size_t at = line.find(" title '"); at != std::string::npos; at = line.find(" title '", at + 1)) {
+      std::string title;
+      std::size_t i = at + 8;
+      for (; i < line.size(); ++i) {
+        if (line[i] == '\'' && i + 1 < line.size() && line[i + 1] == '\'') title += '\'', ++i;  // '' is a quote
+        else if (line[i] == '\'') break;
+        else title += line[i];
+      }
+      if (!title.empty()) entries.push_back(title);
+    }
+  }
+  return entries;
 }
 
 std::string run_gnuplot(const std::string& script) {

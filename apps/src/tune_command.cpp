@@ -76,7 +76,7 @@ int run_tune(const TuneCommandOptions& o) {
   try {
     t = opt::make_tune_options(base, request);
   } catch (const std::invalid_argument& e) {
-    throw InputError(with_flags(e.what(), {"tune", "objective", "bounds", "algorithm", "max_evaluations", "max_time",
+    throw InputError(with_flags(e.what(), {"tune", "objective", "bounds", "algorithm", "max_evaluations", "max_time", "seed",
                                            "threads", "global_fraction", "z_margin", "linear_points", "iso_zone",
                                            "iso_ab", "iso_bc", "iso_cd", "target_damping", "target_frequency"}));
   }
@@ -204,15 +204,7 @@ int run_tune(const TuneCommandOptions& o) {
   }
   if (!o.plot_file.empty()) {
     OutputFile probe(o.plot_file, "--plot");
-    const std::string d = gnuplot_quote(o.intervals_file);
-    const std::string script =
-        "set terminal pngcairo size 1000,800\nset output " + gnuplot_quote(o.plot_file) +
-        "\nset datafile separator ','\nset multiplot layout 2,1 title 'amcd tune: baseline versus tuned (" + r.method +
-        ")'\nset grid\nset key top left\nset xlabel 'RPM'\nset ylabel 'GPPP (in)'\n"
-        "plot " + d + " skip 2 using 2:3 with linespoints pt 7 ps 0.5 title 'baseline', " + d +
-        " skip 2 using 2:6 with linespoints pt 5 ps 0.5 title 'tuned'\nset ylabel 'GPRMS (in)'\n"
-        "plot " + d + " skip 2 using 2:4 with linespoints pt 7 ps 0.5 title 'baseline', " + d +
-        " skip 2 using 2:7 with linespoints pt 5 ps 0.5 title 'tuned'\nunset multiplot\n";
+    const std::string script = tune_plot_script(o.intervals_file, o.plot_file, r.method);
     if (std::string e = run_gnuplot(script); !e.empty()) std::fprintf(stderr, "amcd tune: --plot: %s\n", e.c_str());
   }
   if (!r.tuned.feasible) {
@@ -221,6 +213,24 @@ int run_tune(const TuneCommandOptions& o) {
   }
   return kExitOk;
 }
+
+}  // namespace
+
+std::string tune_plot_script(const std::string& intervals_file, const std::string& plot_file, const std::string& method) {
+  const std::string d = gnuplot_quote(intervals_file);
+  std::string g = "set terminal pngcairo size 1000,800 font ',10'\nset output " + gnuplot_quote(plot_file) +
+                  "\nset termoption noenhanced\nset datafile separator ','\nset multiplot layout 2,1 title " +
+                  gnuplot_quote("amcd tune: baseline versus tuned (" + method + ")") +
+                  "\nset grid\nset key top left opaque box\nset format y '%.3g'\nset xlabel 'spin rate RPM (rev/min)'\n";
+  // skip 2: the comment line and the header
+  g += "set ylabel 'GPPP, station A (in)'\nplot " + d + " skip 2 using 2:3 with linespoints pt 7 ps 0.5 title 'baseline', " + d +
+       " skip 2 using 2:6 with linespoints pt 5 ps 0.5 title 'tuned'\n";
+  g += "set ylabel 'GPRMS, station A (in)'\nplot " + d + " skip 2 using 2:4 with linespoints pt 7 ps 0.5 title 'baseline', " +
+       d + " skip 2 using 2:7 with linespoints pt 5 ps 0.5 title 'tuned'\nunset multiplot\n";
+  return g;
+}
+
+namespace {
 
 std::string bounds_help() {
   std::string s = "bounds of the tuned variables, NAME=LOWER:UPPER,... [defaults:";

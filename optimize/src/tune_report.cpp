@@ -22,6 +22,17 @@ TuneOptions make_tune_options(const SimulationCase& base, const TuneRequest& q) 
       throw std::invalid_argument("objective placement needs target_damping Z with 0 < Z < 1.5");
     if (!(std::isfinite(q.target_frequency) && q.target_frequency > 0.0 && q.target_frequency < 0.25 / base.run.time_step))
       throw std::invalid_argument("objective placement needs target_frequency HZ with 0 < HZ < 1/(4 dt)");
+    // The NLopt search's settings mean nothing to the Ceres fit: refused rather than ignored.
+    const TuneRequest defaults;
+    const char* search_setting = q.algorithm != defaults.algorithm               ? "algorithm"
+                                 : q.max_evaluations != defaults.max_evaluations ? "max_evaluations"
+                                 : q.max_time != defaults.max_time               ? "max_time"
+                                 : q.seed != defaults.seed                       ? "seed"
+                                 : q.global_fraction != defaults.global_fraction ? "global_fraction"
+                                                                                 : nullptr;
+    if (search_setting)
+      throw std::invalid_argument(std::string(search_setting) +
+                                  " applies to the NLopt search, not to objective placement (a Ceres least-squares fit)");
     t.targets = {q.target_damping, q.target_frequency};
     t.objective = parse_objective("gprms");  // reported alongside; placement itself is the least-squares fit
   }

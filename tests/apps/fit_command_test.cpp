@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "amcd/apps/fit_command.hpp"
+#include "amcd/apps/plot.hpp"
 #include "test_support.hpp"
 
 namespace amcd {
@@ -117,6 +118,9 @@ TEST(FitWarpCommand, PlotHasOnePanelPerSensorWithMeasuredAndFittedAndTheStartIsE
   const apps::FitPlot plot = apps::fit_plot({run}, fit, png);
   EXPECT_EQ(plot.panels, (std::vector<std::string>{"GAA (in)", "GAB (in)", "GAC (in)", "GRA (in)", "GRB (in)", "GRC (in)"}));
   EXPECT_EQ(plot.legend, (std::vector<std::string>{"measured", "fitted"}));
+  std::vector<std::string> drawn;  // every panel's legend: measured and fitted
+  for (int panel = 0; panel < 6; ++panel) drawn.insert(drawn.end(), {"measured", "fitted"});
+  EXPECT_EQ(apps::gnuplot_legend(plot.script), drawn);
   for (const char* column : {"GAA", "GRC"})
     EXPECT_NE(plot.script.find(std::string("$d0_") + column + " using 1:4"), std::string::npos) << column;  // residuals
   EXPECT_NE(plot.script.find("set ylabel 'residual (in)'"), std::string::npos);

@@ -16,6 +16,7 @@
 
 #include "amcd/apps/sweep_command.hpp"
 #include "amcd/model/case_parameters.hpp"
+#include "amcd/apps/plot.hpp"
 #include "test_support.hpp"
 
 namespace amcd {
@@ -232,6 +233,7 @@ TEST(SweepCommand, GridHeatMapsAreFilledCellsWithNamedAxesAndNoGnuplotWarnings) 
                                                    "driver saturation CNG + CPS, mean (%)", "CRBAR, mean supply current (A)",
                                                    "CRU, largest supply current (A)"}));
   EXPECT_TRUE(plot.legend.empty());  // every case ok: nothing to mark
+  EXPECT_TRUE(apps::gnuplot_legend(plot.script).empty());
   EXPECT_NE(plot.script.find("with image"), std::string::npos);
   EXPECT_NE(plot.script.find("set xlabel 'kaa (A/ft)'"), std::string::npos) << plot.script;
   EXPECT_NE(plot.script.find("set ylabel 'kar (A*s/ft)'"), std::string::npos);
@@ -243,6 +245,7 @@ TEST(SweepCommand, GridHeatMapsAreFilledCellsWithNamedAxesAndNoGnuplotWarnings) 
   rows[4].status = optimize::CaseStatus::kTouchdown;
   const apps::SweepPlot marked = apps::sweep_plot(s, png, rows, optimize::summarize(s.spec, rows));
   EXPECT_EQ(marked.legend, std::vector<std::string>{"touchdown or failed case"});
+  EXPECT_EQ(apps::gnuplot_legend(marked.script), marked.legend);  // what the script draws
   EXPECT_NE(marked.script.find("$failed << EOD\n1 1\nEOD"), std::string::npos);  // case 4 = kaa 6000, kar 25
   for (const auto& p : {study, out, out + ".summary.json", png}) std::remove(p.c_str());
 }
@@ -274,6 +277,7 @@ TEST(SweepCommand, MonteCarloHistogramsHaveAxisLabelsAndTheLimitsInTheLegend) {
   // Panels in order: GPRMS, GPPP, saturation (with its limit), CRBAR, CRU (with CRLIM).
   EXPECT_EQ(plot.legend, (std::vector<std::string>{"8 cases", "8 cases", "8 cases", saturation, "8 cases", "8 cases", supply}));
   EXPECT_EQ(plot.panels.size(), 6u);
+  EXPECT_EQ(apps::gnuplot_legend(plot.script), plot.legend);  // what the script draws
   EXPECT_EQ(plot.panels.back(), "yield: cases that pass (%)");
   EXPECT_NE(plot.script.find("set xlabel 'CRU, largest supply current (A)'"), std::string::npos);
   EXPECT_NE(plot.script.find("set ylabel 'cases'"), std::string::npos);

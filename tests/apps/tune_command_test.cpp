@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "amcd/apps/plot.hpp"
+#include "amcd/apps/tune_command.hpp"
 #include "test_support.hpp"
 
 namespace amcd {
@@ -69,7 +71,9 @@ TEST(TuneCommand, BadInputIsRefusedWithExitTwo) {
                                  "tune --tune kaa,kar --objective placement", "tune --tune kaa --max-evaluations 0",
                                  "tune --tune kaa --iso-zone Q", "tune --tune set-point --objective placement --target-damping 0.5 --target-frequency 20",
                                  "tune --tune kaa --json /nonexistent/dir/t.json", "tune --tune kaa --z-margin 2",
-                                 "tune --tune kaa --target-damping 0.5"}) {
+                                 "tune --tune kaa --target-damping 0.5",
+                                 "tune --tune kaa,kar --objective placement --target-damping 0.5 --target-frequency 20 "
+                                 "--max-evaluations 50"}) {
     const auto r = run_amcd(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << args;
@@ -126,6 +130,20 @@ TEST(TuneCommand, TuneNamesAreTheCaseFileKeysInEitherSpelling) {
   EXPECT_EQ(json::parse(slurp(a))["tuned_variables"][0]["name"], "set_point_a");
   std::remove(a.c_str());
   std::remove(b.c_str());
+}
+
+// tune --plot: baseline and tuned in both panels' legends, gnuplot quiet on stderr.
+TEST(TuneCommand, PlotLegendNamesBaselineAndTuned) {
+  const std::string iv = temp_path("plot_iv.csv"), png = temp_path("plot_tune.png");
+  const auto r = run_amcd(std::string("tune ") + kShortCase + "--tune kaa --max-evaluations 4 --quiet --intervals " + iv +
+                          " --plot " + png);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(slurp(png).substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_EQ(apps::gnuplot_legend(apps::tune_plot_script(iv, png, "direct-l+bobyqa")),
+            (std::vector<std::string>{"baseline", "tuned", "baseline", "tuned"}));
+  std::remove(iv.c_str());
+  std::remove(png.c_str());
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace amcd::apps {
 
@@ -11,5 +12,9 @@ std::string run_gnuplot(const std::string& script);
 
 /// A path quoted for a gnuplot string literal.
 std::string gnuplot_quote(const std::string& path);
+
+/// The legend entries a gnuplot script draws: the non-empty `title '...'` of every curve of
+/// its `plot` commands, in order (`notitle` curves and `set title` lines are not entries).
+std::vector<std::string> gnuplot_legend(const std::string& script);
 
 }  // namespace amcd::apps
