@@ -28,7 +28,7 @@ struct TuneCommandOptions {
   int max_evaluations = 200, threads = 0, linear_points = 5;
   double max_time = 0.0, global_fraction = 0.6, z_margin = 0.0;
   unsigned seed = 1;
-  bool no_saturation = false, allow_supply_limit = false;
+  bool no_saturation = false, allow_supply_limit = false, quiet = false;
   double target_damping = NAN, target_frequency = NAN;
   ZoneOptions zones;
   std::string json_file, csv_file, intervals_file, plot_file;
@@ -76,7 +76,7 @@ int run_tune(const TuneCommandOptions& o) {
   try {
     t = opt::make_tune_options(base, request);
   } catch (const std::invalid_argument& e) {
-    throw InputError(with_flags(e.what(), {"tune", "objective", "bounds", "algorithm", "max_evaluations", "max_time",
+    throw InputError(with_flags(e.what(), {"tune", "objective", "bounds", "algorithm", "max_evaluations", "max_time", "seed",
                                            "threads", "global_fraction", "z_margin", "linear_points", "iso_zone",
                                            "iso_ab", "iso_bc", "iso_cd", "target_damping", "target_frequency"}));
   }
@@ -128,6 +128,7 @@ int run_tune(const TuneCommandOptions& o) {
       csv->keep_partial();
     }
     const auto now = std::chrono::steady_clock::now();
+    if (o.quiet) return;
     if (std::chrono::duration<double>(now - last_progress).count() >= 1.0 || done == o.max_evaluations) {
       last_progress = now;
       const double elapsed = std::chrono::duration<double>(now - start).count();
@@ -159,6 +160,12 @@ int run_tune(const TuneCommandOptions& o) {
     const std::string& name = opt::reported_variables()[i];
     std::printf(" %-12s %14.6g %14.6g %s\n", name.c_str(), opt::get_variable(r.baseline.c, name),
                 opt::get_variable(r.tuned.c, name), unit[i]);
+  }
+  for (const opt::VariableOnBound& b : r.on_bound) {
+    const auto& names = opt::reported_variables();
+    const std::size_t i = std::find(names.begin(), names.end(), b.name) - names.begin();
+    std::printf(" %s ended on its %s bound %g %s: the optimum may lie beyond it (widen --bounds %s=LO:HI)\n",
+                b.name.c_str(), b.bound.c_str(), b.limit, i < names.size() ? unit[i] : "", b.name.c_str());
   }
   std::printf(" baseline: %s\n tuned:    %s\n", describe_metrics(r.baseline).c_str(), describe_metrics(r.tuned).c_str());
   if (r.tuned.simulated && r.baseline.simulated && !t.placement)
@@ -197,15 +204,7 @@ int run_tune(const TuneCommandOptions& o) {
   }
   if (!o.plot_file.empty()) {
     OutputFile probe(o.plot_file, "--plot");
-    const std::string d = gnuplot_quote(o.intervals_file);
-    const std::string script =
-        "set terminal pngcairo size 1000,800\nset output " + gnuplot_quote(o.plot_file) +
-        "\nset datafile separator ','\nset multiplot layout 2,1 title 'amcd tune: baseline versus tuned (" + r.method +
-        ")'\nset grid\nset key top left\nset xlabel 'RPM'\nset ylabel 'GPPP (in)'\n"
-        "plot " + d + " skip 2 using 2:3 with linespoints pt 7 ps 0.5 title 'baseline', " + d +
-        " skip 2 using 2:6 with linespoints pt 5 ps 0.5 title 'tuned'\nset ylabel 'GPRMS (in)'\n"
-        "plot " + d + " skip 2 using 2:4 with linespoints pt 7 ps 0.5 title 'baseline', " + d +
-        " skip 2 using 2:7 with linespoints pt 5 ps 0.5 title 'tuned'\nunset multiplot\n";
+    const std::string script = tune_plot_script(o.intervals_file, o.plot_file, r.method);
     if (std::string e = run_gnuplot(script); !e.empty()) std::fprintf(stderr, "amcd tune: --plot: %s\n", e.c_str());
   }
   if (!r.tuned.feasible) {
@@ -214,6 +213,24 @@ int run_tune(const TuneCommandOptions& o) {
   }
   return kExitOk;
 }
+
+}  // namespace
+
+std::string tune_plot_script(const std::string& intervals_file, const std::string& plot_file, const std::string& method) {
+  const std::string d = gnuplot_quote(intervals_file);
+  std::string g = "set terminal pngcairo size 1000,800 font ',10'\nset output " + gnuplot_quote(plot_file) +
+                  "\nset termoption noenhanced\nset datafile separator ','\nset multiplot layout 2,1 title " +
+                  gnuplot_quote("amcd tune: baseline versus tuned (" + method + ")") +
+                  "\nset grid\nset key top left opaque box\nset format y '%.3g'\nset xlabel 'spin rate RPM (rev/min)'\n";
+  // skip 2: the comment line and the header
+  g += "set ylabel 'GPPP, station A (in)'\nplot " + d + " skip 2 using 2:3 with linespoints pt 7 ps 0.5 title 'baseline', " + d +
+       " skip 2 using 2:6 with linespoints pt 5 ps 0.5 title 'tuned'\n";
+  g += "set ylabel 'GPRMS, station A (in)'\nplot " + d + " skip 2 using 2:4 with linespoints pt 7 ps 0.5 title 'baseline', " +
+       d + " skip 2 using 2:7 with linespoints pt 5 ps 0.5 title 'tuned'\nunset multiplot\n";
+  return g;
+}
+
+namespace {
 
 std::string bounds_help() {
   std::string s = "bounds of the tuned variables, NAME=LOWER:UPPER,... [defaults:";
@@ -233,7 +250,8 @@ std::function<int()> add_tune_command(CLI::App& app) {
       "tune", "Tune PD gains and set points (NLopt global search + local polish, or Ceres mode placement); every "
               "candidate is checked by the linear models and run in the nonlinear simulation");
   add_case_options(*sub, o->case_options);
-  sub->add_option("--tune", o->tune, "design variables: kaa,kar,kra,krr,set-point or set-point-a,-b,-c")->required()->group("Tuning");
+  sub->add_option("--tune", o->tune, "design variables, the case-file keys (dashes or underscores): kaa,kar,kra,krr, set_point (all stations) or "
+                  "set_point_a,set_point_b,set_point_c")->required()->group("Tuning");
   sub->add_option("--objective", o->objective,
                   "gprms|gppp|saturation|crbar|cru, a weighted sum such as gprms=1,cru=0.0001 (weights in the metrics' "
                   "units), or placement [default gprms]")
@@ -255,6 +273,7 @@ std::function<int()> add_tune_command(CLI::App& app) {
       ->group("Constraints");
   o->zones.add(*sub, "Constraints");
   sub->add_option("--linear-points", o->linear_points, "rpm points of the linear checks from rpm-initial to rpm-final [default 5]")->group("Constraints");
+  sub->add_flag("--quiet", o->quiet, "no progress on stderr (errors and the stdout report stay)")->group("Output");
   sub->add_option("--json", o->json_file, "write the report: tuned, baseline, metrics {baseline, tuned}, ...")->group("Output");
   sub->add_option("--csv", o->csv_file, "write every evaluation as it finishes (the history)")->group("Output");
   sub->add_option("--intervals", o->intervals_file, "write the baseline's and the tuned candidate's per-interval GPPP, GPRMS, CRBAR")->group("Output");
