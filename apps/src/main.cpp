@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "amcd/apps/campbell_command.hpp"
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/fit_command.hpp"
 #include "amcd/apps/linearize_command.hpp"

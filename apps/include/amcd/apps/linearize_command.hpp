@@ -1,5 +1,4 @@
-// `amcd linearize` (the linear models at one spin rate) and `amcd campbell` (eigenvalues
-// versus spin rate for the continuous, sampled and simulation models).
+// `amcd linearize`: the linear models at one spin rate.
 #pragma once
 
 #include <functional>
@@ -9,6 +8,5 @@
 namespace amcd::apps {
 
 std::function<int()> add_linearize_command(CLI::App& app);
-std::function<int()> add_campbell_command(CLI::App& app);
 
 }  // namespace amcd::apps
