@@ -22,6 +22,7 @@ add_executable(amcd_tests
   apps/case_options_test.cpp
   apps/simulate_command_test.cpp
   apps/linearize_command_test.cpp
+  apps/campbell_command_test.cpp
   apps/tune_command_test.cpp
   apps/fit_command_test.cpp
   apps/sweep_command_test.cpp

@@ -5,11 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
 
+#include "amcd/model/geometry.hpp"
 #include "amcd/model/interrupt.hpp"
 
 namespace amcd::linearize {
@@ -22,7 +24,163 @@ std::vector<double> rpm_grid(const CampbellOptions& o) {
   return grid;
 }
 
+const char* const kCriticalSpeedNote =
+    "a crossing (a mode line meeting an excitation line n x rev) is not the speed where the gap peaks when the "
+    "damping is high (the listing's gains give damping ratios near 0.35): the peak_response critical speeds are where the linear warp "
+    "response peaks, and the nonlinear spin-up's GPPP peak follows them";
+
+const char* critical_speed_kind_name(CriticalSpeedKind kind) {
+  return kind == CriticalSpeedKind::kCrossing ? "crossing" : "peak_response";
+}
+
+std::vector<ExcitationOrder> excitation_orders(const SimulationCase& c) {
+  std::vector<ExcitationOrder> out = {{1, "once per revolution", false},
+                                      {2, "axial warp (WAL)", true},
+                                      {3, "radial warp (WRL)", true}};
+  std::vector<int> extra;
+  const WarpParameters& w = c.plant.warp;
+  for (int h = 0; h < w.harmonic_count; ++h)
+    if (w.harmonics[h].order > 3) extra.push_back(w.harmonics[h].order);
+  std::sort(extra.begin(), extra.end());
+  extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
+  for (int n : extra) out.push_back({n, "axial warp harmonic", false});
+  return out;
+}
+
+double separation_margin_percent(double rpm, double range_min, double range_max) {
+  if (rpm < range_min) return range_min > 0.0 ? 100.0 * (range_min - rpm) / range_min : 100.0;
+  if (rpm > range_max) return range_max > 0.0 ? 100.0 * (rpm - range_max) / range_max : 100.0;
+  return 0.0;
+}
+
 namespace {
+
+constexpr double kOverdamped = 0.99;  // damping ratio above which a pole is no resonance (z near 0)
+
+bool is_memory(const std::string& label) { return label.find("memory") != std::string::npos; }
+
+/// A pole on the real axis: Im s = 0 (continuous), Im z = 0 (discrete, z > 0 or z < 0).
+bool real_pole(const Mode& m, bool discrete) { return discrete ? m.z.imag() == 0.0 : m.s.imag() == 0.0; }
+
+constexpr const char* kGapNames[6] = {"GAA", "GAB", "GAC", "GRA", "GRB", "GRC"};
+
+/// |gap| / amplitude of gap g (0..2 axial at 2X, 3..5 radial at 3X) for the continuous (0) or sampled (1) model.
+double response_of(const Transmissibility& t, int model, int g) {
+  if (g < 3) return model == 0 ? t.axial_continuous[g] : t.axial_sampled[g];
+  return model == 0 ? t.radial_continuous[g - 3] : t.radial_sampled[g - 3];
+}
+
+double response_at(const SimulationCase& c, double rpm, int model, int g) {
+  check_interrupt();
+  return response_of(transmissibility(linearize(c, rpm), c), model, g);
+}
+
+/// A crossing seen between two sweep points, refined later.
+struct CrossingBracket {
+  int model = 0, id = -1, order = 1;
+  double rpm_low = 0.0, rpm_high = 0.0;
+  double gap_low = 0.0, gap_high = 0.0;  // f_mode - order rpm / 60 at the two ends, Hz
+  Mode low, high;                         // the mode at the two ends (with its eigenvector)
+};
+
+/// The mode of `a` that continues `reference` (highest MAC, upper half plane).
+const Mode* continuation(const ModalAnalysis& a, const Mode& reference) {
+  const Mode* best = nullptr;
+  double best_score = -1.0;
+  for (const Mode& m : a.modes) {
+    if ((m.s.imag() > 0.0) != (reference.s.imag() > 0.0)) continue;
+    const double mac = std::norm(reference.shape.dot(m.shape));
+    const double distance = std::abs(m.s - reference.s) / (std::abs(m.s) + std::abs(reference.s) + 1e-300);
+    const double score = mac - distance;
+    if (score > best_score) best_score = score, best = &m;
+  }
+  return best;
+}
+
+/// The crossing rpm by regula falsi (Illinois) on f_mode(rpm) - order rpm / 60, the mode
+/// followed from the bracket's low end by eigenvector continuity.
+CriticalSpeed refine_crossing(const SimulationCase& c, const CrossingBracket& b) {
+  const ModelKind kind = kAllModels[b.model];
+  const double pi = geometry().pi;
+  double a = b.rpm_low, fa = b.gap_low, z = b.rpm_high, fz = b.gap_high;
+  Mode at = std::abs(fa) < std::abs(fz) ? b.low : b.high;
+  double rpm = std::abs(fa) < std::abs(fz) ? a : z;
+  int side = 0;
+  for (int i = 0; i < 40 && z - a > 1e-6; ++i) {
+    rpm = (a * fz - z * fa) / (fz - fa);
+    if (!(rpm > a && rpm < z)) rpm = 0.5 * (a + z);
+    check_interrupt();
+    const ModalAnalysis m = analyse(model_matrix(linearize(c, rpm), kind), c);
+    const Mode* next = continuation(m, b.low);
+    if (!next) break;
+    at = *next;
+    const double g = next->frequency_hz - b.order * rpm / 60.0;
+    if (std::abs(g) < 1e-9 * std::max(1.0, next->frequency_hz)) break;
+    if ((g < 0.0) == (fa < 0.0)) {
+      a = rpm, fa = g;
+      if (side == -1) fz *= 0.5;
+      side = -1;
+    } else {
+      z = rpm, fz = g;
+      if (side == 1) fa *= 0.5;
+      side = 1;
+    }
+  }
+  CriticalSpeed s;
+  s.kind = CriticalSpeedKind::kCrossing;
+  s.model = kind;
+  s.rpm = rpm;
+  s.order = b.order;
+  s.mode_id = b.id;
+  s.frequency_hz = b.order * rpm / 60.0;
+  s.damping = at.damping_ratio;
+  (void)pi;
+  return s;
+}
+
+/// Peak of gap g's response near grid point i (a local maximum of the grid), by golden section,
+/// then its half-power points within the sweep by bisection.
+CriticalSpeed refine_peak(const SimulationCase& c, const std::vector<double>& rpms, const std::vector<double>& r,
+                          std::size_t i, int model, int g) {
+  const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+  double lo = rpms[i - 1], hi = rpms[i + 1];
+  double x1 = hi - golden * (hi - lo), x2 = lo + golden * (hi - lo);
+  double f1 = response_at(c, x1, model, g), f2 = response_at(c, x2, model, g);
+  while (hi - lo > 1e-3) {
+    if (f1 > f2) hi = x2, x2 = x1, f2 = f1, x1 = hi - golden * (hi - lo), f1 = response_at(c, x1, model, g);
+    else lo = x1, x1 = x2, f1 = f2, x2 = lo + golden * (hi - lo), f2 = response_at(c, x2, model, g);
+  }
+  CriticalSpeed s;
+  s.kind = CriticalSpeedKind::kPeakResponse;
+  s.model = model == 0 ? ModelKind::kContinuous : ModelKind::kSampled;
+  s.order = g < 3 ? 2 : 3;
+  s.gap = kGapNames[g];
+  s.rpm = f1 > f2 ? x1 : x2;
+  s.peak_response = std::max({f1, f2, r[i]});
+  if (r[i] > s.peak_response) s.rpm = rpms[i];
+  const double level = s.peak_response / std::sqrt(2.0);
+  // Half-power point between grid points j (above the level) and k (below it).
+  auto bisect = [&](double above, double below) {
+    for (int it = 0; it < 60 && std::abs(above - below) > 1e-3; ++it) {
+      const double mid = 0.5 * (above + below);
+      (response_at(c, mid, model, g) >= level ? above : below) = mid;
+    }
+    return 0.5 * (above + below);
+  };
+  for (std::size_t j = i; j-- > 0;)
+    if (r[j] < level) {
+      s.half_power_low_rpm = bisect(j + 1 == i ? s.rpm : rpms[j + 1], rpms[j]);
+      break;
+    }
+  for (std::size_t j = i + 1; j < rpms.size(); ++j)
+    if (r[j] < level) {
+      s.half_power_high_rpm = bisect(j - 1 == i ? s.rpm : rpms[j - 1], rpms[j]);
+      break;
+    }
+  if (s.half_power_low_rpm && s.half_power_high_rpm)
+    s.amplification_factor = s.rpm / (*s.half_power_high_rpm - *s.half_power_low_rpm);
+  return s;
+}
 
 bool unstable(const SimulationCase& c, ModelKind kind, double rpm) {
   const ModelMatrix m = model_matrix(linearize(c, rpm), kind);
@@ -69,6 +227,12 @@ bool IsValid(const CampbellOptions& o, std::string* why) {
   if ((o.rpm_max - o.rpm_min) / o.rpm_step > 1e7)
     return fail("rpm_step is too fine: more than 10 million points from rpm_min to rpm_max");
   if (o.threads < 0 || o.threads > 1024) return fail("threads must be in 0..1024 (0: all cores)");
+  if (o.speed_range_min && !(std::isfinite(*o.speed_range_min) && *o.speed_range_min >= 0.0))
+    return fail("speed_range_min must be a finite number of rev/min >= 0");
+  if (o.speed_range_max && !(std::isfinite(*o.speed_range_max) && *o.speed_range_max >= 0.0))
+    return fail("speed_range_max must be a finite number of rev/min >= 0");
+  if (o.speed_range_min && o.speed_range_max && *o.speed_range_max < *o.speed_range_min)
+    return fail("speed_range_max is below speed_range_min: must be speed_range_min <= speed_range_max");
   return true;
 }
 
@@ -82,6 +246,14 @@ CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
   result.integrator = c.run.integrator;
   result.substeps = c.run.substeps;
   result.rpms = rpm_grid(o);
+  result.excitation_orders = excitation_orders(c);
+  {
+    const double a = c.run.rpm_initial, b = c.run.rpm_final;
+    result.speed_range_min = o.speed_range_min.value_or(std::max(0.0, std::min(a, b)));
+    result.speed_range_max = o.speed_range_max.value_or(std::max(0.0, std::max(a, b)));
+    if (result.speed_range_max < result.speed_range_min)
+      throw std::invalid_argument("speed_range_max is below speed_range_min (one of them from the case's run)");
+  }
   const std::size_t n = result.rpms.size();
   // Validate once on the calling thread so bad input is reported before any work.
   (void)linearize(c, result.rpms.front());
@@ -91,9 +263,13 @@ CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
   const std::size_t block = std::max<std::size_t>(64, 16 * threads);
   std::vector<CampbellPoint> chunk;
   CampbellPoint previous;
-  std::array<bool, 3> found{false, false, false};
-  std::array<double, 3> last_stable_rpm{};
-  std::array<bool, 3> have_stable{false, false, false};
+  // The sweep's points without eigenvectors, named once the sweep is done.
+  std::vector<CampbellPoint> points;
+  points.reserve(n);
+  // Votes per model and id: how often each character; the sum of whirl ratios (complex points).
+  std::array<std::vector<std::map<std::string, int>>, 3> votes;
+  std::array<std::vector<double>, 3> whirl_sum;
+  std::vector<CrossingBracket> brackets;
 
   for (std::size_t begin = 0; begin < n; begin += block) {
     const std::size_t end = std::min(n, begin + block);
@@ -126,32 +302,130 @@ CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
       CampbellPoint& p = chunk[i - begin];
       for (int k = 0; k < 3; ++k) {
         const bool discrete = kAllModels[k] != ModelKind::kContinuous;
+        std::vector<Mode>& modes = p.models[k].modes;
         if (i == 0)
-          number(p.models[k].modes);
+          number(modes);
         else
-          track(previous.models[k].modes, p.models[k].modes, discrete);
-        const ModalAnalysis& a = p.models[k];
-        if (found[k]) continue;
-        if (!a.unstable) {
-          have_stable[k] = true;
-          last_stable_rpm[k] = p.rpm;
-          continue;
+          track(previous.models[k].modes, modes, discrete);
+        if (votes[k].size() < modes.size()) votes[k].resize(modes.size()), whirl_sum[k].resize(modes.size(), 0.0);
+        p.character[k].clear();
+        for (const Mode& m : modes) {
+          p.character[k].push_back(m.label);
+          if (m.id < 0 || m.id >= static_cast<int>(votes[k].size())) continue;
+          ++votes[k][m.id][m.label];
+          whirl_sum[k][m.id] += m.whirl_ratio;
         }
-        found[k] = true;
-        result.first_unstable_rpm[k] = p.rpm;
-        const Mode* worst = nullptr;
-        for (const Mode& m : a.modes)
-          if (!worst || (discrete ? std::abs(m.z) > std::abs(worst->z) : m.s.real() > worst->s.real())) worst = &m;
-        result.first_unstable_mode[k] = worst->label;
-        result.first_unstable_frequency_hz[k] = worst->frequency_hz;
-        if (have_stable[k] && o.refine)
-          result.boundary_rpm[k] = refine_boundary(c, kAllModels[k], last_stable_rpm[k], p.rpm);
+        // Crossings of this model's lines with the excitation lines since the previous point.
+        if (i == 0 || !o.critical_speeds) continue;
+        for (const Mode& m : modes) {
+          // Complex physical modes that resonate: real, memory and overdamped (z near 0) poles do not.
+          if (m.s.imag() <= 0.0 || real_pole(m, discrete) || is_memory(m.label) || m.damping_ratio >= kOverdamped) continue;
+          const Mode* before = nullptr;
+          for (const Mode& q : previous.models[k].modes)
+            if (q.id == m.id) before = &q;
+          if (!before || before->s.imag() <= 0.0 || real_pole(*before, discrete)) continue;
+          for (const ExcitationOrder& e : result.excitation_orders) {
+            const double g0 = before->frequency_hz - e.order * previous.rpm / 60.0;
+            const double g1 = m.frequency_hz - e.order * p.rpm / 60.0;
+            if (!((g0 > 0.0 && g1 <= 0.0) || (g0 < 0.0 && g1 >= 0.0))) continue;
+            brackets.push_back({k, m.id, e.order, previous.rpm, p.rpm, g0, g1, *before, m});
+          }
+        }
       }
-      if (on_point) on_point(p);
       previous = p;
-      if (o.keep_points) result.points.push_back(p);
+      CampbellPoint stored = p;
+      for (auto& a : stored.models)
+        for (Mode& m : a.modes) m.shape.resize(0);  // eigenvectors only for tracking
+      points.push_back(std::move(stored));
     }
   }
+
+  // Names: the character a line has at most of its points (ties: the first in name order);
+  // whirl: the sign of its mean whirl ratio (|mean| < 0.1: a planar orbit, no whirl).
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t id = 0; id < votes[k].size(); ++id) {
+      TrackedMode t;
+      t.id = static_cast<int>(id);
+      int best = -1;
+      for (const auto& [label, count] : votes[k][id])
+        if (count > best) best = count, t.name = label;
+      const int total = [&] {
+        int s = 0;
+        for (const auto& v : votes[k][id]) s += v.second;
+        return s;
+      }();
+      const double mean = total > 0 ? whirl_sum[k][id] / total : 0.0;
+      if (t.name == "tilt nutation") t.whirl = Whirl::kForward;
+      else if (t.name == "tilt precession") t.whirl = Whirl::kBackward;
+      else if (!is_memory(t.name) && std::abs(mean) >= 0.1) t.whirl = mean > 0.0 ? Whirl::kForward : Whirl::kBackward;
+      result.tracks[k].push_back(t);
+    }
+  }
+  auto track_of = [&](int k, int id) -> const TrackedMode* {
+    return id >= 0 && id < static_cast<int>(result.tracks[k].size()) ? &result.tracks[k][id] : nullptr;
+  };
+
+  std::array<bool, 3> found{false, false, false};
+  std::array<double, 3> last_stable_rpm{};
+  std::array<bool, 3> have_stable{false, false, false};
+  for (CampbellPoint& p : points) {
+    for (int k = 0; k < 3; ++k) {
+      const bool discrete = kAllModels[k] != ModelKind::kContinuous;
+      for (Mode& m : p.models[k].modes)
+        if (const TrackedMode* t = track_of(k, m.id)) {
+          m.label = t->name;
+          m.whirl = real_pole(m, discrete) ? Whirl::kNone : t->whirl;
+        }
+      const ModalAnalysis& a = p.models[k];
+      if (found[k]) continue;
+      if (!a.unstable) {
+        have_stable[k] = true;
+        last_stable_rpm[k] = p.rpm;
+        continue;
+      }
+      found[k] = true;
+      result.first_unstable_rpm[k] = p.rpm;
+      const Mode* worst = nullptr;
+      for (const Mode& m : a.modes)
+        if (!worst || (discrete ? std::abs(m.z) > std::abs(worst->z) : m.s.real() > worst->s.real())) worst = &m;
+      result.first_unstable_mode[k] = worst->label;
+      result.first_unstable_frequency_hz[k] = worst->frequency_hz;
+      if (have_stable[k] && o.refine)
+        result.boundary_rpm[k] = refine_boundary(c, kAllModels[k], last_stable_rpm[k], p.rpm);
+    }
+    if (on_point) on_point(p);
+  }
+
+  if (o.critical_speeds) {
+    for (const CrossingBracket& b : brackets) {
+      CriticalSpeed s = refine_crossing(c, b);
+      if (const TrackedMode* t = track_of(b.model, b.id)) s.mode = t->name, s.whirl = t->whirl;
+      result.critical_speeds.push_back(s);
+    }
+    std::stable_sort(result.critical_speeds.begin(), result.critical_speeds.end(),
+                     [](const CriticalSpeed& a, const CriticalSpeed& b) {
+                       if (a.model != b.model) return a.model < b.model;
+                       return a.rpm < b.rpm;
+                     });
+    if (o.transmissibility && n >= 3) {
+      for (int model = 0; model < 2; ++model)
+        for (int g = 0; g < 6; ++g) {
+          std::vector<double> r(n);
+          for (std::size_t i = 0; i < n; ++i) r[i] = response_of(points[i].transmissibility, model, g);
+          // The highest interior local maximum of the grid (a maximum at a sweep end is no peak).
+          std::size_t best = 0;
+          for (std::size_t i = 1; i + 1 < n; ++i)
+            if (r[i] > r[i - 1] && r[i] >= r[i + 1] && (best == 0 || r[i] > r[best])) best = i;
+          if (best == 0) continue;
+          result.critical_speeds.push_back(refine_peak(c, result.rpms, r, best, model, g));
+        }
+    }
+    for (CriticalSpeed& s : result.critical_speeds) {
+      s.in_speed_range = s.rpm >= result.speed_range_min && s.rpm <= result.speed_range_max;
+      s.separation_margin_percent = separation_margin_percent(s.rpm, result.speed_range_min, result.speed_range_max);
+    }
+  }
+  if (o.keep_points) result.points = std::move(points);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -17,6 +17,15 @@ const char* model_name(ModelKind kind) {
   return "?";
 }
 
+const char* whirl_name(Whirl whirl) {
+  switch (whirl) {
+    case Whirl::kNone: return "none";
+    case Whirl::kForward: return "forward";
+    case Whirl::kBackward: return "backward";
+  }
+  return "?";
+}
+
 ModelMatrix model_matrix(const LinearModels& m, ModelKind kind) {
   ModelMatrix out;
   out.kind = kind;
@@ -80,12 +89,14 @@ ModalAnalysis analyse(const ModelMatrix& m, const SimulationCase& c) {
   const int n = static_cast<int>(m.matrix.rows());
   std::vector<StateInfo> states;
   Eigen::VectorXd scale(n);
-  int th1 = -1, th2 = -1;
+  int th1 = -1, th2 = -1, x1 = -1, x2 = -1;
   for (int i = 0; i < n; ++i) {
     states.push_back(info(m.names[i], c, m.dt));
     scale[i] = states.back().scale;
     if (m.names[i] == "TH1") th1 = i;
     if (m.names[i] == "TH2") th2 = i;
+    if (m.names[i] == "X1") x1 = i;
+    if (m.names[i] == "X2") x2 = i;
   }
   // Similarity scaling to common units (ft, ft/s) before the eigen-solve: S M S^-1.
   const Eigen::MatrixXd scaled = scale.asDiagonal() * m.matrix * scale.cwiseInverse().asDiagonal();
@@ -121,19 +132,27 @@ ModalAnalysis analyse(const ModelMatrix& m, const SimulationCase& c) {
     for (int i = 0; i < n; ++i) weight[static_cast<int>(states[i].group)] += std::norm(v[i]);
     const double memory = weight[3] + weight[4];
     const double physical = weight[0] + weight[1] + weight[2];
+    // Whirl of the (x, y) pair a, b: see the header; +1 forward, -1 backward.
+    auto whirl_of = [&](int ix, int iy) {
+      if (ix < 0 || iy < 0 || mode.s.imag() == 0.0) return 0.0;
+      const double size = std::norm(v[ix]) + std::norm(v[iy]);
+      if (!(size > 0.0)) return 0.0;
+      return -2.0 * std::imag(std::conj(v[ix]) * v[iy]) * (mode.s.imag() > 0 ? 1.0 : -1.0) / size;
+    };
     if (memory > physical) {
       mode.label = weight[4] > weight[3] ? "integrator memory" : "controller memory";
     } else if (weight[1] >= weight[0] && weight[1] >= weight[2]) {
-      // Whirl: TH1 = Re(a e^{st}), TH2 = Re(b e^{st}); forward (with the spin, +Z) when
-      // Im(conj(a) b) * sign(Im s) < 0. Nutation whirls forward, precession backward.
-      double whirl = 0.0;
-      if (th1 >= 0 && th2 >= 0) whirl = std::imag(std::conj(v[th1]) * v[th2]) * (mode.s.imag() >= 0 ? 1.0 : -1.0);
-      mode.label = (mode.s.imag() != 0.0 && whirl < 0.0) ? "tilt nutation" : "tilt precession";
+      // Nutation whirls forward (with the spin), precession backward.
+      mode.whirl_ratio = whirl_of(th1, th2);
+      mode.label = (mode.s.imag() != 0.0 && mode.whirl_ratio > 0.0) ? "tilt nutation" : "tilt precession";
     } else if (weight[0] >= weight[2]) {
       mode.label = "axial translation";
     } else {
+      mode.whirl_ratio = whirl_of(x1, x2);
       mode.label = "radial";
     }
+    if (mode.s.imag() != 0.0 && mode.whirl_ratio != 0.0)
+      mode.whirl = mode.whirl_ratio > 0.0 ? Whirl::kForward : Whirl::kBackward;
     out.modes.push_back(std::move(mode));
   }
   return out;

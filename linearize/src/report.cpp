@@ -207,6 +207,40 @@ json to_json(const CampbellResult& r) {
   j["rpm_step"] = r.options.rpm_step;
   j["points"] = r.rpms.size();
   j["seconds"] = r.seconds;
+  // Critical speeds (see campbell.hpp): crossings and peak responses.
+  json orders = json::array();
+  for (const ExcitationOrder& e : r.excitation_orders)
+    orders.push_back({{"order", e.order}, {"source", e.source}, {"peak_response", e.peak_response}});
+  j["excitation_orders"] = orders;
+  j["speed_range_rpm"] = {r.speed_range_min, r.speed_range_max};
+  json speeds = json::array();
+  for (const CriticalSpeed& s : r.critical_speeds) {
+    json e{{"kind", critical_speed_kind_name(s.kind)}, {"model", model_name(s.model)}, {"rpm", s.rpm}, {"order", s.order}};
+    if (s.kind == CriticalSpeedKind::kCrossing) {
+      e["mode"] = s.mode;
+      e["mode_id"] = s.mode_id;
+      e["whirl"] = whirl_name(s.whirl);
+      e["frequency_hz"] = s.frequency_hz;
+      e["damping"] = s.damping;
+    } else {
+      e["gap"] = s.gap;
+      e["peak_response"] = s.peak_response;
+      e["amplification_factor"] = optional_json(s.amplification_factor);
+      e["half_power_rpm"] = {optional_json(s.half_power_low_rpm), optional_json(s.half_power_high_rpm)};
+    }
+    e["in_speed_range"] = s.in_speed_range;
+    e["separation_margin_percent"] = s.separation_margin_percent;
+    speeds.push_back(e);
+  }
+  j["critical_speeds"] = speeds;
+  j["critical_speeds_note"] = kCriticalSpeedNote;
+  json tracks;
+  for (int k = 0; k < 3; ++k) {
+    json list = json::array();
+    for (const TrackedMode& t : r.tracks[k]) list.push_back({{"id", t.id}, {"name", t.name}, {"whirl", whirl_name(t.whirl)}});
+    tracks[model_name(kAllModels[k])] = list;
+  }
+  j["modes"] = tracks;
   return j;
 }
 

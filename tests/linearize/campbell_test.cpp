@@ -1,10 +1,16 @@
 // The Campbell sweep: the simulation model's stability boundary against the nonlinear
-// simulator run at constant speed just below and just above it, for three sample periods.
+// simulator run at constant speed just below and just above it, for three sample periods;
+// tracked names along 0-3000 rpm; the critical speeds against independent evaluations and
+// the peak-response 2X critical speed against the nonlinear spin-up's GPPP peak.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
+#include <map>
+#include <set>
 
 #include "amcd/linearize/campbell.hpp"
+#include "amcd/model/case_parameters.hpp"
 #include "amcd/model/simulator.hpp"
 #include "test_support.hpp"
 
@@ -117,6 +123,175 @@ TEST(Campbell, ResultsDoNotDependOnTheThreadCount) {
       }
     }
   for (int k = 0; k < 3; ++k) EXPECT_EQ(one.boundary_rpm[k], three.boundary_rpm[k]);
+}
+
+
+CampbellResult sweep_0_to_3000(double dt) {
+  SimulationCase c;
+  c.run.time_step = dt;
+  CampbellOptions o;
+  o.rpm_min = 0, o.rpm_max = 3000, o.rpm_step = 5;
+  return campbell(c, o);
+}
+
+bool drawn(const Mode& m, bool discrete) {  // a resonance line: complex, upper half plane, not overdamped
+  const bool real = discrete ? m.z.imag() == 0.0 : m.s.imag() == 0.0;
+  return !real && m.s.imag() > 0.0 && m.damping_ratio < 0.99 && m.label.find("memory") == std::string::npos;
+}
+
+class TrackedNames : public ::testing::TestWithParam<double> {};
+
+// Over 0-3000 rpm every tracked line keeps one name, moves continuously (no step faster than
+// the 3X line's 0.05 Hz/rpm), and the physics of the names holds: nutation whirls forward
+// above precession, which whirls backward.
+TEST_P(TrackedNames, AreStableAlongContinuousLinesFrom0To3000Rpm) {
+  const double dt = GetParam();
+  const CampbellResult r = sweep_0_to_3000(dt);
+  ASSERT_EQ(r.points.size(), 601u);
+  for (int k = 0; k < 3; ++k) {
+    const bool discrete = k != 0;
+    std::map<int, std::string> name;
+    std::map<int, std::pair<double, double>> last;  // id -> (rpm, frequency) where last drawn
+    for (const CampbellPoint& p : r.points) {
+      double nutation = -1.0, precession = 1e300;
+      for (const Mode& m : p.models[k].modes) {
+        ASSERT_GE(m.id, 0);
+        auto [it, inserted] = name.emplace(m.id, m.label);
+        EXPECT_EQ(it->second, m.label) << model_name(kAllModels[k]) << " mode " << m.id << " at " << p.rpm << " rpm";
+        EXPECT_EQ(r.tracks[k][m.id].name, m.label);
+        if (!drawn(m, discrete)) continue;
+        if (auto l = last.find(m.id); l != last.end() && p.rpm - l->second.first <= 5.0 + 1e-9) {
+          EXPECT_LE(std::abs(m.frequency_hz - l->second.second), 0.05 * 5.0)
+              << model_name(kAllModels[k]) << " " << m.label << " (mode " << m.id << ") jumps at " << p.rpm << " rpm";
+        }
+        last[m.id] = {p.rpm, m.frequency_hz};
+        if (m.label == "tilt nutation") {
+          EXPECT_EQ(m.whirl, Whirl::kForward);
+          nutation = std::max(nutation, m.frequency_hz);
+        }
+        if (m.label == "tilt precession") {
+          EXPECT_EQ(m.whirl, Whirl::kBackward);
+          precession = std::min(precession, m.frequency_hz);
+        }
+      }
+      if (p.rpm >= 50.0 && nutation > 0.0 && precession < 1e300) {
+        EXPECT_GT(nutation, precession) << model_name(kAllModels[k]) << " at " << p.rpm << " rpm";
+      }
+    }
+    // Both tilt whirls are named in every model.
+    std::set<std::string> names;
+    for (const auto& [id, n] : name) names.insert(n);
+    EXPECT_TRUE(names.count("tilt nutation")) << model_name(kAllModels[k]);
+    EXPECT_TRUE(names.count("tilt precession")) << model_name(kAllModels[k]);
+  }
+  // At the listing's dt the character (the eigenvector's label at each point) agrees with the
+  // name everywhere past the degenerate 0 rpm point: tracking never jumps between the tilt modes.
+  if (dt == 0.0005)
+    for (const CampbellPoint& p : r.points)
+      for (int k = 0; k < 3; ++k)
+        for (std::size_t j = 0; j < p.models[k].modes.size(); ++j)
+          if (p.rpm > 0.0 && drawn(p.models[k].modes[j], k != 0)) {
+            EXPECT_EQ(p.character[k][j], p.models[k].modes[j].label) << p.rpm << " rpm " << model_name(kAllModels[k]);
+          }
+}
+
+INSTANTIATE_TEST_SUITE_P(SamplePeriods, TrackedNames, ::testing::Values(0.0005, 0.002), [](const auto& info) {
+  char ms[32];
+  std::snprintf(ms, sizeof ms, "%.1f", info.param * 1000.0);
+  return "dt_" + amcd::testing::test_name(ms) + "ms";
+});
+
+TEST(CriticalSpeeds, CrossingsLieOnAModeAndTheirExcitationLine) {
+  SimulationCase c;
+  add_warp_harmonic(c, 5.0, 0.001, 0.0);
+  CampbellOptions o;
+  o.rpm_min = 0, o.rpm_max = 1500, o.rpm_step = 10;
+  o.transmissibility = false;
+  const CampbellResult r = campbell(c, o);
+  std::set<int> orders;
+  for (const ExcitationOrder& e : r.excitation_orders) orders.insert(e.order);
+  EXPECT_EQ(orders, (std::set<int>{1, 2, 3, 5}));
+  int crossings = 0;
+  std::set<int> crossed_orders;
+  for (const CriticalSpeed& s : r.critical_speeds) {
+    ASSERT_EQ(s.kind, CriticalSpeedKind::kCrossing);
+    ++crossings;
+    crossed_orders.insert(s.order);
+    EXPECT_NEAR(s.frequency_hz, s.order * s.rpm / 60.0, 1e-12 * s.frequency_hz);
+    // An independent eigen-analysis at the crossing has a mode of that name at that frequency.
+    const ModalAnalysis a = analyse(model_matrix(linearize(c, s.rpm), s.model), c);
+    double nearest = 1e300, damping = 0.0;
+    for (const Mode& m : a.modes)
+      if (m.s.imag() > 0.0 && std::abs(m.frequency_hz - s.frequency_hz) < nearest)
+        nearest = std::abs(m.frequency_hz - s.frequency_hz), damping = m.damping_ratio;
+    EXPECT_LT(nearest, 1e-4 * s.frequency_hz) << s.mode << " " << s.order << "X at " << s.rpm;
+    EXPECT_NEAR(damping, s.damping, 1e-6);
+    EXPECT_EQ(s.in_speed_range, s.rpm <= 1000.0);
+  }
+  EXPECT_GT(crossings, 20);
+  EXPECT_TRUE(crossed_orders.count(5));  // the extra harmonic's line is crossed too
+}
+
+TEST(CriticalSpeeds, PeakResponseIsTheTransmissibilityMaximumWithItsHalfPowerAmplificationFactor) {
+  SimulationCase c;
+  CampbellOptions o;
+  o.rpm_min = 0, o.rpm_max = 1500, o.rpm_step = 10;
+  const CampbellResult r = campbell(c, o);
+  const CriticalSpeed* peak = nullptr;
+  for (const CriticalSpeed& s : r.critical_speeds)
+    if (s.kind == CriticalSpeedKind::kPeakResponse && s.model == ModelKind::kSampled && s.gap == "GAA") peak = &s;
+  ASSERT_NE(peak, nullptr);
+  EXPECT_EQ(peak->order, 2);
+  auto response = [&](double rpm) { return transmissibility(linearize(c, rpm), c).axial_sampled[0]; };
+  EXPECT_NEAR(response(peak->rpm), peak->peak_response, 1e-12 * peak->peak_response);
+  EXPECT_GT(peak->peak_response, response(peak->rpm - 1.0));
+  EXPECT_GT(peak->peak_response, response(peak->rpm + 1.0));
+  ASSERT_TRUE(peak->half_power_low_rpm && peak->half_power_high_rpm && peak->amplification_factor);
+  EXPECT_NEAR(response(*peak->half_power_low_rpm), peak->peak_response / std::sqrt(2.0), 1e-4 * peak->peak_response);
+  EXPECT_NEAR(response(*peak->half_power_high_rpm), peak->peak_response / std::sqrt(2.0), 1e-4 * peak->peak_response);
+  EXPECT_NEAR(*peak->amplification_factor, peak->rpm / (*peak->half_power_high_rpm - *peak->half_power_low_rpm), 1e-12);
+  EXPECT_TRUE(peak->in_speed_range);  // the listing's run spins 0 -> 1000 rpm
+  EXPECT_EQ(peak->separation_margin_percent, 0.0);
+}
+
+TEST(CriticalSpeeds, SeparationMarginIsThePercentOutsideTheSpeedRange) {
+  EXPECT_DOUBLE_EQ(separation_margin_percent(1200.0, 100.0, 1000.0), 20.0);
+  EXPECT_DOUBLE_EQ(separation_margin_percent(80.0, 100.0, 1000.0), 20.0);
+  EXPECT_DOUBLE_EQ(separation_margin_percent(500.0, 100.0, 1000.0), 0.0);
+  CampbellOptions o;
+  o.speed_range_min = 600.0, o.speed_range_max = 500.0;
+  std::string why;
+  EXPECT_FALSE(IsValid(o, &why));
+  EXPECT_NE(why.find("speed_range_max"), std::string::npos) << why;
+}
+
+// The acceptance test: the peak-response 2X critical speed (sampled model, gap GAA)
+// predicts the rpm of the nonlinear spin-up's GPPP peak within 3%.
+TEST(CriticalSpeeds, PeakResponse2XPredictsTheNonlinearSpinUpGpppPeakWithinThreePercent) {
+  SimulationCase c;  // the listing's case: dt 0.0005 s, WAL 0.005 in, its spin torque
+  CampbellOptions o;
+  o.rpm_min = 300, o.rpm_max = 900, o.rpm_step = 10;
+  const CampbellResult r = campbell(c, o);
+  const CriticalSpeed* peak = nullptr;
+  for (const CriticalSpeed& s : r.critical_speeds)
+    if (s.kind == CriticalSpeedKind::kPeakResponse && s.model == ModelKind::kSampled && s.gap == "GAA") peak = &s;
+  ASSERT_NE(peak, nullptr);
+  // The spin-up, printed every second (about 1 rpm per interval), through the peak.
+  SimulationCase run = c;
+  run.run.rpm_initial = 420.0;
+  run.run.rpm_final = 720.0;
+  run.run.print_interval = 1.0;
+  const SimulationResult spin_up = simulate(run);
+  ASSERT_EQ(spin_up.status, RunStatus::kCompleted);
+  ASSERT_GT(spin_up.rows.size(), 100u);
+  double best = -1.0, best_rpm = 0.0;
+  for (std::size_t i = 10; i < spin_up.rows.size(); ++i)  // past the start's transient
+    if (spin_up.rows[i].gppp > best)
+      best = spin_up.rows[i].gppp, best_rpm = 0.5 * (spin_up.rows[i - 1].rpm + spin_up.rows[i].rpm);
+  ASSERT_GT(best_rpm, run.run.rpm_initial + 20.0);
+  ASSERT_LT(best_rpm, run.run.rpm_final - 20.0);  // a peak inside the run, not at its end
+  EXPECT_NEAR(peak->rpm, best_rpm, 0.03 * best_rpm) << "linear " << peak->rpm << " rpm, nonlinear GPPP peak " << best_rpm;
+  std::cout << "[ info ] peak-response 2X GAA " << peak->rpm << " rpm; nonlinear GPPP peak " << best_rpm << " rpm\n";
 }
 
 TEST(Campbell, RpmGridIncludesTheEnds) {

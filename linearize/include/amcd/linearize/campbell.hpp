@@ -1,5 +1,29 @@
 // Eigenvalues versus spin rate (a Campbell diagram) for the three models, with mode
-// tracking, the first unstable rpm of each model, and the warp transmissibility.
+// tracking, the first unstable rpm of each model, the warp transmissibility, and the
+// critical speeds of the excitation orders n x rev.
+//
+// Tracking and names: successive sweep points are matched by a minimum-cost assignment on
+// eigenvalue distance and eigenvector correlation (MAC), so each tracked mode (`id`) is a
+// continuous line. A line is then named once, by the character (analyse()'s label) it has
+// at most of its points, and keeps that name at every point: where two modes veer and
+// exchange character (the AB2 integrator's parasitic mode and the tilt nutation at dt 2 ms)
+// the line keeps its name and `character` says what it is at that point. Whirl likewise:
+// the sign of the line's mean whirl ratio (forward with the spin, backward against it).
+//
+// Critical speeds, two kinds (they differ widely when the damping is high):
+//  - crossing: a mode line's damped natural frequency meets an excitation line
+//      f_mode(rpm) = order * rpm / 60                                             [Hz]
+//    (the Campbell diagram's definition; every complex mode of each model but the memory
+//    modes and the overdamped ones, damping ratio >= 0.99);
+//  - peak_response: the rpm where the linear warp response |gap| / warp amplitude peaks
+//    (the transmissibility; continuous and sampled models, each gap, orders 2 axial and
+//    3 radial), with the half-power points N1 < Nc < N2 where the response is peak / sqrt 2
+//    and the amplification factor of API 684 (API Recommended Practice 684, Tutorial on
+//    the rotordynamics: lateral critical speeds, unbalance response, stability, train
+//    torsionals and rotor balancing), AF = Nc / (N2 - N1).
+// Separation margin of a critical speed Nc to the machine's operating speed range
+// [Nmin, Nmax] (API 684's definition): (Nmin - Nc) / Nmin * 100 below it,
+// (Nc - Nmax) / Nmax * 100 above it, 0 inside it (then `in_speed_range`).
 #pragma once
 
 #include <array>
@@ -19,11 +43,57 @@ struct CampbellOptions {
   bool refine = true;        // bisect each model's boundary between sweep points
   bool transmissibility = true;
   bool keep_points = true;   // false: points go only to the callback (long sweeps stay small)
+  bool critical_speeds = true;  // crossings (and, with transmissibility, peak responses)
+  /// The machine's operating speed range for the separation margins, rev/min; unset: the
+  /// case's run, rpm_initial .. rpm_final (either order).
+  std::optional<double> speed_range_min, speed_range_max;
+};
+
+/// An excitation line n x rev: frequency order * rpm / 60 Hz.
+struct ExcitationOrder {
+  int order = 1;
+  std::string source;  // "once per revolution", "axial warp (WAL)", "radial warp (WRL)", "axial warp harmonic"
+  bool peak_response = false;  // a warp input of the linear models (2 axial, 3 radial): peak responses computed
+};
+/// 1X, 2X (axial warp), 3X (radial warp), then the orders of the case's extra warp harmonics
+/// not among them, in increasing order.
+std::vector<ExcitationOrder> excitation_orders(const SimulationCase& c);
+
+enum class CriticalSpeedKind { kCrossing, kPeakResponse };
+const char* critical_speed_kind_name(CriticalSpeedKind kind);  // "crossing", "peak_response"
+
+struct CriticalSpeed {
+  CriticalSpeedKind kind = CriticalSpeedKind::kCrossing;
+  ModelKind model = ModelKind::kContinuous;
+  double rpm = 0.0;
+  int order = 1;
+  // Crossings:
+  int mode_id = -1;           // the tracked mode (CSV column `mode`)
+  std::string mode;           // its name
+  Whirl whirl = Whirl::kNone;
+  double frequency_hz = 0.0;  // order * rpm / 60
+  double damping = 0.0;       // damping ratio of the mode there
+  // Peak responses:
+  std::string gap;            // "GAA", "GAB", "GAC" (2X axial), "GRA", "GRB", "GRC" (3X radial)
+  double peak_response = 0.0; // |gap| / warp amplitude at the peak
+  std::optional<double> half_power_low_rpm, half_power_high_rpm;  // N1, N2 (within the sweep)
+  std::optional<double> amplification_factor;                     // Nc / (N2 - N1)
+  // Both:
+  bool in_speed_range = false;
+  double separation_margin_percent = 0.0;
+};
+
+/// A tracked mode: one line of the diagram.
+struct TrackedMode {
+  int id = -1;
+  std::string name;
+  Whirl whirl = Whirl::kNone;
 };
 
 struct CampbellPoint {
   double rpm = 0.0;
-  std::array<ModalAnalysis, 3> models;  // continuous, sampled, simulation
+  std::array<ModalAnalysis, 3> models;  // continuous, sampled, simulation; labels are the tracks' names
+  std::array<std::vector<std::string>, 3> character;  // per mode: analyse()'s label at this point
   Transmissibility transmissibility;
 };
 
@@ -34,29 +104,40 @@ struct CampbellResult {
   int substeps = 1;
   double seconds = 0.0;         // wall time of the sweep
   std::vector<double> rpms;
-  std::vector<CampbellPoint> points;
+  std::vector<CampbellPoint> points;  // without eigenvectors (keep_points)
   std::array<std::optional<double>, 3> first_unstable_rpm;  // first sweep rpm with an unstable mode
   std::array<std::optional<double>, 3> boundary_rpm;        // refined crossing (stable -> unstable)
-  std::array<std::string, 3> first_unstable_mode;           // label of the mode that crossed
+  std::array<std::string, 3> first_unstable_mode;           // name of the mode that crossed
   std::array<double, 3> first_unstable_frequency_hz{};
+  std::array<std::vector<TrackedMode>, 3> tracks;           // by id, per model
+  std::vector<ExcitationOrder> excitation_orders;
+  double speed_range_min = 0.0, speed_range_max = 0.0;      // rev/min, for the separation margins
+  std::vector<CriticalSpeed> critical_speeds;               // crossings by model, then rpm; then peak responses
   /// The simulation and the sampled loop disagree on the first unstable rpm: the integrator's doing.
   bool integration_artifact() const { return first_unstable_rpm[1] != first_unstable_rpm[2]; }
 };
 
-/// False with `why` naming the bad field (rpm_min, rpm_max, rpm_step, threads) and its range.
+/// What a reader must know about the two kinds of critical speed (for reports and JSON).
+extern const char* const kCriticalSpeedNote;
+
+/// False with `why` naming the bad field (rpm_min, rpm_max, rpm_step, threads,
+/// speed_range_min, speed_range_max) and its range.
 bool IsValid(const CampbellOptions& options, std::string* why);
 
 /// The rpm grid rpm_min, rpm_min + step, ... up to rpm_max (inclusive within 1e-9 step).
 std::vector<double> rpm_grid(const CampbellOptions& o);
 
-/// Runs the sweep: blocks of points in parallel, then tracked in rpm order and handed to
-/// `on_point` (if given) as they are finished. Throws std::invalid_argument for bad options
-/// (see IsValid in report.hpp), otherwise like linearize().
+/// Runs the sweep: blocks of points in parallel, tracked in rpm order; once the sweep is done
+/// the lines are named and the points handed to `on_point` (if given) in rpm order. Throws
+/// std::invalid_argument for bad options (see IsValid), otherwise like linearize().
 CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
                         const std::function<void(const CampbellPoint&)>& on_point = {});
 
 /// The rpm in (stable_rpm, unstable_rpm] at which `kind` loses stability, by bisection.
 double refine_boundary(const SimulationCase& c, ModelKind kind, double stable_rpm, double unstable_rpm,
                        double tolerance_rpm = 1e-4);
+
+/// The separation margin (percent, see above) of `rpm` to [range_min, range_max]; 0 inside.
+double separation_margin_percent(double rpm, double range_min, double range_max);
 
 }  // namespace amcd::linearize

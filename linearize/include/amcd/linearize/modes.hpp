@@ -6,6 +6,10 @@
 // H2; forward / backward whirl relative to the spin), "radial" (X1, X2, P1, P2), and for the
 // discrete models' memory states "controller memory" (previous errors) and "integrator
 // memory" (AB2's previous derivative).
+// Whirl (tilt: TH1, TH2; radial: X1, X2): with the components x = Re(a e^{st}), y = Re(b e^{st}),
+//   whirl_ratio = -2 Im(conj(a) b) sign(Im s) / (|a|^2 + |b|^2)
+// +1 a circular orbit turning with the spin (+Z, forward), -1 against it (backward), 0 a
+// straight line; axial, memory and real modes have no whirl.
 #pragma once
 
 #include <complex>
@@ -32,6 +36,9 @@ struct ModelMatrix {
 };
 ModelMatrix model_matrix(const LinearModels& m, ModelKind kind);
 
+enum class Whirl { kNone, kForward, kBackward };
+const char* whirl_name(Whirl whirl);  // "none", "forward", "backward"
+
 struct Mode {
   std::complex<double> s;          // 1/s
   std::complex<double> z;          // discrete models only
@@ -40,6 +47,8 @@ struct Mode {
   double damping_ratio = 1.0;
   std::string label;
   bool unstable = false;
+  Whirl whirl = Whirl::kNone;
+  double whirl_ratio = 0.0;        // -1 (circular backward) .. +1 (circular forward); see above
   int id = -1;                     // tracked identity (index into the first rpm's modes)
   Eigen::VectorXcd shape;          // unit eigenvector in scaled states (ft, ft/s)
 };
