@@ -90,6 +90,9 @@ std::string campbell_script(const lin::CampbellResult& r, const std::array<std::
   for (int k = 0; k < 3; ++k)
     for (const auto& [id, samples] : lines[k])
       for (const PlotSample& p : samples) f_max = std::max(f_max, p.frequency_hz), d_min = std::min(d_min, p.damping), d_max = std::max(d_max, p.damping);
+  if (show_real_poles)  // their damping on the scale too (their frequency: 0 Hz, or the Nyquist frequency off the scale)
+    for (int k = 0; k < 3; ++k)
+      for (const PlotSample& p : real_poles[k]) d_min = std::min(d_min, p.damping), d_max = std::max(d_max, p.damping);
   const double x_min = r.options.rpm_min, x_max = r.options.rpm_max > r.options.rpm_min ? r.options.rpm_max : r.options.rpm_min + 1.0;
   const double y_max = 1.1 * std::max(f_max, 1.0);
   const double damping_low = d_min - 0.05 * std::max(0.2, d_max - d_min);
@@ -153,13 +156,16 @@ std::string campbell_script(const lin::CampbellResult& r, const std::array<std::
                         " with linespoints lw 2 pt " + marker + " ps 1.1 pi " + std::to_string(every) + " lc rgb '" + colour +
                         "' title '" + name + "'");
       }
-      if (show_real_poles)
+      bool any_crossing = false;
+      for (const lin::CriticalSpeed& c : r.critical_speeds)
+        any_crossing = any_crossing || (c.kind == lin::CriticalSpeedKind::kCrossing && c.model == kind);
+      if (show_real_poles && !real_poles[k].empty())  // an empty block would make gnuplot warn
         parts.push_back("$real" + std::to_string(k) + " using 1:" + (panel == 0 ? "2" : "3") +
                         " with points pt 7 ps 0.3 lc rgb 'black' title 'real poles'");
-      if (panel == 0)
-        parts.push_back("$cross" + std::to_string(k) + " using 1:2 with points pt 6 ps 2 lw 2 lc rgb 'black' title 'crossing (critical speed)'");
-      else
-        parts.push_back("$cross" + std::to_string(k) + " using 1:3 with points pt 6 ps 2 lw 2 lc rgb 'black' title 'crossing (critical speed)'");
+      if (any_crossing)
+        parts.push_back("$cross" + std::to_string(k) + " using 1:" + (panel == 0 ? "2" : "3") +
+                        " with points pt 6 ps 2 lw 2 lc rgb 'black' title 'crossing (critical speed)'");
+      if (parts.empty()) parts.push_back("NaN notitle");  // nothing to draw in this panel
       s += "plot ";
       for (std::size_t i = 0; i < parts.size(); ++i) s += (i ? ", \\\n     " : "") + parts[i];
       s += "\n";

@@ -128,6 +128,7 @@ TEST(CampbellCommand, PlotLegendNamesTheModesWhirlsAndExcitationLines) {
   const auto with_real = run_amcd("campbell --rpm-min 0 --rpm-max 300 --rpm-step 50 --csv " + csv + " --plot " + png +
                                   " --plot-script " + gp + " --real-poles --quiet");
   ASSERT_EQ(with_real.status, 0) << with_real.err;
+  EXPECT_EQ(with_real.err, "");  // no gnuplot warning (an empty data block would give one)
   EXPECT_NE(slurp(gp).find("title 'real poles'"), std::string::npos);
   for (const auto& p : {csv, png, gp, js}) std::remove(p.c_str());
 }
