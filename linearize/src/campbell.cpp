@@ -319,7 +319,8 @@ CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
         if (i == 0 || !o.critical_speeds) continue;
         for (const Mode& m : modes) {
           // Complex physical modes that resonate: real, memory and overdamped (z near 0) poles do not.
-          if (m.s.imag() <= 0.0 || real_pole(m, discrete) || is_memory(m.label) || m.damping_ratio >= kOverdamped) continue;
+          // (memory lines are left out once named, below)
+          if (m.s.imag() <= 0.0 || real_pole(m, discrete) || m.damping_ratio >= kOverdamped) continue;
           const Mode* before = nullptr;
           for (const Mode& q : previous.models[k].modes)
             if (q.id == m.id) before = &q;
@@ -398,8 +399,10 @@ CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
 
   if (o.critical_speeds) {
     for (const CrossingBracket& b : brackets) {
+      const TrackedMode* t = track_of(b.model, b.id);
+      if (!t || is_memory(t->name)) continue;
       CriticalSpeed s = refine_crossing(c, b);
-      if (const TrackedMode* t = track_of(b.model, b.id)) s.mode = t->name, s.whirl = t->whirl;
+      s.mode = t->name, s.whirl = t->whirl;
       result.critical_speeds.push_back(s);
     }
     std::stable_sort(result.critical_speeds.begin(), result.critical_speeds.end(),
