@@ -58,7 +58,8 @@ std::string optional_text(const std::optional<double>& v, const char* format) {
 
 /// The gnuplot script of the Campbell diagram: one column per model, frequency above, damping
 /// below; a line per tracked mode (forward whirl reds, backward blues, no whirl greens),
-/// excitation lines n x rev dashed, crossings circled, peak responses as vertical lines.
+/// excitation lines n x rev dashed, crossings circled, peak responses as vertical lines. Forward
+// lines are drawn wider, so a backward line of the same damping (the continuous tilt pair) shows both.
 std::string campbell_script(const lin::CampbellResult& r, const std::array<std::map<int, std::vector<PlotSample>>, 3>& lines,
                             const std::array<std::vector<PlotSample>, 3>& real_poles, bool show_real_poles,
                             const std::string& png) {
@@ -153,7 +154,7 @@ std::string campbell_script(const lin::CampbellResult& r, const std::array<std::
         if (count > 1) name += " #" + std::to_string(count);
         name += t.whirl == lin::Whirl::kNone ? std::string(", no whirl") : std::string(", ") + lin::whirl_name(t.whirl) + " whirl";
         parts.push_back("$m" + std::to_string(k) + "_" + std::to_string(id) + " using 1:" + (panel == 0 ? "2" : "3") +
-                        " with linespoints lw 2 pt " + marker + " ps 1.1 pi " + std::to_string(every) + " lc rgb '" + colour +
+                        " with linespoints lw " + (t.whirl == lin::Whirl::kForward ? "3" : "1.5") + " pt " + marker + " ps 1.1 pi " + std::to_string(every) + " lc rgb '" + colour +
                         "' title '" + name + "'");
       }
       bool any_crossing = false;
