@@ -398,18 +398,20 @@ CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
   }
 
   if (o.critical_speeds) {
+    // Each refinement is independent: run them on the sweep's threads, results by index.
+    std::vector<std::function<CriticalSpeed()>> tasks;
     for (const CrossingBracket& b : brackets) {
       const TrackedMode* t = track_of(b.model, b.id);
       if (!t || is_memory(t->name)) continue;
-      CriticalSpeed s = refine_crossing(c, b);
-      s.mode = t->name, s.whirl = t->whirl;
-      result.critical_speeds.push_back(s);
+      tasks.push_back([&c, &b, t] {
+        CriticalSpeed s = refine_crossing(c, b);
+        s.mode = t->name, s.whirl = t->whirl;
+        return s;
+      });
     }
-    std::stable_sort(result.critical_speeds.begin(), result.critical_speeds.end(),
-                     [](const CriticalSpeed& a, const CriticalSpeed& b) {
-                       if (a.model != b.model) return a.model < b.model;
-                       return a.rpm < b.rpm;
-                     });
+    const std::size_t crossing_count = tasks.size();
+    std::vector<std::vector<double>> responses;
+    responses.reserve(12);
     if (o.transmissibility && n >= 3) {
       for (int model = 0; model < 2; ++model)
         for (int g = 0; g < 6; ++g) {
@@ -420,9 +422,36 @@ CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
           for (std::size_t i = 1; i + 1 < n; ++i)
             if (r[i] > r[i - 1] && r[i] >= r[i + 1] && (best == 0 || r[i] > r[best])) best = i;
           if (best == 0) continue;
-          result.critical_speeds.push_back(refine_peak(c, result.rpms, r, best, model, g));
+          responses.push_back(std::move(r));
+          const std::vector<double>& kept = responses.back();
+          tasks.push_back([&c, &result, &kept, best, model, g] { return refine_peak(c, result.rpms, kept, best, model, g); });
         }
     }
+    std::vector<CriticalSpeed> found(tasks.size());
+    std::atomic<std::size_t> next_task{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto work = [&]() {
+      for (std::size_t i; (i = next_task.fetch_add(1)) < tasks.size();) {
+        try {
+          found[i] = tasks[i]();
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < std::min<std::size_t>(threads, tasks.size()); ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+    std::stable_sort(found.begin(), found.begin() + static_cast<long>(crossing_count),
+                     [](const CriticalSpeed& a, const CriticalSpeed& b) {
+                       if (a.model != b.model) return a.model < b.model;
+                       return a.rpm < b.rpm;
+                     });
+    result.critical_speeds = std::move(found);
     for (CriticalSpeed& s : result.critical_speeds) {
       s.in_speed_range = s.rpm >= result.speed_range_min && s.rpm <= result.speed_range_max;
       s.separation_margin_percent = separation_margin_percent(s.rpm, result.speed_range_min, result.speed_range_max);

@@ -123,6 +123,14 @@ TEST(Campbell, ResultsDoNotDependOnTheThreadCount) {
       }
     }
   for (int k = 0; k < 3; ++k) EXPECT_EQ(one.boundary_rpm[k], three.boundary_rpm[k]);
+  // The critical speeds too (their refinements run on the threads).
+  ASSERT_EQ(one.critical_speeds.size(), three.critical_speeds.size());
+  EXPECT_GT(one.critical_speeds.size(), 10u);
+  for (std::size_t i = 0; i < one.critical_speeds.size(); ++i) {
+    EXPECT_EQ(one.critical_speeds[i].rpm, three.critical_speeds[i].rpm);
+    EXPECT_EQ(one.critical_speeds[i].mode, three.critical_speeds[i].mode);
+    EXPECT_EQ(one.critical_speeds[i].gap, three.critical_speeds[i].gap);
+  }
 }
 
 
