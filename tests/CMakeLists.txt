@@ -24,6 +24,7 @@ add_executable(amcd_tests
   apps/controller_table_test.cpp
   apps/simulate_command_test.cpp
   apps/linearize_command_test.cpp
+  apps/campbell_command_test.cpp
   apps/tune_command_test.cpp
   apps/fit_command_test.cpp
   apps/sweep_command_test.cpp
