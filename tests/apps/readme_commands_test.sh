@@ -22,10 +22,7 @@ readme=$(realpath "$2")
 SHORTEN=(
   "--max-evaluations 200|--max-evaluations 6"
 )
-PENDING_MERGE=(
-  # campbell's --rpm-initial/--rpm-final aliases of --rpm-min/--rpm-max (the campbell branch)
-  "amcd campbell --dt 0.002 --rpm-initial 0 --rpm-final 3000 --rpm-step 10 --json campbell.json"
-)
+PENDING_MERGE=()
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/amcd_readme.XXXXXX")
 trap 'rm -rf "$work"' EXIT
