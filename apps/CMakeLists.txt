@@ -5,6 +5,7 @@ add_library(amcd_cli
   src/output_files.cpp
   src/simulate_command.cpp
   src/linearize_command.cpp
+  src/linearize_outputs.cpp
   src/tune_command.cpp
   src/fit_command.cpp
   src/sweep_command.cpp

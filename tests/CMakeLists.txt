@@ -22,6 +22,8 @@ add_executable(amcd_tests
   apps/case_options_test.cpp
   apps/simulate_command_test.cpp
   apps/linearize_command_test.cpp
+  apps/linearize_outputs_test.cpp
+  apps/linearize_octave_test.cpp
   apps/tune_command_test.cpp
   apps/fit_command_test.cpp
   apps/sweep_command_test.cpp

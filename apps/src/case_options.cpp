@@ -42,13 +42,21 @@ std::string with_flags(std::string message, const std::vector<std::string>& fiel
   return message;
 }
 
-void add_case_options(CLI::App& app, CaseOptions& o) {
+bool model_case_option(const std::string& key) {
+  for (const char* run_only : {"print_interval", "rpm_initial", "rpm_final", "duration", "touchdown_gap", "max_samples",
+                               "set_point_step_a", "set_point_step_b", "set_point_step_c"})
+    if (key == run_only) return false;
+  return true;
+}
+
+void add_case_options(CLI::App& app, CaseOptions& o, CaseOptionSet set) {
   const SimulationCase defaults;
   const auto& table = case_parameters();
   o.values.assign(table.size(), 0.0);
   o.options.assign(table.size(), nullptr);
   for (std::size_t i = 0; i < table.size(); ++i) {
     o.values[i] = table[i].get(defaults);
+    if (set == CaseOptionSet::kModel && !model_case_option(table[i].key)) continue;
     std::ostringstream help;
     help << table[i].description << " [default " << o.values[i] << "]";
     o.options[i] = app.add_option(option_name(table[i].key), o.values[i], help.str())->group("Case");
@@ -65,11 +73,12 @@ void add_case_options(CLI::App& app, CaseOptions& o) {
                    "resolve radial forces as F1 = (FRA+FRB)*sin30 - FRC (consistent with GRA, GRB, GRC) "
                    "instead of the listing's (FRA-FRB)*sin30 - FRC")
           ->group("Case");
-  o.harmonics_option =
-      app.add_option("--warp-harmonic", o.harmonics,
-                     "extra axial warp harmonic ORDER,AMPLITUDE_IN,PHASE_DEG (order 1..8; at a point theta from station A: "
-                     "A*sin(order*(TH3 + theta) + phase)); repeat for up to 4 [not in the listing]")
-          ->group("Case");
+  if (set == CaseOptionSet::kAll)  // the linear models have the 2/rev and 3/rev warp only
+    o.harmonics_option =
+        app.add_option("--warp-harmonic", o.harmonics,
+                       "extra axial warp harmonic ORDER,AMPLITUDE_IN,PHASE_DEG (order 1..8; at a point theta from station "
+                       "A: A*sin(order*(TH3 + theta) + phase)); repeat for up to 4 [not in the listing]")
+            ->group("Case");
   app.add_option("--config", o.config_file, "TOML case file; command-line options override it")
       ->group("Case");
 }

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "amcd/apps/case_options.hpp"
+#include "amcd/apps/linearize_outputs.hpp"
 #include "amcd/apps/output_files.hpp"
 #include "amcd/apps/plot.hpp"
 #include "amcd/apps/zone_options.hpp"
@@ -31,8 +32,9 @@ constexpr double kIn = kInchesPerFoot;
 struct LinearizeOptions {
   CaseOptions case_options;
   double rpm = 0.0;
-  std::string json_file, sensitivity_file, plot_file;
+  std::string json_file, sensitivity_file, plot_file, bode_file, nyquist_file, matlab_file;
   int points = 1200;
+  bool no_neutral_states = false;
   ZoneOptions zones;
 };
 
@@ -51,23 +53,52 @@ void print_modes(const char* title, const lin::ModalAnalysis& a, bool discrete) 
   }
 }
 
+std::string margin_cell(const std::optional<double>& v, const char* format = "%8.2f") {
+  char b[32];
+  if (v) std::snprintf(b, sizeof b, format, *v);
+  else std::snprintf(b, sizeof b, "%8s", "-");
+  return b;
+}
+
+void print_loops(const char* title, const std::vector<lin::LoopResponse>& loops) {
+  std::printf(" station loops, %s, each broken at its current with the others closed:\n", title);
+  std::printf("   %-9s %8s %7s %8s %4s %8s %8s %8s %8s %8s %8s %8s\n", "loop", "peak |S|", "(dB)", "at Hz", "zone",
+              "GM dB", "at Hz", "GM+ dB", "GM- dB", "PM deg", "at Hz", "1/|S|max");
+  for (const auto& l : loops) {
+    const lin::LoopMargins& g = l.margins;
+    std::printf("   %-9s %8.3f %7.2f %8.2f %4c %s %s %s %s %s %s %8.3f\n", l.loop.c_str(), l.peak, 20 * std::log10(l.peak),
+                l.peak_frequency_hz, l.zone, margin_cell(g.gain_margin_db).c_str(),
+                margin_cell(g.phase_crossover_hz).c_str(), margin_cell(g.gain_margin_upper_db).c_str(),
+                margin_cell(g.gain_margin_lower_db).c_str(), margin_cell(g.phase_margin_deg).c_str(),
+                margin_cell(g.gain_crossover_hz).c_str(), l.stability_margin);
+  }
+}
+
 int run_linearize(const LinearizeOptions& o) {
   SimulationCase c = build_case(o.case_options);
   lin::AnalysisOptions analysis;
   analysis.rpm = o.rpm;
   analysis.points = o.points;
   analysis.zones = o.zones.limits;
+  analysis.keep_neutral_states = !o.no_neutral_states;
   if (std::string why; !analysis.IsValid(&why)) throw InputError(with_flags(why, {"rpm", "points", "iso_ab", "iso_bc", "iso_cd"}));
-  // Option combinations and output paths first: nothing is opened before they pass.
-  if (!o.plot_file.empty() && o.sensitivity_file.empty())
-    throw InputError("--plot needs --sensitivity FILE (the plot reads that table)");
+  // Output paths first: nothing is opened before they pass.
   const std::string& config = o.case_options.config_file;
-  check_output_path({"--json", o.json_file}, {{"--config", config}, {"--sensitivity", o.sensitivity_file}, {"--plot", o.plot_file}});
-  check_output_path({"--sensitivity", o.sensitivity_file}, {{"--config", config}, {"--plot", o.plot_file}});
-  check_output_path({"--plot", o.plot_file}, {{"--config", config}});
-  std::unique_ptr<OutputFile> json_out, sens_out;
+  const std::vector<std::pair<std::string, std::string>> outputs{
+      {"--json", o.json_file}, {"--sensitivity", o.sensitivity_file}, {"--matlab", o.matlab_file},
+      {"--plot", o.plot_file}, {"--bode", o.bode_file},               {"--nyquist", o.nyquist_file}};
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    std::vector<std::pair<std::string, std::string>> others{{"--config", config}};
+    others.insert(others.end(), outputs.begin() + i + 1, outputs.end());
+    check_output_path(outputs[i], others);
+  }
+  for (const auto& [option, path] : outputs)
+    if (path == "-" && (option == "--plot" || option == "--bode" || option == "--nyquist"))
+      throw InputError(option + " -: a picture is written to a file, give a .png name");
+  std::unique_ptr<OutputFile> json_out, sens_out, matlab_out;
   if (!o.json_file.empty()) json_out = std::make_unique<OutputFile>(o.json_file, "--json");
   if (!o.sensitivity_file.empty()) sens_out = std::make_unique<OutputFile>(o.sensitivity_file, "--sensitivity");
+  if (!o.matlab_file.empty()) matlab_out = std::make_unique<OutputFile>(o.matlab_file, "--matlab");
 
   lin::LinearizationReport report;
   try {
@@ -80,8 +111,6 @@ int run_linearize(const LinearizeOptions& o) {
   const lin::BearingStiffness& k = report.stiffness;
   const auto& modes = report.modes;
   const lin::ModalAnalysis& open_modes = report.open_loop;
-  const auto& loops_sampled = report.loops_sampled;
-  const auto& loops_continuous = report.loops_continuous;
   const lin::Transmissibility& t = report.transmissibility;
 
   // Report.
@@ -107,58 +136,37 @@ int run_linearize(const LinearizeOptions& o) {
   if (report.integration_artifact())
     std::printf(" note: the sampled loop is %s but the simulation is %s: an artifact of the integration, not of the hardware\n",
                 modes[1].unstable ? "unstable" : "stable", modes[2].unstable ? "unstable" : "stable");
-  std::printf(" sensitivity (sampled loop, others closed):  peak |S|  (dB)   at Hz  zone  GM+ dB  GM- dB  PM deg\n");
-  for (const auto& l : loops_sampled) {
-    auto f = [](const std::optional<double>& v) {
-      char b[32];
-      if (v) std::snprintf(b, sizeof b, "%7.2f", *v);
-      else std::snprintf(b, sizeof b, "%7s", "-");
-      return std::string(b);
-    };
-    std::printf("   %-9s %28.3f %6.2f %7.2f   %c  %s %s %s\n", l.loop.c_str(), l.peak, 20 * std::log10(l.peak),
-                l.peak_frequency_hz, l.zone, f(l.gain_margin_upper_db).c_str(), f(l.gain_margin_lower_db).c_str(),
-                f(l.phase_margin_deg).c_str());
-  }
+  print_loops("sampled (ZOH plant, the listing's PD)", report.loops_sampled);
+  print_loops("continuous (analog PD)", report.loops_continuous);
+  std::printf("   GM: the gain margin nearest 0 dB (1/|L| where arg L = 180 deg), at its phase crossover; GM+ the gain\n"
+              "   increase, GM- the decrease (an unstable open loop) that destabilizes the loop; PM = arg L + 180 deg at\n"
+              "   |L| = 1, the smallest; 1/|S|max the distance from -1. '-': no such crossing between 0 Hz and the\n"
+              "   Nyquist frequency %g Hz (no phase crossover: no gain margin of that sign; |L| never 1: no PM).\n",
+              0.5 / m.dt);
   std::printf(" warp transmissibility: axial 2/rev |GAA|/WAL = %.4f (sampled), %.4f (continuous); predicted GPPP %.4E in;"
               " radial 3/rev |GRA|/WRL = %.4f\n",
               t.axial_sampled[0], t.axial_continuous[0], t.gppp_sampled * kIn, t.radial_sampled[0]);
+  std::fflush(stdout);
 
   if (sens_out) {
-    std::FILE* f = sens_out->get();
-    std::fprintf(f, "# amcd linearize --rpm %g: station-loop sensitivity |S| = |1/(1+L)| and loop gain |L|, other loops closed\n", o.rpm);
-    std::fprintf(f, "frequency_hz");
-    for (const char* model : {"sampled", "continuous"})
-      for (const auto& l : loops_sampled) {
-        std::string name = l.loop;
-        for (char& ch : name) if (ch == ' ') ch = '_';
-        std::fprintf(f, ",S_%s_%s,L_%s_%s", model, name.c_str(), model, name.c_str());
-      }
-    std::fprintf(f, "\n");
-    for (std::size_t i = 0; i < loops_sampled[0].frequency_hz.size(); ++i) {
-      std::fprintf(f, "%s", format_number(loops_sampled[0].frequency_hz[i]).c_str());
-      for (const auto* set : {&loops_sampled, &loops_continuous})
-        for (const auto& l : *set)
-          std::fprintf(f, ",%s,%s", format_number(l.sensitivity[i]).c_str(), format_number(l.loop_gain[i]).c_str());
-      std::fprintf(f, "\n");
-    }
+    write_frequency_response_csv(sens_out->get(), report);
     sens_out->commit();
   }
-
   if (json_out) {
     json_out->write(lin::to_json(report).dump(2) + "\n");
     json_out->commit();
   }
-  if (!o.plot_file.empty()) {
-    OutputFile probe(o.plot_file, "--plot");  // writable?
-    std::string script = "set terminal pngcairo size 1000,650\nset output " + gnuplot_quote(o.plot_file) +
-                         "\nset datafile separator ','\nset logscale x\nset grid\nset key outside right\n"
-                         "set xlabel 'frequency (Hz)'\nset ylabel '|S| (sensitivity, loop broken at one station)'\n"
-                         "set title 'Station-loop sensitivity at " + std::to_string(o.rpm) + " rpm, dt " + std::to_string(m.dt) +
-                         " s (sampled loop)'\n"
-                         "set arrow from graph 0, first 3 to graph 1, first 3 nohead dt 2 lc rgb 'gray'\n"
-                         "plot for [k=0:5] " + gnuplot_quote(o.sensitivity_file) +
-                         " skip 2 using 1:(column(2+2*k)) with lines lw 2 title columnheader(2+2*k)\n";
-    if (std::string e = run_gnuplot(script); !e.empty()) std::fprintf(stderr, "amcd linearize: --plot: %s\n", e.c_str());
+  if (matlab_out) {
+    matlab_out->write(matlab_script(report));
+    matlab_out->commit();
+  }
+  const std::pair<const std::string*, std::string (*)(const lin::LinearizationReport&, const std::string&)> plots[] = {
+      {&o.plot_file, sensitivity_plot_script}, {&o.bode_file, bode_plot_script}, {&o.nyquist_file, nyquist_plot_script}};
+  for (const auto& [file, script] : plots) {
+    if (file->empty()) continue;
+    OutputFile probe(*file, "--plot");  // writable?
+    if (std::string e = run_gnuplot(script(report, *file)); !e.empty())
+      std::fprintf(stderr, "amcd linearize: %s: %s\n", file->c_str(), e.c_str());
   }
   return kExitOk;
 }
@@ -298,14 +306,33 @@ std::function<int()> add_linearize_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "linearize",
       "Linear models at one spin rate: operating point, bearing stiffnesses, state-space matrices (continuous, "
-      "sampled, simulation), eigenvalues, station-loop sensitivity and margins, warp transmissibility");
-  add_case_options(*sub, o->case_options);
+      "sampled, simulation), eigenvalues, station-loop frequency response and margins, warp transmissibility");
+  add_case_options(*sub, o->case_options, CaseOptionSet::kModel);  // no run options (--duration, --rpm-final, ..)
   sub->add_option("--rpm", o->rpm, "spin rate of the operating point, rev/min")->required()->group("Linearization");
-  sub->add_option("--json", o->json_file, "write everything as JSON (matrices in the listing's units)")->group("Output");
-  sub->add_option("--sensitivity", o->sensitivity_file, "write the sensitivity |S| and loop gain |L| of each station loop versus frequency (CSV)")
+  sub->add_flag("--no-neutral-states", o->no_neutral_states,
+                "leave the neutral spin states H3, TH3 (and their AB2 memory) out of the JSON's and the MATLAB "
+                "script's matrices")
+      ->group("Linearization");
+  sub->add_option("--json", o->json_file,
+                  "write everything as JSON: the models' A, B, C, D with names, units (the listing's: ft, A, ...) and "
+                  "sample time, eigenvalues, margins ('-': standard output)")
       ->group("Output");
-  sub->add_option("--plot", o->plot_file, "PNG of the sensitivity functions (needs --sensitivity)")->group("Output");
-  sub->add_option("--points", o->points, "frequency points from 0.01 Hz to the Nyquist frequency [default 1200]")
+  sub->add_option("--matlab", o->matlab_file,
+                  "write a MATLAB/Octave script building ss objects plant_continuous, plant_sampled and the station "
+                  "loops L_continuous.axial_A .. L_sampled.radial_C ('-': standard output)")
+      ->group("Output");
+  sub->add_option("--sensitivity", o->sensitivity_file,
+                  "write the frequency response of each station loop (CSV): |S|, |L|, and L, S as dB, phase (deg), "
+                  "re, im ('-': standard output)")
+      ->group("Output");
+  sub->add_option("--plot", o->plot_file, "PNG of the sensitivity |S| (dB) of each loop with the ISO 14839-3 zone limits")
+      ->group("Output");
+  sub->add_option("--bode", o->bode_file, "PNG of the Bode diagram (|L| dB, phase deg) of each station loop")->group("Output");
+  sub->add_option("--nyquist", o->nyquist_file,
+                  "PNG of the Nyquist diagram of each station loop with the critical point -1 and the |S|-peak circle")
+      ->group("Output");
+  sub->add_option("--points", o->points,
+                  "frequencies, log-spaced from 0.01 Hz to the Nyquist frequency 1/(2 dt), both included [default 1200]")
       ->group("Frequency response");
   o->zones.add(*sub, "Frequency response");
   return [o]() { return run_linearize(*o); };

@@ -21,11 +21,39 @@ namespace {
 
 std::string os_error(int error) { return std::strerror(error ? error : EIO); }
 
+/// The process's original standard output, once an output named "-" has moved the printed
+/// report to standard error (so that `--json - | jq` reads the document alone); -1 before.
+int original_stdout = -1;
+
+/// A stream on the original standard output; the first call sends fd 1 to standard error.
+std::FILE* open_standard_output() {
+  if (original_stdout < 0) {
+    std::fflush(stdout);
+    original_stdout = ::dup(STDOUT_FILENO);
+    if (original_stdout < 0) return nullptr;
+    ::fcntl(original_stdout, F_SETFD, FD_CLOEXEC);
+    if (::dup2(STDERR_FILENO, STDOUT_FILENO) < 0) return nullptr;
+  }
+  const int fd = ::dup(original_stdout);
+  if (fd < 0) return nullptr;
+  std::FILE* f = ::fdopen(fd, "w");
+  if (!f) ::close(fd);
+  return f;
+}
+
 }  // namespace
+
+bool is_standard_output(const std::string& path) { return path == kStandardOutput; }
 
 OutputFile::OutputFile(const std::string& path, const std::string& option, Mode mode)
     : path_(path), option_(option), working_(path) {
   if (path.empty()) throw InputError(option + ": an empty file name");
+  if (is_standard_output(path)) {
+    in_place_ = true;
+    file_ = open_standard_output();
+    if (!file_) throw InputError(option + " -: cannot write to standard output (" + os_error(errno) + ")");
+    return;
+  }
   struct stat st {};
   const bool exists = ::stat(path.c_str(), &st) == 0;
   if (exists && S_ISDIR(st.st_mode)) throw InputError(option + " " + path + ": is a directory, not a file");
@@ -135,6 +163,7 @@ void OutputFile::commit() {
 }
 
 OutputLock::OutputLock(const std::string& path, const std::string& option) {
+  if (is_standard_output(path)) return;  // nothing to protect
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) return;  // a device: nothing to protect
   const std::string lock_path = path + ".lock";
@@ -169,6 +198,7 @@ OutputLock::~OutputLock() {
 
 bool same_file(const std::string& a, const std::string& b) {
   if (a.empty() || b.empty()) return false;
+  if (is_standard_output(a) || is_standard_output(b)) return is_standard_output(a) && is_standard_output(b);
   struct stat sa {}, sb {};
   const bool ea = ::stat(a.c_str(), &sa) == 0, eb = ::stat(b.c_str(), &sb) == 0;
   if (ea && eb) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
@@ -182,6 +212,13 @@ void check_output_path(const std::pair<std::string, std::string>& output,
                        const std::vector<std::pair<std::string, std::string>>& others) {
   const auto& [option, path] = output;
   if (path.empty()) return;
+  if (is_standard_output(path)) {
+    for (const auto& [other_option, other_path] : others)
+      if (is_standard_output(other_path))
+        throw InputError(option + " - and " + other_option + " -: only one output can go to standard output "
+                         "(nothing was written)");
+    return;
+  }
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw InputError(option + " " + path + ": is a directory, not a file");

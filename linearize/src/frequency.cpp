@@ -1,6 +1,7 @@
 #include "amcd/linearize/frequency.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -19,40 +20,36 @@ char iso_zone(double peak, const IsoZoneLimits& limits) {
   return 'D';
 }
 
-namespace {
+const std::vector<std::string>& loop_names() {
+  static const std::vector<std::string> names{"axial A", "axial B", "axial C", "radial A", "radial B", "radial C"};
+  return names;
+}
 
-const char* const kLoopNames[6] = {"axial A", "axial B", "axial C", "radial A", "radial B", "radial C"};
+Complex LoopModel::evaluate(double hz) const {
+  const double w = 2.0 * geometry().pi * hz;
+  const Complex lambda = discrete ? std::exp(Complex(0.0, w * dt)) : Complex(0.0, w);
+  const int n = static_cast<int>(A.rows());
+  const MatrixXcd M = lambda * MatrixXcd::Identity(n, n) - A.cast<Complex>();
+  const Eigen::VectorXcd x = M.partialPivLu().solve(B.col(0).cast<Complex>());
+  return (C.row(0).cast<Complex>() * x)(0) + D;
+}
 
-/// Loop j as a state-space (P, b, k): L(lambda) = k (lambda I - P)^-1 b.
-struct OpenLoop {
-  MatrixXd P;
-  Eigen::VectorXd b;
-  Eigen::RowVectorXd k;
-  bool discrete = false;
-  double dt = 0.0;
-  Complex evaluate(double hz) const {
-    const double w = 2.0 * geometry().pi * hz;
-    const Complex lambda = discrete ? std::exp(Complex(0.0, w * dt)) : Complex(0.0, w);
-    const int n = static_cast<int>(P.rows());
-    const MatrixXcd M = lambda * MatrixXcd::Identity(n, n) - P.cast<Complex>();
-    const Eigen::VectorXcd x = M.partialPivLu().solve(b.cast<Complex>());
-    return (k.cast<Complex>() * x)(0);
-  }
-};
-
-OpenLoop open_loop(const LinearModels& m, ModelKind kind, int j) {
+LoopModel loop_model(const LinearModels& m, ModelKind kind, int j) {
+  if (j < 0 || j >= 6) throw std::invalid_argument("loop_model: loop " + std::to_string(j) + " is out of range 0..5");
   const ReducedPlant plant = reduced_plant(m);
   const MatrixXd &A = plant.A, &B = plant.B, &C = plant.C;
   const int n = static_cast<int>(A.rows());
-  OpenLoop loop;
+  LoopModel loop;
+  loop.loop = loop_names()[j];
+  for (int i : m.continuous_layout.kept) loop.state_names.push_back(m.continuous_layout.names[i]);
   if (kind == ModelKind::kContinuous) {
     const MatrixXd K = m.position_gain * C + m.rate_gain * C * A;  // u = -K x
     MatrixXd P = A;
     for (int i = 0; i < 6; ++i)
       if (i != j) P -= B.col(i) * K.row(i);
-    loop.P = P;
-    loop.b = B.col(j);
-    loop.k = K.row(j);
+    loop.A = P;
+    loop.B = B.col(j);
+    loop.C = K.row(j);
   } else {
     const MatrixXd &Ad = plant.Ad, &Bd = plant.Bd;
     // z = (x, e_prev): z+ = [[Ad, 0], [C, 0]] z + [Bd; 0] u, u = G z, G = [Ky C, Ke].
@@ -65,14 +62,25 @@ OpenLoop open_loop(const LinearModels& m, ModelKind kind, int j) {
     MatrixXd P = P0;
     for (int i = 0; i < 6; ++i)
       if (i != j) P += Gamma.col(i) * G.row(i);
-    loop.P = P;
-    loop.b = Gamma.col(j);
-    loop.k = -G.row(j);
+    loop.A = P;
+    loop.B = Gamma.col(j);
+    loop.C = -G.row(j);
     loop.discrete = true;
     loop.dt = m.dt;
+    for (const std::string& y : output_names()) loop.state_names.push_back(y + "_prev");
   }
   return loop;
 }
+
+std::vector<double> frequency_grid(double nyquist_hz, int points) {
+  std::vector<double> grid;
+  for (int i = 0; i < points; ++i)
+    grid.push_back(kLowestFrequencyHz * std::pow(nyquist_hz / kLowestFrequencyHz, double(i) / (points - 1)));
+  grid.back() = nyquist_hz;  // exactly: the sampled loop is real there
+  return grid;
+}
+
+namespace {
 
 template <class F>
 double bisect(F&& f, double a, double b, int iterations = 60) {
@@ -86,39 +94,74 @@ double bisect(F&& f, double a, double b, int iterations = 60) {
   return 0.5 * (a + b);
 }
 
+double degrees(double radians) { return radians * 180.0 / geometry().pi; }
+
 }  // namespace
+
+LoopMargins loop_margins(const LoopModel& loop, const std::vector<double>& grid, const std::vector<Complex>& L) {
+  LoopMargins r;
+  auto consider_phase_crossover = [&](double hz, Complex l) {
+    if (!(std::abs(l) > 0.0)) return;
+    const double db = -20.0 * std::log10(std::abs(l));  // gain factor 1/|L| in dB
+    if (!r.gain_margin_db || std::abs(db) < std::abs(*r.gain_margin_db)) r.gain_margin_db = db, r.phase_crossover_hz = hz;
+    if (db > 0.0) {
+      if (!r.gain_margin_upper_db || db < *r.gain_margin_upper_db) r.gain_margin_upper_db = db, r.gain_margin_upper_hz = hz;
+    } else if (db < 0.0) {
+      if (!r.gain_margin_lower_db || db > *r.gain_margin_lower_db) r.gain_margin_lower_db = db, r.gain_margin_lower_hz = hz;
+    }
+  };
+  // L real and negative at an end of the range (0 Hz; the Nyquist frequency of a sampled loop).
+  for (std::size_t i : {std::size_t(0), grid.size() - 1})
+    if (L[i].real() < 0.0 && std::abs(L[i].imag()) <= 1e-9 * std::abs(L[i])) consider_phase_crossover(grid[i], L[i]);
+  for (std::size_t i = 1; i < grid.size(); ++i) {
+    if ((L[i - 1].imag() < 0) != (L[i].imag() < 0) && (L[i - 1].real() < 0 || L[i].real() < 0)) {
+      const double f = bisect([&](double hz) { return loop.evaluate(hz).imag(); }, grid[i - 1], grid[i]);
+      const Complex l = loop.evaluate(f);
+      if (l.real() < 0.0) consider_phase_crossover(f, l);
+    }
+    if ((std::abs(L[i - 1]) < 1.0) != (std::abs(L[i]) < 1.0)) {
+      const double f = bisect([&](double hz) { return std::abs(loop.evaluate(hz)) - 1.0; }, grid[i - 1], grid[i]);
+      // PM = mod(arg L, 360) - 180 deg (python-control's stability_margins), smallest |PM|.
+      const double margin = std::fmod(degrees(std::arg(loop.evaluate(f))) + 360.0, 360.0) - 180.0;
+      if (!r.phase_margin_deg || std::abs(margin) < std::abs(*r.phase_margin_deg))
+        r.phase_margin_deg = margin, r.gain_crossover_hz = f;
+    }
+  }
+  return r;
+}
 
 std::vector<LoopResponse> loop_responses(const LinearModels& m, ModelKind kind, int points,
                                          const IsoZoneLimits& limits, const std::array<bool, 6>& which) {
   if (kind == ModelKind::kSimulation) kind = ModelKind::kSampled;
-  const double nyquist = 0.5 / m.dt;
-  const double f_low = 1e-2;
-  std::vector<double> grid{0.0};
-  for (int i = 0; i < points; ++i) grid.push_back(f_low * std::pow(nyquist / f_low, double(i) / (points - 1)));
+  const std::vector<double> grid = frequency_grid(0.5 / m.dt, points);
+  std::vector<double> search{0.0};  // the margins and the peak: 0 Hz too
+  search.insert(search.end(), grid.begin(), grid.end());
   std::vector<LoopResponse> out;
   for (int j = 0; j < 6; ++j) {
     if (!which[j]) continue;
-    const OpenLoop loop = open_loop(m, kind, j);
+    const LoopModel loop = loop_model(m, kind, j);
     LoopResponse r;
-    r.loop = kLoopNames[j];
+    r.loop = loop.loop;
     r.frequency_hz = grid;
     std::vector<Complex> L;
-    for (double f : grid) {
-      const Complex l = loop.evaluate(f);
-      L.push_back(l);
+    for (double f : search) L.push_back(loop.evaluate(f));
+    for (std::size_t i = 1; i < search.size(); ++i) {
+      const Complex l = L[i];
+      r.loop_response.push_back(l);
+      r.sensitivity_response.push_back(1.0 / (1.0 + l));
       r.loop_gain.push_back(std::abs(l));
-      r.loop_phase_deg.push_back(std::arg(l) * 180.0 / geometry().pi);
+      r.loop_phase_deg.push_back(degrees(std::arg(l)));
       r.sensitivity.push_back(1.0 / std::abs(1.0 + l));
     }
     // Peak of |S|, refined by golden-section search between the neighbours of the grid maximum.
+    auto s = [&](double f) { return 1.0 / std::abs(1.0 + loop.evaluate(f)); };
     std::size_t best = 0;
-    for (std::size_t i = 1; i < grid.size(); ++i)
-      if (r.sensitivity[i] > r.sensitivity[best]) best = i;
-    r.peak = r.sensitivity[best];
-    r.peak_frequency_hz = grid[best];
-    if (best > 0 && best + 1 < grid.size()) {
-      double a = grid[best - 1], b = grid[best + 1];
-      auto s = [&](double f) { return 1.0 / std::abs(1.0 + loop.evaluate(f)); };
+    for (std::size_t i = 1; i < search.size(); ++i)
+      if (1.0 / std::abs(1.0 + L[i]) > 1.0 / std::abs(1.0 + L[best])) best = i;
+    r.peak = 1.0 / std::abs(1.0 + L[best]);
+    r.peak_frequency_hz = search[best];
+    if (best > 0 && best + 1 < search.size()) {
+      double a = search[best - 1], b = search[best + 1];
       const double g = 0.5 * (std::sqrt(5.0) - 1.0);
       for (int it = 0; it < 60; ++it) {
         const double c1 = b - g * (b - a), c2 = a + g * (b - a);
@@ -128,31 +171,13 @@ std::vector<LoopResponse> loop_responses(const LinearModels& m, ModelKind kind, 
       const double f = 0.5 * (a + b);
       if (s(f) > r.peak) r.peak = s(f), r.peak_frequency_hz = f;
     }
+    r.stability_margin = 1.0 / r.peak;
     r.zone = iso_zone(r.peak, limits);
-    // Phase crossovers (Im L changes sign with Re L < 0, or L real negative at 0 Hz / Nyquist).
-    auto consider_gain_factor = [&](double factor) {
-      const double db = 20.0 * std::log10(factor);
-      if (factor > 1.0) {
-        if (!r.gain_margin_upper_db || db < *r.gain_margin_upper_db) r.gain_margin_upper_db = db;
-      } else if (factor < 1.0) {
-        if (!r.gain_margin_lower_db || db > *r.gain_margin_lower_db) r.gain_margin_lower_db = db;
-      }
-    };
-    for (std::size_t i : {std::size_t(0), grid.size() - 1})
-      if (L[i].real() < 0.0 && std::abs(L[i].imag()) <= 1e-9 * std::abs(L[i]) && std::abs(L[i]) > 0.0)
-        consider_gain_factor(1.0 / std::abs(L[i]));
-    for (std::size_t i = 1; i < grid.size(); ++i) {
-      if ((L[i - 1].imag() < 0) != (L[i].imag() < 0) && (L[i - 1].real() < 0 || L[i].real() < 0)) {
-        const double f = bisect([&](double hz) { return loop.evaluate(hz).imag(); }, grid[i - 1], grid[i]);
-        const Complex l = loop.evaluate(f);
-        if (l.real() < 0.0) consider_gain_factor(1.0 / std::abs(l));
-      }
-      if ((r.loop_gain[i - 1] < 1.0) != (r.loop_gain[i] < 1.0)) {
-        const double f = bisect([&](double hz) { return std::abs(loop.evaluate(hz)) - 1.0; }, grid[i - 1], grid[i]);
-        const double margin = 180.0 - std::abs(std::arg(loop.evaluate(f)) * 180.0 / geometry().pi);
-        if (!r.phase_margin_deg || margin < *r.phase_margin_deg) r.phase_margin_deg = margin, r.gain_crossover_hz = f;
-      }
-    }
+    r.margins = loop_margins(loop, search, L);
+    r.gain_margin_upper_db = r.margins.gain_margin_upper_db;
+    r.gain_margin_lower_db = r.margins.gain_margin_lower_db;
+    r.phase_margin_deg = r.margins.phase_margin_deg;
+    r.gain_crossover_hz = r.margins.gain_crossover_hz;
     out.push_back(std::move(r));
   }
   return out;

@@ -11,6 +11,7 @@
 #include "amcd/model/equilibrium.hpp"
 #include "amcd/model/step.hpp"
 #include "amcd/model/simulator.hpp"
+#include "amcd/linearize/modes.hpp"
 
 namespace amcd::linearize {
 
@@ -358,6 +359,96 @@ LinearModels linearize(const SimulationCase& c_in, double rpm) {
     m.simulation_layout = layout(names, neutral);
   }
   return m;
+}
+
+}  // namespace amcd::linearize
+
+namespace amcd::linearize {
+
+std::string state_unit(const std::string& name) {
+  std::string base = name;
+  std::string per_second;
+  if (const auto at = base.find("DT_prev"); at != std::string::npos) base = base.substr(0, at), per_second = "/s";
+  if (const auto at = base.find("_prev"); at != std::string::npos) base = base.substr(0, at);
+  if (base.rfind("TH", 0) == 0) return per_second.empty() ? "rad" : "rad/s";
+  if (base[0] == 'H') return "slug*ft^2/s" + per_second;
+  if (base[0] == 'P') return "slug*ft/s" + per_second;
+  if (base[0] == 'X' || base[0] == 'G') return "ft" + per_second;
+  return "";
+}
+
+namespace {
+
+std::vector<int> all_indices(int n) {
+  std::vector<int> all(n);
+  for (int i = 0; i < n; ++i) all[i] = i;
+  return all;
+}
+
+/// The model on the states `kept` of `layout`, with names and units.
+StateSpaceModel on_states(StateSpaceModel s, const StateLayout& layout, bool keep_neutral_states) {
+  const std::vector<int> kept = keep_neutral_states ? all_indices(static_cast<int>(layout.names.size())) : layout.kept;
+  s.A = Eigen::MatrixXd(s.A(kept, kept));
+  s.B = Eigen::MatrixXd(s.B(kept, Eigen::all));
+  s.C = Eigen::MatrixXd(s.C(Eigen::all, kept));
+  for (int i : kept) {
+    s.state_names.push_back(layout.names[i]);
+    s.state_units.push_back(state_unit(layout.names[i]));
+  }
+  s.output_names = output_names();
+  s.output_units.assign(6, "ft");
+  if (s.B.cols() > 0) {
+    s.input_names = input_names();
+    s.input_units.assign(6, "A");
+  }
+  return s;
+}
+
+}  // namespace
+
+StateSpaceModel plant_model(const LinearModels& m, ModelKind kind, bool keep_neutral_states) {
+  StateSpaceModel s;
+  s.name = kind == ModelKind::kContinuous ? "continuous" : "sampled";
+  s.C = m.C;
+  s.D = m.D;
+  if (kind == ModelKind::kContinuous) {
+    s.A = m.A;
+    s.B = m.B;
+  } else {
+    s.A = m.Ad;
+    s.B = m.Bd;
+    s.sample_time = m.dt;
+  }
+  return on_states(std::move(s), m.continuous_layout, keep_neutral_states);
+}
+
+StateSpaceModel closed_loop_model(const LinearModels& m, ModelKind kind, bool keep_neutral_states) {
+  StateSpaceModel s;
+  s.name = model_name(kind);
+  s.D = Eigen::MatrixXd::Zero(6, 6);
+  if (kind == ModelKind::kContinuous) {
+    s.A = m.A_closed;
+    s.B = m.B;
+    s.C = m.C;
+    return on_states(std::move(s), m.continuous_layout, keep_neutral_states);
+  }
+  const Eigen::MatrixXd& Phi = kind == ModelKind::kSampled ? m.sampled : m.simulation;
+  const int n = static_cast<int>(Phi.rows());
+  s.A = Phi;
+  s.sample_time = m.dt;
+  s.C = Eigen::MatrixXd::Zero(6, n);
+  s.C.leftCols(12) = m.C;
+  if (kind == ModelKind::kSampled) {
+    s.B = Eigen::MatrixXd::Zero(n, 6);
+    s.B.topRows(12) = m.Bd;
+  } else {
+    // e_prev is the last six states (model/step.hpp's packing: x, [f_prev,] e_prev).
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(m.control_gain_memory);
+    if (lu.rank() == 6) s.B = Phi.rightCols(6) * lu.inverse();
+    else s.B = Eigen::MatrixXd::Zero(n, 0), s.D = Eigen::MatrixXd::Zero(6, 0);
+  }
+  return on_states(std::move(s), kind == ModelKind::kSampled ? m.sampled_layout : m.simulation_layout,
+                   keep_neutral_states);
 }
 
 }  // namespace amcd::linearize

@@ -34,16 +34,36 @@ json modes_json(const ModalAnalysis& a, bool discrete) {
 
 json loops_json(const std::vector<LoopResponse>& loops) {
   json out = json::array();
-  for (const auto& l : loops)
+  for (const auto& l : loops) {
+    const LoopMargins& m = l.margins;
     out.push_back({{"loop", l.loop},
                    {"peak_sensitivity", l.peak},
                    {"peak_sensitivity_db", 20.0 * std::log10(l.peak)},
                    {"peak_frequency_hz", l.peak_frequency_hz},
+                   {"stability_margin", l.stability_margin},
                    {"iso_zone", std::string(1, l.zone)},
+                   {"gain_margin_db", optional_json(m.gain_margin_db)},
+                   {"phase_crossover_hz", optional_json(m.phase_crossover_hz)},
                    {"gain_margin_upper_db", optional_json(l.gain_margin_upper_db)},
+                   {"gain_margin_upper_hz", optional_json(m.gain_margin_upper_hz)},
                    {"gain_margin_lower_db", optional_json(l.gain_margin_lower_db)},
+                   {"gain_margin_lower_hz", optional_json(m.gain_margin_lower_hz)},
                    {"phase_margin_deg", optional_json(l.phase_margin_deg)},
                    {"gain_crossover_hz", optional_json(l.gain_crossover_hz)}});
+  }
+  return out;
+}
+
+json loop_models_json(const LinearModels& m, ModelKind kind) {
+  json out = json::object();
+  for (int j = 0; j < 6; ++j) {
+    const LoopModel l = loop_model(m, kind, j);
+    std::string key = l.loop;
+    for (char& ch : key)
+      if (ch == ' ') ch = '_';
+    out[key] = {{"A", matrix_json(l.A)}, {"B", matrix_json(l.B)}, {"C", matrix_json(l.C)}, {"D", l.D},
+                {"state_names", l.state_names}, {"sample_time_s", l.discrete ? l.dt : 0.0}};
+  }
   return out;
 }
 
@@ -57,6 +77,20 @@ json matrix_json(const Eigen::MatrixXd& m) {
     rows.push_back(row);
   }
   return rows;
+}
+
+json state_space_json(const StateSpaceModel& s) {
+  return {{"A", matrix_json(s.A)},
+          {"B", matrix_json(s.B)},
+          {"C", matrix_json(s.C)},
+          {"D", matrix_json(s.D)},
+          {"state_names", s.state_names},
+          {"input_names", s.input_names},
+          {"output_names", s.output_names},
+          {"state_units", s.state_units},
+          {"input_units", s.input_units},
+          {"output_units", s.output_units},
+          {"sample_time_s", s.sample_time}};
 }
 
 bool IsValid(const IsoZoneLimits& z, std::string* why) {
@@ -107,7 +141,8 @@ json to_json(const LinearizationReport& r) {
   j["dt_s"] = m.dt;
   j["integrator"] = integrator_name(m.integrator);
   j["substeps"] = m.substeps;
-  j["units"] = "matrices in the listing's units: ft, slug, lb, A, rad, s; reported gaps and stiffnesses in inches";
+  j["units"] = "matrices in the listing's units: ft, slug, lb, A, rad, s (each model's state_units, input_units, "
+               "output_units); reported gaps and stiffnesses in inches (keys ending _in)";
   json state;
   for (int i = 0; i < 12; ++i) state[plant_state_names()[i]] = p.state[i];
   j["operating_point"] = {{"equilibrium_gap_in", {p.equilibrium_gap[0] * kIn, p.equilibrium_gap[1] * kIn, p.equilibrium_gap[2] * kIn}},
@@ -141,24 +176,85 @@ json to_json(const LinearizationReport& r) {
                     {"translational_closed_lb_per_ft", matrix_json(k.translational_closed)},
                     {"tilt_open_lb_ft_per_rad", matrix_json(k.tilt_open)},
                     {"tilt_closed_lb_ft_per_rad", matrix_json(k.tilt_closed)}};
-  j["continuous"] = {{"state_names", plant_state_names()},
+  const bool all_states = r.options.keep_neutral_states;
+  const StateSpaceModel plant_c = plant_model(m, ModelKind::kContinuous, all_states);
+  const StateSpaceModel plant_s = plant_model(m, ModelKind::kSampled, all_states);
+  const StateSpaceModel closed_c = closed_loop_model(m, ModelKind::kContinuous, all_states);
+  const StateSpaceModel closed_s = closed_loop_model(m, ModelKind::kSampled, all_states);
+  const StateSpaceModel closed_sim = closed_loop_model(m, ModelKind::kSimulation, all_states);
+  const std::vector<int> plant_states =
+      all_states ? std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11} : m.continuous_layout.kept;
+  j["continuous"] = {{"state_names", plant_c.state_names},
                      {"input_names", input_names()},
                      {"output_names", output_names()},
                      {"disturbance_names", disturbance_names()},
-                     {"A", matrix_json(m.A)},
-                     {"B", matrix_json(m.B)},
-                     {"C", matrix_json(m.C)},
-                     {"D", matrix_json(m.D)},
-                     {"E", matrix_json(m.E)},
+                     {"state_units", plant_c.state_units},
+                     {"input_units", plant_c.input_units},
+                     {"output_units", plant_c.output_units},
+                     {"disturbance_units", {"ft", "ft", "ft"}},
+                     {"sample_time_s", 0.0},
+                     {"A", matrix_json(plant_c.A)},
+                     {"B", matrix_json(plant_c.B)},
+                     {"C", matrix_json(plant_c.C)},
+                     {"D", matrix_json(plant_c.D)},
+                     {"E", matrix_json(m.E(plant_states, Eigen::all))},
                      {"F", matrix_json(m.F)},
                      {"Kp", matrix_json(m.position_gain)},
                      {"Kd", matrix_json(m.rate_gain)},
-                     {"A_closed", matrix_json(m.A_closed)}};
-  j["sampled"] = {{"state_names", m.sampled_layout.names}, {"Phi", matrix_json(m.sampled)},
-                  {"Ad", matrix_json(m.Ad)}, {"Bd", matrix_json(m.Bd)},
+                     {"A_closed", matrix_json(closed_c.A)},
+                     {"closed_loop", state_space_json(closed_c)},
+                     {"sign_convention",
+                      "open-loop plant x' = A x + B u + E d, y = C x + D u + F d (u: coil currents, A, deviations "
+                      "from the operating currents; y: gaps, ft). The analog PD closes it as u = -Kp y - Kd y' + v "
+                      "with Kp (KAA, KRA, A/ft) and Kd (KAR, KRR, A*s/ft) positive: A_closed = A - B (Kp C + Kd C A); "
+                      "closed_loop takes v (A) in"}};
+  j["sampled"] = {{"state_names", closed_s.state_names},
+                  {"input_names", closed_s.input_names},
+                  {"output_names", closed_s.output_names},
+                  {"state_units", closed_s.state_units},
+                  {"input_units", closed_s.input_units},
+                  {"output_units", closed_s.output_units},
+                  {"sample_time_s", m.dt},
+                  {"Phi", matrix_json(closed_s.A)},
+                  {"A", matrix_json(closed_s.A)},
+                  {"B", matrix_json(closed_s.B)},
+                  {"C", matrix_json(closed_s.C)},
+                  {"D", matrix_json(closed_s.D)},
+                  {"Ad", matrix_json(plant_s.A)},
+                  {"Bd", matrix_json(plant_s.B)},
+                  {"plant", state_space_json(plant_s)},
                   {"control_gain_gap", matrix_json(m.control_gain_gap)},
-                  {"control_gain_memory", matrix_json(m.control_gain_memory)}};
-  j["simulation"] = {{"state_names", m.simulation_layout.names}, {"Phi", matrix_json(m.simulation)}};
+                  {"control_gain_memory", matrix_json(m.control_gain_memory)},
+                  {"sign_convention",
+                   "closed sampled loop z+ = A z + B v, y = C z (z = plant state and the previous-sample errors "
+                   "e_prev; A = Phi). The plant is held over dt (zero-order hold: x+ = Ad x + Bd u) and the listing's "
+                   "PD sets u = control_gain_gap y + control_gain_memory e_prev + v, gains as they act (negative "
+                   "on y: control_gain_gap = -(K + Kd/dt), control_gain_memory = Kd/dt at the operating point); "
+                   "v (A) is a current added to the command"}};
+  j["simulation"] = {{"state_names", closed_sim.state_names},
+                     {"input_names", closed_sim.input_names},
+                     {"output_names", closed_sim.output_names},
+                     {"state_units", closed_sim.state_units},
+                     {"input_units", closed_sim.input_units},
+                     {"output_units", closed_sim.output_units},
+                     {"sample_time_s", m.dt},
+                     {"Phi", matrix_json(closed_sim.A)},
+                     {"A", matrix_json(closed_sim.A)},
+                     {"B", matrix_json(closed_sim.B)},
+                     {"C", matrix_json(closed_sim.C)},
+                     {"D", matrix_json(closed_sim.D)},
+                     {"sign_convention",
+                      "one step of the simulator z+ = A z + B v, y = C z (A = Phi, its Jacobian; z = plant state, "
+                      "AB2's previous derivatives *DT_prev, the previous-sample errors *_prev); v (A) is a current "
+                      "added to the command as the sampled model's"}};
+  j["matrices_include_neutral_states"] = all_states;
+  j["loop_models"] = {{"continuous", loop_models_json(m, ModelKind::kContinuous)},
+                      {"sampled", loop_models_json(m, ModelKind::kSampled)},
+                      {"sign_convention",
+                       "each station's loop broken at its current command, the other five closed: "
+                       "L = C (lambda I - A)^-1 B + D from the command (A) to the current the loop feeds back, "
+                       "negative feedback (closing it: u = -L u; S = 1/(1 + L); critical point -1); states without "
+                       "H3, TH3"}};
   j["neutral_states_left_out"] = {"H3", "TH3"};
   j["eigenvalues"] = {{"open_loop", modes_json(r.open_loop, false)},
                       {"continuous", modes_json(modes[0], false)},
@@ -169,7 +265,13 @@ json to_json(const LinearizationReport& r) {
   const IsoZoneLimits& z = r.options.zones;
   j["sensitivity"] = {{"sampled", loops_json(r.loops_sampled)},
                       {"continuous", loops_json(r.loops_continuous)},
-                      {"iso_14839_3_zone_limits", {{"ab", z.ab}, {"bc", z.bc}, {"cd", z.cd}}}};
+                      {"iso_14839_3_zone_limits", {{"ab", z.ab}, {"bc", z.bc}, {"cd", z.cd}}},
+                      {"frequency_grid",
+                       "points frequencies log-spaced from 0.01 Hz to the Nyquist frequency 1/(2 dt); margins and "
+                       "the peak also searched at 0 Hz"},
+                      {"points", r.options.points},
+                      {"null_means", "no crossing between 0 Hz and the Nyquist frequency: gain margins need a phase "
+                                     "crossover (arg L = 180 deg), the phase margin a gain crossover (|L| = 1)"}};
   const Transmissibility& t = r.transmissibility;
   j["transmissibility"] = {{"axial_2rev_sampled", t.axial_sampled},
                            {"axial_2rev_continuous", t.axial_continuous},

@@ -94,15 +94,67 @@ TEST(LinearizeCommand, JsonHasTheOperatingPointStiffnessesMatricesAndEigenvalues
   EXPECT_GT(j["transmissibility"]["gppp_predicted_in"].get<double>(), 0.0);
   const auto s = testing::read_csv(sens);
   EXPECT_EQ(s.header[0], "frequency_hz");
-  EXPECT_EQ(s.header.size(), 25u);
-  EXPECT_NEAR(s.rows.back()[0], 500.0, 1e-9);  // up to the Nyquist frequency 1/(2 dt)
+  EXPECT_EQ(s.header.size(), 1u + 2 * 6 * 2 + 2 * 6 * 8);  // |S|, |L|; then dB, phase, re, im of L and S
+  EXPECT_EQ(s.header[1], "S_sampled_axial_A");
+  EXPECT_EQ(s.header[25], "L_db_sampled_axial_A");
+  EXPECT_EQ(s.header.back(), "S_im_continuous_radial_C");
+  ASSERT_EQ(s.rows.size(), 1200u);              // --points, as the help says
+  EXPECT_NEAR(s.rows.front()[0], 0.01, 1e-15);  // from 0.01 Hz
+  EXPECT_NEAR(s.rows.back()[0], 500.0, 1e-9);   // up to the Nyquist frequency 1/(2 dt)
+  // Each row's complex L agrees with its magnitude and phase columns, and S = 1/(1 + L).
+  for (std::size_t i = 0; i < s.rows.size(); i += 97) {
+    const auto& row = s.rows[i];
+    const double re = row[s.column("L_re_sampled_radial_B")], im = row[s.column("L_im_sampled_radial_B")];
+    EXPECT_NEAR(std::hypot(re, im), row[s.column("L_sampled_radial_B")], 1e-12 * std::hypot(re, im));
+    EXPECT_NEAR(20 * std::log10(std::hypot(re, im)), row[s.column("L_db_sampled_radial_B")], 1e-9);
+    EXPECT_NEAR(std::atan2(im, re) * 180 / M_PI, row[s.column("L_phase_deg_sampled_radial_B")], 1e-9);
+    const double sre = row[s.column("S_re_sampled_radial_B")], sim = row[s.column("S_im_sampled_radial_B")];
+    EXPECT_NEAR(sre, (1 + re) / ((1 + re) * (1 + re) + im * im), 1e-12);
+    EXPECT_NEAR(sim, -im / ((1 + re) * (1 + re) + im * im), 1e-12);
+    EXPECT_NEAR(std::hypot(sre, sim), row[s.column("S_sampled_radial_B")], 1e-12);
+  }
   for (const auto& p : {js, sens}) std::remove(p.c_str());
+}
+
+TEST(LinearizeCommand, OffersOnlyTheCaseOptionsItUses) {
+  const auto help = run_amcd("linearize --help");
+  ASSERT_EQ(help.status, 0) << help.err;
+  for (const char* used : {"--dt", "--kaa", "--integrator", "--substeps", "--axial-warp", "--config", "--iso-ab"})
+    EXPECT_NE(help.out.find(used), std::string::npos) << used;
+  for (const char* run_only : {"--duration", "--rpm-final", "--rpm-initial", "--print-interval", "--touchdown-gap",
+                               "--max-samples", "--set-point-step-a", "--warp-harmonic"}) {
+    EXPECT_EQ(help.out.find(run_only), std::string::npos) << run_only;
+    const auto r = run_amcd(std::string("linearize --rpm 500 ") + run_only + " 1");
+    EXPECT_EQ(r.status, 2) << run_only << "\n" << r.err;
+    EXPECT_NE(r.err.find(run_only), std::string::npos) << r.err;
+  }
+  // The other commands keep them.
+  const auto simulate = run_amcd("simulate --help");
+  EXPECT_NE(simulate.out.find("--duration"), std::string::npos);
+  EXPECT_NE(simulate.out.find("--warp-harmonic"), std::string::npos);
+}
+
+TEST(LinearizeCommand, PrintsBothModelsMarginsWithTheirCrossoversAndDrawsThePictures) {
+  const std::string sens = temp_path("fr.png"), bode = temp_path("bode.png"), nyq = temp_path("nyq.png");
+  const auto r = run_amcd("linearize --rpm 500 --points 300 --plot " + sens + " --bode " + bode + " --nyquist " + nyq);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // no gnuplot warnings
+  EXPECT_NE(r.out.find("station loops, sampled"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("station loops, continuous"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("'-': no such crossing"), std::string::npos) << r.out;
+  for (const auto& png : {sens, bode, nyq}) {
+    const std::string bytes = slurp(png);
+    ASSERT_GT(bytes.size(), 1000u) << png;
+    EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
+    std::remove(png.c_str());
+  }
 }
 
 TEST(LinearizeCommand, BadInputIsRefusedWithExitTwo) {
   for (const char* args : {"linearize", "linearize --rpm abc", "linearize --rpm nan", "linearize --rpm 100 --kaa -1",
                            "linearize --rpm 100 --iso-ab 5 --iso-bc 4", "linearize --rpm 100 --points 3",
-                           "linearize --rpm 100 --set-point 0.2"}) {
+                           "linearize --rpm 100 --set-point 0.2", "linearize --rpm 100 --json - --matlab -",
+                           "linearize --rpm 100 --bode -"}) {
     const auto r = run_amcd(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << args;

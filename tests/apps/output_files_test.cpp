@@ -14,6 +14,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <sys/wait.h>
@@ -333,6 +335,41 @@ TEST(OutputFiles, TheSweepsFinalRewriteFailingLeavesTheStreamedRows) {
   std::remove((reference + ".summary.json").c_str());
   std::remove((reference + ".lock").c_str());
   std::remove(study.c_str());
+}
+
+}  // namespace
+}  // namespace amcd
+
+// ------------------------------------------------------------------ "-": standard output
+
+namespace amcd {
+namespace {
+
+TEST(OutputFiles, DashWritesTheDocumentToStandardOutputAndTheReportToStandardError) {
+  // linearize --json -: standard output is the JSON document alone.
+  const auto j = run_amcd("linearize --rpm 500 --points 50 --json -");
+  ASSERT_EQ(j.status, 0) << j.err;
+  const nlohmann::json document = nlohmann::json::parse(j.out);  // throws if anything else is mixed in
+  EXPECT_EQ(document["rpm"].get<double>(), 500.0);
+  EXPECT_NE(j.err.find("AMCD linearization at 500"), std::string::npos) << j.err;
+  EXPECT_FALSE(std::filesystem::exists("-"));  // no file named "-"
+  // The same document as --json FILE writes.
+  const std::string file = temp_path("dash.json");
+  ASSERT_EQ(run_amcd("linearize --rpm 500 --points 50 --json " + file).status, 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(file)), document);
+  // simulate --csv -: the interval table on standard output, byte for byte the file's.
+  const std::string csv = temp_path("dash.csv");
+  const auto s = run_amcd(std::string("simulate ") + kShort + "--csv -");
+  ASSERT_EQ(s.status, 0) << s.err;
+  ASSERT_EQ(run_amcd(std::string("simulate ") + kShort + "--csv " + csv).status, 0);
+  EXPECT_EQ(s.out, slurp(csv));
+  EXPECT_EQ(s.out.rfind(apps::kIntervalCsvHeader, 0), 0u) << s.out.substr(0, 200);
+  // Two outputs on standard output: refused before anything is written.
+  const auto two = run_amcd("linearize --rpm 500 --json - --sensitivity -");
+  EXPECT_EQ(two.status, 2);
+  EXPECT_NE(two.err.find("only one output can go to standard output"), std::string::npos) << two.err;
+  EXPECT_EQ(two.out, "");
+  for (const auto& p : {file, csv}) std::remove(p.c_str());
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "amcd/linearize/frequency.hpp"
+#include "amcd/linearize/modes.hpp"
 #include "amcd/model/simulator.hpp"
 
 namespace amcd::linearize {
@@ -63,6 +64,142 @@ TEST(Frequency, GainMarginsAreWhereTheLoopGoesUnstable) {
   }
   // The three axial loops are alike by symmetry of the operating point.
   EXPECT_NEAR(loops[1].peak, loops[0].peak, 1e-6 * loops[0].peak);
+}
+
+// L(s) = K / (s + 1)^3 in controllable canonical form: a loop whose margins have closed forms.
+LoopModel third_order_lag(double gain) {
+  LoopModel l;
+  l.loop = "test";
+  l.A = Eigen::MatrixXd::Zero(3, 3);
+  l.A(0, 1) = l.A(1, 2) = 1.0;
+  l.A.row(2) << -1.0, -3.0, -3.0;  // (s + 1)^3 = s^3 + 3 s^2 + 3 s + 1
+  l.B = Eigen::MatrixXd::Zero(3, 1);
+  l.B(2, 0) = 1.0;
+  l.C = Eigen::MatrixXd::Zero(1, 3);
+  l.C(0, 0) = gain;
+  return l;
+}
+
+TEST(Frequency, MarginsOfAThirdOrderLagHaveTheirClosedForms) {
+  // arg L = -3 atan(w) = -180 deg at w = sqrt(3), where |L| = K / 8: GM = 8 / K.
+  // |L| = 1 at w = sqrt(K^(2/3) - 1); PM = 180 - 3 atan(w) deg.
+  const double pi = std::acos(-1.0);
+  const double K = 2.0;
+  const LoopModel l = third_order_lag(K);
+  const std::vector<double> grid = frequency_grid(10.0, 400);
+  std::vector<double> search{0.0};
+  search.insert(search.end(), grid.begin(), grid.end());
+  std::vector<std::complex<double>> L;
+  for (double f : search) L.push_back(l.evaluate(f));
+  EXPECT_NEAR(std::abs(L[0] - K), 0.0, 1e-12);  // L(0) = K
+  const LoopMargins m = loop_margins(l, search, L);
+  ASSERT_TRUE(m.gain_margin_db && m.phase_crossover_hz && m.phase_margin_deg && m.gain_crossover_hz);
+  EXPECT_NEAR(*m.gain_margin_db, 20.0 * std::log10(8.0 / K), 1e-9);
+  EXPECT_NEAR(*m.phase_crossover_hz, std::sqrt(3.0) / (2.0 * pi), 1e-9);
+  ASSERT_TRUE(m.gain_margin_upper_db);
+  EXPECT_EQ(*m.gain_margin_upper_db, *m.gain_margin_db);
+  EXPECT_FALSE(m.gain_margin_lower_db);  // a stable open loop: lowering the gain never destabilizes it
+  const double wc = std::sqrt(std::pow(K, 2.0 / 3.0) - 1.0);
+  EXPECT_NEAR(*m.gain_crossover_hz, wc / (2.0 * pi), 1e-9);
+  EXPECT_NEAR(*m.phase_margin_deg, 180.0 - 3.0 * std::atan(wc) * 180.0 / pi, 1e-7);
+  // K = 0.5: |L| < 1 everywhere, so no gain crossover and no phase margin (a '-' in the report).
+  const LoopModel small = third_order_lag(0.5);
+  std::vector<std::complex<double>> Ls;
+  for (double f : search) Ls.push_back(small.evaluate(f));
+  const LoopMargins ms = loop_margins(small, search, Ls);
+  EXPECT_FALSE(ms.phase_margin_deg);
+  EXPECT_FALSE(ms.gain_crossover_hz);
+  ASSERT_TRUE(ms.gain_margin_db);
+  EXPECT_NEAR(*ms.gain_margin_db, 20.0 * std::log10(16.0), 1e-9);
+}
+
+TEST(Frequency, TheGridIsLogSpacedFromAHundredthOfAHertzToTheNyquistFrequency) {
+  const std::vector<double> g = frequency_grid(1000.0, 501);
+  ASSERT_EQ(g.size(), 501u);
+  EXPECT_DOUBLE_EQ(g.front(), kLowestFrequencyHz);
+  EXPECT_EQ(g.back(), 1000.0);
+  for (std::size_t i = 2; i < g.size(); ++i) EXPECT_NEAR(g[i] / g[i - 1], g[1] / g[0], 1e-9);
+  SimulationCase c;
+  c.run.time_step = 0.0005;
+  const LinearModels m = linearize(c, 500.0);
+  const auto loops = loop_responses(m, ModelKind::kContinuous, 300);
+  ASSERT_EQ(loops[0].frequency_hz.size(), 300u);
+  EXPECT_EQ(loops[0].frequency_hz.back(), 1000.0);
+  EXPECT_EQ(loops[0].loop_response.size(), 300u);
+  for (std::size_t i = 0; i < 300; i += 37) {
+    const std::complex<double> L = loops[0].loop_response[i];
+    EXPECT_NEAR(std::abs(loops[0].sensitivity_response[i] - 1.0 / (1.0 + L)), 0.0, 1e-12);
+    EXPECT_DOUBLE_EQ(loops[0].loop_gain[i], std::abs(L));
+  }
+}
+
+// Eigenvalues of a loop closed by unit negative feedback: A - B C / (1 + D).
+Eigen::VectorXcd closed_poles(const LoopModel& l) {
+  return Eigen::MatrixXd(l.A - l.B * l.C / (1.0 + l.D)).eigenvalues();
+}
+
+double distance_to_nearest(const Eigen::VectorXcd& set, std::complex<double> v) {
+  double best = INFINITY;
+  for (int i = 0; i < set.size(); ++i) best = std::min(best, std::abs(set[i] - v));
+  return best;
+}
+
+TEST(Frequency, EachLoopClosedAgainIsTheWholeClosedLoop) {
+  SimulationCase c;
+  c.run.time_step = 0.001;
+  const LinearModels m = linearize(c, 700.0);
+  const ReducedPlant plant = reduced_plant(m);
+  const Eigen::VectorXcd continuous = plant.A_closed.eigenvalues();
+  const Eigen::VectorXcd sampled = model_matrix(m, ModelKind::kSampled).matrix.eigenvalues();
+  for (int j = 0; j < 6; ++j) {
+    const LoopModel lc = loop_model(m, ModelKind::kContinuous, j), ls = loop_model(m, ModelKind::kSampled, j);
+    EXPECT_EQ(lc.loop, loop_names()[j]);
+    EXPECT_EQ(lc.state_names.size(), static_cast<std::size_t>(lc.A.rows()));
+    EXPECT_EQ(ls.state_names.size(), static_cast<std::size_t>(ls.A.rows()));
+    EXPECT_TRUE(ls.discrete);
+    EXPECT_EQ(ls.dt, 0.001);
+    const Eigen::VectorXcd pc = closed_poles(lc), ps = closed_poles(ls);
+    ASSERT_EQ(pc.size(), continuous.size());
+    ASSERT_EQ(ps.size(), sampled.size());
+    for (int i = 0; i < pc.size(); ++i)
+      EXPECT_LT(distance_to_nearest(continuous, pc[i]), 1e-6 * std::max(1.0, std::abs(pc[i]))) << lc.loop;
+    for (int i = 0; i < ps.size(); ++i) EXPECT_LT(distance_to_nearest(sampled, ps[i]), 1e-8) << ls.loop;
+  }
+}
+
+TEST(Frequency, AtTheMarginsCrossoversTheLoopPassesThroughMinusOne) {
+  SimulationCase c;
+  c.run.time_step = 0.001;
+  const LinearModels m = linearize(c, 600.0);
+  const double pi = std::acos(-1.0);
+  for (ModelKind kind : {ModelKind::kContinuous, ModelKind::kSampled}) {
+    const auto loops = loop_responses(m, kind, 800);
+    for (int j = 0; j < 6; ++j) {
+      const LoopResponse& r = loops[j];
+      const LoopModel l = loop_model(m, kind, j);
+      const LoopMargins& g = r.margins;
+      ASSERT_TRUE(g.gain_margin_db && g.phase_crossover_hz) << r.loop;
+      // Gain scaled by the margin at the phase crossover: L = -1 there.
+      const std::complex<double> at_pc = std::pow(10.0, *g.gain_margin_db / 20.0) * l.evaluate(*g.phase_crossover_hz);
+      EXPECT_NEAR(std::abs(at_pc + 1.0), 0.0, 1e-7) << r.loop;
+      // The nearest of the gain margins to 0 dB, of either sign.
+      for (const auto& other : {g.gain_margin_upper_db, g.gain_margin_lower_db})
+        if (other) EXPECT_LE(std::abs(*g.gain_margin_db), std::abs(*other)) << r.loop;
+      EXPECT_TRUE(g.gain_margin_db == g.gain_margin_upper_db || g.gain_margin_db == g.gain_margin_lower_db);
+      // Phase lag PM at the gain crossover: L e^{-j PM} = -1.
+      ASSERT_TRUE(g.phase_margin_deg && g.gain_crossover_hz) << r.loop;
+      const std::complex<double> at_gc =
+          l.evaluate(*g.gain_crossover_hz) * std::polar(1.0, -*g.phase_margin_deg * pi / 180.0);
+      EXPECT_NEAR(std::abs(at_gc + 1.0), 0.0, 1e-7) << r.loop;
+      // The |S|-peak circle touches the curve: min over the grid of |1 + L| is not below its radius.
+      double nearest = INFINITY;
+      for (const auto& L : r.loop_response) nearest = std::min(nearest, std::abs(1.0 + L));
+      EXPECT_GE(nearest, r.stability_margin * (1.0 - 1e-9)) << r.loop;
+      EXPECT_NEAR(nearest, r.stability_margin, 0.02 * r.stability_margin) << r.loop;
+      EXPECT_EQ(r.gain_margin_upper_db, g.gain_margin_upper_db);
+      EXPECT_EQ(r.phase_margin_deg, g.phase_margin_deg);
+    }
+  }
 }
 
 // Per-sample recorder of the simulator's station-A gap (in).

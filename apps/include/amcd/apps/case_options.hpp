@@ -46,8 +46,17 @@ struct CaseOptions {
   CLI::Option* harmonics_option = nullptr;
 };
 
+/// Which case options a subcommand offers. kModel leaves out those only a run uses (its length,
+/// prints, start and end speeds, touchdown, work bound, set-point steps, extra warp harmonics),
+/// for the commands that analyse the model at an operating point (linearize); a case file may
+/// still carry them (one file serves every command).
+enum class CaseOptionSet { kAll, kModel };
+
+/// Whether `key` (a case parameter's) is offered by kModel.
+bool model_case_option(const std::string& key);
+
 /// Registers the case options (--dt ... --config) on a subcommand.
-void add_case_options(CLI::App& app, CaseOptions& options);
+void add_case_options(CLI::App& app, CaseOptions& options, CaseOptionSet set = CaseOptionSet::kAll);
 
 /// Defaults, then --config FILE, then explicit options. Throws InputError.
 /// `validate` false: leave the check to the caller (fit-warp takes the spin schedule from the data).

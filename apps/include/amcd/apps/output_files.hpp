@@ -7,6 +7,9 @@
 // failure: it is then committed with what was written, provided no write failed).
 // A destination that exists and is not a regular file (a device such as /dev/null or
 // /dev/full, a FIFO) is written in place, with the same checks; a directory is refused.
+// The name "-" is standard output: written in place, and from the moment it is opened what
+// the command prints (its report) goes to standard error, so standard output carries the one
+// document (`amcd linearize --json - | jq .`); only one output may be "-".
 #pragma once
 
 #include <cstdio>
@@ -18,6 +21,10 @@
 #include "amcd/model/simulator.hpp"
 
 namespace amcd::apps {
+
+/// The output name that means standard output.
+inline constexpr const char* kStandardOutput = "-";
+bool is_standard_output(const std::string& path);
 
 /// A write that failed (full disk, I/O error): bad outcome for the user, exit 2.
 class OutputError : public InputError {

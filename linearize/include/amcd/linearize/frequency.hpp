@@ -3,10 +3,20 @@
 // Station loops: loop j is broken at its current command with the other five loops closed;
 //   continuous (ideal analog PD, u = -K x, K = Kp C + Kd C A):  L_j(s) = K_j (sI - A_j)^-1 B_j
 //   sampled (ZOH plant, the listing's PD, u = G z):            L_j(z) = -G_j (zI - P_j)^-1 G_j'
-// where A_j, P_j have every loop but j closed. Sensitivity S_j = 1/(1 + L_j), evaluated from
-// 0 Hz to the Nyquist frequency 1/(2 dt). Margins: the gain factors at the phase crossovers
-// (arg L = 180 deg) nearest to 1 from above and below, and the phase margin 180 - |arg L| at
-// the gain crossovers (|L| = 1), the smallest one.
+// where A_j, P_j have every loop but j closed (neutral spin states H3, TH3 left out). Sign
+// convention: negative feedback, the loop closes as u_j = -L_j u_j, so S_j = 1/(1 + L_j) and
+// the critical point is -1 (as MATLAB's `margin`, `nyquist`, `feedback(L, 1)` take it).
+// Frequency grid: `points` frequencies spaced logarithmically from 0.01 Hz to the Nyquist
+// frequency 1/(2 dt), both included; the margins and the |S| peak are searched on that grid
+// plus 0 Hz, and refined between grid points (bisection, golden section).
+// Margins (MATLAB's `margin`; python-control's `stability_margins`):
+//   phase crossovers: arg L = 180 deg with Re L < 0 (incl. L real negative at 0 Hz or at the
+//     Nyquist frequency); the gain margin there is 1/|L| (in dB). Of several, the one nearest to
+//     0 dB is `gain_margin_db`; the nearest above 0 dB (gain may rise by that) and below 0 dB
+//     (gain may fall by that: the open loop is unstable) are kept apart.
+//   gain crossovers: |L| = 1; phase margin PM = mod(arg L, 360) - 180 deg, the smallest |PM|.
+//   stability margin: min |1 + L| = 1/max|S|, the radius of the |S|-peak circle around -1.
+// A margin with no crossing in 0 Hz .. Nyquist is std::nullopt (printed `-`, JSON null).
 //
 // ISO 14839-3:2006 (Vibration of rotating machinery equipped with active magnetic bearings,
 // part 3: evaluation of stability) grades the peak sensitivity; the zone limits as widely
@@ -18,6 +28,7 @@
 #pragma once
 
 #include <array>
+#include <complex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,19 +46,63 @@ struct IsoZoneLimits {
 /// 'A' .. 'D' for a peak sensitivity (ratio).
 char iso_zone(double peak, const IsoZoneLimits& limits = {});
 
+/// Station loop names, in loop order: "axial A", "axial B", "axial C", "radial A", "radial B", "radial C".
+const std::vector<std::string>& loop_names();
+
+/// Loop j (0..5) as a single-input single-output state-space model, L(lambda) = C (lambda I - A)^-1 B + D:
+/// the input is loop j's current command (A), the output the current the loop feeds back with
+/// the sign of negative feedback (u_j = -y closes it). Continuous: lambda = s; sampled: lambda = z,
+/// sample time dt. States: the plant's without H3, TH3 (ft, slug ft/s, rad), and for the sampled
+/// loop the controller's previous-sample errors (ft).
+struct LoopModel {
+  std::string loop;                      // "axial A" .. "radial C"
+  Eigen::MatrixXd A, B, C;               // n x n, n x 1, 1 x n
+  double D = 0.0;
+  bool discrete = false;
+  double dt = 0.0;                       // sample time, s (discrete)
+  std::vector<std::string> state_names;  // n
+  /// L at `hz` (lambda = j 2 pi hz, or e^{j 2 pi hz dt}).
+  std::complex<double> evaluate(double hz) const;
+};
+/// kSimulation is taken as kSampled (the loop the hardware has).
+LoopModel loop_model(const LinearModels& m, ModelKind kind, int loop);
+
+/// The frequency grid: `points` frequencies log-spaced from 0.01 Hz to nyquist_hz, both included.
+std::vector<double> frequency_grid(double nyquist_hz, int points);
+inline constexpr double kLowestFrequencyHz = 0.01;
+
+/// Margins of a loop (see the top of this file); nullopt where there is no crossing.
+struct LoopMargins {
+  std::optional<double> gain_margin_db;        // phase crossover nearest 0 dB (signed)
+  std::optional<double> phase_crossover_hz;    // its frequency
+  std::optional<double> gain_margin_upper_db;  // gain increase to instability (> 0 dB)
+  std::optional<double> gain_margin_upper_hz;
+  std::optional<double> gain_margin_lower_db;  // gain decrease to instability (< 0 dB)
+  std::optional<double> gain_margin_lower_hz;
+  std::optional<double> phase_margin_deg;      // mod(arg L, 360) - 180 at the gain crossover, smallest |PM|
+  std::optional<double> gain_crossover_hz;
+};
+/// The margins of `loop` from its response on `grid` (Hz, ascending; L on it), refined by bisection.
+LoopMargins loop_margins(const LoopModel& loop, const std::vector<double>& grid,
+                         const std::vector<std::complex<double>>& response);
+
 struct LoopResponse {
   std::string loop;                  // "axial A" .. "radial C"
-  double peak = 0.0;                 // max |S|
+  double peak = 0.0;                 // max |S| over 0 Hz .. Nyquist
   double peak_frequency_hz = 0.0;
+  double stability_margin = 0.0;     // min |1 + L| = 1/peak
   char zone = 'A';
   std::optional<double> gain_margin_upper_db;  // gain increase to instability
   std::optional<double> gain_margin_lower_db;  // gain decrease to instability (negative dB)
   std::optional<double> phase_margin_deg;
   std::optional<double> gain_crossover_hz;
-  std::vector<double> frequency_hz;  // the grid
+  LoopMargins margins;               // all margins with their crossover frequencies
+  std::vector<double> frequency_hz;  // the grid (frequency_grid)
   std::vector<double> sensitivity;   // |S| on the grid
   std::vector<double> loop_gain;     // |L| on the grid
-  std::vector<double> loop_phase_deg;
+  std::vector<double> loop_phase_deg;  // arg L on the grid, deg in (-180, 180]
+  std::vector<std::complex<double>> loop_response;  // L on the grid
+  std::vector<std::complex<double>> sensitivity_response;  // S = 1/(1 + L) on the grid
 };
 
 /// The station loops of the continuous or sampled model: all six (axial A, B, C, radial A, B, C),

@@ -132,4 +132,34 @@ struct ReducedPlant {
 };
 ReducedPlant reduced_plant(const LinearModels& m);
 
+enum class ModelKind;  // modes.hpp: kContinuous, kSampled, kSimulation
+
+/// A linear model as MATLAB's `ss` takes it: x' = A x + B u (or x+ = A x + B u), y = C x + D u.
+/// Units are the listing's (the JSON's): states per state_units, inputs in A, outputs in ft.
+struct StateSpaceModel {
+  std::string name;                       // "continuous", "sampled", "simulation"
+  Eigen::MatrixXd A, B, C, D;
+  double sample_time = 0.0;               // s; 0 for the continuous model
+  std::vector<std::string> state_names, input_names, output_names;
+  std::vector<std::string> state_units, input_units, output_units;
+};
+
+/// The unit of a state by its name (H1 "slug*ft^2/s", P1 "slug*ft/s", TH1 "rad", X1 "ft", GAA_prev
+/// "ft", H1DT_prev "slug*ft^2/s^2", ...).
+std::string state_unit(const std::string& name);
+
+/// The plant, the six coil currents IAA..IRC (A, deviations from the operating currents) in,
+/// the six gaps GAA..GRC (ft) out: continuous (A, B, C, D), or sampled with a zero-order hold
+/// over dt (Ad, Bd, C, D; sample time dt). keep_neutral_states false: H3 and TH3 left out.
+StateSpaceModel plant_model(const LinearModels& m, ModelKind kind, bool keep_neutral_states = true);
+
+/// A closed loop, the input a current added to each controller command (A; held over the sample
+/// in the discrete models), the six gaps out (ft):
+///   continuous: A_closed, B, C, D (u = -Kp y - Kd y' + v);
+///   sampled:    Phi, [Bd; 0], [C 0], 0 (state x, e_prev; u = Ky y + Ke e_prev + v);
+///   simulation: the step's Jacobian Phi, and B = (dz+/de_prev) Ke^-1 (a change of e_prev by
+///               Ke^-1 v moves the command by v and nothing else); B has no columns when Ke is
+///               singular (a zero rate gain).
+StateSpaceModel closed_loop_model(const LinearModels& m, ModelKind kind, bool keep_neutral_states = true);
+
 }  // namespace amcd::linearize

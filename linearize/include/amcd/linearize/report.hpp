@@ -2,8 +2,8 @@
 // `amcd linearize` command, the Python module, C++ callers): the operating point, bearing
 // stiffnesses, the three models and their modes, station-loop sensitivity and margins, and the
 // warp transmissibility; and the JSON that `amcd linearize --json` writes.
-// JSON units: matrices in the listing's units (ft, slug, lb, A, rad, s); gaps and stiffnesses
-// in inches as the keys say.
+// JSON units: matrices in the listing's units (ft, slug, lb, A, rad, s), each model's
+// state_units/input_units/output_units say which; gaps and stiffnesses in inches as the keys say.
 #pragma once
 
 #include <array>
@@ -25,7 +25,8 @@ bool IsValid(const IsoZoneLimits& limits, std::string* why);
 
 struct AnalysisOptions {
   double rpm = 0.0;        // spin rate of the operating point, rev/min
-  int points = 1200;       // frequency points, 0.01 Hz to the Nyquist frequency (10..100000)
+  int points = 1200;       // frequency points, log-spaced from 0.01 Hz to the Nyquist frequency (10..100000)
+  bool keep_neutral_states = true;  // false: the JSON's matrices without H3, TH3 (and their AB2 memory)
   IsoZoneLimits zones;     // ISO 14839-3 zone limits of the peak sensitivity
   /// Names the bad field (rpm, points, zones) and its valid range.
   bool IsValid(std::string* why) const;
@@ -49,6 +50,9 @@ LinearizationReport analyse(const SimulationCase& c, const AnalysisOptions& opti
 
 /// The `amcd linearize --json` document.
 nlohmann::json to_json(const LinearizationReport& report);
+
+/// A StateSpaceModel as JSON: A, B, C, D, names, units, sample_time_s.
+nlohmann::json state_space_json(const StateSpaceModel& model);
 
 /// The `amcd campbell --json` summary.
 nlohmann::json to_json(const CampbellResult& result);
