@@ -93,12 +93,17 @@ TEST(LinearizeOctave, OctavesEigAndMarginAgreeWithAmcd) {
                      "printf('tsam %.17g\\n', plant_sampled.tsam);\n"
                      "printf('names %d\\n', strcmp(plant_sampled.inname{4}, 'IRA') && "
                      "strcmp(plant_continuous.outname{6}, 'GRC') && strcmp(plant_continuous.stname{1}, 'H1'));\n";
-  for (const std::string& l : loops)
-    for (const char* set : {"L_continuous", "L_sampled"}) {
-      const std::string name = std::string(set) + "." + l, tag = std::string(set) + "_" + l;
+  for (std::size_t k = 0; k < 6; ++k)
+    for (const char* set : {"continuous", "sampled"}) {
+      const std::string name = std::string("L_") + set + "." + loops[k], tag = std::string("L_") + set + "_" + loops[k];
       code += "show('poles_" + tag + "', pole(feedback(" + name + ", 1)));\n";
       code += "[gm, pm, wgm, wpm] = margin(" + name + ");\nprintf('margin_" + tag +
               " %.17g %.17g %.17g %.17g\\n', gm, pm, wgm, wpm);\n";
+      // Octave's own frequency response at amcd's gain crossover (rad/s).
+      const double hz = j["sensitivity"][set][k]["gain_crossover_hz"].get<double>();
+      char w[64];
+      std::snprintf(w, sizeof w, "%.17g", 2 * std::acos(-1.0) * hz);
+      code += "[mag, pha] = bode(" + name + ", " + w + ");\nprintf('bode_" + tag + " %.17g %.17g\\n', mag, pha);\n";
     }
   code += "printf('done\\n');\n";
   const std::string text = octave(code);
@@ -114,6 +119,7 @@ TEST(LinearizeOctave, OctavesEigAndMarginAgreeWithAmcd) {
   for (const auto& s : open) open_z.push_back(std::exp(s * 0.0005));
   expect_same_set(open_z, out["eig_plant_sampled"], 1e-8, "eig(plant_sampled.a)");
   const double pi = std::acos(-1.0);
+  int octave_found = 0;
   for (std::size_t k = 0; k < 6; ++k)
     for (const char* set : {"continuous", "sampled"}) {
       const std::string tag = std::string("L_") + set + "_" + loops[k];
@@ -121,21 +127,39 @@ TEST(LinearizeOctave, OctavesEigAndMarginAgreeWithAmcd) {
       const bool discrete = std::string(set) == "sampled";
       expect_same_set(eigenvalues(e[set], discrete ? "z" : "s"), out["poles_" + tag], discrete ? 1e-6 : 1e-6,
                       "pole(feedback(" + tag + ", 1))");
-      // Octave's margin: the smallest gain margin above 0 dB if any, else the largest below; the
-      // smallest phase margin 180 + arg L; frequencies in rad/s.
+      // Octave's margin (as MATLAB's): the smallest gain margin above 0 dB at a phase crossover
+      // above 0 Hz if there is one, else the largest below; Inf if none. Frequencies in rad/s.
       const json& a = j["sensitivity"][set][k];
       const std::vector<double>& g = out["margin_" + tag];
       ASSERT_EQ(g.size(), 4u) << tag;
-      const json& gm = a["gain_margin_upper_db"].is_null() ? a["gain_margin_lower_db"] : a["gain_margin_upper_db"];
-      const json& gm_hz = a["gain_margin_upper_db"].is_null() ? a["gain_margin_lower_hz"] : a["gain_margin_upper_hz"];
-      ASSERT_TRUE(gm.is_number()) << tag;
-      EXPECT_NEAR(20 * std::log10(g[0]), gm.get<double>(), 1e-4) << tag << " gain margin, dB";
-      EXPECT_NEAR(g[2] / (2 * pi), gm_hz.get<double>(), 1e-5 * gm_hz.get<double>()) << tag << " phase crossover";
+      auto above_0_hz = [&](const char* hz) { return a[hz].is_number() && a[hz].get<double>() > 0.0; };
+      const char* which = above_0_hz("gain_margin_upper_hz") ? "upper" : above_0_hz("gain_margin_lower_hz") ? "lower" : "";
+      if (*which) {
+        const std::string db = std::string("gain_margin_") + which + "_db", hz = std::string("gain_margin_") + which + "_hz";
+        EXPECT_NEAR(20 * std::log10(g[0]), a[db].get<double>(), 1e-4) << tag << " gain margin, dB";
+        EXPECT_NEAR(g[2] / (2 * pi), a[hz].get<double>(), 1e-5 * a[hz].get<double>()) << tag << " phase crossover";
+      } else {
+        EXPECT_TRUE(std::isinf(g[0])) << tag << ": amcd finds no phase crossover above 0 Hz, Octave " << g[0];
+      }
+      // Phase margin 180 + arg L at the gain crossover. Octave's discrete margin looks for the roots
+      // of a polynomial in z on |z| = 1 within sqrt(eps) and misses crossings near z = 1 (a gain
+      // crossover at tens of Hz is z = e^{j 0.09} at a 0.5 ms sample): NaN there, so its bode at
+      // amcd's crossover is the check, for every loop.
       ASSERT_TRUE(a["phase_margin_deg"].is_number()) << tag;
-      EXPECT_NEAR(g[1], a["phase_margin_deg"].get<double>(), 1e-4) << tag << " phase margin, deg";
-      EXPECT_NEAR(g[3] / (2 * pi), a["gain_crossover_hz"].get<double>(), 1e-5 * a["gain_crossover_hz"].get<double>())
-          << tag << " gain crossover";
+      const double pm = a["phase_margin_deg"].get<double>(), wc = a["gain_crossover_hz"].get<double>();
+      if (!std::isnan(g[3])) {
+        EXPECT_NEAR(g[1], pm, 1e-4) << tag << " phase margin, deg";
+        EXPECT_NEAR(g[3] / (2 * pi), wc, 1e-5 * wc) << tag << " gain crossover";
+        ++octave_found;
+      } else {
+        EXPECT_TRUE(discrete) << tag << ": Octave's continuous margin found no gain crossover";
+      }
+      const std::vector<double>& b = out["bode_" + tag];
+      ASSERT_EQ(b.size(), 2u) << tag;
+      EXPECT_NEAR(b[0], 1.0, 1e-7) << tag << " |L| at the gain crossover";
+      EXPECT_NEAR(std::remainder(180.0 + b[1] - pm, 360.0), 0.0, 1e-5) << tag << " 180 + arg L at the gain crossover";
     }
+  EXPECT_GE(octave_found, 6) << "Octave's margin found the gain crossover of every continuous loop at least";
   for (const auto& p : {js, m}) std::remove(p.c_str());
 }
 

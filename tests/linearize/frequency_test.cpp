@@ -184,7 +184,9 @@ TEST(Frequency, AtTheMarginsCrossoversTheLoopPassesThroughMinusOne) {
       EXPECT_NEAR(std::abs(at_pc + 1.0), 0.0, 1e-7) << r.loop;
       // The nearest of the gain margins to 0 dB, of either sign.
       for (const auto& other : {g.gain_margin_upper_db, g.gain_margin_lower_db})
-        if (other) EXPECT_LE(std::abs(*g.gain_margin_db), std::abs(*other)) << r.loop;
+        if (other) {
+          EXPECT_LE(std::abs(*g.gain_margin_db), std::abs(*other)) << r.loop;
+        }
       EXPECT_TRUE(g.gain_margin_db == g.gain_margin_upper_db || g.gain_margin_db == g.gain_margin_lower_db);
       // Phase lag PM at the gain crossover: L e^{-j PM} = -1.
       ASSERT_TRUE(g.phase_margin_deg && g.gain_crossover_hz) << r.loop;

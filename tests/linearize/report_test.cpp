@@ -174,8 +174,10 @@ TEST(LinearizationReport, MarginsAndLoopModelsAreInTheJson) {
     const LoopResponse& lr = r.loops_continuous[k];
     EXPECT_EQ(l["loop"], loop_names()[k]);
     EXPECT_EQ(l["gain_margin_db"].is_null(), !lr.margins.gain_margin_db);
-    if (lr.margins.gain_margin_db) EXPECT_EQ(l["gain_margin_db"].get<double>(), *lr.margins.gain_margin_db);
-    if (lr.margins.phase_crossover_hz) EXPECT_EQ(l["phase_crossover_hz"].get<double>(), *lr.margins.phase_crossover_hz);
+    if (lr.margins.gain_margin_db) {
+      EXPECT_EQ(l["gain_margin_db"].get<double>(), *lr.margins.gain_margin_db);
+      EXPECT_EQ(l["phase_crossover_hz"].get<double>(), *lr.margins.phase_crossover_hz);
+    }
     EXPECT_EQ(l["stability_margin"].get<double>(), 1.0 / lr.peak);
     std::string key = loop_names()[k];
     key[key.find(' ')] = '_';
