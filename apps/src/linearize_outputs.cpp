@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdlib>
 #include <sstream>
 
 #include "amcd/apps/output_files.hpp"
@@ -25,9 +26,14 @@ std::string identifier(std::string name) {
   return name;
 }
 
+/// The shortest "%.Ng" that reads back as v (0.0005, not 0.00050000000000000001).
 std::string number(double v) {
+  if (v == 0.0) v = 0.0;  // no "-0"
   char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v == 0.0 ? 0.0 : v);
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(b, sizeof b, "%.*g", digits, v);
+    if (std::strtod(b, nullptr) == v) break;
+  }
   return b;
 }
 

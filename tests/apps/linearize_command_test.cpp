@@ -119,19 +119,21 @@ TEST(LinearizeCommand, JsonHasTheOperatingPointStiffnessesMatricesAndEigenvalues
 TEST(LinearizeCommand, OffersOnlyTheCaseOptionsItUses) {
   const auto help = run_amcd("linearize --help");
   ASSERT_EQ(help.status, 0) << help.err;
+  // An offered option is listed at the start of a help line ("  --dt FLOAT ..."), not only named in a description.
+  auto listed = [&](const std::string& option) { return help.out.find("\n  " + option + " ") != std::string::npos; };
   for (const char* used : {"--dt", "--kaa", "--integrator", "--substeps", "--axial-warp", "--config", "--iso-ab"})
-    EXPECT_NE(help.out.find(used), std::string::npos) << used;
+    EXPECT_TRUE(listed(used)) << used << "\n" << help.out;
   for (const char* run_only : {"--duration", "--rpm-final", "--rpm-initial", "--print-interval", "--touchdown-gap",
                                "--max-samples", "--set-point-step-a", "--warp-harmonic"}) {
-    EXPECT_EQ(help.out.find(run_only), std::string::npos) << run_only;
+    EXPECT_FALSE(listed(run_only)) << run_only;
     const auto r = run_amcd(std::string("linearize --rpm 500 ") + run_only + " 1");
     EXPECT_EQ(r.status, 2) << run_only << "\n" << r.err;
     EXPECT_NE(r.err.find(run_only), std::string::npos) << r.err;
   }
   // The other commands keep them.
   const auto simulate = run_amcd("simulate --help");
-  EXPECT_NE(simulate.out.find("--duration"), std::string::npos);
-  EXPECT_NE(simulate.out.find("--warp-harmonic"), std::string::npos);
+  EXPECT_NE(simulate.out.find("\n  --duration "), std::string::npos);
+  EXPECT_NE(simulate.out.find("\n  --warp-harmonic "), std::string::npos);
 }
 
 TEST(LinearizeCommand, PrintsBothModelsMarginsWithTheirCrossoversAndDrawsThePictures) {

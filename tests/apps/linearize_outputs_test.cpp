@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <map>
 #include <regex>
 
@@ -109,10 +110,19 @@ TEST(LinearizeMatlab, TheScriptBuildsEveryNamedModelWithTheSampleTime) {
   EXPECT_NE(m.find("amcd_dt = 0.0005;"), std::string::npos);
   EXPECT_NE(m.find("'InputName', {'IAA', 'IAB', 'IAC', 'IRA', 'IRB', 'IRC'}"), std::string::npos);
   EXPECT_NE(m.find("'OutputName', {'GAA', 'GAB', 'GAC', 'GRA', 'GRB', 'GRC'}"), std::string::npos);
-  // The first entry of plant_continuous's A is the model's, to 17 digits.
-  char first[64];
-  std::snprintf(first, sizeof first, "ss([%.17g", report().models.A(0, 0) == 0.0 ? 0.0 : report().models.A(0, 0));
-  EXPECT_NE(m.find(first), std::string::npos) << first;
+  // Every entry of plant_continuous's A reads back as the model's (shortest round-trip digits).
+  const std::size_t at = m.find("plant_continuous = ss([");
+  ASSERT_NE(at, std::string::npos);
+  const char* p = m.c_str() + at + std::string("plant_continuous = ss([").size();
+  const Eigen::MatrixXd& A = report().models.A;
+  for (int i = 0; i < A.rows(); ++i)
+    for (int k = 0; k < A.cols(); ++k) {
+      char* end = nullptr;
+      EXPECT_EQ(std::strtod(p, &end), A(i, k)) << i << "," << k;
+      p = end;
+      while (*p == ' ' || *p == ';' || *p == '\n') ++p;
+    }
+  EXPECT_EQ(*p, ']');
 }
 
 }  // namespace

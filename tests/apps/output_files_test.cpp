@@ -363,7 +363,8 @@ TEST(OutputFiles, DashWritesTheDocumentToStandardOutputAndTheReportToStandardErr
   ASSERT_EQ(s.status, 0) << s.err;
   ASSERT_EQ(run_amcd(std::string("simulate ") + kShort + "--csv " + csv).status, 0);
   EXPECT_EQ(s.out, slurp(csv));
-  EXPECT_EQ(s.out.rfind(apps::kIntervalCsvHeader, 0), 0u) << s.out.substr(0, 200);
+  EXPECT_NE(s.out.find(std::string("\n") + apps::kIntervalCsvHeader + "\n"), std::string::npos) << s.out.substr(0, 400);
+  EXPECT_EQ(s.out.find("AMCD"), std::string::npos) << "the report went to standard output";
   // Two outputs on standard output: refused before anything is written.
   const auto two = run_amcd("linearize --rpm 500 --json - --sensitivity -");
   EXPECT_EQ(two.status, 2);

@@ -172,13 +172,25 @@ TEST(Frequency, AtTheMarginsCrossoversTheLoopPassesThroughMinusOne) {
   c.run.time_step = 0.001;
   const LinearModels m = linearize(c, 600.0);
   const double pi = std::acos(-1.0);
+  int without_phase_crossover = 0;
   for (ModelKind kind : {ModelKind::kContinuous, ModelKind::kSampled}) {
     const auto loops = loop_responses(m, kind, 800);
     for (int j = 0; j < 6; ++j) {
       const LoopResponse& r = loops[j];
       const LoopModel l = loop_model(m, kind, j);
       const LoopMargins& g = r.margins;
-      ASSERT_TRUE(g.gain_margin_db && g.phase_crossover_hz) << r.loop;
+      if (!g.gain_margin_db) {
+        // No phase crossover (a '-'): by Nyquist, no positive gain factor destabilizes the loop.
+        EXPECT_FALSE(g.phase_crossover_hz || g.gain_margin_upper_db || g.gain_margin_lower_db) << r.loop;
+        for (double factor : {0.02, 0.1, 0.5, 2.0, 10.0, 50.0}) {
+          const Eigen::VectorXcd poles = Eigen::MatrixXd(l.A - factor * l.B * l.C).eigenvalues();
+          for (int i = 0; i < poles.size(); ++i) {
+            if (l.discrete) EXPECT_LT(std::abs(poles[i]), 1.0) << r.loop << " x" << factor;
+            else EXPECT_LT(poles[i].real(), 0.0) << r.loop << " x" << factor;
+          }
+        }
+        ++without_phase_crossover;
+      } else {
       // Gain scaled by the margin at the phase crossover: L = -1 there.
       const std::complex<double> at_pc = std::pow(10.0, *g.gain_margin_db / 20.0) * l.evaluate(*g.phase_crossover_hz);
       EXPECT_NEAR(std::abs(at_pc + 1.0), 0.0, 1e-7) << r.loop;
@@ -188,6 +200,7 @@ TEST(Frequency, AtTheMarginsCrossoversTheLoopPassesThroughMinusOne) {
           EXPECT_LE(std::abs(*g.gain_margin_db), std::abs(*other)) << r.loop;
         }
       EXPECT_TRUE(g.gain_margin_db == g.gain_margin_upper_db || g.gain_margin_db == g.gain_margin_lower_db);
+      }
       // Phase lag PM at the gain crossover: L e^{-j PM} = -1.
       ASSERT_TRUE(g.phase_margin_deg && g.gain_crossover_hz) << r.loop;
       const std::complex<double> at_gc =
@@ -202,6 +215,7 @@ TEST(Frequency, AtTheMarginsCrossoversTheLoopPassesThroughMinusOne) {
       EXPECT_EQ(r.phase_margin_deg, g.phase_margin_deg);
     }
   }
+  EXPECT_LT(without_phase_crossover, 12);  // the gain-margin checks ran on some loops
 }
 
 // Per-sample recorder of the simulator's station-A gap (in).
