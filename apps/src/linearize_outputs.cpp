@@ -89,6 +89,12 @@ std::string data_block(const std::string& name, const std::vector<lin::LoopRespo
   return s.str();
 }
 
+/// The frequency axis: the grid's range, 0.01 Hz to the Nyquist frequency.
+std::string frequency_range(const lin::LinearizationReport& r) {
+  const auto& grid = r.loops_sampled[0].frequency_hz;
+  return "set xrange [" + number(grid.front()) + ":" + number(grid.back()) + "]\n";
+}
+
 std::string header(const lin::LinearizationReport& r, const std::string& png, int width, int height) {
   return "set terminal pngcairo size " + std::to_string(width) + "," + std::to_string(height) +
          " font 'Sans,10'\nset output " + gnuplot_quote(png) + "\n" + data_block("continuous", r.loops_continuous) +
@@ -172,7 +178,8 @@ std::string bode_plot_script(const lin::LinearizationReport& r, const std::strin
   s += "set multiplot layout 2,2 title " +
        gnuplot_quote("AMCD station loops, Bode diagram of the loop gain L (each loop broken at its current, the others "
                      "closed): " + plot_title_conditions(r)) +
-       "\nset logscale x\nset grid xtics mxtics ytics\nset format x '10^{%T}'\nset key top right opaque box\n";
+       "\nset logscale x\nset grid xtics mxtics ytics\nset format x '10^{%T}'\nset key top right opaque box\n" +
+       frequency_range(r);
   // The sampled loop's ZOH zero at the Nyquist frequency sends |L| towards -inf dB there: the
   // magnitude axis stops 100 dB below the largest gain.
   double highest = 0.0;
@@ -186,6 +193,7 @@ std::string bode_plot_script(const lin::LinearizationReport& r, const std::strin
     s += "plot " + loop_curves(r, model, [](int k) { return "1:" + column(2 + 5 * k); }) +
          ", 0 with lines lc rgb 'black' dt 2 lw 1 title '0 dB'\n";
   }
+  s += "unset key\n";
   for (int model = 0; model < 2; ++model) {
     s += "set title " + gnuplot_quote(std::string("phase, ") + kModelTitles[model] + " (legend above)") +
          "\nset ylabel 'phase of L (deg)'\nset ytics 90\nset yrange [*:*]\n";
@@ -202,7 +210,7 @@ std::string sensitivity_plot_script(const lin::LinearizationReport& r, const std
        gnuplot_quote("AMCD station-loop sensitivity |S| = |1/(1+L)| (each loop broken at its current, the others "
                      "closed): " + plot_title_conditions(r)) +
        "\nset logscale x\nset grid xtics mxtics ytics\nset format x '10^{%T}'\nset key below box maxrows 3\n"
-       "set bmargin 9\nset xlabel 'frequency (Hz)'\nset ylabel '|S| (dB)'\n";
+       "set bmargin 9\nset xlabel 'frequency (Hz)'\nset ylabel '|S| (dB)'\n" + frequency_range(r);
   double top = db(z.cd) + 3.0;
   for (int model = 0; model < 2; ++model)
     for (const auto& l : loops_of(r, model)) top = std::max(top, db(l.peak) + 3.0);

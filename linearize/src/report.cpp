@@ -229,7 +229,8 @@ json to_json(const LinearizationReport& r) {
                    "closed sampled loop z+ = A z + B v, y = C z (z = plant state and the previous-sample errors "
                    "e_prev; A = Phi). The plant is held over dt (zero-order hold: x+ = Ad x + Bd u) and the listing's "
                    "PD sets u = control_gain_gap y + control_gain_memory e_prev + v, gains as they act (negative "
-                   "on y: control_gain_gap = -(K + Kd/dt), control_gain_memory = Kd/dt at the operating point); "
+                   "on y: control_gain_gap = -(Kp + Kd/dt), control_gain_memory = Kd/dt on the diagonal at the "
+                   "operating point, Kp = KAA, KRA and Kd = KAR, KRR); "
                    "v (A) is a current added to the command"}};
   j["simulation"] = {{"state_names", closed_sim.state_names},
                      {"input_names", closed_sim.input_names},

@@ -143,7 +143,7 @@ TEST(OutputFiles, ExistingOutputsAreLeftByteIdenticalWhenTheRunFailsOnBadInput) 
       "simulate --report none --config " + dir + "/missing.toml --csv " + out,
       "fit-warp --data " + dir + "/missing.csv --dt 0.001 --json " + js + " --csv " + out,
       "fit-warp --data " + dir + "/missing.csv --dt 0.001 --json " + js + " --plot " + dir + "/p.png",
-      "linearize --rpm 300 --json " + js + " --plot " + dir + "/p.png",
+      "linearize --rpm 300 --mass 500 --json " + js + " --bode " + dir + "/p.png",  // no equilibrium
       "campbell --rpm-min 0 --rpm-max 100 --rpm-step 100 --json " + js + " --plot " + dir + "/p.png",
       "tune --tune nonsense --json " + js + " --csv " + out,
       "synth-data --dt -1 --out " + out,
