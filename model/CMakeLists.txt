@@ -3,7 +3,8 @@ add_library(amcd_model
   src/case_parameters.cpp
   src/equilibrium.cpp
   src/interrupt.cpp
-  src/simulator.cpp)
+  src/simulator.cpp
+  src/batch_simulator.cpp)
 add_library(amcd::model ALIAS amcd_model)
 target_include_directories(amcd_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

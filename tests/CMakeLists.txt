@@ -9,6 +9,7 @@ add_executable(amcd_tests
   model/controller_test.cpp
   model/statistics_test.cpp
   model/warp_test.cpp
+  model/batch_simulator_test.cpp
   linearize/linear_model_test.cpp
   linearize/modes_test.cpp
   linearize/frequency_test.cpp

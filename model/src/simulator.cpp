@@ -9,6 +9,7 @@
 #include "amcd/model/interrupt.hpp"
 #include "amcd/model/step.hpp"
 #include "quad_precision.hpp"
+#include "run_start.hpp"
 
 namespace amcd {
 
@@ -16,48 +17,6 @@ namespace {
 
 const char* const kStationNames[3] = {"A", "B", "C"};
 const char* const kPointNames[5] = {"segment 1", "segment 2", "centre", "segment 3", "segment 4"};
-
-// Largest |axial warp| any point can have, ft: |WAL*(sin2*cos(w) + cos2*sin(w))| <= sqrt(2)*|WAL|
-// (1.5 is used), plus each extra harmonic's amplitude. Computed once per run.
-double warp_bound(const WarpParameters& w) {
-  double b = 1.5 * std::abs(w.axial_amplitude);
-  for (int h = 0; h < w.harmonic_count; ++h) b += std::abs(w.harmonics[h].amplitude);
-  return b;
-}
-
-// True when every axial gap is inside (-limit, limit) and every gap is finite; else fills
-// the event. Fast path: each axial gap is RM*(TH1*a + TH2*b) + X3 + warp with |a|, |b| <= 1
-// and |warp| <= warp_bound, so a bound on the state clears all fifteen at once.
-bool gaps_clear(const PlantParameters& plant, const StateVector<double>& x, const Gaps<double>& gaps,
-                double warp_limit, double limit, TouchdownEvent& event) {
-  const double bound = std::abs(x[kX3]) + plant.rim.radius * (std::abs(x[kTH1]) + std::abs(x[kTH2])) + warp_limit +
-                       0.0 * (x[kX1] + x[kX2]) + 0.0 * gaps.radial[0];
-  if (bound * (1.0 + 1e-12) < limit) return true;  // NaN or Inf anywhere fails this
-  for (int st = 0; st < kStations; ++st)
-    for (int p = 0; p < kPointsPerStation; ++p) {
-      const double g = p == kCentrePoint ? gaps.axial[st]
-                                         : gaps.segment[st * kSegmentsPerStation + (p < 2 ? p : p - 1)];
-      if (!(std::abs(g) < limit)) {
-        event.station = st;
-        event.point = p;
-        event.gap = g;
-        return false;
-      }
-    }
-  for (double g : gaps.radial)
-    if (!std::isfinite(g)) {
-      event.station = -1;  // a radial gap is non-finite
-      event.gap = g;
-      return false;
-    }
-  return true;
-}
-
-bool finite_state(const StateVector<double>& x) {
-  for (double v : x)
-    if (!std::isfinite(v)) return false;
-  return true;
-}
 
 std::string range_message(const char* name, double value, const char* range) {
   std::ostringstream msg;
@@ -224,43 +183,33 @@ StateVector<double> initial_state(const SimulationCase& c, const std::array<doub
   return x;
 }
 
-// GCC on x86-64 Linux builds an AVX2 clone of the run beside the default one and picks it at
-// load time (glibc ifunc); other compilers build the default only. Same results either way
-// (no FMA contraction, no reassociation).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define AMCD_TARGET_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define AMCD_TARGET_CLONES
-#endif
+namespace detail {
 
-AMCD_TARGET_CLONES
-SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer) {
+RunStart start_run(const SimulationCase& c) {
   if (std::string problem = validate_case(c); !problem.empty()) throw std::invalid_argument(problem);
-  check_interrupt();
   const PlantParameters& plant = c.plant;
   const ControllerParameters& controller = c.controller;
   const RunParameters& run = c.run;
   const Geometry& geo = geometry();
-  SimulationResult result;
+  RunStart start;
 
   // Block 1000: equilibrium per station (the listing's X30 for its common set point).
   std::array<double, 3> x30_low{};
   for (int st = 0; st < kStations; ++st) {
     if (st > 0 && controller.set_point[st] == controller.set_point[0]) {
-      result.equilibrium_gap[st] = result.equilibrium_gap[0];
+      start.equilibrium_gap[st] = start.equilibrium_gap[0];
       x30_low[st] = x30_low[0];
     } else {
       const EquilibriumSolution e = solve_equilibrium_gap(plant, controller, controller.set_point[st]);
-      result.equilibrium_gap[st] = e.gap;
+      start.equilibrium_gap[st] = e.gap;
       x30_low[st] = e.gap_low;
     }
   }
-  if (observer) observer->on_equilibrium(result.equilibrium_gap);
-  StateVector<double> x = initial_state(c, result.equilibrium_gap, x30_low);
+  StateVector<double> x = initial_state(c, start.equilibrium_gap, x30_low);
 
   ControllerMemory memory;
   for (int st = 0; st < kStations; ++st)  // GAACP = X30 - SPA ..
-    memory.previous_error[st] = add_extended(-controller.set_point[st], result.equilibrium_gap[st], x30_low[st]);
+    memory.previous_error[st] = add_extended(-controller.set_point[st], start.equilibrium_gap[st], x30_low[st]);
   {
     const Gaps<double> g0 = bearing_gaps(plant, x);
     for (int st = 0; st < kStations; ++st) memory.previous_error[3 + st] = g0.radial[st];  // GRAP = GRA
@@ -273,18 +222,46 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
   previous_derivative[kH3] = plant.spin_torque - 0.0 * x[kH2] + 0.0 * x[kH1];
   previous_derivative[kTH3] = omega3_initial;
 
-  IntervalStatistics stats;
+  IntervalStatistics& stats = start.stats;
   {
     const auto& e = memory.previous_error;
-    stats.reset(result.equilibrium_gap[0],
+    stats.reset(start.equilibrium_gap[0],
                 controller.axial_position_gain * (std::abs(e[0]) + std::abs(e[1]) + std::abs(e[2])),
                 (e[0] + e[1] + e[2]) / 3.0);
   }
 
   // The optional set-point step takes effect from the first sample on.
-  ControllerParameters stepped_controller = controller;
+  start.stepped_controller = controller;
   for (int st = 0; st < kStations; ++st)
-    if (run.set_point_step[st] != 0.0) stepped_controller.set_point[st] += run.set_point_step[st];
+    if (run.set_point_step[st] != 0.0) start.stepped_controller.set_point[st] += run.set_point_step[st];
+  start.step = StepState<double>{x, previous_derivative, memory};
+  start.warp_limit = warp_bound(plant.warp);
+  return start;
+}
+
+}  // namespace detail
+
+
+// GCC on x86-64 Linux builds an AVX2 clone of the run beside the default one and picks it at
+// load time (glibc ifunc); other compilers build the default only. Same results either way
+// (no FMA contraction, no reassociation).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define AMCD_TARGET_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define AMCD_TARGET_CLONES
+#endif
+
+AMCD_TARGET_CLONES
+SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer) {
+  detail::RunStart start = detail::start_run(c);  // throws for an invalid case or no equilibrium
+  check_interrupt();
+  const PlantParameters& plant = c.plant;
+  const RunParameters& run = c.run;
+  SimulationResult result;
+  result.equilibrium_gap = start.equilibrium_gap;
+  if (observer) observer->on_equilibrium(result.equilibrium_gap);
+  IntervalStatistics& stats = start.stats;
+  const ControllerParameters& stepped_controller = start.stepped_controller;
 
   const double dt = run.time_step;
   const bool by_duration = run.duration > 0.0;
@@ -296,12 +273,12 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
   bool first_print = true;
   long sample = 0;
   TouchdownEvent event;
-  StepState<double> step_state{x, previous_derivative, memory};
+  StepState<double>& step_state = start.step;
   const StateVector<double>& state = step_state.state;
 
-  const double warp_limit = warp_bound(plant.warp);  // for the touchdown check's fast path
+  const double warp_limit = start.warp_limit;  // for the touchdown check's fast path
   auto gaps_ok = [&](const StateVector<double>& at, const Gaps<double>& gaps) {
-    return gaps_clear(plant, at, gaps, warp_limit, run.touchdown_gap, event);
+    return detail::gaps_clear(plant, at, gaps, warp_limit, run.touchdown_gap, event);
   };
 
   auto stop = [&](RunStatus status) {
@@ -367,7 +344,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
       }
     };
     if (controller_step(plant, stepped_controller, run, step_state, gaps_ok, collect) != StepOutcome::kAdvanced) {
-      stop(finite_state(state) ? RunStatus::kTouchdown : RunStatus::kDiverged);
+      stop(detail::finite_state(state) ? RunStatus::kTouchdown : RunStatus::kDiverged);
       return result;
     }
     time = time + dt;

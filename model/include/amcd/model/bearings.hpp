@@ -23,18 +23,18 @@ struct BearingLoads {
 };
 
 /// One axial actuator: opposed electromagnets around the rim (eq. 42).
-template <class T, class C>
-AMCD_PHYSICS T axial_segment_force(const BearingParameters& b, const T& gap, const C& current) {
+template <class T, class C, class S>
+AMCD_PHYSICS T axial_segment_force(const BasicBearingParameters<S>& b, const T& gap, const C& current) {
   const T upper = (b.bias_current + current) / (b.nominal_gap - gap);  // TEMP1
   const T lower = (b.bias_current - current) / (b.nominal_gap + gap);  // TEMP2
   return b.axial_force_constant * (upper * upper - lower * lower);
 }
 
-template <class T, class Current>
-AMCD_PHYSICS BearingLoads<T> bearing_loads(const PlantParameters& plant, const Gaps<T>& gaps,
+template <class T, class Current, class S>
+AMCD_PHYSICS BearingLoads<T> bearing_loads(const BasicPlantParameters<S>& plant, const Gaps<T>& gaps,
                               const CurrentVector<Current>& current) {
   const Geometry& g = geometry();
-  const BearingParameters& b = plant.bearing;
+  const BasicBearingParameters<S>& b = plant.bearing;
   BearingLoads<T> out;
   std::array<Current, kSegments> segment_current;
   for (int i = 0; i < kSegments; ++i) segment_current[i] = current[kIAA + i / kSegmentsPerStation];
@@ -44,7 +44,7 @@ AMCD_PHYSICS BearingLoads<T> bearing_loads(const PlantParameters& plant, const G
   const T* A = &f[0];
   const T* B = &f[kSegmentsPerStation];
   const T* C = &f[2 * kSegmentsPerStation];
-  const double rm = plant.rim.radius;
+  const S rm = plant.rim.radius;
   out.torque_x = rm * ((A[0] - B[3]) * g.cos15p5 + (A[1] - B[2]) * g.cos24 +
                        (A[2] - B[1]) * g.cos36 + (A[3] - B[0]) * g.cos44p5 +
                        (C[2] - C[1]) * g.sin6 + (C[3] - C[0]) * g.sin14p5);

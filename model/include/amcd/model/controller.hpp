@@ -26,24 +26,24 @@ template <class T>
 struct BasicControllerOutput {
   CurrentVector<T> current{};  // IAA, IAB, IAC, IRA, IRB, IRC after limits, A
   T supply_current = T(0.0);   // CR, A
-  bool station_a_negative_limit = false;  // IAA hit NILIM (counted in CNG)
-  bool station_a_positive_limit = false;  // IAA hit PILIM (counted in CPS)
+  mask_t<T> station_a_negative_limit = false;  // IAA hit NILIM (counted in CNG); per lane for a Pack
+  mask_t<T> station_a_positive_limit = false;  // IAA hit PILIM (counted in CPS)
 };
 using ControllerOutput = BasicControllerOutput<double>;
 
 /// One controller sample; updates `memory` to this sample's errors.
-template <class T>
-AMCD_PHYSICS BasicControllerOutput<T> controller_sample(const ControllerParameters& c, double sample_period,
+template <class T, class S>
+AMCD_PHYSICS BasicControllerOutput<T> controller_sample(const BasicControllerParameters<S>& c, double sample_period,
                                                    const Gaps<T>& gaps, BasicControllerMemory<T>& memory) {
   using std::abs;
   BasicControllerOutput<T> out;
   // Six channels at once: axial errors GA - SP, radial errors GR - 0 (the same bits as GR).
   const T measured[6] = {gaps.axial[0], gaps.axial[1], gaps.axial[2],
                          gaps.radial[0], gaps.radial[1], gaps.radial[2]};
-  const double set_point[6] = {c.set_point[0], c.set_point[1], c.set_point[2], 0.0, 0.0, 0.0};
-  const double position_gain[6] = {c.axial_position_gain, c.axial_position_gain, c.axial_position_gain,
+  const S set_point[6] = {c.set_point[0], c.set_point[1], c.set_point[2], S(0.0), S(0.0), S(0.0)};
+  const S position_gain[6] = {c.axial_position_gain, c.axial_position_gain, c.axial_position_gain,
                                    c.radial_position_gain, c.radial_position_gain, c.radial_position_gain};
-  const double rate_gain[6] = {c.axial_rate_gain, c.axial_rate_gain, c.axial_rate_gain,
+  const S rate_gain[6] = {c.axial_rate_gain, c.axial_rate_gain, c.axial_rate_gain,
                                c.radial_rate_gain, c.radial_rate_gain, c.radial_rate_gain};
   T* previous = memory.previous_error.data();
   for (int k = 0; k < 6; ++k) {
@@ -51,21 +51,24 @@ AMCD_PHYSICS BasicControllerOutput<T> controller_sample(const ControllerParamete
     out.current[k] = -position_gain[k] * error - rate_gain[k] * (error - previous[k]) / sample_period;
     previous[k] = error;
   }
+  // Driver limits (per lane for a Pack: masks instead of branches, the same values).
   for (int st = 0; st < kStations; ++st) {
     T& i = out.current[kIAA + st];
-    if (!(i > c.negative_current_limit)) {
-      if (st == 0) out.station_a_negative_limit = true;
-      i = T(c.negative_current_limit);
-    } else if (!(i < c.positive_current_limit)) {
-      if (st == 0) out.station_a_positive_limit = true;
-      i = T(c.positive_current_limit);
+    const mask_t<T> at_negative = !(i > c.negative_current_limit);
+    const mask_t<T> at_positive = !at_negative && !(i < c.positive_current_limit);
+    if (st == 0) {
+      out.station_a_negative_limit = at_negative;
+      out.station_a_positive_limit = at_positive;
     }
+    assign_where(at_negative, i, T(c.negative_current_limit));
+    assign_where(at_positive, i, T(c.positive_current_limit));
   }
   T cr = T(0.0);
   for (const T& i : out.current) cr += abs(i);
-  if (!(cr < c.supply_current_limit)) {
-    for (T& i : out.current) i = i * c.supply_current_limit / cr;
-    cr = T(c.supply_current_limit);
+  const mask_t<T> supply_limited = !(cr < c.supply_current_limit);
+  if (any(supply_limited)) {
+    for (T& i : out.current) assign_where(supply_limited, i, T(i * c.supply_current_limit / cr));
+    assign_where(supply_limited, cr, T(c.supply_current_limit));
   }
   out.supply_current = cr;
   return out;

@@ -9,14 +9,14 @@
 
 namespace amcd {
 
-template <class T>
-AMCD_PHYSICS StateVector<T> momentum_derivatives(const PlantParameters& plant, const StateVector<T>& x,
+template <class T, class S>
+AMCD_PHYSICS StateVector<T> momentum_derivatives(const BasicPlantParameters<S>& plant, const StateVector<T>& x,
                                     const BearingLoads<T>& loads) {
-  const RimParameters& rim = plant.rim;
+  const BasicRimParameters<S>& rim = plant.rim;
   StateVector<T> d;
   // OMG1..3 = H1..3/INA1..3 and X1DT..X3DT = P1..3/M: the state's first six entries
   // over these, into the derivative's last six (one vector loop).
-  const double denominator[6] = {rim.inertia_transverse, rim.inertia_transverse, rim.inertia_polar,
+  const S denominator[6] = {rim.inertia_transverse, rim.inertia_transverse, rim.inertia_polar,
                                  rim.mass, rim.mass, rim.mass};
   for (int i = 0; i < 6; ++i) d[kTH1 + i] = x[kH1 + i] / denominator[i];
   d[kH1] = loads.torque_x - d[kTH2] * x[kH3];
@@ -29,8 +29,8 @@ AMCD_PHYSICS StateVector<T> momentum_derivatives(const PlantParameters& plant, c
 }
 
 /// The plant's derivative with the currents held: gaps -> forces -> momentum derivatives.
-template <class T, class C>
-AMCD_PHYSICS StateVector<T> plant_derivatives(const PlantParameters& plant, const StateVector<T>& x,
+template <class T, class C, class S>
+AMCD_PHYSICS StateVector<T> plant_derivatives(const BasicPlantParameters<S>& plant, const StateVector<T>& x,
                                  const CurrentVector<C>& current) {
   const Gaps<T> gaps = bearing_gaps(plant, x);
   return momentum_derivatives(plant, x, bearing_loads(plant, gaps, current));

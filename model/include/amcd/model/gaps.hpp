@@ -18,11 +18,11 @@ struct Gaps {
   std::array<T, kStations> radial;   // GRA, GRB, GRC, ft
 };
 
-template <class T, int N>
-AMCD_PHYSICS std::array<T, N> axial_gaps(const PlantParameters& plant, const StateVector<T>& x,
+template <class T, int N, class S>
+AMCD_PHYSICS std::array<T, N> axial_gaps(const BasicPlantParameters<S>& plant, const StateVector<T>& x,
                             const WarpPhase<T>& phase, const AxialPoints<N>& points) {
   const std::array<T, N> warp = axial_warp(plant.warp, phase, points);
-  const double rm = plant.rim.radius;
+  const S rm = plant.rim.radius;
   std::array<T, N> out;
   for (int i = 0; i < N; ++i)
     out[i] = rm * (x[kTH1] * points.tilt_a[i] + x[kTH2] * points.tilt_b[i]) + x[kX3] + warp[i];
@@ -30,8 +30,8 @@ AMCD_PHYSICS std::array<T, N> axial_gaps(const PlantParameters& plant, const Sta
 }
 
 /// Gaps at state x, with the warp harmonics already evaluated at x's spin angle TH3.
-template <class T>
-AMCD_PHYSICS Gaps<T> bearing_gaps(const PlantParameters& plant, const StateVector<T>& x,
+template <class T, class S>
+AMCD_PHYSICS Gaps<T> bearing_gaps(const BasicPlantParameters<S>& plant, const StateVector<T>& x,
                      const WarpPhase<T>& phase) {
   const Geometry& g = geometry();
   Gaps<T> out;
@@ -46,8 +46,8 @@ AMCD_PHYSICS Gaps<T> bearing_gaps(const PlantParameters& plant, const StateVecto
 }  // namespace amcd
 
 namespace amcd {
-template <class T>
-AMCD_PHYSICS Gaps<T> bearing_gaps(const PlantParameters& plant, const StateVector<T>& x) {
+template <class T, class S>
+AMCD_PHYSICS Gaps<T> bearing_gaps(const BasicPlantParameters<S>& plant, const StateVector<T>& x) {
   return bearing_gaps(plant, x, warp_phase(plant.warp, x[kTH3]));
 }
 }  // namespace amcd

@@ -19,7 +19,7 @@ AMCD_PHYSICS void adams_bashforth2_step(StateVector<T>& y, const StateVector<T>&
 
 /// One RK4 step of y' = f(y) from y, given k1 = f(y). f returns false to abort (touchdown).
 template <class T, class F>
-bool runge_kutta4_step(StateVector<T>& y, const StateVector<T>& k1, double h, F&& f) {
+AMCD_PHYSICS bool runge_kutta4_step(StateVector<T>& y, const StateVector<T>& k1, double h, F&& f) {
   StateVector<T> stage, k2, k3, k4;
   for (std::size_t i = 0; i < kStateSize; ++i) stage[i] = y[i] + 0.5 * h * k1[i];
   if (!f(stage, k2)) return false;

@@ -13,54 +13,66 @@ namespace amcd {
 
 inline constexpr double kInchesPerFoot = 12.0;
 
+// The parameter blocks the physics reads are templated on their scalar S: double for a run
+// (the names below), Pack<N> (pack.hpp) for a batch of N cases, one per lane.
+
 /// Rigid rim (listing block 1000).
-struct RimParameters {
-  double mass = 1.54;                 // M, slug
-  double gravity = 32.2;              // ft/s^2; WEIGHT = M*32.2 lb
-  double inertia_transverse = 5.306;  // INA1 = INA2, slug ft^2
-  double inertia_polar = 2.0 * 5.306; // INA3 = 2*INA1, slug ft^2
-  double radius = 2.625;              // RM, ft
-  double weight() const { return mass * gravity; }  // WEIGHT, lb
+template <class S>
+struct BasicRimParameters {
+  S mass = 1.54;                 // M, slug
+  S gravity = 32.2;              // ft/s^2; WEIGHT = M*32.2 lb
+  S inertia_transverse = 5.306;  // INA1 = INA2, slug ft^2
+  S inertia_polar = 2.0 * 5.306; // INA3 = 2*INA1, slug ft^2
+  S radius = 2.625;              // RM, ft
+  S weight() const { return mass * gravity; }  // WEIGHT, lb
 };
+using RimParameters = BasicRimParameters<double>;
 
 /// Magnetic bearing actuators: axial per TM-80099 eq. 42, radial per eq. 43.
-struct BearingParameters {
-  double axial_force_constant = 3.4476e-3 / 144.0 / 16.0;  // K1, lb ft^2/A^2
-  double bias_current = 14.96999297;  // IBIAS, A (equivalent permanent-magnet bias)
-  double nominal_gap = 0.14 / 12.0;   // XBARO, ft
-  double radial_current_gain = 1.55;  // KRB, lb/A
-  double radial_stiffness = 170.0 * 12.0;  // KRM, lb/ft (negative spring: force along displacement)
+template <class S>
+struct BasicBearingParameters {
+  S axial_force_constant = 3.4476e-3 / 144.0 / 16.0;  // K1, lb ft^2/A^2
+  S bias_current = 14.96999297;  // IBIAS, A (equivalent permanent-magnet bias)
+  S nominal_gap = 0.14 / 12.0;   // XBARO, ft
+  S radial_current_gain = 1.55;  // KRB, lb/A
+  S radial_stiffness = 170.0 * 12.0;  // KRM, lb/ft (negative spring: force along displacement)
 };
+using BearingParameters = BasicBearingParameters<double>;
 
 /// Discrete PD controller, power driver and power supply (listing block 3000).
-struct ControllerParameters {
-  double axial_position_gain = 5.965e3;  // KAA, A/ft
-  double axial_rate_gain = 2.02e1;       // KAR, A s/ft
-  double radial_position_gain = 351.0 * 12.0;  // KRA, A/ft
-  double radial_rate_gain = 1.3 * 12.0;        // KRR, A s/ft
-  std::array<double, 3> set_point{0.025 / 12.0, 0.025 / 12.0, 0.025 / 12.0};  // SPA, SPB, SPC, ft
-  double positive_current_limit = 13.33;   // PILIM, A (power driver)
-  double negative_current_limit = -13.33;  // NILIM, A (power driver)
-  double supply_current_limit = 30.0;      // CRLIM, A (sum of |currents|)
+template <class S>
+struct BasicControllerParameters {
+  S axial_position_gain = 5.965e3;  // KAA, A/ft
+  S axial_rate_gain = 2.02e1;       // KAR, A s/ft
+  S radial_position_gain = 351.0 * 12.0;  // KRA, A/ft
+  S radial_rate_gain = 1.3 * 12.0;        // KRR, A s/ft
+  std::array<S, 3> set_point{S(0.025 / 12.0), S(0.025 / 12.0), S(0.025 / 12.0)};  // SPA, SPB, SPC, ft
+  S positive_current_limit = 13.33;   // PILIM, A (power driver)
+  S negative_current_limit = -13.33;  // NILIM, A (power driver)
+  S supply_current_limit = 30.0;      // CRLIM, A (sum of |currents|)
 };
+using ControllerParameters = BasicControllerParameters<double>;
 
 /// Rim warp: axial 2/rev, radial 3/rev, station A centre as zero reference.
-struct WarpParameters {
-  double axial_amplitude = 0.005 / 12.0;   // WAL, ft (no listing default: case input)
-  double radial_amplitude = 0.002 / 12.0;  // WRL, ft
-  double axial_phase = 0.0;   // rad, added to 2*TH3 (0 in the listing)
-  double radial_phase = 0.0;  // rad, added to 3*TH3 (0 in the listing)
+// The harmonics' count and orders are integers, shared by a batch's lanes.
+template <class S>
+struct BasicWarpParameters {
+  S axial_amplitude = 0.005 / 12.0;   // WAL, ft (no listing default: case input)
+  S radial_amplitude = 0.002 / 12.0;  // WRL, ft
+  S axial_phase = 0.0;   // rad, added to 2*TH3 (0 in the listing)
+  S radial_phase = 0.0;  // rad, added to 3*TH3 (0 in the listing)
   // Extra axial harmonics (not in the listing): at a point theta from station A's centre,
   //   amplitude * sin(order*(TH3 + theta) + phase)                                 [ft]
   struct Harmonic {
-    int order = 1;           // 1..8 per revolution
-    double amplitude = 0.0;  // ft
-    double phase = 0.0;      // rad
+    int order = 1;      // 1..8 per revolution
+    S amplitude = 0.0;  // ft
+    S phase = 0.0;      // rad
   };
   static constexpr int kMaxHarmonics = 4;
   std::array<Harmonic, kMaxHarmonics> harmonics{};
   int harmonic_count = 0;
 };
+using WarpParameters = BasicWarpParameters<double>;
 
 /// Radial force resolution into rim axes.
 enum class RadialResolution {
@@ -69,14 +81,47 @@ enum class RadialResolution {
 };
 
 /// Everything the plant (gaps, forces, derivatives) needs.
-struct PlantParameters {
-  RimParameters rim;
-  BearingParameters bearing;
-  WarpParameters warp;
-  double spin_torque = 1.1;  // T3, lb ft (spin motor torque about Z)
+/// (radial_resolution and bearings_enabled are shared by a batch's lanes.)
+template <class S>
+struct BasicPlantParameters {
+  BasicRimParameters<S> rim;
+  BasicBearingParameters<S> bearing;
+  BasicWarpParameters<S> warp;
+  S spin_torque = 1.1;  // T3, lb ft (spin motor torque about Z)
   RadialResolution radial_resolution = RadialResolution::kListing;
   bool bearings_enabled = true;  // false: no bearing forces (free-fall test)
 };
+using PlantParameters = BasicPlantParameters<double>;
+
+/// Calls f(field...) on every scalar field the physics reads, the same field of each of the
+/// plants given (for a batch: a case's parameters into and out of a lane). The integers and
+/// flags (harmonic count and orders, radial resolution, bearings enabled) are not visited.
+template <class F, class... Plants>
+void visit_plant_scalars(F&& f, Plants&... p) {
+  f(p.rim.mass...), f(p.rim.gravity...), f(p.rim.inertia_transverse...), f(p.rim.inertia_polar...),
+      f(p.rim.radius...);
+  f(p.bearing.axial_force_constant...), f(p.bearing.bias_current...), f(p.bearing.nominal_gap...),
+      f(p.bearing.radial_current_gain...), f(p.bearing.radial_stiffness...);
+  f(p.warp.axial_amplitude...), f(p.warp.radial_amplitude...), f(p.warp.axial_phase...), f(p.warp.radial_phase...);
+  for (int h = 0; h < WarpParameters::kMaxHarmonics; ++h)
+    f(p.warp.harmonics[h].amplitude...), f(p.warp.harmonics[h].phase...);
+  f(p.spin_torque...);
+}
+template <class F, class... Controllers>
+void visit_controller_scalars(F&& f, Controllers&... c) {
+  f(c.axial_position_gain...), f(c.axial_rate_gain...), f(c.radial_position_gain...), f(c.radial_rate_gain...);
+  for (int st = 0; st < 3; ++st) f(c.set_point[st]...);
+  f(c.positive_current_limit...), f(c.negative_current_limit...), f(c.supply_current_limit...);
+}
+// A new field must be visited above: these sizes are the visited fields' (plus the plant's
+// integers and flags), so adding one without visiting it fails here.
+static_assert(sizeof(ControllerParameters) == 10 * sizeof(double), "visit_controller_scalars: a field is missing");
+static_assert(sizeof(RimParameters) == 5 * sizeof(double) && sizeof(BearingParameters) == 5 * sizeof(double) &&
+                  sizeof(WarpParameters::Harmonic) == 3 * sizeof(double) &&
+                  sizeof(WarpParameters) == (4 + 3 * WarpParameters::kMaxHarmonics + 1) * sizeof(double) &&
+                  sizeof(PlantParameters) == sizeof(RimParameters) + sizeof(BearingParameters) +
+                                                 sizeof(WarpParameters) + 2 * sizeof(double),
+              "visit_plant_scalars: a field is missing");
 
 enum class Integrator { kAdamsBashforth2, kRungeKutta4 };
 

@@ -8,6 +8,8 @@
 
 #include <cmath>
 
+#include "amcd/model/pack.hpp"
+
 namespace amcd {
 
 /// One printed row, in the report's units: s, rev/min, inches, amperes, percent.
@@ -30,11 +32,13 @@ struct IntervalRow {
   long samples = 0;    // NP
 };
 
-/// The listing's accumulators, in feet and amperes.
-class IntervalStatistics {
+/// The listing's accumulators, in feet and amperes. T: double for a run, Pack<N> for a batch
+/// (one case per lane; the rows are printed from a lane's copy, lane() and set_lane()).
+template <class T>
+class BasicIntervalStatistics {
  public:
   /// Initial extremes as the listing sets them (GPL = GPU = X30, CRL = CRU, RBL = RBU).
-  void reset(double gap_extreme, double current_extreme, double rb_extreme) {
+  void reset(T gap_extreme, T current_extreme, T rb_extreme) {
     gap_sum_ = gap_square_sum_ = current_sum_ = rb_sum_ = 0.0;
     gap_min_ = gap_max_ = gap_extreme;
     current_min_ = current_max_ = current_extreme;
@@ -43,25 +47,48 @@ class IntervalStatistics {
     samples_ = 0;
   }
 
-  void collect(double gap_a, double supply_current, double gap_b, double gap_c,
-               bool negative_hit, bool positive_hit) {
-    if (negative_hit) negative_hits_ += 1.0;
-    if (positive_hit) positive_hits_ += 1.0;
+  void collect(const T& gap_a, const T& supply_current, const T& gap_b, const T& gap_c,
+               const mask_t<T>& negative_hit, const mask_t<T>& positive_hit) {
+    assign_where(negative_hit, negative_hits_, T(negative_hits_ + 1.0));
+    assign_where(positive_hit, positive_hits_, T(positive_hits_ + 1.0));
     gap_sum_ += gap_a;
     gap_square_sum_ += gap_a * gap_a;
-    if (gap_a > gap_max_) gap_max_ = gap_a;
-    if (gap_a < gap_min_) gap_min_ = gap_a;
+    assign_where(gap_a > gap_max_, gap_max_, gap_a);
+    assign_where(gap_a < gap_min_, gap_min_, gap_a);
     current_sum_ += supply_current;
-    if (supply_current > current_max_) current_max_ = supply_current;
-    if (supply_current < current_min_) current_min_ = supply_current;
-    const double rb = (gap_a + gap_b + gap_c) / 3.0;
+    assign_where(supply_current > current_max_, current_max_, supply_current);
+    assign_where(supply_current < current_min_, current_min_, supply_current);
+    const T rb = (gap_a + gap_b + gap_c) / 3.0;
     rb_sum_ += rb;
-    if (rb > rb_max_) rb_max_ = rb;
-    if (rb < rb_min_) rb_min_ = rb;
+    assign_where(rb > rb_max_, rb_max_, rb);
+    assign_where(rb < rb_min_, rb_min_, rb);
     ++samples_;
   }
 
+  /// NP: the samples collected since the last print (for a batch, the same for every lane:
+  /// a lane's own count is kept by its owner and given to set_lane).
   long samples() const { return samples_; }
+
+  /// Lane `lane`'s accumulators as a run's (a batch only); `samples` its NP.
+  BasicIntervalStatistics<double> lane(int lane, long samples) const {
+    BasicIntervalStatistics<double> s;
+    s.gap_sum_ = gap_sum_[lane], s.gap_square_sum_ = gap_square_sum_[lane];
+    s.gap_min_ = gap_min_[lane], s.gap_max_ = gap_max_[lane];
+    s.current_sum_ = current_sum_[lane], s.current_min_ = current_min_[lane], s.current_max_ = current_max_[lane];
+    s.rb_sum_ = rb_sum_[lane], s.rb_min_ = rb_min_[lane], s.rb_max_ = rb_max_[lane];
+    s.negative_hits_ = negative_hits_[lane], s.positive_hits_ = positive_hits_[lane];
+    s.samples_ = samples;
+    return s;
+  }
+  /// Lane `lane` set to a run's accumulators (a batch only).
+  void set_lane(int lane, const BasicIntervalStatistics<double>& s) {
+    gap_sum_.set(lane, s.gap_sum_), gap_square_sum_.set(lane, s.gap_square_sum_);
+    gap_min_.set(lane, s.gap_min_), gap_max_.set(lane, s.gap_max_);
+    current_sum_.set(lane, s.current_sum_), current_min_.set(lane, s.current_min_);
+    current_max_.set(lane, s.current_max_);
+    rb_sum_.set(lane, s.rb_sum_), rb_min_.set(lane, s.rb_min_), rb_max_.set(lane, s.rb_max_);
+    negative_hits_.set(lane, s.negative_hits_), positive_hits_.set(lane, s.positive_hits_);
+  }
 
   /// The row the listing prints now, then the restart it makes (GPL = GPU = GPBAR, ...).
   IntervalRow print_and_restart(double time, double rpm) {
@@ -94,11 +121,14 @@ class IntervalStatistics {
   }
 
  private:
-  double gap_sum_ = 0.0, gap_square_sum_ = 0.0, gap_min_ = 0.0, gap_max_ = 0.0;  // GPSM, GPSQSM, GPL, GPU, ft
-  double current_sum_ = 0.0, current_min_ = 0.0, current_max_ = 0.0;            // CRSM, CRL, CRU, A
-  double rb_sum_ = 0.0, rb_min_ = 0.0, rb_max_ = 0.0;                            // RBSM, RBL, RBU, ft
-  double negative_hits_ = 0.0, positive_hits_ = 0.0;                             // CNG, CPS counts
-  long samples_ = 0;                                                              // NP
+  template <class>
+  friend class BasicIntervalStatistics;
+  T gap_sum_ = 0.0, gap_square_sum_ = 0.0, gap_min_ = 0.0, gap_max_ = 0.0;  // GPSM, GPSQSM, GPL, GPU, ft
+  T current_sum_ = 0.0, current_min_ = 0.0, current_max_ = 0.0;            // CRSM, CRL, CRU, A
+  T rb_sum_ = 0.0, rb_min_ = 0.0, rb_max_ = 0.0;                            // RBSM, RBL, RBU, ft
+  T negative_hits_ = 0.0, positive_hits_ = 0.0;                             // CNG, CPS counts
+  long samples_ = 0;                                                         // NP
 };
+using IntervalStatistics = BasicIntervalStatistics<double>;
 
 }  // namespace amcd

@@ -11,6 +11,7 @@
 #include "amcd/model/dynamics.hpp"
 #include "amcd/model/geometry.hpp"
 #include "amcd/model/integrator.hpp"
+#include "amcd/model/pack.hpp"
 #include "amcd/model/parameters.hpp"
 
 namespace amcd {
@@ -54,8 +55,10 @@ struct IgnoreSample {
 /// evaluation inside the integration (AB2 substeps, RK4 stages); on false the step stops there.
 /// `observe(outputs)` runs after the sample's derivative, before the integration.
 /// `controller` carries the set points in effect (a run's set-point step already added).
-template <class T, class GapCheck = AcceptAllGaps, class Observe = IgnoreSample>
-AMCD_PHYSICS StepOutcome controller_step(const PlantParameters& plant, const ControllerParameters& controller,
+/// S: the parameters' scalar (double; a Pack like T for a batch, one case per lane, where
+/// `gaps_ok` returns false only once no lane is left).
+template <class T, class GapCheck = AcceptAllGaps, class Observe = IgnoreSample, class S>
+AMCD_PHYSICS StepOutcome controller_step(const BasicPlantParameters<S>& plant, const BasicControllerParameters<S>& controller,
                                          const RunParameters& run, StepState<T>& s, GapCheck&& gaps_ok = {},
                                          Observe&& observe = {}) {
   StateVector<T>& x = s.state;
@@ -97,7 +100,7 @@ AMCD_PHYSICS StepOutcome controller_step(const PlantParameters& plant, const Con
   }
   // TH3 wrapped once it passes a full turn (the listing: IF (TH3.GT.360.*RAD) TH3 = TH3 - 360.*RAD).
   const double full_turn = 360.0 * geometry().rad;
-  if (x[kTH3] > full_turn) x[kTH3] = x[kTH3] - full_turn;
+  assign_where(x[kTH3] > full_turn, x[kTH3], T(x[kTH3] - full_turn));
   return StepOutcome::kAdvanced;
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "amcd/model/geometry.hpp"
+#include "amcd/model/pack.hpp"
 #include "amcd/model/parameters.hpp"
 #include "amcd/model/state.hpp"  // AMCD_PHYSICS
 
@@ -22,26 +23,30 @@ struct WarpPhase {
   std::array<T, WarpParameters::kMaxHarmonics> extra_sin{}, extra_cos{};
 };
 
-template <class T>
-AMCD_PHYSICS WarpPhase<T> warp_phase(const WarpParameters& warp, const T& spin_angle) {
-  using std::cos;
+/// (S: the parameters' scalar, double or a Pack like T.)
+template <class T, class S>
+AMCD_PHYSICS WarpPhase<T> warp_phase(const BasicWarpParameters<S>& warp, const T& spin_angle) {
   using std::sin;
   T two_theta = 2.0 * spin_angle;
   T three_theta = 3.0 * spin_angle;
-  if (warp.axial_phase != 0.0) two_theta += warp.axial_phase;
-  if (warp.radial_phase != 0.0) three_theta += warp.radial_phase;
-  WarpPhase<T> out{sin(two_theta), cos(two_theta), warp.radial_amplitude * sin(three_theta), {}, {}};
+  // A zero phase is not added (x + 0 would turn -0 into +0); per lane for a batch.
+  const auto axial_shifted = warp.axial_phase != 0.0;
+  const auto radial_shifted = warp.radial_phase != 0.0;
+  if (any(axial_shifted)) two_theta = select(axial_shifted, T(two_theta + warp.axial_phase), two_theta);
+  if (any(radial_shifted)) three_theta = select(radial_shifted, T(three_theta + warp.radial_phase), three_theta);
+  WarpPhase<T> out;
+  sin_cos(two_theta, out.sin2, out.cos2);
+  out.radial = warp.radial_amplitude * sin(three_theta);
   for (int h = 0; h < warp.harmonic_count; ++h) {
     const T angle = double(warp.harmonics[h].order) * spin_angle + warp.harmonics[h].phase;
-    out.extra_sin[h] = sin(angle);
-    out.extra_cos[h] = cos(angle);
+    sin_cos(angle, out.extra_sin[h], out.extra_cos[h]);
   }
   return out;
 }
 
 /// Axial warp at points with phases w: WAL*(sin2*cos(w) + cos2*sin(w)), ft.
-template <class T, int N>
-AMCD_PHYSICS std::array<T, N> axial_warp(const WarpParameters& warp, const WarpPhase<T>& phase,
+template <class T, int N, class S>
+AMCD_PHYSICS std::array<T, N> axial_warp(const BasicWarpParameters<S>& warp, const WarpPhase<T>& phase,
                             const AxialPoints<N>& points) {
   std::array<T, N> out;
   for (int i = 0; i < N; ++i)

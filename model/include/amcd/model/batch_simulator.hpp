@@ -1,0 +1,55 @@
+// Many cases at once: the listing's simulation for a batch of cases, advanced in lock-step in
+// one thread, one case per lane of a SIMD pack (pack.hpp) running the one controller step
+// (step.hpp). Each case's rows, status, touchdown and sample count equal its simulate()'s,
+// bit for bit. A lane whose run ends (its end, touchdown, divergence, or an early stop asked
+// by keep_running) takes the next case at once, so the lanes stay busy to the last cases.
+//
+// Cases run in one stream when they share the step size, print interval, integrator and
+// substeps (and the warp harmonics' count and orders, the radial resolution and whether the
+// bearings act); other cases go to their own streams, transparently.
+#pragma once
+
+#include <cstddef>
+#include <exception>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "amcd/model/simulator.hpp"
+
+namespace amcd {
+
+struct BatchOptions {
+  /// Lanes per stream: 1, 2, 4, 8 or 16; 0 picks natural_batch_lanes() for this CPU.
+  int lanes = 0;
+  /// Called after every printed row of case `index` (its position in the cases given); false
+  /// ends that case's run there (an early stop: its result keeps the rows so far). Empty: all
+  /// cases run to their end.
+  std::function<bool(std::size_t index, const IntervalRow& row)> keep_running;
+};
+
+/// One case's outcome: its result, or the exception simulate() would have thrown for it
+/// (std::invalid_argument for an invalid case, EquilibriumError without an equilibrium).
+struct BatchCaseResult {
+  SimulationResult result;
+  std::exception_ptr error;  // set: result is empty
+  bool stopped = false;      // keep_running ended the run early
+};
+
+/// Runs every case; the results in the order given. Throws amcd::Interrupted if a stop was
+/// requested (checked about every 32768 samples), std::invalid_argument for a lane count not
+/// listed in BatchOptions.
+std::vector<BatchCaseResult> simulate_batch(std::span<const SimulationCase> cases, const BatchOptions& options = {});
+
+/// True when a and b can share a stream (the same step size, print interval, integrator,
+/// substeps, warp harmonic count and orders, radial resolution and bearings flag).
+bool batch_compatible(const SimulationCase& a, const SimulationCase& b);
+
+/// The instruction set the batch simulator runs with on this CPU: "avx512f", "avx2" or
+/// "baseline" (SSE2 on x86-64, the compiler's default elsewhere).
+const char* batch_instruction_set();
+/// The lanes a stream uses by default here: two vectors' worth of doubles (16 with AVX-512,
+/// 8 with AVX2, 4 otherwise), measured the fastest (README, "Throughput").
+int natural_batch_lanes();
+
+}  // namespace amcd

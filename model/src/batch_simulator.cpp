@@ -1,0 +1,336 @@
+#include "amcd/model/batch_simulator.hpp"
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "amcd/model/interrupt.hpp"
+#include "amcd/model/pack.hpp"
+#include "amcd/model/step.hpp"
+#include "run_start.hpp"
+
+namespace amcd {
+
+namespace {
+
+// Cases that share a stream, by their positions in the cases given.
+struct Stream {
+  std::span<const SimulationCase> cases;
+  std::vector<std::size_t> members;
+  const BatchOptions* options = nullptr;
+  std::vector<BatchCaseResult>* results = nullptr;
+};
+
+// A lane's case: the scalar bookkeeping simulate() keeps in locals.
+struct LaneCase {
+  long index = -1;  // position in the cases given; -1: the lane is idle (runs a copy, unrecorded)
+  long sample = 0;          // samples taken
+  long interval_start = 0;  // the sample the current print interval started at (NP = sample - this)
+  bool by_duration = false, spin_down = false;
+  double duration = 0.0, rpm_final = 0.0;
+  PlantParameters plant;  // for the touchdown check's slow path and the rpm at a stop
+  bool finish = false;    // the run ends after this sample (its last print)
+  bool stopped = false;   // ... because keep_running said so
+  bool rejected = false;  // the gap check refused a gap in this sample: the run stops here
+  RunStatus status = RunStatus::kCompleted;
+  TouchdownEvent event;
+  StateVector<double> stop_state{};  // the state at the stop
+  IntervalStatistics stop_stats;     // the interval's statistics at the stop
+  double stop_time = 0.0;
+  SimulationResult result;
+};
+
+template <int N>
+class Engine {
+ public:
+  using P = Pack<N>;
+  using M = Mask<N>;
+
+  explicit Engine(const Stream& stream) : stream_(stream) {
+    const SimulationCase& first = stream.cases[stream.members.front()];
+    run_ = first.run;
+    // The integers and flags every lane shares (batch_compatible).
+    plant_.warp.harmonic_count = first.plant.warp.harmonic_count;
+    for (int h = 0; h < WarpParameters::kMaxHarmonics; ++h) plant_.warp.harmonics[h].order = first.plant.warp.harmonics[h].order;
+    plant_.radial_resolution = first.plant.radial_resolution;
+    plant_.bearings_enabled = first.plant.bearings_enabled;
+  }
+
+  // The whole stream, in lock-step. Inlined into each per-CPU clone (run_stream_N below).
+  AMCD_PHYSICS void run() {
+    for (int l = 0; l < N; ++l) take_next_case(l);
+    long steps = 0;
+    while (owned_lanes() > 0) {
+      observed_ = false;
+      alive_ = owned_;
+      controller_step(plant_, controller_, run_, step_, GapCheck{this}, Collect{this});
+      time_ = time_ + run_.time_step;
+      end_of_sample();
+      if ((++steps & 0x7fff) == 0) check_interrupt();
+    }
+  }
+
+ private:
+  struct GapCheck {
+    Engine* e;
+    // The fast bound of detail::gaps_clear on every lane; lanes that fail it go to the slow,
+    // per-lane check (the same function simulate() calls).
+    AMCD_PHYSICS bool operator()(const StateVector<P>& at, const Gaps<P>& gaps) const {
+      const P bound = abs(at[kX3]) + e->plant_.rim.radius * (abs(at[kTH1]) + abs(at[kTH2])) + e->warp_limit_ +
+                      0.0 * (at[kX1] + at[kX2]) + 0.0 * gaps.radial[0];
+      const M clear = bound * (1.0 + 1e-12) < e->touchdown_gap_;
+      if (all(clear || !e->alive_)) return true;
+      return e->check_lanes(clear, at, gaps);
+    }
+  };
+  struct Collect {
+    Engine* e;
+    // Block 6000 and the print check of simulate(), every lane at once.
+    AMCD_PHYSICS void operator()(const SampleOutputs<P>& o) const {
+      e->observed_ = true;
+      e->stats_.collect(o.gaps.axial[0], o.command.supply_current, o.gaps.axial[1], o.gaps.axial[2],
+                        o.command.station_a_negative_limit, o.command.station_a_positive_limit);
+      const M prints = e->time_ >= e->time_print_ && e->alive_;
+      if (any(prints)) e->print_lanes(prints, o.derivative[kTH3]);
+    }
+  };
+
+  int owned_lanes() const {
+    int n = 0;
+    for (int l = 0; l < N; ++l) n += lanes_[l].index >= 0;
+    return n;
+  }
+
+  // Lanes that failed the fast bound: the per-lane check; a refused gap ends that lane's run.
+  [[gnu::noinline]] bool check_lanes(const M& clear, const StateVector<P>& at, const Gaps<P>& gaps) {
+    for (int l = 0; l < N; ++l) {
+      if (clear[l] || !alive_[l]) continue;
+      StateVector<double> x;
+      for (std::size_t i = 0; i < kStateSize; ++i) x[i] = at[i][l];
+      Gaps<double> g;
+      for (int i = 0; i < kSegments; ++i) g.segment[i] = gaps.segment[i][l];
+      for (int i = 0; i < kStations; ++i) g.axial[i] = gaps.axial[i][l], g.radial[i] = gaps.radial[i][l];
+      LaneCase& lane = lanes_[l];
+      TouchdownEvent event;
+      if (detail::gaps_clear(lane.plant, x, g, warp_limit_[l], touchdown_gap_[l], event)) continue;
+      alive_.set(l, false);
+      if (lane.index < 0) continue;  // an idle lane: nothing to record
+      lane.rejected = true;
+      lane.event = event;
+      for (std::size_t i = 0; i < kStateSize; ++i) lane.stop_state[i] = step_.state[i][l];
+      lane.stop_time = time_[l];
+      lane.stop_stats = stats_.lane(l, lane.sample + (observed_ ? 1 : 0) - lane.interval_start);
+    }
+    return any(alive_);
+  }
+
+  // The listing's print (block 8000) on the lanes due: the row, the restart, the end test.
+  [[gnu::noinline]] void print_lanes(const M& prints, const P& spin_rate) {
+    for (int l = 0; l < N; ++l) {
+      if (!prints[l]) continue;
+      LaneCase& lane = lanes_[l];
+      time_print_.set(l, time_print_[l] + run_.print_interval);
+      const double rpm = rpm_from_spin_rate(spin_rate[l]);
+      IntervalStatistics s = stats_.lane(l, lane.sample + 1 - lane.interval_start);
+      const double time = time_[l];
+      const IntervalRow row = s.print_and_restart(time, rpm);
+      stats_.set_lane(l, s);
+      lane.interval_start = lane.sample + 1;
+      if (lane.index < 0) continue;
+      lane.result.rows.push_back(row);
+      if (lane.by_duration)
+        lane.finish = time >= lane.duration - run_.time_step / 2.0;
+      else
+        lane.finish = lane.spin_down ? !(rpm > lane.rpm_final) : !(rpm < lane.rpm_final);
+      const auto& keep_running = stream_.options->keep_running;
+      if (!lane.finish && keep_running && !keep_running(static_cast<std::size_t>(lane.index), row))
+        lane.finish = lane.stopped = true;
+    }
+  }
+
+  // After a sample: lanes whose run ended give their result and take the next case.
+  void end_of_sample() {
+    bool any_ended = false;
+    for (int l = 0; l < N; ++l) {
+      LaneCase& lane = lanes_[l];
+      if (lane.index < 0) continue;
+      if (lane.rejected) {  // simulate()'s stop()
+        SimulationResult& r = lane.result;
+        r.status = detail::finite_state(lane.stop_state) ? RunStatus::kTouchdown : RunStatus::kDiverged;
+        lane.event.time = lane.stop_time;
+        lane.event.rpm = rpm_from_spin_rate(lane.stop_state[kH3] / lane.plant.rim.inertia_polar);
+        if (lane.stop_stats.samples() > 0) {
+          r.rows.push_back(lane.stop_stats.print_and_restart(lane.stop_time, lane.event.rpm));
+          r.last_row_partial = true;
+        }
+        r.touchdown = lane.event;
+        r.samples = lane.sample;
+      } else {
+        ++lane.sample;
+        if (!lane.finish) continue;
+        lane.result.samples = lane.sample;
+      }
+      BatchCaseResult& out = (*stream_.results)[static_cast<std::size_t>(lane.index)];
+      out.result = std::move(lane.result);
+      out.stopped = lane.stopped;
+      take_next_case(l);
+      any_ended = true;
+    }
+    if (any_ended)  // idle lanes restart their copy, so they never run far past a case's end
+      for (int l = 0; l < N; ++l)
+        if (lanes_[l].index < 0) load_idle(l);
+  }
+
+  // Lane l takes the stream's next valid case, or becomes idle.
+  void take_next_case(int l) {
+    while (next_ < stream_.members.size()) {
+      const std::size_t index = stream_.members[next_++];
+      const SimulationCase& c = stream_.cases[index];
+      try {
+        detail::RunStart start = detail::start_run(c);
+        load(l, c, start);
+        LaneCase& lane = lanes_[l];
+        lane = LaneCase{};
+        lane.index = static_cast<long>(index);
+        lane.plant = c.plant;
+        lane.by_duration = c.run.duration > 0.0;
+        lane.spin_down = !lane.by_duration && c.plant.spin_torque < 0.0 && c.run.rpm_final < c.run.rpm_initial;
+        lane.duration = c.run.duration;
+        lane.rpm_final = c.run.rpm_final;
+        lane.result.equilibrium_gap = start.equilibrium_gap;
+        owned_.set(l, true);
+        if (!idle_start_) {
+          idle_case_ = index;
+          idle_start_ = std::make_unique<detail::RunStart>(start);
+        }
+        return;
+      } catch (...) {
+        (*stream_.results)[index].error = std::current_exception();
+      }
+    }
+    owned_.set(l, false);
+    lanes_[l] = LaneCase{};
+    if (idle_start_) load_idle(l);
+  }
+
+  void load_idle(int l) {
+    load(l, stream_.cases[idle_case_], *idle_start_);
+    lanes_[l] = LaneCase{};
+    lanes_[l].plant = stream_.cases[idle_case_].plant;
+  }
+
+  // A run's start into lane l.
+  void load(int l, const SimulationCase& c, const detail::RunStart& s) {
+    visit_plant_scalars([l](P& lane_value, const double& value) { lane_value.set(l, value); }, plant_, c.plant);
+    visit_controller_scalars([l](P& lane_value, const double& value) { lane_value.set(l, value); }, controller_,
+                             s.stepped_controller);
+    for (std::size_t i = 0; i < kStateSize; ++i) {
+      step_.state[i].set(l, s.step.state[i]);
+      step_.previous_derivative[i].set(l, s.step.previous_derivative[i]);
+    }
+    for (int k = 0; k < 6; ++k) step_.memory.previous_error[k].set(l, s.step.memory.previous_error[k]);
+    stats_.set_lane(l, s.stats);
+    time_.set(l, 0.0);
+    time_print_.set(l, -run_.time_step / 2.0);  // TIMEPR = -DELT/2: the first print is at TIME = 0
+    warp_limit_.set(l, s.warp_limit);
+    touchdown_gap_.set(l, c.run.touchdown_gap);
+  }
+
+  const Stream& stream_;
+  RunParameters run_;  // the stream's shared step size, print interval, integrator, substeps
+  BasicPlantParameters<P> plant_;
+  BasicControllerParameters<P> controller_;
+  StepState<P> step_;
+  BasicIntervalStatistics<P> stats_;
+  P time_{}, time_print_{}, warp_limit_{}, touchdown_gap_{};
+  M owned_{}, alive_{};  // lanes running a case; those of them not stopped in this sample
+  bool observed_ = false;  // this sample's statistics are collected
+  std::array<LaneCase, N> lanes_;
+  std::size_t next_ = 0;  // next member of the stream to start
+  std::size_t idle_case_ = 0;
+  std::unique_ptr<detail::RunStart> idle_start_;  // what idle lanes run (the stream's first case)
+};
+
+// One clone per instruction set, picked at load time (GCC on x86-64 Linux; elsewhere the
+// default only). The whole step loop is inlined into each, at its vector width.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define AMCD_BATCH_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#define AMCD_BATCH_DISPATCH 1
+#else
+#define AMCD_BATCH_CLONES
+#define AMCD_BATCH_DISPATCH 0
+#endif
+
+#define AMCD_RUN_STREAM(n)                                       \
+  AMCD_BATCH_CLONES void run_stream_##n(const Stream& stream) {  \
+    auto engine = std::make_unique<Engine<n>>(stream);           \
+    engine->run();                                               \
+  }
+AMCD_RUN_STREAM(1)
+AMCD_RUN_STREAM(2)
+AMCD_RUN_STREAM(4)
+AMCD_RUN_STREAM(8)
+AMCD_RUN_STREAM(16)
+#undef AMCD_RUN_STREAM
+
+}  // namespace
+
+bool batch_compatible(const SimulationCase& a, const SimulationCase& b) {
+  const RunParameters &ra = a.run, &rb = b.run;
+  const WarpParameters &wa = a.plant.warp, &wb = b.plant.warp;
+  if (!(ra.time_step == rb.time_step && ra.print_interval == rb.print_interval && ra.integrator == rb.integrator &&
+        ra.substeps == rb.substeps && wa.harmonic_count == wb.harmonic_count &&
+        a.plant.radial_resolution == b.plant.radial_resolution && a.plant.bearings_enabled == b.plant.bearings_enabled))
+    return false;
+  for (int h = 0; h < WarpParameters::kMaxHarmonics; ++h)
+    if (wa.harmonics[h].order != wb.harmonics[h].order) return false;
+  return true;
+}
+
+const char* batch_instruction_set() {
+#if AMCD_BATCH_DISPATCH
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return "avx512f";
+  if (__builtin_cpu_supports("avx2")) return "avx2";
+#endif
+  return "baseline";
+}
+
+int natural_batch_lanes() {
+  const std::string set = batch_instruction_set();
+  return set == "avx512f" ? 16 : set == "avx2" ? 8 : 4;
+}
+
+std::vector<BatchCaseResult> simulate_batch(std::span<const SimulationCase> cases, const BatchOptions& options) {
+  const int lanes = options.lanes == 0 ? natural_batch_lanes() : options.lanes;
+  if (lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8 && lanes != 16)
+    throw std::invalid_argument("batch lanes = " + std::to_string(options.lanes) + ": must be 0, 1, 2, 4, 8 or 16");
+  std::vector<BatchCaseResult> results(cases.size());
+  // Streams of compatible cases, in the order of their first case.
+  std::vector<Stream> streams;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    Stream* home = nullptr;
+    for (Stream& s : streams)
+      if (batch_compatible(cases[s.members.front()], cases[i])) {
+        home = &s;
+        break;
+      }
+    if (!home) {
+      streams.push_back(Stream{cases, {}, &options, &results});
+      home = &streams.back();
+    }
+    home->members.push_back(i);
+  }
+  for (const Stream& s : streams) {
+    switch (lanes) {
+      case 1: run_stream_1(s); break;
+      case 2: run_stream_2(s); break;
+      case 4: run_stream_4(s); break;
+      case 8: run_stream_8(s); break;
+      default: run_stream_16(s); break;
+    }
+  }
+  return results;
+}
+
+}  // namespace amcd
