@@ -297,8 +297,9 @@ const char* batch_instruction_set() {
 }
 
 int natural_batch_lanes() {
-  const std::string set = batch_instruction_set();
-  return set == "avx512f" ? 16 : set == "avx2" ? 8 : 4;
+  // Measured on g2 (README, "Throughput"): 4 lanes beat 8 and 16 with AVX-512 and with AVX2,
+  // as the lanes share the divider and the per-lane sin/cos calls, not the vector width.
+  return 4;
 }
 
 std::vector<BatchCaseResult> simulate_batch(std::span<const SimulationCase> cases, const BatchOptions& options) {

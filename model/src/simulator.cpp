@@ -341,6 +341,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
           finished = time >= run.duration - dt / 2.0;
         else
           finished = spin_down ? !(rpm > run.rpm_final) : !(rpm < run.rpm_final);
+        if (!finished && observer && !observer->keep_running()) finished = true;
       }
     };
     if (controller_step(plant, stepped_controller, run, step_state, gaps_ok, collect) != StepOutcome::kAdvanced) {

@@ -16,6 +16,7 @@
 #include "amcd/linearize/campbell.hpp"
 #include "amcd/linearize/frequency.hpp"
 #include "amcd/linearize/linear_model.hpp"
+#include "amcd/model/batch_simulator.hpp"
 #include "amcd/model/case_parameters.hpp"
 #include "amcd/model/interrupt.hpp"
 #include "amcd/model/simulator.hpp"
@@ -199,24 +200,32 @@ std::optional<bool> CaseResult::touchdown() const {
   return std::nullopt;
 }
 
-CaseResult run_study_case(const StudySpec& spec, long index) {
+namespace {
+
+// A case's parameters set on the base case; status kInvalid if they make no valid case.
+CaseResult prepare_case(const StudySpec& spec, const std::vector<std::string>& names, long index, SimulationCase& c) {
   CaseResult result;
   result.index = index;
   result.parameters = spec.parameters(index);
-  const std::vector<std::string> names = spec.parameter_names();
-  SimulationCase c = spec.base;
+  c = spec.base;
   try {
     for (std::size_t k = 0; k < names.size(); ++k) set_case_parameter(c, names[k], result.parameters[k]);
   } catch (const ParameterError&) {
     result.status = CaseStatus::kInvalid;
   }
   if (result.status == CaseStatus::kOk && !validate_case(c).empty()) result.status = CaseStatus::kInvalid;
+  return result;
+}
+
+// The run's outcome into the result (a simulation error becomes its status), then the linear results.
+void finish_case(const StudySpec& spec, const SimulationCase& c, const SimulationResult* run, std::exception_ptr error,
+                 CaseResult& result) {
   if (result.status == CaseStatus::kOk) {
     try {
-      const SimulationResult r = simulate(c);
-      result.metrics = metrics_of(r);
-      if (r.status == RunStatus::kTouchdown) result.status = CaseStatus::kTouchdown;
-      if (r.status == RunStatus::kDiverged) result.status = CaseStatus::kDiverged;
+      if (error) std::rethrow_exception(error);
+      result.metrics = metrics_of(*run);
+      if (run->status == RunStatus::kTouchdown) result.status = CaseStatus::kTouchdown;
+      if (run->status == RunStatus::kDiverged) result.status = CaseStatus::kDiverged;
     } catch (const Interrupted&) {
       throw;
     } catch (const EquilibriumError&) {
@@ -229,13 +238,63 @@ CaseResult run_study_case(const StudySpec& spec, long index) {
     result.linear.emplace();
     if (result.metrics) *result.linear = linear_results(spec, c);
   }
-  return result;
+}
+
+// Cases todo[first, last) run together: the valid ones in lock-step batches of `lanes`
+// (simulate_batch; 1: simulate() one by one). The same results either way, bit for bit.
+std::vector<CaseResult> run_study_cases(const StudySpec& spec, const std::vector<long>& todo, std::size_t first,
+                                        std::size_t last, int lanes) {
+  const std::vector<std::string> names = spec.parameter_names();
+  std::vector<CaseResult> results;
+  std::vector<SimulationCase> cases;
+  std::vector<std::size_t> valid;  // positions in results of the cases to simulate
+  for (std::size_t k = first; k < last; ++k) {
+    SimulationCase c;
+    results.push_back(prepare_case(spec, names, todo[k], c));
+    cases.push_back(c);
+    if (results.back().status == CaseStatus::kOk) valid.push_back(results.size() - 1);
+  }
+  if (lanes == 1) {
+    for (std::size_t i : valid) {
+      SimulationResult run;
+      std::exception_ptr error;
+      try {
+        run = simulate(cases[i]);
+      } catch (const Interrupted&) {
+        throw;
+      } catch (...) {
+        error = std::current_exception();
+      }
+      finish_case(spec, cases[i], &run, error, results[i]);
+    }
+  } else {
+    std::vector<SimulationCase> batch;
+    for (std::size_t i : valid) batch.push_back(cases[i]);
+    BatchOptions options;
+    options.lanes = lanes;
+    const std::vector<BatchCaseResult> runs = simulate_batch(batch, options);
+    for (std::size_t j = 0; j < valid.size(); ++j)
+      finish_case(spec, cases[valid[j]], &runs[j].result, runs[j].error, results[valid[j]]);
+  }
+  for (std::size_t i = 0; i < results.size(); ++i)
+    if (results[i].status == CaseStatus::kInvalid && spec.linear && !results[i].linear) results[i].linear.emplace();
+  return results;
+}
+
+}  // namespace
+
+CaseResult run_study_case(const StudySpec& spec, long index) {
+  (void)spec.parameters(index);  // std::out_of_range for an index outside the study
+  return std::move(run_study_cases(spec, {index}, 0, 1, 1).front());
 }
 
 StudyResult run_study(const StudySpec& spec, const StudyRunOptions& options,
                       const std::function<void(const CaseResult&)>& on_case) {
   if (std::string why; !spec.IsValid(&why)) throw ParameterError("study: " + why);
   if (options.threads < 0) throw ParameterError("study: threads = " + std::to_string(options.threads) + " must be >= 0");
+  if (options.batch != 0 && options.batch != 1 && options.batch != 2 && options.batch != 4 && options.batch != 8 &&
+      options.batch != 16)
+    throw ParameterError("study: batch = " + std::to_string(options.batch) + " must be 0, 1, 2, 4, 8 or 16");
   const long total = spec.cases();
   std::vector<long> todo;
   if (options.cases) {
@@ -262,13 +321,20 @@ StudyResult run_study(const StudySpec& spec, const StudyRunOptions& options,
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
   int running = threads;
+  // Each worker takes `chunk` cases at a time and runs them in lock-step batches: two batches'
+  // worth, fewer when that would leave a thread without work at the end (about four chunks a thread).
+  const int lanes = options.batch == 0 ? natural_batch_lanes() : options.batch;
+  const std::size_t chunk =
+      lanes == 1 ? 1
+                 : std::max<std::size_t>(1, std::min<std::size_t>(2 * static_cast<std::size_t>(lanes),
+                                                                  todo.size() / (4 * static_cast<std::size_t>(threads))));
   auto work = [&]() {
     try {
-      for (std::size_t k; !stop && (k = next.fetch_add(1)) < todo.size();) {
+      for (std::size_t k; !stop && (k = next.fetch_add(chunk)) < todo.size();) {
         check_interrupt();
-        CaseResult r = run_study_case(spec, todo[k]);
+        std::vector<CaseResult> rs = run_study_cases(spec, todo, k, std::min(todo.size(), k + chunk), lanes);
         std::lock_guard<std::mutex> g(lock);
-        finished.push_back(std::move(r));
+        for (CaseResult& r : rs) finished.push_back(std::move(r));
         ready.notify_one();
       }
     } catch (...) {

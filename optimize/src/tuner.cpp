@@ -4,6 +4,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <mutex>
 
 #include <ceres/ceres.h>
@@ -40,7 +42,59 @@ std::vector<double> linear_rpms(const SimulationCase& c, int points) {
 
 }  // namespace
 
+bool monotone_objective(const Objective& objective) {
+  if (objective.terms.empty()) return false;
+  for (const auto& [name, weight] : objective.terms)
+    if (!(name == "gprms" || name == "gppp" || name == "cru") || !(weight >= 0.0)) return false;
+  return true;
+}
+
+namespace {
+
+// Follows a run's rows: the objective over the intervals so far (the maxima metrics_of takes,
+// row 0 at TIME = 0 left out as there), and asks for a stop once it exceeds the bound.
+class EarlyStop : public SimulationObserver {
+ public:
+  EarlyStop(const Objective& objective, double beaten_above) : objective_(objective), beaten_above_(beaten_above) {}
+  void on_interval(const IntervalRow& r) override {
+    if (rows_++ == 0) return;
+    running_.gprms = std::max(running_.gprms, r.gprms);
+    running_.gppp = std::max(running_.gppp, r.gppp);
+    running_.cru = std::max(running_.cru, r.cru);
+  }
+  bool keep_running() override {
+    if (rows_ > 1 && objective_.evaluate(running_) > beaten_above_) stopped_ = true;
+    return !stopped_;
+  }
+  bool stopped() const { return stopped_; }
+
+ private:
+  const Objective& objective_;
+  double beaten_above_;
+  Metrics running_;
+  long rows_ = 0;
+  bool stopped_ = false;
+};
+
+// The samples a full run of c takes, about (validate_case's estimate: to the print at or after
+// the duration or the spin-up's end).
+double full_run_samples(const SimulationCase& c) {
+  const RunParameters& r = c.run;
+  double run_time = r.duration;
+  if (r.duration == 0.0 && c.plant.spin_torque != 0.0)
+    run_time = std::abs(r.rpm_final - r.rpm_initial) * 2.0 * 3.14159265358979323846 / 60.0 * c.plant.rim.inertia_polar /
+               std::abs(c.plant.spin_torque);
+  return std::ceil(run_time / r.print_interval) * r.print_interval / r.time_step + 1.0;
+}
+
+}  // namespace
+
 Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, const std::vector<double>& values) {
+  return evaluate_candidate(base, o, values, std::numeric_limits<double>::infinity());
+}
+
+Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, const std::vector<double>& values,
+                             double beaten_above) {
   const auto start = std::chrono::steady_clock::now();
   Candidate k;
   k.values = values;
@@ -84,8 +138,10 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, c
   k.linear_ok = true;
   // The nonlinear run: the only judge of the metrics.
   SimulationResult run;
+  const bool may_stop = o.early_stop && std::isfinite(beaten_above) && monotone_objective(o.objective);
+  EarlyStop early_stop(o.objective, beaten_above);
   try {
-    run = simulate(k.c);
+    run = simulate(k.c, may_stop ? &early_stop : nullptr);
   } catch (const std::exception& e) {
     return infeasible(std::string("simulation refused: ") + e.what(), 1e3);
   }
@@ -93,6 +149,16 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, c
   k.metrics = metrics_of(run);
   k.rows = std::move(run.rows);
   k.objective = o.objective.terms.empty() ? 0.0 : o.objective.evaluate(k.metrics);
+  if (early_stop.stopped()) {  // beaten: its objective can only grow from here
+    k.stopped_early = true;
+    k.samples_saved = std::max(0L, static_cast<long>(full_run_samples(k.c)) - run.samples);
+    k.feasible = false;
+    k.reason = "beaten: objective " + std::to_string(k.objective) + " above the best feasible " +
+               std::to_string(beaten_above) + " at TIME " + std::to_string(k.rows.back().time) + " s (run stopped early)";
+    k.score = k.objective;  // > beaten_above: never the minimizer's best
+    k.seconds = seconds_since(start);
+    return k;
+  }
   if (k.metrics.touchdown) {
     const double fraction = k.rows.empty() ? 0.0 : double(k.rows.size()) / std::max<std::size_t>(1, k.rows.size() + 1);
     return infeasible(run.status == RunStatus::kDiverged ? "diverged" : "touchdown: " + run.touchdown.describe(),
@@ -128,10 +194,26 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
     r.evaluations = 1;
   } else {
     // Candidates keep their results so the callback can see them; the minimizer sees the score.
+    // Each thread's best feasible score so far: the early stop's bound (per thread, so a
+    // thread's sequence of candidates, and the result, do not depend on the other threads' timing).
+    std::map<int, double> best_feasible;
+    std::atomic<int> stopped_early{0};
+    std::atomic<long> samples_saved{0};
     auto f = [&](const std::vector<double>& unit, int thread, const char* stage) {
       std::vector<double> values(n);
       for (int i = 0; i < n; ++i) values[i] = from_unit(o.variables[i], unit[i]);
-      const Candidate k = evaluate_candidate(base, o, values);
+      double bound = std::numeric_limits<double>::infinity();
+      {
+        std::lock_guard<std::mutex> guard(lock);
+        if (auto it = best_feasible.find(thread); it != best_feasible.end()) bound = it->second;
+      }
+      const Candidate k = evaluate_candidate(base, o, values, bound);
+      if (k.feasible) {
+        std::lock_guard<std::mutex> guard(lock);
+        auto [it, added] = best_feasible.emplace(thread, k.score);
+        if (!added) it->second = std::min(it->second, k.score);
+      }
+      if (k.stopped_early) ++stopped_early, samples_saved += k.samples_saved;
       (k.simulated ? nonlinear : rejected)++;
       const int done = ++count;
       if (on_candidate) {
@@ -146,6 +228,8 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
     r.stopped_by_time = m.stopped_by_time;
     r.threads = m.threads;
     r.method = o.minimizer.global + "+" + o.minimizer.local;
+    r.stopped_early = stopped_early;
+    r.samples_saved = samples_saved;
   }
   r.nonlinear_runs = nonlinear;
   r.linear_rejections = rejected;

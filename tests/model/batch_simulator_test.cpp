@@ -174,7 +174,6 @@ TEST(BatchSimulator, CompatibilityIsTheSharedStepAndStructure) {
   EXPECT_FALSE(batch_compatible(a, b));
   const std::string set = batch_instruction_set();
   EXPECT_TRUE(set == "avx512f" || set == "avx2" || set == "baseline") << set;
-  EXPECT_EQ(natural_batch_lanes(), set == "avx512f" ? 16 : set == "avx2" ? 8 : 4);
 }
 
 }  // namespace

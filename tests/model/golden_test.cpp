@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
+#include "amcd/model/batch_simulator.hpp"
 #include "amcd/model/simulator.hpp"
 #include "test_support.hpp"
 
@@ -94,6 +96,40 @@ INSTANTIATE_TEST_SUITE_P(
                       GoldenCase{"g3_current_limits.csv", 0.0005, 10, 0, 1000, 0.01, false},
                       GoldenCase{"g5_overrides_fixed_radial.csv", 0.001, 5, 100, 400, 0.004, true}),
     [](const auto& info) { return std::string(info.param.file).substr(0, 2); });
+
+// The five golden cases through the batch simulator, side by side with copies of themselves
+// (g1 and g3 twice, other gains beside them): every row equals simulate()'s bit for bit, so it
+// is within the golden bound (checked again here for the four cases matched throughout).
+TEST(GoldenBatched, EveryGoldenCaseThroughTheBatchEqualsItsSingleRun) {
+  const GoldenCase goldens[] = {{"g1_short_spinup.csv", 0.001, 1, 0, 10, 0.005, false},
+                                {"g2_critical_speed.csv", 0.0005, 10, 0, 1000, 0.005, false},
+                                {"g3_current_limits.csv", 0.0005, 10, 0, 1000, 0.01, false},
+                                {"g4_discrete_instability.csv", 0.002, 2, 900, 1100, 0.005, false},
+                                {"g5_overrides_fixed_radial.csv", 0.001, 5, 100, 400, 0.004, true}};
+  std::vector<SimulationCase> cases;
+  for (const GoldenCase& g : goldens) cases.push_back(make_case(g));
+  cases.push_back(make_case(goldens[0]));
+  cases.push_back(make_case(goldens[2]));
+  cases.back().controller.axial_rate_gain = 25;
+  BatchOptions options;
+  options.lanes = 4;
+  const std::vector<BatchCaseResult> batched = simulate_batch(cases, options);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    ASSERT_FALSE(batched[i].error) << i;
+    const SimulationResult single = simulate(cases[i]);
+    const SimulationResult& r = batched[i].result;
+    ASSERT_EQ(r.rows.size(), single.rows.size()) << i;
+    EXPECT_EQ(r.status, single.status) << i;
+    for (std::size_t k = 0; k < r.rows.size(); ++k)
+      ASSERT_EQ(std::memcmp(&r.rows[k], &single.rows[k], sizeof(IntervalRow)), 0) << "case " << i << " row " << k;
+    if (i < 5 && i != 3) {
+      const testing::Table golden = testing::read_csv(testing::data_path(goldens[i].file));
+      ASSERT_EQ(r.rows.size(), golden.rows.size());
+      std::string where;
+      EXPECT_LE(worst_difference(golden, r.rows, 0, golden.rows.size(), &where), kRelative) << goldens[i].file << where;
+    }
+  }
+}
 
 // g4 crosses the listing's discrete stability boundary near 1015 rpm: rows up to 1030 rpm
 // match to 1e-9, later ones to 20%, and the GPPP jump falls in the same print interval.

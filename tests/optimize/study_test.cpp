@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <cstring>
 #include <set>
 
 #include "amcd/model/case_parameters.hpp"
@@ -217,6 +218,43 @@ TEST(Study, OneAndTwoThreadsGiveTheSameResultsAndEveryCaseOnce) {
   EXPECT_EQ(run_study(s, some).computed, 0);
   some.cases = std::vector<long>{4};
   EXPECT_THROW(run_study(s, some), ParameterError);
+}
+
+TEST(Study, BatchedAndOneAtATimeGiveTheSameBitsForEveryBatchAndThreadCount) {
+  // 36 cases (8 and 16 do not divide it) that end at different samples: spin-ups of two
+  // lengths, touchdowns (large warp), divergences (huge spin torque) and invalid cases (a
+  // negative spin torque never reaches rpm-final).
+  const StudySpec s = grid_spec({{"kaa", {5000, 6500, 8000}}, {"axial_warp", {0.005, 0.02, 0.12}},
+                                 {"spin_torque", {-1.0, 1.1, 3.0, 1e300}}});
+  StudyRunOptions reference;
+  reference.threads = 1;
+  reference.batch = 1;  // simulate() one case at a time
+  const StudyResult a = run_study(s, reference);
+  ASSERT_EQ(a.cases.size(), 36u);
+  std::set<CaseStatus> statuses;
+  for (const CaseResult& r : a.cases) statuses.insert(r.status);
+  EXPECT_EQ(statuses, (std::set<CaseStatus>{CaseStatus::kOk, CaseStatus::kInvalid, CaseStatus::kTouchdown,
+                                            CaseStatus::kDiverged}));
+  for (int batch : {0, 2, 4, 8, 16})
+    for (int threads : {1, 2}) {
+      StudyRunOptions o;
+      o.threads = threads;
+      o.batch = batch;
+      const StudyResult b = run_study(s, o);
+      ASSERT_EQ(b.cases.size(), a.cases.size());
+      for (std::size_t k = 0; k < a.cases.size(); ++k) {
+        SCOPED_TRACE("batch " + std::to_string(batch) + ", threads " + std::to_string(threads));
+        EXPECT_EQ(a.cases[k].status, b.cases[k].status) << k;
+        ASSERT_EQ(a.cases[k].metrics.has_value(), b.cases[k].metrics.has_value()) << k;
+        if (!a.cases[k].metrics) continue;
+        const Metrics &x = *a.cases[k].metrics, &y = *b.cases[k].metrics;
+        EXPECT_EQ(std::memcmp(&x.gprms, &y.gprms, 5 * sizeof(double)), 0) << k;  // gprms .. cru, bit for bit
+        EXPECT_EQ(x.touchdown, y.touchdown) << k;
+      }
+    }
+  StudyRunOptions bad;
+  bad.batch = 3;
+  EXPECT_THROW(run_study(s, bad), ParameterError);
 }
 
 TEST(Study, OutOfRangeDrawsAreInvalidCases) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "amcd/linearize/modes.hpp"
 #include "amcd/optimize/tuner.hpp"
@@ -83,6 +84,58 @@ TEST(Tuner, ReportedMetricsAreAnIndependentSimulationsAndDeterministic) {
   const TuneResult b = tune(c, o);
   EXPECT_EQ(a.tuned.values, b.tuned.values);
   EXPECT_EQ(a.evaluations, b.evaluations);
+}
+
+TEST(Tuner, EarlyStopEndsOnlyRunsAlreadyBeatenAndNeverTheBest) {
+  SimulationCase c = short_case();
+  c.run.rpm_final = 40.0;  // 0 -> 40 rpm: 15 print intervals
+  TuneOptions o = gains_options("kar", "gprms");
+  o.constraints.iso_zone = 0;
+  o.constraints.linear_points = 1;
+  EXPECT_TRUE(monotone_objective(o.objective));
+  EXPECT_TRUE(monotone_objective(parse_objective("gppp=2,cru=0.001")));
+  EXPECT_FALSE(monotone_objective(parse_objective("gprms,crbar=0.01")));  // a mean can fall
+  EXPECT_FALSE(monotone_objective(parse_objective("saturation")));
+  // Candidates in the order a search might meet them: the winner (KAR 30) comes last.
+  const std::vector<double> kar = {20.2, 8.0, 12.0, 30.0};
+  std::vector<Candidate> full;
+  for (double v : kar) full.push_back(evaluate_candidate(c, o, {v}));
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t winner = 0;
+  for (std::size_t i = 0; i < kar.size(); ++i) {
+    ASSERT_TRUE(full[i].feasible) << kar[i] << ": " << full[i].reason;
+    if (full[i].score < best) best = full[i].score, winner = i;
+  }
+  ASSERT_EQ(winner, kar.size() - 1) << "the test needs its winner last";
+  // With the early stop: the bound is the best feasible score so far, as tune() keeps it.
+  double bound = std::numeric_limits<double>::infinity();
+  long saved = 0;
+  int stopped = 0;
+  for (std::size_t i = 0; i < kar.size(); ++i) {
+    const Candidate k = evaluate_candidate(c, o, {kar[i]}, bound);
+    if (k.stopped_early) {
+      ++stopped;
+      saved += k.samples_saved;
+      EXPECT_FALSE(k.feasible);
+      EXPECT_GT(k.score, bound);                 // scored as beaten: never the best
+      EXPECT_LE(k.objective, full[i].objective);  // a running maximum: at most the full run's
+      EXPECT_GT(full[i].objective, bound);        // it was truly beaten
+      EXPECT_LT(k.rows.size(), full[i].rows.size());
+      for (std::size_t r = 0; r < k.rows.size(); ++r) EXPECT_EQ(k.rows[r].gprms, full[i].rows[r].gprms);
+      EXPECT_GT(k.samples_saved, 0);
+    } else {
+      EXPECT_EQ(k.feasible, full[i].feasible);
+      EXPECT_EQ(k.score, full[i].score);  // a run not stopped is the full run
+      EXPECT_EQ(k.rows.size(), full[i].rows.size());
+    }
+    if (k.feasible) bound = std::min(bound, k.score);
+  }
+  EXPECT_GE(stopped, 1);
+  EXPECT_GT(saved, 0);
+  EXPECT_EQ(bound, full[winner].score);  // the late winner was run in full and kept
+  // Off: the same candidates run in full.
+  o.early_stop = false;
+  EXPECT_FALSE(evaluate_candidate(c, o, {kar[2]}, full[0].score).stopped_early);
 }
 
 TEST(Tuner, PlacementPutsTheAxialModeAtTheTarget) {

@@ -46,6 +46,9 @@ class SimulationObserver {
   /// Every `history_every`-th sample, the first included; 0 means none.
   virtual long history_every() const { return 0; }
   virtual void on_sample(const SampleRecord&) {}
+  /// Asked after each printed row (after on_interval); false ends the run at that row, as if
+  /// it were the last (an early stop: status kCompleted, the rows so far).
+  virtual bool keep_running() { return true; }
 };
 
 enum class RunStatus {

@@ -101,6 +101,10 @@ struct StudyRunOptions {
   int threads = 0;                        // worker threads; 0: all hardware threads
   std::optional<std::vector<long>> cases;  // the case indices to run, handed out in this order; absent: all
   bool keep_results = true;               // false: only the callback sees each case (very large studies)
+  /// Cases simulated in lock-step per thread (the batch simulator's lanes): 0 the CPU's
+  /// natural width (natural_batch_lanes()), 1 one at a time with simulate(), or 2, 4, 8, 16.
+  /// The results are the same, bit for bit, whatever the batch.
+  int batch = 0;
   /// Called on the calling thread about every 20 ms while cases run (an MPI transport polls here).
   std::function<void()> on_wait;
 };

@@ -42,6 +42,12 @@ struct TuneOptions {
   PlacementTargets targets;
   TuneConstraints constraints;
   MinimizerOptions minimizer;
+  /// Early stop of beaten candidates: when the objective can only grow as a run goes on (a
+  /// non-negative sum of gprms, gppp, cru: maxima over the print intervals), a candidate's run
+  /// stops once its running value exceeds the best feasible score its thread has found; it is
+  /// scored with that running value and marked infeasible ("beaten"), so it is never chosen.
+  /// The final candidate is re-simulated in full.
+  bool early_stop = true;
 };
 
 struct Candidate {
@@ -59,10 +65,19 @@ struct Candidate {
   double objective = 0.0;           // the objective's value (feasible or not, when simulated)
   double score = 0.0;               // what the optimizer minimizes
   double seconds = 0.0;
+  bool stopped_early = false;       // beaten: the run stopped once its objective exceeded the best
+  long samples_saved = 0;           // controller samples the early stop did not take (an estimate)
 };
 
 /// Linear checks, then the nonlinear run. Never throws for a bad candidate.
 Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& options, const std::vector<double>& values);
+/// The same, with the run stopped early once its objective exceeds `beaten_above` (when
+/// options.early_stop and the objective is monotone; +infinity: never).
+Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& options, const std::vector<double>& values,
+                             double beaten_above);
+/// True if the objective can only grow as a run goes on: a non-empty sum of gprms, gppp and
+/// cru (maxima over the print intervals) with weights >= 0.
+bool monotone_objective(const Objective& objective);
 
 struct TuneResult {
   Candidate baseline, tuned;        // tuned: the best candidate, re-simulated from scratch
@@ -71,6 +86,8 @@ struct TuneResult {
   bool stopped_by_time = false;
   int threads = 1;
   std::string method;               // "direct-l+bobyqa", "ceres placement", ...
+  int stopped_early = 0;            // candidates whose run the early stop ended (beaten)
+  long samples_saved = 0;           // controller samples those runs did not take (an estimate)
 };
 
 /// on_candidate(candidate, thread, stage, evaluations so far) is called under a lock.
