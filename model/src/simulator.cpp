@@ -260,8 +260,9 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
   SimulationResult result;
   result.equilibrium_gap = start.equilibrium_gap;
   if (observer) observer->on_equilibrium(result.equilibrium_gap);
-  IntervalStatistics& stats = start.stats;
-  const ControllerParameters& stepped_controller = start.stepped_controller;
+  // Locals, not references into start: the loop keeps them in registers.
+  IntervalStatistics stats = start.stats;
+  const ControllerParameters stepped_controller = start.stepped_controller;
 
   const double dt = run.time_step;
   const bool by_duration = run.duration > 0.0;
@@ -273,7 +274,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
   bool first_print = true;
   long sample = 0;
   TouchdownEvent event;
-  StepState<double>& step_state = start.step;
+  StepState<double> step_state = start.step;
   const StateVector<double>& state = step_state.state;
 
   const double warp_limit = start.warp_limit;  // for the touchdown check's fast path
