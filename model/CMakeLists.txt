@@ -2,6 +2,7 @@
 add_library(amcd_model
   src/case_parameters.cpp
   src/equilibrium.cpp
+  src/input_file.cpp
   src/interrupt.cpp
   src/simulator.cpp)
 add_library(amcd::model ALIAS amcd_model)

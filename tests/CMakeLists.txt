@@ -9,6 +9,7 @@ add_executable(amcd_tests
   model/controller_test.cpp
   model/statistics_test.cpp
   model/warp_test.cpp
+  model/input_file_test.cpp
   linearize/linear_model_test.cpp
   linearize/modes_test.cpp
   linearize/frequency_test.cpp
@@ -26,7 +27,8 @@ add_executable(amcd_tests
   apps/fit_command_test.cpp
   apps/sweep_command_test.cpp
   apps/output_files_test.cpp
-  apps/input_limits_test.cpp)
+  apps/input_limits_test.cpp
+  apps/input_files_test.cpp)
 target_include_directories(amcd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(amcd_tests PRIVATE amcd_cli amcd_linearize amcd_optimize nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(amcd_tests PRIVATE

@@ -1,73 +1,21 @@
 #include "amcd/apps/input_files.hpp"
 
-#include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <sstream>
+#include <utility>
 #include <vector>
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
+#include "amcd/model/input_file.hpp"
 
 namespace amcd::apps {
 
 namespace {
 
-const char* kind_of(mode_t mode) {
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a regular file";
-}
-
-struct Descriptor {
-  int fd = -1;
-  ~Descriptor() {
-    if (fd >= 0) ::close(fd);
-  }
-};
-
 std::optional<std::string> read_file(const std::string& path, const std::string& what, std::size_t max_bytes,
                                      bool missing_ok) {
-  const std::string name = what + " " + path;
-  // O_NONBLOCK: opening a FIFO must not wait for a writer; the type is checked on the descriptor.
-  Descriptor d;
-  d.fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-  if (d.fd < 0) {
-    const int e = errno;
-    if (e == ENOENT && missing_ok) return std::nullopt;
-    if (e == ENOENT) throw InputError(name + ": no such file");
-    throw InputError(name + ": cannot open the file (" + std::strerror(e) + ")");
-  }
-  struct stat st {};
-  if (::fstat(d.fd, &st) != 0) throw InputError(name + ": cannot read the file (" + std::strerror(errno) + ")");
-  if (!S_ISREG(st.st_mode)) throw InputError(name + ": is " + kind_of(st.st_mode) + ", not a regular file");
-  if (static_cast<unsigned long long>(st.st_size) > max_bytes)
-    throw InputError(name + ": the file is " + std::to_string(st.st_size) + " bytes, more than the limit of " +
-                     std::to_string(max_bytes));
-  std::string text;
-  text.resize(static_cast<std::size_t>(st.st_size));
-  std::size_t have = 0;
-  for (;;) {
-    if (have == text.size()) {  // the file may have grown since fstat
-      if (text.size() >= max_bytes + 1) break;
-      text.resize(std::min(max_bytes + 1, text.size() + 65536));
-    }
-    const ssize_t n = ::read(d.fd, text.data() + have, text.size() - have);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw InputError(name + ": cannot read the file (" + std::strerror(errno) + ")");
-    }
-    if (n == 0) break;
-    have += static_cast<std::size_t>(n);
-  }
-  text.resize(have);
-  if (have > max_bytes)
-    throw InputError(name + ": the file is more than the limit of " + std::to_string(max_bytes) + " bytes");
-  return text;
+  InputFileRead r = read_regular_file(path, max_bytes);
+  if (r.text) return std::move(r.text);
+  if (r.missing && missing_ok) return std::nullopt;
+  throw InputError(what + " " + path + ": " + r.error);
 }
 
 }  // namespace

@@ -3,13 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cerrno>
-#include <cstring>
 #include <sstream>
+#include <utility>
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
+#include "amcd/model/input_file.hpp"
 
 namespace amcd::optimize {
 
@@ -45,47 +42,12 @@ std::string cell_text(double v) {
 
 bool contains(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
 
-// The file's content: a regular file only (a FIFO, directory or device is refused without
-// waiting on it), at most kMaxDataFileBytes.
-std::string read_data_file(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
-  if (fd < 0) {
-    const int e = errno;
-    if (e == ENOENT) throw DataError("--data " + path + ": no such file");
-    throw DataError("--data " + path + ": cannot open the file (" + std::strerror(e) + ")");
-  }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) throw DataError("--data " + path + ": cannot read the file (" + std::strerror(errno) + ")");
-  if (!S_ISREG(st.st_mode))
-    throw DataError("--data " + path + ": is " +
-                    (S_ISDIR(st.st_mode) ? "a directory" : S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)"
-                                           : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
-                                                                                         : "not a regular file") +
-                    ", not a regular file");
-  if (static_cast<unsigned long long>(st.st_size) > kMaxDataFileBytes)
-    throw DataError("--data " + path + ": the file is " + std::to_string(st.st_size) + " bytes, more than the limit of " +
-                    std::to_string(kMaxDataFileBytes));
-  std::string text(static_cast<std::size_t>(st.st_size), '\0');
-  std::size_t have = 0;
-  while (have < text.size()) {  // a file that grows meanwhile is read as it was at fstat
-    const ssize_t n = ::read(fd, text.data() + have, text.size() - have);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) throw DataError("--data " + path + ": cannot read the file (" + std::strerror(errno) + ")");
-    if (n == 0) break;
-    have += static_cast<std::size_t>(n);
-  }
-  text.resize(have);
-  return text;
-}
-
 }  // namespace
 
 MeasuredRun read_measured(const std::string& path, const std::vector<std::string>& only) {
-  const std::string content = read_data_file(path);
+  InputFileRead file = read_regular_file(path, kMaxDataFileBytes);
+  if (!file.text) throw DataError("--data " + path + ": " + file.error);
+  const std::string content = std::move(*file.text);
   std::size_t at = 0;
   MeasuredRun r;
   r.path = path;

@@ -1,5 +1,6 @@
 // Reading the command line's input files safely: regular files only (a FIFO, a directory or
-// a device is refused at once, never read or waited on), a size limit, and, for TOML, a
+// a device is refused at once, never read or waited on) and a size limit (both in
+// amcd/model/input_file.hpp, shared with the measured-data reader), and, for TOML, a
 // nesting-depth limit checked before the parser sees the text (deep nesting would overflow
 // the parser's stack).
 #pragma once
