@@ -23,11 +23,41 @@ export CXX="${CXX:-g++}" CXXFLAGS="$flags" LDFLAGS="-fsanitize=address,undefined
 # fast_unwind_on_malloc=0 and Open MPI keeping its plug-ins loaded after MPI_Finalize let leak
 # stacks resolve to Open MPI's libraries, so the suppressions can match them.
 export OMPI_MCA_mca_base_component_disable_dlclose=1
-export ASAN_OPTIONS="abort_on_error=1:halt_on_error=1:detect_leaks=1:fast_unwind_on_malloc=0:strict_string_checks=1:check_initialization_order=1:detect_invalid_pointer_pairs=0"
-export UBSAN_OPTIONS="abort_on_error=1:halt_on_error=1:print_stacktrace=1"
+# Every report also goes to a file under $reports (log_path, one file per reporting process),
+# so a report from a child process whose test passes anyway (a test expecting a failure
+# status) still fails this script.
+reports="$build/sanitizer-reports"
+export ASAN_OPTIONS="abort_on_error=1:halt_on_error=1:detect_leaks=1:fast_unwind_on_malloc=0:strict_string_checks=1:check_initialization_order=1:detect_invalid_pointer_pairs=0:log_path=$reports/asan"
+export UBSAN_OPTIONS="abort_on_error=1:halt_on_error=1:print_stacktrace=1:log_path=$reports/ubsan"
 export LSAN_OPTIONS="suppressions=$top/scripts/lsan.supp:print_suppressions=0"
 
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 cmake -S "$top" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$CXX" \
-  -DAMCD_BUILD_PYTHON=OFF -DAMCD_BUILD_BENCHMARKS=OFF
+  "${launcher[@]}" -DAMCD_BUILD_PYTHON=OFF -DAMCD_BUILD_BENCHMARKS=OFF
 cmake --build "$build" -j"$jobs"
-ctest --test-dir "$build" -j"$jobs" --output-on-failure -E '^package\.consumer_clang$' "$@"
+
+rm -rf "$reports"
+mkdir -p "$reports"
+log="$build/sanitize-ctest.log"
+start=$(date +%s)
+set +e
+ctest --test-dir "$build" -j"$jobs" --output-on-failure -E '^package\.consumer_clang$' "$@" 2>&1 | tee "$log"
+ctest_status=${PIPESTATUS[0]}
+set -e
+minutes=$(( ($(date +%s) - start + 59) / 60 ))
+
+# The result: every test passed (ctest's status and its count line) and no sanitizer report.
+shopt -s nullglob
+report_files=("$reports"/*)
+for f in "${report_files[@]}"; do
+  echo "=== sanitizer report $f"
+  head -n 60 "$f"
+done
+counts=$(grep -E '^[0-9]+% tests passed, [0-9]+ tests? failed out of [0-9]+' "$log" | tail -n 1)
+if [[ $ctest_status -eq 0 && ${#report_files[@]} -eq 0 && -n $counts ]]; then
+  echo "sanitize.sh: PASS: $counts, 0 sanitizer reports, ctest took ${minutes} min"
+  exit 0
+fi
+echo "sanitize.sh: FAIL: ${counts:-ctest gave no result line} (ctest status $ctest_status), ${#report_files[@]} sanitizer report(s) in $reports, ctest took ${minutes} min"
+exit 1

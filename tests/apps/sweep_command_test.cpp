@@ -72,9 +72,15 @@ TEST(SweepCommand, SameResultsWithOneThreadTwoThreadsAndTwoMpiRanks) {
   EXPECT_EQ(t.rows[4][t.column("kar")], 25.0);
   const bool mpi = one.err.find("built without MPI") == std::string::npos && std::system("command -v mpirun >/dev/null 2>&1") == 0;
   if (!mpi) GTEST_SKIP() << "amcd built without MPI or no mpirun: the MPI leg is skipped";
+  // The ranks' stderr (and mpirun's own messages) kept, to be shown if the run fails.
+  const std::string mpi_err = temp_path("mpi.err");
   const std::string cmd = std::string("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -np 2 --oversubscribe ") +
-                          AMCD_BINARY + " sweep --study " + study + " --out " + c + " --threads 1 --no-plot >/dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
+                          AMCD_BINARY + " sweep --study " + study + " --out " + c + " --threads 1 --no-plot >/dev/null 2>" + mpi_err;
+  const int raw = std::system(cmd.c_str());
+  const std::string err_text = slurp(mpi_err);
+  std::remove(mpi_err.c_str());
+  ASSERT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0)
+      << "mpirun -np 2 failed (wait status " << raw << "); its stderr:\n" << err_text;
   EXPECT_EQ(slurp(a), slurp(c));
   for (const auto& p : {study, a, b, c}) std::remove(p.c_str());
 }
