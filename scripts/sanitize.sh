@@ -30,6 +30,10 @@ reports="$build/sanitizer-reports"
 export ASAN_OPTIONS="abort_on_error=1:halt_on_error=1:detect_leaks=1:fast_unwind_on_malloc=0:strict_string_checks=1:check_initialization_order=1:detect_invalid_pointer_pairs=0:log_path=$reports/asan"
 export UBSAN_OPTIONS="abort_on_error=1:halt_on_error=1:print_stacktrace=1:log_path=$reports/ubsan"
 export LSAN_OPTIONS="suppressions=$top/scripts/lsan.supp:print_suppressions=0"
+# The hostile-input tests bound each amcd run (20 s) to catch hangs; under ASan one amcd
+# sweep spends about 15 s in the leak check at exit (more on a loaded machine), so the bound
+# is raised here. A true hang still fails, after 300 s.
+export AMCD_TEST_HANG_SECONDS="${AMCD_TEST_HANG_SECONDS:-300}"
 
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi

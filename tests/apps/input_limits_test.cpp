@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 
@@ -22,13 +23,17 @@ using testing::temp_path;
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
-/// `amcd ARGS` under `timeout 20`: status 124 if it hung.
+/// `amcd ARGS` under `timeout 20` (or AMCD_TEST_HANG_SECONDS, for slow builds: under
+/// AddressSanitizer one amcd sweep spends about 15 s in the leak check at exit): status 124
+/// if it hung.
 testing::CommandResult run_bounded(const std::string& args) {
   static int counter = 0;
   const std::string tag = std::to_string(++counter);
   const std::string out = temp_path("lim_out" + tag), err = temp_path("lim_err" + tag);
-  const std::string command =
-      "timeout 20 " + std::string(AMCD_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+  const char* hang = std::getenv("AMCD_TEST_HANG_SECONDS");
+  const int seconds = hang && std::atoi(hang) > 0 ? std::atoi(hang) : 20;
+  const std::string command = "timeout " + std::to_string(seconds) + " " + std::string(AMCD_BINARY) + " " + args +
+                              " >" + out + " 2>" + err + " </dev/null";
   const int raw = std::system(command.c_str());
   testing::CommandResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
