@@ -5,10 +5,17 @@
 # so the test that ran it fails. Leaks inside Open MPI's own libraries are suppressed
 # (scripts/lsan.supp); amcd's never are.
 #   bash scripts/sanitize.sh [extra ctest arguments, e.g. -R fuzz]
-# Left out: the Python module and the benchmarks (AMCD_BUILD_PYTHON/BENCHMARKS=OFF: an
-# ASan-built extension would need libasan preloaded into the interpreter) and the package
-# test with Clang (package.consumer_clang: it would mix Clang's sanitizer runtime with GCC's
-# instrumented libraries). The GCC package test builds its consumer with the same flags.
+# Left out: the benchmarks, the Python module (AMCD_BUILD_PYTHON/BENCHMARKS=OFF) and the
+# package test with Clang (package.consumer_clang: it would mix Clang's sanitizer runtime
+# with GCC's instrumented libraries). The GCC package test builds its consumer with the same
+# flags. Debian's python3 is not built with ASan, so an ASan-built module only loads with
+# libasan preloaded, and the interpreter's own memory at exit would be reported as leaks;
+# by hand, with a build configured like this one but -DAMCD_BUILD_PYTHON=ON (DIR):
+#   LD_PRELOAD="$(g++ -print-file-name=libasan.so) $(g++ -print-file-name=libubsan.so)" \
+#   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 PYTHONPATH=DIR/python \
+#   AMCD_BINARY=build-sanitize/apps/amcd AMCD_TEST_DATA_DIR=tests/data \
+#   /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests
+# runs the Python tests under ASan+UBSan without leak checking.
 # Environment: JOBS (build and test jobs; default nproc), AMCD_SANITIZE_BUILD (build dir).
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
