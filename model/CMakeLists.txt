@@ -3,6 +3,7 @@ add_library(amcd_model
   src/case_parameters.cpp
   src/controller_blocks.cpp
   src/equilibrium.cpp
+  src/input_file.cpp
   src/interrupt.cpp
   src/simulator.cpp
   src/batch_simulator.cpp)
