@@ -28,7 +28,7 @@ struct TuneCommandOptions {
   int max_evaluations = 200, threads = 0, linear_points = 5;
   double max_time = 0.0, global_fraction = 0.6, z_margin = 0.0;
   unsigned seed = 1;
-  bool no_saturation = false, allow_supply_limit = false, quiet = false;
+  bool no_saturation = false, allow_supply_limit = false, quiet = false, no_early_stop = false;
   double target_damping = NAN, target_frequency = NAN;
   ZoneOptions zones;
   std::string json_file, csv_file, intervals_file, plot_file;
@@ -60,6 +60,7 @@ int run_tune(const TuneCommandOptions& o) {
   request.bounds = o.bounds;
   request.algorithm = o.algorithm;
   request.max_evaluations = o.max_evaluations;
+  request.early_stop = !o.no_early_stop;
   request.max_time = o.max_time;
   request.seed = o.seed;
   request.threads = o.threads;
@@ -155,6 +156,9 @@ int run_tune(const TuneCommandOptions& o) {
               "%d thread(s), %.1f s%s\n",
               r.method.c_str(), t.placement ? "placement" : t.objective.describe().c_str(), r.evaluations,
               r.nonlinear_runs, r.linear_rejections, r.threads, r.seconds, r.stopped_by_time ? " (stopped by --max-time)" : "");
+  if (r.stopped_early > 0)
+    std::printf(" early stop: %d beaten candidate runs ended early, %ld controller samples saved\n", r.stopped_early,
+                r.samples_saved);
   std::printf(" %-12s %14s %14s\n", "variable", "baseline", "tuned");
   for (std::size_t i = 0; i < opt::reported_variables().size(); ++i) {
     const std::string& name = opt::reported_variables()[i];
@@ -263,6 +267,10 @@ std::function<int()> add_tune_command(CLI::App& app) {
   sub->add_option("--max-time", o->max_time, "stop after S seconds (0: no limit; results then depend on the machine)")->group("Tuning");
   sub->add_option("--seed", o->seed, "seed of the stochastic algorithms (thread t uses seed + t) [default 1]")->group("Tuning");
   sub->add_option("--threads", o->threads, "worker threads [default 0: all cores]")->group("Tuning");
+  sub->add_flag("--no-early-stop", o->no_early_stop,
+                "run every candidate to its end (by default a run whose max-over-intervals objective\n"
+                "(gprms, gppp, cru) already exceeds its thread's best feasible score is stopped as beaten)")
+      ->group("Tuning");
   sub->add_option("--global-fraction", o->global_fraction, "share of the evaluations for the global stage [default 0.6]")->group("Tuning");
   sub->add_option("--target-damping", o->target_damping, "placement: target damping ratio of the tuned loops' modes")->group("Tuning");
   sub->add_option("--target-frequency", o->target_frequency, "placement: target natural frequency, Hz")->group("Tuning");

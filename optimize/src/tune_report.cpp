@@ -54,6 +54,7 @@ TuneOptions make_tune_options(const SimulationCase& base, const TuneRequest& q) 
     throw std::invalid_argument("iso_zone must be A, B, C, D or none");
   if (std::string why; !linearize::IsValid(q.zones, &why)) throw std::invalid_argument(why);
   t.minimizer.max_evaluations = q.max_evaluations;
+  t.early_stop = q.early_stop;
   t.minimizer.max_time = q.max_time;
   t.minimizer.seed = q.seed;
   t.minimizer.threads = q.threads;
@@ -116,6 +117,8 @@ json to_json(const TuneResult& r, const TuneOptions& t, const TuneRequest& q) {
   j["threads"] = r.threads;
   j["seed"] = q.seed;
   j["stopped_by_time"] = r.stopped_by_time;
+  // Early stop of beaten candidates: runs ended once their running objective passed the best.
+  j["early_stop"] = {{"enabled", t.early_stop}, {"runs_stopped", r.stopped_early}, {"samples_saved", r.samples_saved}};
   j["constraints"] = {{"no_touchdown", true},
                       {"no_saturation", t.constraints.no_saturation},
                       {"cru_below_crlim", t.constraints.cru_below_crlim},

@@ -146,5 +146,30 @@ TEST(TuneCommand, PlotLegendNamesBaselineAndTuned) {
   std::remove(png.c_str());
 }
 
+TEST(TuneCommand, EarlyStopIsReportedAndCanBeTurnedOff) {
+  const std::string on = temp_path("early_on.json"), off = temp_path("early_off.json");
+  const std::string args = std::string("tune ") + kShortCase +
+                           "--tune kaa,kar --objective gprms --max-evaluations 24 --threads 1 --seed 2 --json ";
+  const auto with_stop = run_amcd(args + on);
+  ASSERT_EQ(with_stop.status, 0) << with_stop.err;
+  const auto without = run_amcd(args + off + " --no-early-stop");
+  ASSERT_EQ(without.status, 0) << without.err;
+  const json a = json::parse(slurp(on)), b = json::parse(slurp(off));
+  EXPECT_TRUE(a["early_stop"]["enabled"].get<bool>());
+  EXPECT_FALSE(b["early_stop"]["enabled"].get<bool>());
+  EXPECT_EQ(b["early_stop"]["runs_stopped"].get<int>(), 0);
+  EXPECT_EQ(b["early_stop"]["samples_saved"].get<long>(), 0);
+  const int stopped = a["early_stop"]["runs_stopped"].get<int>();
+  const long saved = a["early_stop"]["samples_saved"].get<long>();
+  EXPECT_GE(stopped, 0);
+  EXPECT_LE(stopped, a["nonlinear_runs"].get<int>());
+  EXPECT_EQ(stopped == 0, saved == 0);  // a stopped run saves samples, and only stopped runs do
+  EXPECT_EQ(with_stop.out.find("early stop:") != std::string::npos, stopped > 0);
+  EXPECT_EQ(without.out.find("early stop:"), std::string::npos);
+  // The answer is a full re-simulation either way: never a beaten (stopped) candidate.
+  EXPECT_FALSE(a["metrics"]["tuned"]["touchdown"].get<bool>());
+  for (const auto& p : {on, off}) std::remove(p.c_str());
+}
+
 }  // namespace
 }  // namespace amcd

@@ -31,6 +31,7 @@ struct TuneRequest {
   int linear_points = 5;                   // 1..1000
   double target_damping = NAN;             // placement
   double target_frequency = NAN;           // placement, Hz
+  bool early_stop = true;                  // stop beaten candidates' runs (TuneOptions::early_stop)
 };
 
 /// Validated options for tune(); throws std::invalid_argument naming the field
