@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Installs what is missing (Debian packages), configures and builds amcd in build/ (Release).
-# Used by run.sh and test.sh; safe to rerun.
+# Used by run.sh and test.sh; safe to rerun. Arguments: extra Debian packages to install too.
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 packages=(cmake g++ make libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
           libgtest-dev libbenchmark-dev libnlopt-cxx-dev libceres-dev libsuitesparse-dev gnuplot-nox
           libopenmpi-dev openmpi-bin pybind11-dev python3-dev python3-numpy python3-pytest)
+packages+=("$@")  # extra packages named by the caller (scripts/test.sh: the test-only ones)
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
