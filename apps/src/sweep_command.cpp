@@ -689,6 +689,7 @@ std::map<long, CaseResult> read_done(const std::string& path, const StudySpec& s
 struct SweepOptions {
   std::string study, out, json_file, plot_file;
   int threads = 0;
+  int batch = 0;  // cases in lock-step per thread (StudyRunOptions::batch)
   bool resume = false, no_plot = false, quiet = false;
 };
 
@@ -823,6 +824,7 @@ int run_sweep(const SweepOptions& o) {
 #endif
   optimize::StudyRunOptions run;
   run.threads = o.threads;
+  run.batch = o.batch;
   run.cases = mine;
   run.keep_results = false;
 #ifdef AMCD_HAVE_MPI
@@ -896,6 +898,10 @@ std::function<int()> add_sweep_command(CLI::App& app) {
                   "PNG of the heat maps (grid) or histograms (Monte Carlo) [default: OUT without .csv + _heatmaps.png, "
                   "_histograms.png or _metrics.png]");
   sub->add_option("--threads", o->threads, "worker threads per rank [default 0: all cores]");
+  sub->add_option("--batch", o->batch,
+                  "cases simulated in lock-step per thread (the batch simulator's lanes): 0 the CPU's natural width,\n"
+                  "1 one case at a time; the output is the same, byte for byte, for every value [default 0]")
+      ->check(CLI::IsMember({0, 1, 2, 4, 8, 16}));
   sub->add_flag("--resume", o->resume, "keep the cases already in --out and compute only the missing ones");
   sub->add_flag("--no-plot", o->no_plot, "skip the heat maps / histograms");
   sub->add_flag("--quiet", o->quiet, "no progress on stderr (errors and notes on kept rows stay)");

@@ -87,6 +87,26 @@ TEST(SweepCommand, SameResultsWithOneThreadTwoThreadsAndTwoMpiRanks) {
   for (const auto& p : {study, a, b, c}) std::remove(p.c_str());
 }
 
+TEST(SweepCommand, SameBytesWhateverTheBatchWidth) {
+  // 9 grid cases: widths that divide the count and widths that do not, against one at a time.
+  const std::string study = temp_path("batch_grid.toml"), single = temp_path("batch1.csv");
+  write(study, kGrid);
+  const auto one = run_amcd("sweep --study " + study + " --out " + single + " --threads 1 --batch 1 --no-plot");
+  ASSERT_EQ(one.status, 0) << one.err;
+  for (const char* width : {"0", "2", "4", "8", "16"}) {
+    const std::string out = temp_path(std::string("batch") + width + ".csv");
+    const auto r = run_amcd("sweep --study " + study + " --out " + out + " --threads 2 --batch " + width + " --no-plot");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(slurp(out), slurp(single)) << "--batch " << width;
+    EXPECT_EQ(slurp(out + ".summary.json"), slurp(single + ".summary.json")) << "--batch " << width;
+    for (const auto& p : {out, out + ".summary.json"}) std::remove(p.c_str());
+  }
+  const auto bad = run_amcd("sweep --study " + study + " --out " + single + " --batch 3 --no-plot");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--batch"), std::string::npos) << bad.err;
+  for (const auto& p : {study, single, single + ".summary.json"}) std::remove(p.c_str());
+}
+
 TEST(SweepCommand, MonteCarloCasesDoNotDependOnTheCount) {
   const std::string s10 = temp_path("mc10.toml"), s20 = temp_path("mc20.toml"), a = temp_path("mc10.csv"), b = temp_path("mc20.csv");
   write(s10, monte_carlo(10));
