@@ -240,14 +240,19 @@ TEST(CriticalSpeeds, CrossingsLieOnAModeAndTheirExcitationLine) {
   EXPECT_TRUE(crossed_orders.count(5));  // the extra harmonic's line is crossed too
 }
 
+// The sampled model's peak-response critical speed of gap GAA, or null.
+const CriticalSpeed* sampled_gaa_peak_response(const CampbellResult& r) {
+  for (const CriticalSpeed& s : r.critical_speeds)
+    if (s.kind == CriticalSpeedKind::kPeakResponse && s.model == ModelKind::kSampled && s.gap == "GAA") return &s;
+  return nullptr;
+}
+
 TEST(CriticalSpeeds, PeakResponseIsTheTransmissibilityMaximumWithItsHalfPowerAmplificationFactor) {
   SimulationCase c;
   CampbellOptions o;
   o.rpm_min = 0, o.rpm_max = 1500, o.rpm_step = 10;
   const CampbellResult r = campbell(c, o);
-  const CriticalSpeed* peak = nullptr;
-  for (const CriticalSpeed& s : r.critical_speeds)
-    if (s.kind == CriticalSpeedKind::kPeakResponse && s.model == ModelKind::kSampled && s.gap == "GAA") peak = &s;
+  const CriticalSpeed* peak = sampled_gaa_peak_response(r);
   ASSERT_NE(peak, nullptr);
   EXPECT_EQ(peak->order, 2);
   auto response = [&](double rpm) { return transmissibility(linearize(c, rpm), c).axial_sampled[0]; };
@@ -280,9 +285,7 @@ TEST(CriticalSpeeds, PeakResponse2XPredictsTheNonlinearSpinUpGpppPeakWithinThree
   CampbellOptions o;
   o.rpm_min = 300, o.rpm_max = 900, o.rpm_step = 10;
   const CampbellResult r = campbell(c, o);
-  const CriticalSpeed* peak = nullptr;
-  for (const CriticalSpeed& s : r.critical_speeds)
-    if (s.kind == CriticalSpeedKind::kPeakResponse && s.model == ModelKind::kSampled && s.gap == "GAA") peak = &s;
+  const CriticalSpeed* peak = sampled_gaa_peak_response(r);
   ASSERT_NE(peak, nullptr);
   // The spin-up, printed every second (about 1 rpm per interval), through the peak.
   SimulationCase run = c;

@@ -195,6 +195,19 @@ TEST(ControllerBlocks, FirstOrderStepResponseHasItsClosedForm) {
   }
 }
 
+// One sample of a discrete state-space form: returns y = C x + D u and advances x to A x + B u.
+double state_space_step(const SisoStateSpace& g, std::vector<double>& x, double u) {
+  double y = g.d * u;
+  for (int i = 0; i < g.states; ++i) y += g.c[i] * x[i];
+  std::vector<double> next(g.states, 0.0);
+  for (int i = 0; i < g.states; ++i) {
+    next[i] = g.b[i] * u;
+    for (int j = 0; j < g.states; ++j) next[i] += g.a[i * g.states + j] * x[j];
+  }
+  x = next;
+  return y;
+}
+
 // Simulates the block's step() and its discrete state-space form side by side.
 void expect_state_space_matches_step(const BlockDescription& b, double spin_rate, const std::string& what) {
   const DiscreteBlock d = discretize(b, kDt);
@@ -211,14 +224,7 @@ void expect_state_space_matches_step(const BlockDescription& b, double spin_rate
     const double u = noise(rng) + 2e-4 * std::sin(0.01 * k);
     in.rim_angle = spin_rate * kDt * k;
     const double y_step = block_step(d, s, u, in);
-    double y = g.d * u;
-    for (int i = 0; i < g.states; ++i) y += g.c[i] * x[i];
-    std::vector<double> next(g.states, 0.0);
-    for (int i = 0; i < g.states; ++i) {
-      next[i] = g.b[i] * u;
-      for (int j = 0; j < g.states; ++j) next[i] += g.a[i * g.states + j] * x[j];
-    }
-    x = next;
+    const double y = state_space_step(g, x, u);
     largest = std::max(largest, std::abs(y_step));
     ASSERT_NEAR(y, y_step, 1e-9 * std::max(1.0, largest)) << what << " sample " << k;
   }
@@ -276,14 +282,7 @@ TEST(ControllerBlocks, LoopCompositionStateSpaceReproducesLoopStep) {
     const double e = noise(rng);
     in.rim_angle = spin * kDt * k;
     const double u = loop_step(d, s, e, in);
-    double y = g.d * e;
-    for (int i = 0; i < g.states; ++i) y += g.c[i] * x[i];
-    std::vector<double> next(g.states, 0.0);
-    for (int i = 0; i < g.states; ++i) {
-      next[i] = g.b[i] * e;
-      for (int j = 0; j < g.states; ++j) next[i] += g.a[i * g.states + j] * x[j];
-    }
-    x = next;
+    const double y = state_space_step(g, x, e);
     ASSERT_NEAR(u, y, 1e-9 * std::max(1.0, std::abs(u))) << "sample " << k;
   }
   // Its frequency response is the product and sum of the blocks' closed forms.
