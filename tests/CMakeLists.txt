@@ -8,6 +8,7 @@ add_executable(amcd_tests
   model/bearings_test.cpp
   model/controller_test.cpp
   model/controller_blocks_test.cpp
+  model/block_controller_test.cpp
   model/statistics_test.cpp
   model/warp_test.cpp
   model/batch_simulator_test.cpp

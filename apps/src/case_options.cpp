@@ -5,6 +5,7 @@
 #include <functional>
 #include <sstream>
 
+#include "amcd/apps/controller_table.hpp"
 #include "amcd/apps/input_files.hpp"
 #include "amcd/model/case_parameters.hpp"
 #include "amcd/model/simulator.hpp"
@@ -92,7 +93,9 @@ void apply_case_table(const toml::table& table, const std::string& source, Simul
   });
   for (const auto& [key, node] : entries) {
     const std::string where = toml_where(source, *node, key);
-    if (key == "integrator") {
+    if (key == "controller") {
+      continue;  // read below, once the case's own keys (dt, gains, spin range) are in
+    } else if (key == "integrator") {
       const auto* s = node->as_string();
       if (!s) throw InputError(where + ": must be a string, \"ab2\" or \"rk4\"");
       set_integrator(c, s->get(), where);
@@ -132,12 +135,21 @@ void apply_case_table(const toml::table& table, const std::string& source, Simul
     } else {
       std::string known;
       for (const auto& k : case_keys()) known += (known.empty() ? "" : ", ") + k;
-      throw InputError(where + ": unknown key (known keys: " + known + ")");
+      throw InputError(where + ": unknown key (known keys: " + known + ", controller)");
     }
   }
+  if (table.get("controller")) c.controller_blocks = read_controller_table(table, source, c);
 } catch (const ParameterError& e) {
   throw InputError(e.what());
 }
+
+namespace {
+/// The case table of a case file: the file itself, or a study file's [case].
+const toml::table& case_table_of(const toml::table& file) {
+  if (const toml::table* study_case = file["case"].as_table()) return *study_case;
+  return file;
+}
+}  // namespace
 
 void apply_case_file(const std::string& path, SimulationCase& c) {
   // A regular file of at most 16 MiB, nested at most 64 levels (checked before parsing).
@@ -179,6 +191,12 @@ SimulationCase build_case(const CaseOptions& o, bool validate) try {
   }
   if (o.fix_radial_option && o.fix_radial_option->count() > 0 && o.fix_radial)
     c.plant.radial_resolution = RadialResolution::kConsistent;
+  // The controller tables again, for the case the options made: blocks that leave kp/kd out
+  // take the final KAA/KAR/KRA/KRR, and the checks (Nyquist, spin range) see the final dt and rpm.
+  if (c.controller_blocks) {
+    const toml::table table = parse_toml_input(o.config_file, "--config");
+    c.controller_blocks = read_controller_table(case_table_of(table), o.config_file, c);
+  }
   if (!validate) return c;
   if (std::string problem = validate_case(c); !problem.empty()) throw InputError(problem);
   return c;

@@ -255,7 +255,9 @@ std::function<int()> add_tune_command(CLI::App& app) {
               "candidate is checked by the linear models and run in the nonlinear simulation");
   add_case_options(*sub, o->case_options);
   sub->add_option("--tune", o->tune, "design variables, the case-file keys (dashes or underscores): kaa,kar,kra,krr, set_point (all stations) or "
-                  "set_point_a,set_point_b,set_point_c")->required()->group("Tuning");
+                  "set_point_a,set_point_b,set_point_c; with controller tables in the case file, any block field by name, "
+                  "GROUP[.STATION].BLOCK.FIELD, e.g. axial.notch.frequency, axial.pd.kar, radial.pid.ki (default bounds "
+                  "from its value: a third to three times, gains as kaa..krr, phases -180:180 deg)")->required()->group("Tuning");
   sub->add_option("--objective", o->objective,
                   "gprms|gppp|saturation|crbar|cru, a weighted sum such as gprms=1,cru=0.0001 (weights in the metrics' "
                   "units), or placement [default gprms]")

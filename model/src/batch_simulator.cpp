@@ -307,9 +307,37 @@ std::vector<BatchCaseResult> simulate_batch(std::span<const SimulationCase> case
   if (lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8 && lanes != 16)
     throw std::invalid_argument("batch lanes = " + std::to_string(options.lanes) + ": must be 0, 1, 2, 4, 8 or 16");
   std::vector<BatchCaseResult> results(cases.size());
+  // A case with controller blocks runs alone, through simulate() (the blocks run on double and
+  // Jet, not on the lanes' packs); the same result as ever.
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    if (!cases[i].controller_blocks) continue;
+    struct EarlyStop : SimulationObserver {
+      const BatchOptions* options;
+      std::size_t index;
+      bool stopped = false;
+      IntervalRow last;
+      void on_interval(const IntervalRow& row) override { last = row; }
+      bool keep_running() override {
+        if (!options->keep_running || options->keep_running(index, last)) return true;
+        stopped = true;
+        return false;
+      }
+    } observer;
+    observer.options = &options;
+    observer.index = i;
+    try {
+      results[i].result = simulate(cases[i], &observer);
+      results[i].stopped = observer.stopped;
+    } catch (const Interrupted&) {
+      throw;
+    } catch (...) {
+      results[i].error = std::current_exception();
+    }
+  }
   // Streams of compatible cases, in the order of their first case.
   std::vector<Stream> streams;
   for (std::size_t i = 0; i < cases.size(); ++i) {
+    if (cases[i].controller_blocks) continue;
     Stream* home = nullptr;
     for (Stream& s : streams)
       if (batch_compatible(cases[s.members.front()], cases[i])) {

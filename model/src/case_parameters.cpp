@@ -175,7 +175,21 @@ std::string describe_value(double v) {
   return s.str();
 }
 
+bool is_controller_parameter(std::string_view key) { return key.find('.') != std::string_view::npos; }
+
 void set_case_parameter(SimulationCase& c, std::string_view key, double value, const std::string& where) {
+  if (is_controller_parameter(key)) {
+    // A controller block's field by name (axial.notch.frequency), file units.
+    if (!c.controller_blocks)
+      throw ParameterError(prefix(where, key) +
+                           ": a controller block parameter, but the case has no controller table "
+                           "([controller.axial] / [controller.radial] in its case file)");
+    if (!std::isfinite(value))
+      throw ParameterError(prefix(where, key) + " = " + describe_value(value) + " is out of range: must be a finite number");
+    std::string why;
+    if (!c.controller_blocks->set(std::string(key), value, &why)) throw ParameterError(prefix(where, key) + ": " + why);
+    return;
+  }
   const CaseParameter* p = find_case_parameter(key);
   if (!p) {
     std::string known;
@@ -192,6 +206,12 @@ void set_case_parameter(SimulationCase& c, std::string_view key, double value, c
 }
 
 double get_case_parameter(const SimulationCase& c, std::string_view key) {
+  if (is_controller_parameter(key)) {
+    const std::optional<double> v =
+        c.controller_blocks ? c.controller_blocks->get(std::string(key)) : std::optional<double>{};
+    if (!v) throw ParameterError(std::string(key) + ": unknown controller block parameter");
+    return *v;
+  }
   const CaseParameter* p = find_case_parameter(key);
   if (!p) throw ParameterError(std::string(key) + ": unknown parameter");
   return p->get(c);

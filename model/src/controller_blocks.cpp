@@ -432,6 +432,9 @@ std::optional<ParsedName> parse_name(const std::string& name) {
   }
   p.block = parts[parts.size() - 2];
   p.field = parts.back();
+  // The listing's symbols for a pd/pid block's gains: KAA, KAR (axial), KRA, KRR (radial).
+  if (p.field == (base == 0 ? "kaa" : "kra")) p.field = "kp";
+  if (p.field == (base == 0 ? "kar" : "krr")) p.field = "kd";
   return p;
 }
 
@@ -521,6 +524,44 @@ DiscreteLoop discretize(const LoopDescription& loop, double dt) {
     }
   }
   return out;
+}
+
+DiscreteController discretize(const ControllerDescription& controller, double dt) {
+  DiscreteController out;
+  for (int k = 0; k < kLoops; ++k) out.loops[k] = discretize(controller.loops[k], dt);
+  return out;
+}
+
+double starting_dc_gain(const DiscreteLoop& loop) {
+  LoopState<double> s;
+  // The loop at rest for a unit error: its output is the DC gain (every block is linear at rest).
+  start_at_rest(loop, s, 1.0, 0.0);
+  double signal = 1.0, group_input = 1.0;
+  for (int k = 0; k < loop.path_length; ++k) {
+    const DiscreteBlock& d = loop.path[k];
+    const double input = d.parallel && k > 0 ? group_input : signal;
+    double output = input;
+    switch (d.kind) {
+      case BlockKind::kPd: output = -d.pd.kp * input; break;
+      case BlockKind::kPid: output = -d.pid.kp * input; break;
+      case BlockKind::kSynchronous:
+        output = d.synchronous.target == SynchronousTarget::kGapError ? 0.0 : input;
+        break;
+      case BlockKind::kZeroPower: break;
+      default: {
+        BlockState<double> b = s.block[k];
+        BlockInputs<double> in;
+        output = block_step(d, b, input, in);  // at rest: y = H(1) u
+      }
+    }
+    if (d.parallel && k > 0) {
+      signal = signal + output;
+    } else {
+      group_input = input;
+      signal = output;
+    }
+  }
+  return signal;
 }
 
 SisoStateSpace discrete_state_space(const DiscreteBlock& d, double spin_rate) {

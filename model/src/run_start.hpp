@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include "amcd/model/simulator.hpp"
 #include "amcd/model/step.hpp"
@@ -18,6 +19,7 @@ struct RunStart {
   IntervalStatistics stats;                 // cleared, with the listing's initial extremes
   ControllerParameters stepped_controller;  // the set points in effect from the first sample
   double warp_limit = 0.0;                  // warp_bound(plant.warp), ft
+  std::optional<blocks::DiscreteController> block_controller;  // the case's blocks at dt, if any
 };
 
 /// Validates the case (std::invalid_argument with validate_case's message) and solves its

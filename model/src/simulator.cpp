@@ -114,6 +114,19 @@ std::string validate_case(const SimulationCase& c) {
              std::to_string(r.rpm_initial) +
              " is never reached with spin-torque <= 0: give a positive spin torque or --duration S";
   }
+  if (c.controller_blocks) {
+    blocks::BlockCheckContext context;
+    context.sample_period = r.time_step;
+    context.max_spin_rate = std::max(std::abs(r.rpm_initial), std::abs(r.rpm_final)) / 60.0;
+    std::string why;
+    if (!c.controller_blocks->IsValid(context, &why)) return "controller." + why;
+    for (int st = 0; st < kStations; ++st)
+      for (const blocks::BlockDescription& block : c.controller_blocks->loops[st].blocks)
+        if (block.kind == blocks::BlockKind::kZeroPower && !(b.bias_current > 0.0))
+          return std::string("controller.axial.") + "ABC"[st] +
+                 ".zero_power: needs the permanent magnets' bias (bias-current > 0 A; it is " +
+                 std::to_string(b.bias_current) + " A): without it there is no zero-power gap";
+  }
   // The work bound, before the run starts: the simulated time (duration, or the spin-up's
   // (rpm_final - rpm_initial)*(2pi/60)*INA3/T3), rounded up to a print, over dt.
   if (!std::isfinite(r.max_samples) || !(r.max_samples >= 1.0))
@@ -193,10 +206,22 @@ RunStart start_run(const SimulationCase& c) {
   const Geometry& geo = geometry();
   RunStart start;
 
-  // Block 1000: equilibrium per station (the listing's X30 for its common set point).
+  // Block 1000: equilibrium per station (the listing's X30 for its common set point). With
+  // controller blocks, for each loop's starting DC gain in place of KAA (the same for the PD).
   std::array<double, 3> x30_low{};
+  std::optional<blocks::DiscreteController> block_controller;
+  std::array<ControllerParameters, 3> station_controller{controller, controller, controller};
+  if (c.controller_blocks) {
+    block_controller = blocks::discretize(*c.controller_blocks, run.time_step);
+    for (int st = 0; st < kStations; ++st)
+      station_controller[st].axial_position_gain = -blocks::starting_dc_gain(block_controller->loops[st]);
+  }
   for (int st = 0; st < kStations; ++st) {
-    if (st > 0 && controller.set_point[st] == controller.set_point[0]) {
+    if (c.controller_blocks) {
+      const EquilibriumSolution e = solve_equilibrium_gap(plant, station_controller[st], controller.set_point[st]);
+      start.equilibrium_gap[st] = e.gap;
+      x30_low[st] = e.gap_low;
+    } else if (st > 0 && controller.set_point[st] == controller.set_point[0]) {
       start.equilibrium_gap[st] = start.equilibrium_gap[0];
       x30_low[st] = x30_low[0];
     } else {
@@ -225,9 +250,14 @@ RunStart start_run(const SimulationCase& c) {
   IntervalStatistics& stats = start.stats;
   {
     const auto& e = memory.previous_error;
-    stats.reset(start.equilibrium_gap[0],
-                controller.axial_position_gain * (std::abs(e[0]) + std::abs(e[1]) + std::abs(e[2])),
-                (e[0] + e[1] + e[2]) / 3.0);
+    const bool same_gain = station_controller[0].axial_position_gain == station_controller[1].axial_position_gain &&
+                           station_controller[1].axial_position_gain == station_controller[2].axial_position_gain;
+    const double supply_estimate =
+        !same_gain ? station_controller[0].axial_position_gain * std::abs(e[0]) +
+                                  station_controller[1].axial_position_gain * std::abs(e[1]) +
+                                  station_controller[2].axial_position_gain * std::abs(e[2])
+                   : station_controller[0].axial_position_gain * (std::abs(e[0]) + std::abs(e[1]) + std::abs(e[2]));
+    stats.reset(start.equilibrium_gap[0], supply_estimate, (e[0] + e[1] + e[2]) / 3.0);
   }
 
   // The optional set-point step takes effect from the first sample on.
@@ -235,6 +265,17 @@ RunStart start_run(const SimulationCase& c) {
   for (int st = 0; st < kStations; ++st)
     if (run.set_point_step[st] != 0.0) start.stepped_controller.set_point[st] += run.set_point_step[st];
   start.step = StepState<double>{x, previous_derivative, memory};
+  if (block_controller) {
+    // Each loop at rest on its starting error (the PD's memory above); the previous currents
+    // the loops' at-rest commands.
+    BlockControllerMemory<double>& bm = start.step.block_memory;
+    for (int k = 0; k < blocks::kLoops; ++k) {
+      const double set_point = k < kStations ? start.stepped_controller.set_point[k] : 0.0;
+      blocks::start_at_rest(block_controller->loops[k], bm.loops.loops[k], memory.previous_error[k], set_point);
+      bm.previous_current[k] = blocks::starting_dc_gain(block_controller->loops[k]) * memory.previous_error[k];
+    }
+    start.block_controller = std::move(block_controller);
+  }
   start.warp_limit = warp_bound(plant.warp);
   return start;
 }
@@ -263,6 +304,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
   // Locals, not references into start: the loop keeps them in registers.
   IntervalStatistics stats = start.stats;
   const ControllerParameters stepped_controller = start.stepped_controller;
+  const blocks::DiscreteController* block_controller = start.block_controller ? &*start.block_controller : nullptr;
 
   const double dt = run.time_step;
   const bool by_duration = run.duration > 0.0;
@@ -345,7 +387,8 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
         if (!finished && observer && !observer->keep_running()) finished = true;
       }
     };
-    if (controller_step(plant, stepped_controller, run, step_state, gaps_ok, collect) != StepOutcome::kAdvanced) {
+    if (controller_step(plant, stepped_controller, run, step_state, gaps_ok, collect, block_controller) !=
+        StepOutcome::kAdvanced) {
       stop(detail::finite_state(state) ? RunStatus::kTouchdown : RunStatus::kDiverged);
       return result;
     }

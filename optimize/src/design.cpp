@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -45,11 +47,65 @@ const std::vector<DesignVariable>& design_variables() {
   return v;
 }
 
-std::vector<DesignVariable> parse_design_variables(const std::string& list) {
+namespace {
+/// A controller block's field as a design variable: default bounds around its value in `base`
+/// (gains as kaa/kar/kra/krr, frequencies a third to three times, capped below Nyquist, phases
+/// +-180 deg, others a third to three times); bounds NaN when the value gives no scale (0), to be
+/// given by --bounds.
+DesignVariable controller_variable(const std::string& raw, const std::string& name, const SimulationCase* base) {
+  if (!base || !base->controller_blocks)
+    throw std::invalid_argument("tune: '" + raw +
+                                "' is a controller block parameter, but the case has no controller table "
+                                "([controller.axial] / [controller.radial] in its case file)");
+  const std::optional<double> value = base->controller_blocks->get(name);
+  if (!value) {
+    std::string known;
+    for (const std::string& n : base->controller_blocks->parameter_names()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("tune: '" + raw + "' is not a field of the case's controller blocks (known: " + known + ")");
+  }
+  DesignVariable v;
+  v.name = name;
+  v.axial = name.rfind("axial.", 0) == 0;
+  const std::string field = name.substr(name.rfind('.') + 1);
+  v.description = "controller block field " + name;
+  const double x = *value;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto listing_gain = [&](const char* axial, const char* radial) {
+    for (const auto& d : design_variables())
+      if (d.name == (v.axial ? axial : radial)) {
+        v.lower = d.lower, v.upper = d.upper, v.logarithmic = true;
+      }
+  };
+  if (field == "kp" || field == "kaa" || field == "kra") {
+    listing_gain("kaa", "kra");
+  } else if (field == "kd" || field == "kar" || field == "krr") {
+    listing_gain("kar", "krr");
+  } else if (field == "phase") {
+    v.lower = -180.0, v.upper = 180.0, v.logarithmic = false;
+  } else if (x > 0.0) {
+    v.lower = x / 3.0, v.upper = x * 3.0, v.logarithmic = true;
+    if (field == "frequency" || field == "zero" || field == "pole" || field == "min_frequency")
+      v.upper = std::min(v.upper, 0.45 / base->run.time_step);  // below Nyquist, 1/(2 dt)
+  } else if (x < 0.0) {
+    v.lower = x * 3.0, v.upper = x / 3.0, v.logarithmic = false;
+  } else {
+    v.lower = v.upper = nan;  // no scale: --bounds must give them
+  }
+  return v;
+}
+}  // namespace
+
+std::vector<DesignVariable> parse_design_variables(const std::string& list, const SimulationCase* base) {
   std::vector<DesignVariable> out;
   for (const std::string& raw : split(list, ',')) {
-    const std::string name = normalize(raw);
+    std::string name = normalize(raw);
     if (name.empty()) continue;
+    if (is_controller_parameter(name)) {
+      for (const auto& chosen : out)
+        if (chosen.name == name) throw std::invalid_argument("tune: '" + raw + "' is given twice");
+      out.push_back(controller_variable(raw, name, base));
+      continue;
+    }
     const auto& all = design_variables();
     const auto it = std::find_if(all.begin(), all.end(), [&](const DesignVariable& v) { return v.name == name; });
     if (it == all.end())
@@ -94,7 +150,7 @@ void apply_bounds(const std::string& spec, std::vector<DesignVariable>& variable
       throw std::invalid_argument("bounds: " + name + ": need finite LOWER < UPPER");
     if (it->logarithmic && !(lower > 0.0))
       throw std::invalid_argument("bounds: " + name + ": a gain's bounds must be > 0");
-    if (!it->logarithmic && !(std::abs(lower) < 0.14 && std::abs(upper) < 0.14))
+    if (!it->logarithmic && !is_controller_parameter(name) && !(std::abs(lower) < 0.14 && std::abs(upper) < 0.14))
       throw std::invalid_argument("bounds: " + name + ": a set point must stay inside the nominal gap (|SP| < 0.14 in)");
     it->lower = lower;
     it->upper = upper;

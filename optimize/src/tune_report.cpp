@@ -1,8 +1,10 @@
 #include "amcd/optimize/tune_report.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "amcd/linearize/report.hpp"
+#include "amcd/model/case_parameters.hpp"
 
 namespace amcd::optimize {
 
@@ -12,8 +14,12 @@ TuneOptions make_tune_options(const SimulationCase& base, const TuneRequest& q) 
   TuneOptions t;
   std::string list;
   for (const auto& name : q.tune) list += (list.empty() ? "" : ",") + name;
-  t.variables = parse_design_variables(list);
+  t.variables = parse_design_variables(list, &base);
   if (!q.bounds.empty()) apply_bounds(q.bounds, t.variables);
+  for (const DesignVariable& v : t.variables)
+    if (!(std::isfinite(v.lower) && std::isfinite(v.upper)))
+      throw std::invalid_argument("tune: " + v.name + " is 0 in the case, which gives no scale for its bounds: give them, "
+                                  "--bounds " + v.name + "=LOWER:UPPER");
   t.placement = q.objective == "placement";
   if (!t.placement) t.objective = parse_objective(q.objective);
   parse_algorithm(q.algorithm, t.minimizer);
@@ -77,9 +83,11 @@ json metrics_json(const Candidate& k) {
           {"cru", m.cru}, {"touchdown", m.touchdown}};
 }
 
-json values_json(const SimulationCase& c) {
+json values_json(const SimulationCase& c, const std::vector<DesignVariable>& tuned) {
   json j;
   for (const auto& name : reported_variables()) j[name] = get_variable(c, name);
+  for (const DesignVariable& v : tuned)  // controller block fields, by name
+    if (is_controller_parameter(v.name)) j[v.name] = get_variable(c, v.name);
   return j;
 }
 
@@ -87,8 +95,8 @@ json values_json(const SimulationCase& c) {
 
 json to_json(const TuneResult& r, const TuneOptions& t, const TuneRequest& q) {
   json j;
-  j["tuned"] = values_json(r.tuned.c);
-  j["baseline"] = values_json(r.baseline.c);
+  j["tuned"] = values_json(r.tuned.c, t.variables);
+  j["baseline"] = values_json(r.baseline.c, t.variables);
   j["metrics"] = {{"baseline", metrics_json(r.baseline)}, {"tuned", metrics_json(r.tuned)}};
   j["objective"] = t.placement ? "placement" : t.objective.describe();
   j["objective_value"] = {{"baseline", r.baseline.simulated ? json(r.baseline.objective) : json(nullptr)},

@@ -50,6 +50,11 @@ std::vector<std::string> case_keys();
 const char* range_text(ParameterRange range);
 bool in_range(ParameterRange range, double value);
 
+/// True for a controller block's field by name (a key with a dot: "axial.notch.frequency",
+/// "radial.B.pid.ki"); set_case_parameter and get_case_parameter take them for a case with
+/// controller blocks (blocks::ControllerDescription::set/get; ranges checked when the case is).
+bool is_controller_parameter(std::string_view key);
+
 /// Sets a numeric parameter by key, value in file units. Setting nominal_gap also moves
 /// touchdown_gap while it still equals the nominal gap. Throws ParameterError prefixed with
 /// `where` (default: the key) on an unknown key or an out-of-range value.

@@ -31,6 +31,9 @@ struct BasicControllerOutput {
 };
 using ControllerOutput = BasicControllerOutput<double>;
 
+template <class T, class S>
+AMCD_PHYSICS void apply_current_limits(const BasicControllerParameters<S>& c, BasicControllerOutput<T>& out);
+
 /// One controller sample; updates `memory` to this sample's errors.
 template <class T, class S>
 AMCD_PHYSICS BasicControllerOutput<T> controller_sample(const BasicControllerParameters<S>& c, double sample_period,
@@ -51,6 +54,15 @@ AMCD_PHYSICS BasicControllerOutput<T> controller_sample(const BasicControllerPar
     out.current[k] = -position_gain[k] * error - rate_gain[k] * (error - previous[k]) / sample_period;
     previous[k] = error;
   }
+  apply_current_limits(c, out);
+  return out;
+}
+
+/// The power driver and power supply limits on the six commands in out.current (in place), the
+/// supply current CR and station A's limit flags (listing block 3000, after the control law).
+template <class T, class S>
+AMCD_PHYSICS void apply_current_limits(const BasicControllerParameters<S>& c, BasicControllerOutput<T>& out) {
+  using std::abs;
   // Driver limits (per lane for a Pack: masks instead of branches, the same values).
   for (int st = 0; st < kStations; ++st) {
     T& i = out.current[kIAA + st];
@@ -71,7 +83,6 @@ AMCD_PHYSICS BasicControllerOutput<T> controller_sample(const BasicControllerPar
     assign_where(supply_limited, cr, T(c.supply_current_limit));
   }
   out.supply_current = cr;
-  return out;
 }
 
 }  // namespace amcd

@@ -226,6 +226,7 @@ struct ControllerDescription {
 
   /// Design-variable names, in file units (see the README's "Controller tables"):
   ///   GROUP.BLOCK.FIELD (every loop of the group), GROUP.STATION.BLOCK.FIELD (one loop),
+  /// (a pd/pid gain also by the listing's symbol: axial kaa = kp, kar = kd; radial kra, krr),
   /// GROUP = axial|radial, STATION = A|B|C, BLOCK = the block's name, FIELD per kind, e.g.
   /// "axial.notch.frequency", "radial.pid.ki", "axial.B.zero_power.gain".
   std::vector<std::string> parameter_names() const;
@@ -482,6 +483,82 @@ AMCD_PHYSICS T loop_step(const DiscreteLoop& loop, LoopState<T>& s, const T& err
     }
   }
   return signal;
+}
+
+/// The six loops ready to run at dt (CurrentIndex order).
+struct DiscreteController {
+  std::array<DiscreteLoop, kLoops> loops{};
+};
+/// Prepares a described controller for dt (no validation: call IsValid first).
+DiscreteController discretize(const ControllerDescription& controller, double sample_period);
+
+/// The six loops' memories.
+template <class T>
+struct ControllerBlockState {
+  std::array<LoopState<T>, kLoops> loops{};
+};
+
+/// The loop's DC gain from the error (ft) to the command (A) as it starts: the PD/PID
+/// proportional terms (-kp), the filters' H(1), a synchronous block's weights at zero (0 in
+/// gap_error mode, a unit pass-through in current mode); parallel groups summed. It is the gain
+/// the starting equilibrium is solved for (the listing's PD: -KAA).
+double starting_dc_gain(const DiscreteLoop& loop);
+
+/// Puts a loop at rest for a constant error (ft) as a run starts: each block's state is its
+/// steady state for its constant input (pd/pid e_prev = error, PID integral 0, filters at
+/// their DC steady state, synchronous weights 0); a zero_power set point at `set_point` (ft).
+template <class T>
+void start_at_rest(const DiscreteLoop& loop, LoopState<T>& s, const T& error, const T& set_point) {
+  s = LoopState<T>{};
+  T signal = error;
+  T group_input = error;
+  for (int k = 0; k < loop.path_length; ++k) {
+    const DiscreteBlock& d = loop.path[k];
+    const T input = d.parallel && k > 0 ? group_input : signal;
+    T output = input;
+    BlockState<T>& b = s.block[k];
+    switch (d.kind) {
+      case BlockKind::kPd:
+        b.x[0] = input;
+        output = -d.pd.kp * input;
+        break;
+      case BlockKind::kPid:
+        b.x[0] = input;
+        output = -d.pid.kp * input;
+        break;
+      case BlockKind::kSynchronous:
+        output = d.synchronous.target == SynchronousTarget::kGapError ? T(0.0) : input;
+        break;
+      case BlockKind::kZeroPower:
+        break;
+      default: {  // DF2T at rest: y = H(1) u, x0 = y - b0 u (order 1: x0 = b1 u - a0 y), x1 = b2 u - a1 y
+        // A scheduled notch starts with its coefficients at rest (spin 0: the centre's lower bound).
+        std::array<double, 3> bb = d.b;
+        std::array<double, 2> aa = d.a;
+        if (d.kind == BlockKind::kNotch && d.notch.centre == NotchCentre::kSpinHarmonic) {
+          const double w0 = notch_centre(d.notch, 0.0);
+          double num[3], den[3];
+          notch_prototype(d.notch, w0, num, den);
+          tustin(2, num, den, w0, d.sample_period, bb, aa);
+        }
+        const double dc = (bb[0] + bb[1] + bb[2]) / (1.0 + aa[0] + aa[1]);
+        output = dc * input;
+        if (d.order == 1) {
+          b.x[0] = bb[1] * input - aa[0] * output;
+        } else {
+          b.x[1] = bb[2] * input - aa[1] * output;
+          b.x[0] = bb[1] * input - aa[0] * output + b.x[1];
+        }
+      }
+    }
+    if (d.parallel && k > 0) {
+      signal = signal + output;
+    } else {
+      group_input = input;
+      signal = output;
+    }
+  }
+  s.zero_power.x[0] = set_point;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -7,7 +7,10 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
+
+#include "amcd/model/controller_blocks.hpp"
 
 namespace amcd {
 
@@ -148,6 +151,10 @@ struct SimulationCase {
   PlantParameters plant;
   ControllerParameters controller;
   RunParameters run;
+  // The controller blocks of the six loops (a case file's [controller.*] tables), in place of
+  // the listing's PD; empty: the listing's PD (and its numbers, bit for bit). The driver and
+  // supply limits and the set points above still apply. Not in the listing.
+  std::optional<blocks::ControllerDescription> controller_blocks;
 };
 
 const char* integrator_name(Integrator integrator);

@@ -7,6 +7,9 @@
 // Units: the listing's (ft, slug, lb, A, rad, s).
 #pragma once
 
+#include <type_traits>
+
+#include "amcd/model/block_controller.hpp"
 #include "amcd/model/controller.hpp"
 #include "amcd/model/dynamics.hpp"
 #include "amcd/model/geometry.hpp"
@@ -23,6 +26,7 @@ struct StepState {
   StateVector<T> state{};                // H1..H3, P1..P3, TH1..TH3, X1..X3
   StateVector<T> previous_derivative{};  // f_{n-1} of AB2 (unused by RK4)
   BasicControllerMemory<T> memory{};     // GAACP.., GRAP..
+  BlockControllerMemory<T> block_memory{};  // the controller blocks' states (a case with blocks)
 };
 
 /// What the sample computed before integrating (for statistics, histories, prints).
@@ -55,19 +59,31 @@ struct IgnoreSample {
 /// evaluation inside the integration (AB2 substeps, RK4 stages); on false the step stops there.
 /// `observe(outputs)` runs after the sample's derivative, before the integration.
 /// `controller` carries the set points in effect (a run's set-point step already added).
+/// `block_controller`: the case's controller blocks in place of the listing's PD (nullptr: the
+/// listing's PD; double and Jet only, not a batch's Pack).
 /// S: the parameters' scalar (double; a Pack like T for a batch, one case per lane, where
 /// `gaps_ok` returns false only once no lane is left).
 template <class T, class GapCheck = AcceptAllGaps, class Observe = IgnoreSample, class S>
 AMCD_PHYSICS StepOutcome controller_step(const BasicPlantParameters<S>& plant, const BasicControllerParameters<S>& controller,
                                          const RunParameters& run, StepState<T>& s, GapCheck&& gaps_ok = {},
-                                         Observe&& observe = {}) {
+                                         Observe&& observe = {},
+                                         const blocks::DiscreteController* block_controller = nullptr) {
   StateVector<T>& x = s.state;
   // Block 2000: warp and gaps.
   SampleOutputs<T> out;
   out.gaps = bearing_gaps(plant, x);
   if (!gaps_ok(x, out.gaps)) return StepOutcome::kGapsRejected;
   // Block 3000: controller and limits.
-  out.command = controller_sample(controller, run.time_step, out.gaps, s.memory);
+  if constexpr (std::is_same_v<mask_t<T>, bool>) {
+    if (block_controller) {
+      const T spin_rate = x[kH3] / plant.rim.inertia_polar;  // OMG3, rad/s, the measured speed
+      out.command = block_controller_sample(controller, *block_controller, out.gaps, spin_rate, x[kTH3], s.block_memory);
+    } else {
+      out.command = controller_sample(controller, run.time_step, out.gaps, s.memory);
+    }
+  } else {
+    out.command = controller_sample(controller, run.time_step, out.gaps, s.memory);
+  }
   const CurrentVector<T>& held = out.command.current;
   // Blocks 4000, 5000: forces and derivatives.
   out.loads = bearing_loads(plant, out.gaps, held);

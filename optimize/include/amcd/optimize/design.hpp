@@ -26,7 +26,10 @@ const std::vector<DesignVariable>& design_variables();
 
 /// Parses "kaa,kar,set-point-a" (dashes or underscores). Throws std::invalid_argument naming
 /// the bad entry and the known names.
-std::vector<DesignVariable> parse_design_variables(const std::string& list);
+/// A controller block's field by name ("axial.notch.frequency", "radial.pid.ki", "axial.pd.kar")
+/// is a design variable too when `base` has controller blocks; its default bounds come from its
+/// value in `base` (see design.cpp), and a field at 0 needs --bounds.
+std::vector<DesignVariable> parse_design_variables(const std::string& list, const SimulationCase* base = nullptr);
 
 /// Applies "kaa=3000:12000,kar=10:80" to the chosen variables' bounds; throws std::invalid_argument.
 void apply_bounds(const std::string& spec, std::vector<DesignVariable>& variables);

@@ -1,0 +1,184 @@
+// The controller blocks wired into the simulation (issue 13): the listing's PD as a block table
+// gives the listing's numbers bit for bit; a PID's integral removes the set-point error; a
+// zero-power loop finds the permanent magnets' zero-power gap; the batch simulator runs a case
+// with blocks as simulate() does; block fields by name through the case-parameter table.
+#include "amcd/model/block_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "amcd/model/batch_simulator.hpp"
+#include "amcd/model/case_parameters.hpp"
+#include "amcd/model/simulator.hpp"
+
+namespace amcd {
+namespace {
+
+using blocks::BlockDescription;
+using blocks::BlockKind;
+using blocks::ControllerDescription;
+
+SimulationCase short_case(double duration = 2.0) {
+  SimulationCase c;
+  c.run.duration = duration;
+  c.run.print_interval = 0.5;
+  c.plant.spin_torque = 20.0;  // spins up over the run: the warp and the scheduled blocks act
+  return c;
+}
+
+ControllerDescription listing_blocks(const SimulationCase& c) {
+  const ControllerParameters& k = c.controller;
+  return ControllerDescription::listing(k.axial_position_gain, k.axial_rate_gain, k.radial_position_gain,
+                                        k.radial_rate_gain);
+}
+
+void expect_same_rows(const SimulationResult& a, const SimulationResult& b) {
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.samples, b.samples);
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    const IntervalRow &x = a.rows[i], &y = b.rows[i];
+    EXPECT_EQ(x.time, y.time) << "row " << i;
+    EXPECT_EQ(x.rpm, y.rpm) << "row " << i;
+    EXPECT_EQ(x.gpbar, y.gpbar) << "row " << i;
+    EXPECT_EQ(x.gprms, y.gprms) << "row " << i;
+    EXPECT_EQ(x.gpl, y.gpl) << "row " << i;
+    EXPECT_EQ(x.gpu, y.gpu) << "row " << i;
+    EXPECT_EQ(x.crbar, y.crbar) << "row " << i;
+    EXPECT_EQ(x.crl, y.crl) << "row " << i;
+    EXPECT_EQ(x.cru, y.cru) << "row " << i;
+    EXPECT_EQ(x.cng, y.cng) << "row " << i;
+    EXPECT_EQ(x.cps, y.cps) << "row " << i;
+    EXPECT_EQ(x.rbl, y.rbl) << "row " << i;
+    EXPECT_EQ(x.rbu, y.rbu) << "row " << i;
+  }
+}
+
+TEST(BlockController, ListingPdTableGivesTheListingsNumbersBitForBit) {
+  for (Integrator integrator : {Integrator::kAdamsBashforth2, Integrator::kRungeKutta4}) {
+    SimulationCase listing = short_case();
+    listing.run.integrator = integrator;
+    listing.controller.set_point = {0.02 / 12, 0.025 / 12, 0.03 / 12};  // three equilibria
+    SimulationCase with_blocks = listing;
+    with_blocks.controller_blocks = listing_blocks(listing);
+    expect_same_rows(simulate(listing), simulate(with_blocks));
+  }
+}
+
+TEST(BlockController, ChangingABlockChangesTheRun) {
+  // The control: the test above cannot pass by ignoring the blocks.
+  SimulationCase listing = short_case();
+  SimulationCase with_blocks = listing;
+  with_blocks.controller_blocks = listing_blocks(listing);
+  set_case_parameter(with_blocks, "axial.pd.kar", 30.0);
+  const SimulationResult a = simulate(listing), b = simulate(with_blocks);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  EXPECT_NE(a.rows.back().gprms, b.rows.back().gprms);
+  EXPECT_DOUBLE_EQ(get_case_parameter(with_blocks, "axial.pd.kar"), 30.0);
+  EXPECT_DOUBLE_EQ(get_case_parameter(with_blocks, "axial.B.pd.kd"), 30.0);
+  EXPECT_THROW(set_case_parameter(listing, "axial.pd.kar", 30.0), ParameterError);  // no table
+  EXPECT_THROW(set_case_parameter(with_blocks, "axial.notch.frequency", 30.0), ParameterError);  // no such block
+}
+
+TEST(BlockController, PidIntegralRemovesTheSetPointError) {
+  // At rest with the PD alone the gap sits off the set point by the error that makes the
+  // holding current (e = -I/KAA); the integral drives that error to zero.
+  SimulationCase c = short_case(6.0);
+  c.plant.spin_torque = 0.0;
+  c.run.print_interval = 1.0;
+  c.plant.warp.axial_amplitude = 0.0;
+  c.plant.warp.radial_amplitude = 0.0;
+  c.controller.set_point = {0.04 / 12, 0.04 / 12, 0.04 / 12};  // away from the zero-power gap: a holding current
+  SimulationCase pd = c;
+  c.controller_blocks = listing_blocks(c);
+  for (int st = 0; st < 3; ++st) {
+    BlockDescription& b = c.controller_blocks->loops[st].blocks[0];
+    b.kind = BlockKind::kPid;
+    b.pid.kp = c.controller.axial_position_gain;
+    b.pid.kd = c.controller.axial_rate_gain;
+    b.pid.ki = 2.0e4;  // A/(ft s): a few-second integral against KAA = 5965 A/ft
+  }
+  const SimulationResult with_pd = simulate(pd), with_pid = simulate(c);
+  ASSERT_EQ(with_pid.status, RunStatus::kCompleted);
+  const double sp_in = 0.04;
+  const double pd_error = std::abs(with_pd.rows.back().gpbar - sp_in);
+  const double pid_error = std::abs(with_pid.rows.back().gpbar - sp_in);
+  EXPECT_GT(pd_error, 1e-4);              // the PD's static error, in
+  EXPECT_LT(pid_error, 0.02 * pd_error);  // the PID's, after 6 s
+}
+
+TEST(BlockController, ZeroPowerFindsTheZeroPowerGap) {
+  // The listing's set point (0.025 in); zero_power on every axial loop; no spin, no warp.
+  SimulationCase c = short_case(60.0);
+  c.plant.spin_torque = 0.0;
+  c.run.print_interval = 5.0;
+  c.controller_blocks = listing_blocks(c);
+  for (int st = 0; st < 3; ++st) {
+    BlockDescription z;
+    z.kind = BlockKind::kZeroPower;
+    z.zero_power.gain = 0.012 / 12.0;  // ft/(A s)
+    z.zero_power.set_point_min = 0.0;
+    z.zero_power.set_point_max = 0.1 / 12.0;
+    c.controller_blocks->loops[st].blocks.push_back(z);
+  }
+  const SimulationResult r = simulate(c);
+  ASSERT_EQ(r.status, RunStatus::kCompleted);
+  const IntervalRow& last = r.rows.back();
+  // The zero-power gap, where the permanent magnets alone hold the weight: K1*IBIAS^2/g^2 per
+  // segment pair... found independently by bisection on the force balance at zero current.
+  const PlantParameters& p = c.plant;
+  const double weight_per_station = p.rim.weight() / 3.0;
+  auto magnet_force = [&](double gap) {  // 4 segments per station, listing eq. 42 at I = 0
+    const BasicBearingParameters<double>& b = p.bearing;
+    const double upper = b.nominal_gap - gap, lower = b.nominal_gap + gap;
+    return 4.0 * b.axial_force_constant * b.bias_current * b.bias_current * (1.0 / (upper * upper) - 1.0 / (lower * lower));
+  };
+  double lo = 0.0, hi = 0.9 * p.bearing.nominal_gap;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (magnet_force(mid) < weight_per_station ? lo : hi) = mid;
+  }
+  const double zero_power_gap_in = 0.5 * (lo + hi) * 12.0;
+  EXPECT_NEAR(zero_power_gap_in, 0.0465, 0.0465 * 0.02);  // the set-point study's figure
+  EXPECT_NEAR(last.gpbar, zero_power_gap_in, 0.02 * zero_power_gap_in);
+  EXPECT_LT(last.crbar, 1.0);              // A, from ~12.4 A at the listing's set point
+  EXPECT_GT(r.rows.front().crbar, 10.0);
+}
+
+TEST(BlockController, BatchRunsACaseWithBlocksAsSimulateDoes) {
+  std::vector<SimulationCase> cases(3, short_case());
+  cases[1].controller_blocks = listing_blocks(cases[1]);
+  set_case_parameter(cases[1], "axial.pd.kp", 7000.0);
+  BatchOptions options;
+  options.lanes = 4;
+  const std::vector<BatchCaseResult> batch = simulate_batch(cases, options);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    ASSERT_FALSE(batch[i].error) << i;
+    expect_same_rows(batch[i].result, simulate(cases[i]));
+  }
+}
+
+TEST(BlockController, InvalidTablesAreRefusedWithTheLoopAndField) {
+  SimulationCase c = short_case();
+  c.controller_blocks = listing_blocks(c);
+  BlockDescription n;
+  n.kind = BlockKind::kNotch;
+  n.notch.frequency = 5000.0;  // above Nyquist at dt 0.5 ms
+  c.controller_blocks->loops[1].blocks.insert(c.controller_blocks->loops[1].blocks.begin(), n);
+  const std::string why = validate_case(c);
+  EXPECT_NE(why.find("controller.axial.B"), std::string::npos) << why;
+  EXPECT_NE(why.find("frequency"), std::string::npos) << why;
+  EXPECT_THROW(simulate(c), std::invalid_argument);
+
+  SimulationCase z = short_case();
+  z.controller_blocks = listing_blocks(z);
+  BlockDescription zp;
+  zp.kind = BlockKind::kZeroPower;
+  z.controller_blocks->loops[0].blocks.push_back(zp);
+  z.plant.bearing.bias_current = 0.0;
+  EXPECT_NE(validate_case(z).find("bias"), std::string::npos) << validate_case(z);
+}
+
+}  // namespace
+}  // namespace amcd
