@@ -25,6 +25,7 @@ add_executable(amcd_tests
   optimize/study_test.cpp
   apps/case_options_test.cpp
   apps/controller_table_test.cpp
+  apps/controller_cases_test.cpp
   apps/simulate_command_test.cpp
   apps/linearize_command_test.cpp
   apps/campbell_command_test.cpp
@@ -40,6 +41,7 @@ target_include_directories(amcd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(amcd_tests PRIVATE amcd_cli amcd_linearize amcd_optimize nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(amcd_tests PRIVATE
   AMCD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  AMCD_EXPERIMENTS_DIR="${PROJECT_SOURCE_DIR}/experiments"
   AMCD_BINARY="$<TARGET_FILE:amcd>")
 # `amcd --version` is checked against the project's version.
 set_property(SOURCE apps/simulate_command_test.cpp APPEND PROPERTY COMPILE_DEFINITIONS AMCD_PROJECT_VERSION="${PROJECT_VERSION}")

@@ -131,16 +131,18 @@ void discretize_prototype(const Prototype& p, double dt, DiscreteBlock& d) {
 /// The synchronous block's LTI equivalent at constant spin: discrete (dt > 0) or continuous.
 SisoStateSpace synchronous_form(const SynchronousParameters& q, double spin_rate, double dt) {
   const double w = q.harmonic * std::abs(spin_rate);
-  const double cp = std::cos(q.phase), sp = std::sin(q.phase);
+  const double phase = q.phase_at(spin_rate);
+  const double cp = std::cos(phase), sp = std::sin(phase);
+  const double gain = q.adapts_at(spin_rate) ? q.gain : 0.0;  // gated below min_frequency
   const bool gap_error = q.target == SynchronousTarget::kGapError;
   if (dt > 0.0) {
-    const double a = w * dt, m = q.gain * dt;
-    const std::array<double, 3> n = {0.0, m * std::cos(a - q.phase), -m * cp};  // N(z)
+    const double a = w * dt, m = gain * dt;
+    const std::array<double, 3> n = {0.0, m * std::cos(a - phase), -m * cp};  // N(z)
     const std::array<double, 2> den = {-2.0 * std::cos(a), 1.0};                // D(z)
     if (gap_error) return df2t(2, n, den, dt);                                   // y = N/D e
     return df2t(2, {1.0, den[0], den[1]}, {den[0] + n[1], den[1] + n[2]}, dt);   // y = D/(D+N) e
   }
-  const double m = q.gain;
+  const double m = gain;
   if (gap_error) {
     const double num[3] = {0.0, m * cp, m * w * sp}, den[3] = {1.0, 0.0, w * w};
     return canonical(2, num, den, 0.0);
@@ -267,6 +269,8 @@ bool IsValid(const BlockDescription& block, const BlockCheckContext& cx, std::st
         return fail(why, n + "harmonic = " + number(q.harmonic) +
                              ": must be a whole number per revolution (the rim angle TH3 wraps at 360 deg)");
       if (!std::isfinite(q.phase)) return fail(why, n + "phase: must be finite");
+      if (!std::isfinite(q.phase_slope)) return fail(why, n + "phase_slope: must be finite");
+      if (!finite_at_least(q.min_frequency, 0.0, n + "min_frequency", "Hz", why)) return false;
       const double top = q.harmonic * spin;
       return below_nyquist(top, n + "harmonic", cx, why,
                            number(q.harmonic) + " x rev at " + number(spin * 60.0) + " rpm = " + number(top) + " Hz");
@@ -371,6 +375,10 @@ const std::vector<BlockField>& block_fields(BlockKind kind) {
        [](B& b, double v) { b.synchronous.gain = v; }},
       {"phase", "deg", [](const B& b) { return b.synchronous.phase * kDegrees; },
        [](B& b, double v) { b.synchronous.phase = v / kDegrees; }},
+      {"phase_slope", "deg/Hz", [](const B& b) { return b.synchronous.phase_slope * kDegrees; },
+       [](B& b, double v) { b.synchronous.phase_slope = v / kDegrees; }},
+      {"min_frequency", "Hz", [](const B& b) { return b.synchronous.min_frequency; },
+       [](B& b, double v) { b.synchronous.min_frequency = v; }},
       {"max_amplitude", "A or in",
        [](const B& b) {
          return b.synchronous.max_amplitude * (b.synchronous.target == SynchronousTarget::kCurrent ? kInchesPerFoot : 1.0);

@@ -141,8 +141,19 @@ struct SynchronousParameters {
   SynchronousTarget target = SynchronousTarget::kGapError;
   double harmonic = 2.0;          // n per revolution (2 axial warp, 3 radial warp), a whole number > 0
   double gain = 1.0e4;            // adaptation gain mu: A/(ft*s) for kGapError, 1/s for kCurrent (>= 0)
-  double phase = 0.0;             // adaptation phase advance, rad
+  double phase = 0.0;             // adaptation phase advance at 0 Hz, rad
+  double phase_slope = 0.0;       // phase schedule: phase + phase_slope*f_n, rad/Hz (f_n = n x rev, Hz)
+  double min_frequency = 2.0;     // the weights adapt only while f_n >= this, Hz (>= 0): below it the
+                                  // regressor is nearly constant and would integrate the loop's DC error
   double max_amplitude = 5.0;     // bound on each weight: A (kGapError) or ft (kCurrent), > 0
+  /// The phase advance at this spin rate (rad/s), rad.
+  double phase_at(double spin_rate) const {
+    return phase + phase_slope * harmonic * std::abs(spin_rate) / (2.0 * 3.14159265358979323846);
+  }
+  /// Whether the weights adapt at this spin rate (rad/s).
+  bool adapts_at(double spin_rate) const {
+    return harmonic * std::abs(spin_rate) / (2.0 * 3.14159265358979323846) >= min_frequency;
+  }
 };
 
 /// Outer loop that drives the station's mean coil current to zero by moving its set point:
@@ -382,7 +393,15 @@ AMCD_PHYSICS T synchronous_step(const SynchronousParameters& p, double dt, Block
   const T estimate = s.x[0] * c + s.x[1] * sn;
   const T y = p.target == SynchronousTarget::kGapError ? estimate : e - estimate;
   const T adapt = p.target == SynchronousTarget::kGapError ? e : y;  // the signal whose n x rev is nulled
-  const double step = p.gain * dt, cp = std::cos(p.phase), sp = std::sin(p.phase);
+  using std::abs;
+  const T frequency = p.harmonic * abs(in.spin_rate) / (2.0 * kPi);  // f_n, Hz
+  const T step = select(frequency < T(p.min_frequency), T(0.0), T(p.gain * dt));  // gated below min_frequency
+  T cp = T(std::cos(p.phase)), sp = T(std::sin(p.phase));
+  if (p.phase_slope != 0.0) {
+    const T phase = p.phase + p.phase_slope * frequency;
+    cp = cos(phase);
+    sp = sin(phase);
+  }
   const T gc = adapt * c, gs = adapt * sn;
   const T bound = T(p.max_amplitude), low = T(-p.max_amplitude);
   s.x[0] = clamp(s.x[0] + step * (cp * gc - sp * gs), low, bound);
