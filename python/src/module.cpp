@@ -84,6 +84,13 @@ py::object get_value(const SimulationCase& c, const std::string& key) {
                                  w.harmonics[i].phase / kDegree));
     return list;
   }
+  if (is_controller_parameter(key)) {  // a controller block's field, "axial.notch.frequency"
+    try {
+      return py::float_(get_case_parameter(c, key));
+    } catch (const ParameterError& e) {
+      throw py::attribute_error(std::string(e.what()) + (c.controller_blocks ? "" : " (the case has no controller table)"));
+    }
+  }
   if (!find_case_parameter(key) || !is_case_key(key))
     throw py::attribute_error("amcd.Case has no key '" + key + "' (known keys: " + known_keys() + ")");
   return py::float_(get_case_parameter(c, key));
@@ -115,8 +122,8 @@ void set_value(SimulationCase& c, const std::string& key, py::handle value) {
       add_warp_harmonic(updated, number(t[0], key), number(t[1], key), number(t[2], key), "warp_harmonics");
     }
     c = updated;
-  } else if (is_case_key(key)) {
-    set_case_parameter(c, key, number(value, key));
+  } else if (is_case_key(key) || is_controller_parameter(key)) {
+    set_case_parameter(c, key, number(value, key));  // a block field: ParameterError -> ValueError
   } else {
     throw py::value_error(key + ": unknown case key (known keys: " + known_keys() + ")");
   }

@@ -88,3 +88,21 @@ def test_copies_are_independent():
     other.kaa = 7000
     assert case.kaa == 6000 and other.kaa == 7000
     assert case.copy().kaa == 6000
+
+
+def test_controller_tables_and_block_fields_by_name():
+    """A case file's [controller] tables reach the module; block fields by name; the run changes."""
+    import pathlib
+    study = pathlib.Path(__file__).resolve().parents[2] / "experiments" / "controllers"
+    case = amcd.Case(config=str(study / "zero_power.toml"), spin_torque=0.0, duration=20.0)
+    assert case.get("axial.zero_power.gain") == pytest.approx(0.012, rel=1e-12)  # in/(A*s)
+    result = amcd.simulate(case)
+    assert result.intervals["GPBAR"][-1] == pytest.approx(0.0465, rel=0.02)  # the zero-power gap, in
+    assert result.intervals["CRBAR"][-1] < 1.0  # A
+    case.set("axial.zero_power.gain", 0.0005)  # slower: not settled after 20 s
+    slow = amcd.simulate(case)
+    assert abs(slow.intervals["GPBAR"][-1] - 0.0465) > 0.002
+    with pytest.raises(ValueError, match="axial.notch.frequency"):
+        case.set("axial.notch.frequency", 30.0)  # no notch block in this case
+    with pytest.raises(ValueError, match="controller table"):
+        amcd.Case().set("axial.pd.kp", 5000.0)
