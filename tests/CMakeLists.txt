@@ -18,6 +18,7 @@ add_executable(amcd_tests
   linearize/frequency_test.cpp
   linearize/campbell_test.cpp
   linearize/report_test.cpp
+  linearize/controller_blocks_linear_test.cpp
   optimize/minimizer_test.cpp
   optimize/tuner_test.cpp
   optimize/warp_fit_test.cpp

@@ -128,15 +128,21 @@ int run_linearize(const LinearizeOptions& o) {
                 k.axial[st].current_gain, k.axial[st].closed_loop_stiffness / kIn, k.axial[st].closed_loop_damping / kIn);
   std::printf("   radial    %12.3f %12.5f %13.3f %12.5f   (KRM, KRB)\n", k.radial[0].position_stiffness / kIn,
               k.radial[0].current_gain, k.radial[0].closed_loop_stiffness / kIn, k.radial[0].closed_loop_damping / kIn);
+  const bool blocks = m.controller_blocks;
+  if (blocks)
+    std::printf(" controller blocks (the case's tables): set points %.9E / %.9E / %.9E in, commands %.6f/%.6f/%.6f A;"
+                " %zu controller states\n",
+                p.set_point[0] * kIn, p.set_point[1] * kIn, p.set_point[2] * kIn, p.command[0], p.command[1],
+                p.command[2], p.controller_state.size());
   print_modes("open loop (currents held)", open_modes, false);
-  print_modes("continuous closed loop (analog PD)", modes[0], false);
-  print_modes("sampled (ZOH plant, the listing's PD)", modes[1], true);
+  print_modes(blocks ? "continuous closed loop (the blocks' prototypes)" : "continuous closed loop (analog PD)", modes[0], false);
+  print_modes(blocks ? "sampled (ZOH plant, the controller blocks)" : "sampled (ZOH plant, the listing's PD)", modes[1], true);
   print_modes("simulation (one step of the simulator)", modes[2], true);
   if (report.integration_artifact())
     std::printf(" note: the sampled loop is %s but the simulation is %s: an artifact of the integration, not of the hardware\n",
                 modes[1].unstable ? "unstable" : "stable", modes[2].unstable ? "unstable" : "stable");
-  print_loops("sampled (ZOH plant, the listing's PD)", report.loops_sampled);
-  print_loops("continuous (analog PD)", report.loops_continuous);
+  print_loops(blocks ? "sampled (ZOH plant, the controller blocks)" : "sampled (ZOH plant, the listing's PD)", report.loops_sampled);
+  print_loops(blocks ? "continuous (the blocks' prototypes)" : "continuous (analog PD)", report.loops_continuous);
   std::printf("   GM: the gain margin nearest 0 dB (1/|L| where arg L = 180 deg), at its phase crossover; GM+ the gain\n"
               "   increase, GM- the decrease (an unstable open loop) that destabilizes the loop; PM = arg L + 180 deg at\n"
               "   |L| = 1, the smallest; 1/|S|max the distance from -1. '-': no such crossing between 0 Hz and the\n"

@@ -1,6 +1,7 @@
 #include "amcd/linearize/frequency.hpp"
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 #include <unsupported/Eigen/MatrixFunctions>
@@ -34,8 +35,36 @@ Complex LoopModel::evaluate(double hz) const {
   return (C.row(0).cast<Complex>() * x)(0) + D;
 }
 
+namespace {
+
+/// Loop j of a case with controller blocks: w' = F w + G u, command = H w + J u (J diagonal: a
+/// loop's derivative term sees only its own set point's rate). The other loops closed,
+/// u_i = H_i w / (1 - J_ii); L_j = -(H_j (lambda I - P)^-1 G_j + J_jj).
+LoopModel block_loop_model(const LinearModels& m, ModelKind kind, int j) {
+  const bool continuous = kind == ModelKind::kContinuous;
+  const ControllerLoopForm& f = continuous ? m.continuous_loop : m.sampled_loop;
+  const StateLayout& l = continuous ? m.closed_layout : m.sampled_layout;
+  const MatrixXd F = f.F(l.kept, l.kept), G = f.G(l.kept, Eigen::all), H = f.H(Eigen::all, l.kept);
+  LoopModel loop;
+  loop.loop = loop_names()[j];
+  for (int i : l.kept) loop.state_names.push_back(l.names[i]);
+  MatrixXd P = F;
+  for (int i = 0; i < 6; ++i)
+    if (i != j) P += G.col(i) * H.row(i) / (1.0 - f.J(i, i));
+  loop.A = P;
+  loop.B = G.col(j);
+  loop.C = -H.row(j);
+  loop.D = -f.J(j, j);
+  loop.discrete = !continuous;
+  loop.dt = continuous ? 0.0 : m.dt;
+  return loop;
+}
+
+}  // namespace
+
 LoopModel loop_model(const LinearModels& m, ModelKind kind, int j) {
   if (j < 0 || j >= 6) throw std::invalid_argument("loop_model: loop " + std::to_string(j) + " is out of range 0..5");
+  if (m.controller_blocks) return block_loop_model(m, kind == ModelKind::kSimulation ? ModelKind::kSampled : kind, j);
   const ReducedPlant plant = reduced_plant(m);
   const MatrixXd &A = plant.A, &B = plant.B, &C = plant.C;
   const int n = static_cast<int>(A.rows());
@@ -134,17 +163,24 @@ std::vector<LoopResponse> loop_responses(const LinearModels& m, ModelKind kind, 
                                          const IsoZoneLimits& limits, const std::array<bool, 6>& which) {
   if (kind == ModelKind::kSimulation) kind = ModelKind::kSampled;
   const std::vector<double> grid = frequency_grid(0.5 / m.dt, points);
-  std::vector<double> search{0.0};  // the margins and the peak: 0 Hz too
-  search.insert(search.end(), grid.begin(), grid.end());
+  std::vector<double> search0{0.0};  // the margins and the peak: 0 Hz too
+  search0.insert(search0.end(), grid.begin(), grid.end());
   std::vector<LoopResponse> out;
   for (int j = 0; j < 6; ++j) {
     if (!which[j]) continue;
+    std::vector<double> search = search0;
     const LoopModel loop = loop_model(m, kind, j);
     LoopResponse r;
     r.loop = loop.loop;
     r.frequency_hz = grid;
     std::vector<Complex> L;
     for (double f : search) L.push_back(loop.evaluate(f));
+    if (!std::isfinite(std::abs(L[0]))) {
+      // An integral in the loop (a PID, a zero-power set point): L is infinite at 0 Hz; its
+      // limit there, S = 0, is taken at a thousandth of the lowest grid frequency.
+      search[0] = 1e-3 * kLowestFrequencyHz;
+      L[0] = loop.evaluate(search[0]);
+    }
     for (std::size_t i = 1; i < search.size(); ++i) {
       const Complex l = L[i];
       r.loop_response.push_back(l);
@@ -201,14 +237,14 @@ Transmissibility transmissibility(const LinearModels& m, const SimulationCase& c
   };
   const Harmonic axial{2.0 * omega, Eigen::Vector3cd(-j, 1.0, 0.0)};
   const Harmonic radial{3.0 * omega, Eigen::Vector3cd(0.0, 0.0, -j)};
-  auto continuous = [&](const Harmonic& h) {
+  std::function<Eigen::VectorXcd(const Harmonic&)> continuous = [&](const Harmonic& h) {
     const MatrixXcd M = j * h.w * MatrixXcd::Identity(n, n) - Acl.cast<Complex>();
     const MatrixXcd rhs = (E - B * m.position_gain * F - B * m.rate_gain * C * E).cast<Complex>() -
                           j * h.w * (B * m.rate_gain * F).cast<Complex>();
     const Eigen::VectorXcd X = M.partialPivLu().solve(rhs * h.D);
     return Eigen::VectorXcd(C.cast<Complex>() * X + F.cast<Complex>() * h.D);
   };
-  auto sampled = [&](const Harmonic& h) {
+  std::function<Eigen::VectorXcd(const Harmonic&)> sampled = [&](const Harmonic& h) {
     // G = int_0^dt e^{A(dt - tau)} E e^{j w tau} dtau: the top-right block of exp([[A, E], [0, jw I]] dt).
     MatrixXcd aug = MatrixXcd::Zero(n + 3, n + 3);
     aug.topLeftCorner(n, n) = A.cast<Complex>() * m.dt;
@@ -229,6 +265,39 @@ Transmissibility transmissibility(const LinearModels& m, const SimulationCase& c
     const Eigen::VectorXcd X = S.partialPivLu().solve(rhs);
     return Eigen::VectorXcd(C.cast<Complex>() * X.head(n) + F.cast<Complex>() * h.D);
   };
+  // With blocks, w = (x, controller states) on the closed (continuous) and sampled layouts; the
+  // plant's rows are its non-neutral states in order (the first n of the kept ones).
+  auto gaps_of = [&](const Eigen::VectorXcd& W, const Harmonic& h) {
+    return Eigen::VectorXcd(C.cast<Complex>() * W.head(n) + F.cast<Complex>() * h.D);
+  };
+  if (m.controller_blocks) {
+    continuous = [&](const Harmonic& h) {
+      const ControllerLoopForm& f = m.continuous_loop;
+      const std::vector<int>& kept = m.closed_layout.kept;
+      const int nw = static_cast<int>(kept.size());
+      const MatrixXd closing = (MatrixXd::Identity(6, 6) - f.J).inverse();
+      const MatrixXcd M = j * h.w * MatrixXcd::Identity(nw, nw) - MatrixXd(m.A_closed(kept, kept)).cast<Complex>();
+      const MatrixXd G = f.G(kept, Eigen::all);
+      const MatrixXcd rhs = MatrixXd(f.Fd(kept, Eigen::all)).cast<Complex>() +
+                            (G * closing).cast<Complex>() * (f.Hd.cast<Complex>() + j * h.w * f.Hd_rate.cast<Complex>());
+      return gaps_of(M.partialPivLu().solve(rhs * h.D), h);
+    };
+    sampled = [&](const Harmonic& h) {
+      const ControllerLoopForm& f = m.sampled_loop;
+      const std::vector<int>& kept = m.sampled_layout.kept;
+      const int nw = static_cast<int>(kept.size());
+      MatrixXcd aug = MatrixXcd::Zero(n + 3, n + 3);
+      aug.topLeftCorner(n, n) = A.cast<Complex>() * m.dt;
+      aug.topRightCorner(n, 3) = E.cast<Complex>() * m.dt;
+      aug.bottomRightCorner(3, 3) = j * h.w * m.dt * MatrixXcd::Identity(3, 3);
+      MatrixXcd rhs = MatrixXcd::Zero(nw, 3);
+      rhs.topRows(n) = MatrixXcd(aug.exp()).topRightCorner(n, 3);  // the held warp's integral
+      rhs += MatrixXd(f.Fd(kept, Eigen::all) + f.G(kept, Eigen::all) * f.Hd).cast<Complex>();
+      const Complex z = std::exp(j * h.w * m.dt);
+      const MatrixXcd S = z * MatrixXcd::Identity(nw, nw) - MatrixXd(m.sampled(kept, kept)).cast<Complex>();
+      return gaps_of(S.partialPivLu().solve(rhs * h.D), h);
+    };
+  }
   const Eigen::VectorXcd ya = continuous(axial), ys = sampled(axial);
   const Eigen::VectorXcd ra = continuous(radial), rs = sampled(radial);
   for (int st = 0; st < 3; ++st) {

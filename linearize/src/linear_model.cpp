@@ -1,12 +1,16 @@
 #include "amcd/linearize/linear_model.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include <ceres/jet.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "amcd/model/block_controller.hpp"
 #include "amcd/model/controller.hpp"
+#include "amcd/model/controller_blocks.hpp"
 #include "amcd/model/dynamics.hpp"
 #include "amcd/model/equilibrium.hpp"
 #include "amcd/model/step.hpp"
@@ -67,10 +71,12 @@ void step(const SimulationCase& c, StateVector<T>& x, StateVector<T>& f_prev, st
   e_prev = s.memory.previous_error;
 }
 
-StateLayout layout(std::vector<std::string> names, std::vector<int> neutral) {
+StateLayout layout(std::vector<std::string> names, std::vector<int> neutral, std::vector<std::string> units = {}) {
   StateLayout l;
   l.names = std::move(names);
   l.neutral = std::move(neutral);
+  for (std::size_t i = units.size(); i < l.names.size(); ++i) units.push_back(state_unit(l.names[i]));
+  l.units = std::move(units);
   for (int i = 0; i < static_cast<int>(l.names.size()); ++i) {
     bool is_neutral = false;
     for (int n : l.neutral) is_neutral = is_neutral || n == i;
@@ -98,6 +104,391 @@ const std::vector<std::string>& disturbance_names() {
   return n;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Controller blocks (a case with [controller] tables)
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+using blocks::BlockDescription;
+using blocks::BlockKind;
+using blocks::SisoStateSpace;
+
+std::string loop_prefix(int k) { return std::string(k < kStations ? "axial." : "radial.") + "ABC"[k % 3] + "."; }
+
+std::vector<const BlockDescription*> path_blocks(const blocks::LoopDescription& loop) {
+  std::vector<const BlockDescription*> out;
+  for (const BlockDescription& b : loop.blocks)
+    if (b.kind != BlockKind::kZeroPower) out.push_back(&b);
+  return out;
+}
+
+const BlockDescription* zero_power_block(const blocks::LoopDescription& loop) {
+  for (const BlockDescription& b : loop.blocks)
+    if (b.kind == BlockKind::kZeroPower) return &b;
+  return nullptr;
+}
+
+/// The synchronous block's step in its rotating frame v = Rot(-n TH3) w at a constant spin
+/// (rad/s): v+ = Rot(-a)(v + m Rot(phase) e1 s), a = n*OMG3*dt, m = gain*dt; gap_error: s = e,
+/// y = v0; current: y = e - v0, s = y.
+SisoStateSpace synchronous_rotating_form(const blocks::SynchronousParameters& q, double dt, double spin_rate) {
+  const double a = q.harmonic * spin_rate * dt, m = q.gain * dt;
+  const double ca = std::cos(a), sa = std::sin(a), cp = std::cos(q.phase), sp = std::sin(q.phase);
+  SisoStateSpace g;
+  g.states = 2;
+  g.sample_period = dt;
+  g.b = {m * std::cos(q.phase - a), m * std::sin(q.phase - a)};  // m Rot(-a) Rot(phase) e1
+  if (q.target == blocks::SynchronousTarget::kGapError) {
+    g.a = {ca, sa, -sa, ca};  // Rot(-a), row major
+    g.c = {1.0, 0.0};
+    g.d = 0.0;
+  } else {
+    // Rot(-a) (I - m Rot(phase) e1 e1^T): M = [[1 - m cp, 0], [-m sp, 1]].
+    const double m00 = 1.0 - m * cp, m10 = -m * sp;
+    g.a = {ca * m00 + sa * m10, sa, -sa * m00 + ca * m10, ca};
+    g.c = {-1.0, 0.0};
+    g.d = 1.0;
+  }
+  return g;
+}
+
+/// A block at dt in the step's coordinates (synchronous: rotating frame), frozen at the spin rate.
+SisoStateSpace step_block_form(const BlockDescription& b, double dt, double spin_rate) {
+  if (b.kind == BlockKind::kSynchronous) return synchronous_rotating_form(b.synchronous, dt, spin_rate);
+  return blocks::discrete_state_space(blocks::discretize(b, dt), spin_rate);
+}
+
+/// A loop's path composed as blocks::loop_state_space composes it: discrete at dt > 0 in the
+/// step's coordinates, or the continuous prototypes (dt = 0).
+SisoStateSpace loop_form(const blocks::LoopDescription& loop, double dt, double spin_rate) {
+  SisoStateSpace upstream;  // error -> the current group's input: a unit gain
+  upstream.d = 1.0;
+  upstream.sample_period = dt;
+  std::optional<SisoStateSpace> group;
+  for (const BlockDescription* b : path_blocks(loop)) {
+    const SisoStateSpace g = dt > 0.0 ? step_block_form(*b, dt, spin_rate) : blocks::continuous_state_space(*b, spin_rate);
+    if (b->parallel && group) {
+      group = blocks::parallel(*group, g);
+    } else {
+      if (group) upstream = blocks::series(upstream, *group);
+      group = g;
+    }
+  }
+  return group ? blocks::series(upstream, *group) : upstream;
+}
+
+struct SisoMatrices {
+  Eigen::MatrixXd A, B, C;
+  double D = 0.0, E = 0.0;
+};
+SisoMatrices matrices(const SisoStateSpace& g) {
+  const int n = g.states;
+  SisoMatrices m;
+  m.A.resize(n, n);
+  m.B.resize(n, 1);
+  m.C.resize(1, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) m.A(i, j) = g.a[i * n + j];
+    m.B(i, 0) = g.b[i];
+    m.C(0, i) = g.c[i];
+  }
+  m.D = g.d;
+  m.E = g.e;
+  return m;
+}
+
+/// Names and units of the controller states: the step's (discrete) or the prototypes' (continuous).
+void controller_states(const blocks::ControllerDescription& d, bool discrete, double dt, double spin_rate,
+                       std::vector<std::string>& names, std::vector<std::string>& units) {
+  for (int k = 0; k < blocks::kLoops; ++k) {
+    const blocks::LoopDescription& loop = d.loops[k];
+    std::string signal = "ft", group_input = "ft";
+    bool first = true;
+    for (const BlockDescription* b : path_blocks(loop)) {
+      const std::string in = b->parallel && !first ? group_input : signal;
+      const int count = discrete ? blocks::state_count(blocks::discretize(*b, dt))
+                                 : blocks::continuous_state_space(*b, spin_rate).states;
+      std::string out = in;
+      std::vector<std::string> u;
+      switch (b->kind) {
+        case BlockKind::kPd: out = "A"; u = {in}; break;                 // e_prev
+        case BlockKind::kPid: out = "A"; u = discrete ? std::vector<std::string>{in, "A"} : std::vector<std::string>{"A"}; break;
+        case BlockKind::kSynchronous:
+          out = b->synchronous.target == blocks::SynchronousTarget::kGapError ? "A" : in;
+          u = discrete ? std::vector<std::string>{out, out} : std::vector<std::string>{out, out + "/s"};
+          break;
+        default:  // filters: DF2T states in their signal's unit; a prototype's second state per second
+          u = discrete ? std::vector<std::string>{in, in} : std::vector<std::string>{in, in + "/s"};
+      }
+      for (int i = 0; i < count; ++i) {
+        names.push_back(loop_prefix(k) + b->display_name() + ".x" + std::to_string(i));
+        units.push_back(i < static_cast<int>(u.size()) ? u[i] : in);
+      }
+      if (!(b->parallel && !first)) group_input = in, signal = out;
+      first = false;
+    }
+    if (const BlockDescription* z = zero_power_block(loop)) {
+      names.push_back(loop_prefix(k) + z->display_name() + ".sp");
+      units.push_back("ft");
+    }
+  }
+}
+
+/// The block controller's memory <-> z's controller part (synchronous weights to and from the
+/// rotating frame at the rim angle TH3 of that state).
+template <class T>
+void unpack_blocks(const blocks::DiscreteController& bc, const T* z, const T& rim_angle, BlockControllerMemory<T>& m) {
+  using std::cos;
+  using std::sin;
+  int i = 0;
+  for (int k = 0; k < blocks::kLoops; ++k) {
+    const blocks::DiscreteLoop& loop = bc.loops[k];
+    blocks::LoopState<T>& s = m.loops.loops[k];
+    for (int p = 0; p < loop.path_length; ++p) {
+      const int n = blocks::state_count(loop.path[p]);
+      for (int j = 0; j < n; ++j) s.block[p].x[j] = z[i++];
+      if (loop.path[p].kind == BlockKind::kSynchronous) {  // w = Rot(n TH3) v
+        const T angle = loop.path[p].synchronous.harmonic * rim_angle;
+        const T c = cos(angle), sn = sin(angle), v0 = s.block[p].x[0], v1 = s.block[p].x[1];
+        s.block[p].x[0] = c * v0 - sn * v1;
+        s.block[p].x[1] = sn * v0 + c * v1;
+      }
+    }
+    if (loop.has_zero_power) s.zero_power.x[0] = z[i++];
+  }
+}
+template <class T>
+void pack_blocks(const blocks::DiscreteController& bc, const BlockControllerMemory<T>& m, const T& rim_angle, T* z) {
+  using std::cos;
+  using std::sin;
+  int i = 0;
+  for (int k = 0; k < blocks::kLoops; ++k) {
+    const blocks::DiscreteLoop& loop = bc.loops[k];
+    const blocks::LoopState<T>& s = m.loops.loops[k];
+    for (int p = 0; p < loop.path_length; ++p) {
+      const int n = blocks::state_count(loop.path[p]);
+      if (loop.path[p].kind == BlockKind::kSynchronous) {  // v = Rot(-n TH3) w
+        const T angle = loop.path[p].synchronous.harmonic * rim_angle;
+        const T c = cos(angle), sn = sin(angle), w0 = s.block[p].x[0], w1 = s.block[p].x[1];
+        z[i++] = c * w0 + sn * w1;
+        z[i++] = -sn * w0 + c * w1;
+      } else {
+        for (int j = 0; j < n; ++j) z[i++] = s.block[p].x[j];
+      }
+    }
+    if (loop.has_zero_power) z[i++] = s.zero_power.x[0];
+  }
+}
+
+int controller_state_count(const blocks::DiscreteController& bc) {
+  int n = 0;
+  for (const blocks::DiscreteLoop& loop : bc.loops) n += blocks::state_count(loop) + (loop.has_zero_power ? 1 : 0);
+  return n;
+}
+
+/// One simulator step with the blocks on z = (x, [f_prev], controller states); the PID's supply
+/// headroom from `previous_current` (the operating currents).
+template <class T>
+void block_step(const SimulationCase& c, const blocks::DiscreteController& bc,
+                const CurrentVector<double>& previous_current, const T* z, T* out) {
+  const bool ab2 = c.run.integrator == Integrator::kAdamsBashforth2;
+  StepState<T> s;
+  for (int i = 0; i < 12; ++i) s.state[i] = z[i];
+  for (int i = 0; i < 12; ++i) s.previous_derivative[i] = ab2 ? z[12 + i] : T(0.0);
+  const int offset = ab2 ? 24 : 12;
+  unpack_blocks(bc, z + offset, s.state[kTH3], s.block_memory);
+  for (int i = 0; i < 6; ++i) s.block_memory.previous_current[i] = T(previous_current[i]);
+  controller_step(c.plant, c.controller, c.run, s, AcceptAllGaps{}, IgnoreSample{}, &bc);
+  for (int i = 0; i < 12; ++i) out[i] = s.state[i];
+  if (ab2)
+    for (int i = 0; i < 12; ++i) out[12 + i] = s.previous_derivative[i];
+  pack_blocks(bc, s.block_memory, s.state[kTH3], out + offset);
+}
+
+enum class Rest { kProportional, kIntegral, kZeroPower };
+
+bool has_integral(const blocks::LoopDescription& loop) {
+  for (const BlockDescription* b : path_blocks(loop))
+    if (b->kind == BlockKind::kPid && b->pid.ki != 0.0) return true;
+  return false;
+}
+bool frozen_at_spin(const blocks::LoopDescription& loop) {  // states at rest depend on the spin
+  for (const BlockDescription* b : path_blocks(loop))
+    if (b->kind == BlockKind::kSynchronous ||
+        (b->kind == BlockKind::kNotch && b->notch.centre == blocks::NotchCentre::kSpinHarmonic))
+      return true;
+  return false;
+}
+
+/// The operating point with controller blocks (see the header). `p` has rpm and spin_rate.
+OperatingPoint operating_point_with_blocks(const SimulationCase& c, OperatingPoint p) {
+  const blocks::ControllerDescription& desc = *c.controller_blocks;
+  const double dt = c.run.time_step;
+  const blocks::DiscreteController bc = blocks::discretize(desc, dt);
+  std::array<Rest, 6> rest{};
+  std::array<double, 6> gain{};  // the starting DC gain, A/ft (the listing's PD: -KAA)
+  for (int k = 0; k < 6; ++k) {
+    gain[k] = blocks::starting_dc_gain(bc.loops[k]);
+    rest[k] = has_integral(desc.loops[k]) ? Rest::kIntegral : Rest::kProportional;
+  }
+  std::array<double, 3> low{}, guess{};  // secant low parts; integral loops' starting currents
+  for (int st = 0; st < kStations; ++st) {
+    p.set_point[st] = c.controller.set_point[st];
+    ControllerParameters k = c.controller;
+    try {
+      if (const BlockDescription* z = zero_power_block(desc.loops[st])) {
+        k.axial_position_gain = 0.0;  // no current: the magnets alone
+        const EquilibriumSolution e = solve_equilibrium_gap(c.plant, k, p.set_point[st]);
+        const blocks::ZeroPowerParameters& q = z->zero_power;
+        if (e.gap >= q.set_point_min && e.gap <= q.set_point_max) {
+          rest[st] = Rest::kZeroPower;
+          p.equilibrium_gap[st] = e.gap, low[st] = e.gap_low, p.set_point[st] = e.gap;
+          continue;
+        }
+        p.set_point[st] = std::clamp(e.gap, q.set_point_min, q.set_point_max);  // held at its bound
+      }
+      k.axial_position_gain = -gain[st];
+      const EquilibriumSolution e = solve_equilibrium_gap(c.plant, k, p.set_point[st]);
+      p.equilibrium_gap[st] = e.gap, low[st] = e.gap_low;
+      if (rest[st] == Rest::kIntegral) {  // zero error: at the set point, with the secant's current
+        guess[st] = gain[st] * (e.gap - p.set_point[st]);
+        p.equilibrium_gap[st] = p.set_point[st], low[st] = 0.0;
+      }
+    } catch (const EquilibriumError& e) {
+      throw LinearizationError(e.what());
+    }
+  }
+  StateVector<double> x = initial_state(c, p.equilibrium_gap, low);
+  x[kH3] = p.spin_rate * c.plant.rim.inertia_polar;
+  std::vector<int> integral;  // axial loops whose current is an unknown
+  for (int st = 0; st < kStations; ++st)
+    if (rest[st] == Rest::kIntegral) integral.push_back(st);
+  const int n = 3 + static_cast<int>(integral.size());
+  std::array<double, 3> current = guess;
+
+  using J = Jet<6>;
+  auto commands = [&](const Gaps<J>& g, const std::array<J, 3>& i) {
+    BasicControllerOutput<J> out;
+    for (int st = 0; st < kStations; ++st)
+      out.current[st] = rest[st] == Rest::kZeroPower ? J(0.0)
+                        : rest[st] == Rest::kIntegral ? i[st]
+                                                      : gain[st] * (g.axial[st] - p.set_point[st]);
+    for (int r = 0; r < kStations; ++r)
+      out.current[3 + r] = rest[3 + r] == Rest::kIntegral ? J(0.0) : gain[3 + r] * g.radial[r];
+    return out;
+  };
+  const double weight = c.plant.rim.weight();
+  // Residual (F3 - WEIGHT, T1, T2, and the integral loops' errors) of (X3, TH1, TH2, their currents).
+  auto residual = [&](const StateVector<double>& state, const std::array<double, 3>& i_now, Eigen::MatrixXd* jacobian) {
+    StateVector<J> xs;
+    for (std::size_t v = 0; v < kStateSize; ++v) xs[v] = J(state[v]);
+    xs[kX3] = J(state[kX3], 0);
+    xs[kTH1] = J(state[kTH1], 1);
+    xs[kTH2] = J(state[kTH2], 2);
+    std::array<J, 3> i{J(i_now[0]), J(i_now[1]), J(i_now[2])};
+    for (std::size_t v = 0; v < integral.size(); ++v) i[integral[v]] = J(i_now[integral[v]], 3 + static_cast<int>(v));
+    const Gaps<J> gaps = bearing_gaps(c.plant, xs);
+    BasicControllerOutput<J> out = commands(gaps, i);
+    apply_current_limits(c.controller, out);
+    const BearingLoads<J> loads = bearing_loads(c.plant, gaps, out.current);
+    std::vector<J> r{loads.force_z - weight, loads.torque_x, loads.torque_y};
+    for (int st : integral) r.push_back(gaps.axial[st] - p.set_point[st]);
+    Eigen::VectorXd value(n);
+    if (jacobian) jacobian->resize(n, n);
+    for (int v = 0; v < n; ++v) {
+      value[v] = r[v].a;
+      if (jacobian) jacobian->row(v) = r[v].v.head(n).transpose();
+    }
+    return value;
+  };
+  auto too_large = [&](const Eigen::VectorXd& r) {
+    bool large = !(std::abs(r[0]) <= kEquilibriumTolerance * weight) ||
+                 !(std::abs(r[1]) <= kEquilibriumTolerance * weight * c.plant.rim.radius) ||
+                 !(std::abs(r[2]) <= kEquilibriumTolerance * weight * c.plant.rim.radius);
+    for (int v = 3; v < n; ++v) large = large || !(std::abs(r[v]) <= kEquilibriumTolerance * c.plant.bearing.nominal_gap);
+    return large;
+  };
+  Eigen::VectorXd r = residual(x, current, nullptr);
+  for (int iteration = 0; too_large(r); ++iteration) {
+    if (iteration >= 50 || !r.allFinite()) {
+      std::ostringstream msg;
+      msg << "no levitated equilibrium with the controller blocks: after " << iteration
+          << " Newton steps the residual is F3-WEIGHT = " << r[0] << " lb, T1 = " << r[1] << " lb ft, T2 = " << r[2]
+          << " lb ft; check the set points and gains";
+      throw LinearizationError(msg.str());
+    }
+    Eigen::MatrixXd jac;
+    r = residual(x, current, &jac);
+    const Eigen::VectorXd delta = jac.fullPivLu().solve(-r);
+    x[kX3] += delta[0];
+    x[kTH1] += delta[1];
+    x[kTH2] += delta[2];
+    for (std::size_t v = 0; v < integral.size(); ++v) current[integral[v]] += delta[3 + static_cast<int>(v)];
+    r = residual(x, current, nullptr);
+    p.refined = true;
+    p.newton_iterations = iteration + 1;
+  }
+  p.state = x;
+  const Gaps<double> gaps = bearing_gaps(c.plant, x);
+  for (int st = 0; st < 3; ++st)
+    if (!(std::abs(gaps.axial[st]) < c.plant.bearing.nominal_gap))
+      throw LinearizationError("the equilibrium puts station " + std::string(1, char('A' + st)) +
+                               "'s gap at or beyond the pole face");
+  for (int st = 0; st < kStations; ++st)  // the zero-power set points: at their gaps (zero error)
+    if (rest[st] == Rest::kZeroPower) p.set_point[st] = gaps.axial[st];
+  {
+    Gaps<J> g;
+    for (int st = 0; st < 3; ++st) g.axial[st] = J(gaps.axial[st]), g.radial[st] = J(gaps.radial[st]);
+    const BasicControllerOutput<J> cmd = commands(g, {J(current[0]), J(current[1]), J(current[2])});
+    for (int i = 0; i < 6; ++i) p.command[i] = cmd.current[i].a;
+  }
+  {
+    ControllerOutput out;
+    out.current = p.command;
+    apply_current_limits(c.controller, out);
+    p.current = out.current;
+  }
+  // The loops' states at rest: their steady state for the constant error and the command.
+  for (int k = 0; k < 6; ++k) {
+    const blocks::LoopDescription& loop = desc.loops[k];
+    const double error = k < kStations ? gaps.axial[k] - p.set_point[k] : gaps.radial[k - kStations];
+    std::vector<double> states;
+    if (rest[k] == Rest::kIntegral || frozen_at_spin(loop)) {
+      // [I - A; C] s = [B e; u - D e], least squares (an integral's state is fixed by the command).
+      const SisoMatrices f = matrices(loop_form(loop, dt, p.spin_rate));
+      const int m = static_cast<int>(f.A.rows());
+      Eigen::MatrixXd lhs(m + 1, m);
+      lhs.topRows(m) = Eigen::MatrixXd::Identity(m, m) - f.A;
+      lhs.bottomRows(1) = f.C;
+      Eigen::VectorXd rhs(m + 1);
+      rhs.head(m) = f.B.col(0) * error;
+      rhs[m] = p.command[k] - f.D * error;
+      const Eigen::VectorXd s = lhs.completeOrthogonalDecomposition().solve(rhs);
+      states.assign(s.data(), s.data() + m);
+    } else {
+      blocks::LoopState<double> s;
+      blocks::start_at_rest(bc.loops[k], s, error, 0.0);
+      for (int b = 0; b < bc.loops[k].path_length; ++b)
+        for (int j = 0; j < blocks::state_count(bc.loops[k].path[b]); ++j) states.push_back(s.block[b].x[j]);
+    }
+    p.controller_state.insert(p.controller_state.end(), states.begin(), states.end());
+    if (bc.loops[k].has_zero_power) p.controller_state.push_back(p.set_point[k]);
+  }
+  const BearingLoads<double> loads = bearing_loads(c.plant, gaps, p.current);
+  p.derivative = momentum_derivatives(c.plant, x, loads);
+  p.max_force_residual = std::max({std::abs(loads.force_x), std::abs(loads.force_y), std::abs(loads.force_z - weight)});
+  p.max_torque_residual = std::max(std::abs(loads.torque_x), std::abs(loads.torque_y));
+  double supply = 0.0;
+  for (int i = 0; i < 6; ++i) supply += std::abs(p.current[i]);
+  for (int st = 0; st < 3; ++st)
+    p.current_limits_active = p.current_limits_active || !(p.command[st] < c.controller.positive_current_limit) ||
+                              !(p.command[st] > c.controller.negative_current_limit);
+  p.current_limits_active = p.current_limits_active || !(supply < c.controller.supply_current_limit);
+  return p;
+}
+
+}  // namespace
+
 OperatingPoint operating_point(const SimulationCase& c_in, double rpm) {
   if (std::string problem = validate_case(c_in); !problem.empty()) throw std::invalid_argument(problem);
   if (!std::isfinite(rpm)) throw std::invalid_argument("rpm must be finite");
@@ -105,6 +496,7 @@ OperatingPoint operating_point(const SimulationCase& c_in, double rpm) {
   OperatingPoint p;
   p.rpm = rpm;
   p.spin_rate = rpm * 2.0 * geometry().pi / 60.0;  // OMG3 = RPM*2*PI/60
+  if (c.controller_blocks) return operating_point_with_blocks(c, p);
   std::array<double, 3> low{};
   for (int st = 0; st < 3; ++st) {
     try {
@@ -219,8 +611,161 @@ void pack(const RunParameters& run, const StateVector<T>& x, const StateVector<T
 }
 }  // namespace
 
-Eigen::VectorXd simulation_step(const SimulationCase& c_in, const Eigen::VectorXd& z) {
+namespace {
+
+/// The plant's zero-order hold over dt: exp([[A B],[0 0]] dt) = [[Ad Bd],[0 I]].
+void zero_order_hold(LinearModels& m) {
+  Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(18, 18);
+  augmented.topLeftCorner(12, 12) = m.A * m.dt;
+  augmented.topRightCorner(12, 6) = m.B * m.dt;
+  const Eigen::MatrixXd transition = augmented.exp();
+  m.Ad = transition.topLeftCorner(12, 12);
+  m.Bd = transition.topRightCorner(12, 6);
+}
+
+/// The simulation model's z at the operating point, with controller blocks.
+std::vector<double> block_step_point(const SimulationCase& c, const OperatingPoint& p) {
+  const bool ab2 = c.run.integrator == Integrator::kAdamsBashforth2;
+  std::vector<double> z(p.state.begin(), p.state.end());
+  if (ab2) z.insert(z.end(), p.derivative.begin(), p.derivative.end());  // f_prev = f(x0)
+  z.insert(z.end(), p.controller_state.begin(), p.controller_state.end());
+  return z;
+}
+
+/// Is loop k's zero_power set point held at a bound of its range at the operating point?
+bool set_point_clamped(const BlockDescription& z, double dt, double set_point, double current) {
+  const double next = set_point + z.zero_power.gain * dt * current;
+  return next < z.zero_power.set_point_min || next > z.zero_power.set_point_max;
+}
+
+/// The three models with the controller blocks (plant Jacobians already in m).
+void block_models(const SimulationCase& c, LinearModels& m) {
+  m.controller_blocks = true;
+  const blocks::ControllerDescription& desc = *c.controller_blocks;
+  const OperatingPoint& p = m.point;
+  const double dt = m.dt, spin = p.spin_rate;
+  const blocks::DiscreteController bc = blocks::discretize(desc, dt);
+  zero_order_hold(m);
+  const Eigen::MatrixXd CA = m.C * m.A, CB = m.C * m.B, CE = m.C * m.E;
+
+  // The limits' Jacobian at the commands u0 (identity where no limit binds).
+  Eigen::MatrixXd limits(6, 6);
+  {
+    using J = Jet<6>;
+    BasicControllerOutput<J> out;
+    for (int i = 0; i < 6; ++i) out.current[i] = J(p.command[i], i);
+    apply_current_limits(c.controller, out);
+    for (int i = 0; i < 6; ++i) limits.row(i) = out.current[i].v.transpose();
+  }
+
+  // Both forms, discrete (the step's coordinates) and continuous (prototypes).
+  for (const bool discrete : {true, false}) {
+    std::vector<SisoMatrices> forms;
+    int n = 12;
+    for (int k = 0; k < 6; ++k) {
+      forms.push_back(matrices(loop_form(desc.loops[k], discrete ? dt : 0.0, spin)));
+      n += static_cast<int>(forms.back().A.rows()) + (zero_power_block(desc.loops[k]) ? 1 : 0);
+    }
+    ControllerLoopForm f;
+    f.F = Eigen::MatrixXd::Zero(n, n);
+    f.G = Eigen::MatrixXd::Zero(n, 6);
+    f.H = Eigen::MatrixXd::Zero(6, n);
+    f.J = Eigen::MatrixXd::Zero(6, 6);
+    f.Fd = Eigen::MatrixXd::Zero(n, 3);
+    f.Hd = Eigen::MatrixXd::Zero(6, 3);
+    f.Hd_rate = Eigen::MatrixXd::Zero(6, 3);
+    f.F.topLeftCorner(12, 12) = discrete ? m.Ad : m.A;
+    f.G.topRows(12) = discrete ? m.Bd : m.B;
+    if (!discrete) f.Fd.topRows(12) = m.E;
+    int at = 12;
+    for (int k = 0; k < 6; ++k) {
+      const SisoMatrices& g = forms[k];
+      const int nk = static_cast<int>(g.A.rows());
+      const BlockDescription* z = zero_power_block(desc.loops[k]);
+      const int sp = z ? at + nk : -1;
+      // e = C_k x - sp + F_k d;  states' = A s + B e;  command = C s + D e (+ E e', continuous).
+      f.F.block(at, 0, nk, 12) = g.B * m.C.row(k);
+      f.F.block(at, at, nk, nk) = g.A;
+      f.Fd.block(at, 0, nk, 3) = g.B * m.F.row(k);
+      f.H.block(k, 0, 1, 12) = g.D * m.C.row(k);
+      f.H.block(k, at, 1, nk) = g.C;
+      f.Hd.row(k) = g.D * m.F.row(k);
+      if (!discrete) {  // e' = (C A) x + (C B) u - sp' + (C E) d + F d'
+        f.H.block(k, 0, 1, 12) += g.E * CA.row(k);
+        f.J.row(k) = g.E * CB.row(k);
+        f.Hd.row(k) += g.E * CE.row(k);
+        f.Hd_rate.row(k) = g.E * m.F.row(k);
+      }
+      if (z) {
+        f.F.block(at, sp, nk, 1) = -g.B;
+        f.H(k, sp) = -g.D;
+        if (!set_point_clamped(*z, dt, p.set_point[k], p.current[k])) {
+          // sp+ = sp + gain*dt*u (discrete), sp' = gain*u (continuous); e' carries -sp'.
+          if (discrete) f.F(sp, sp) = 1.0;
+          f.G(sp, k) = z->zero_power.gain * (discrete ? dt : 1.0);
+          if (!discrete) f.J(k, k) -= g.E * z->zero_power.gain;
+        }
+      }
+      at += nk + (z ? 1 : 0);
+    }
+    std::vector<std::string> names = plant_state_names(), units;
+    for (const auto& s : names) units.push_back(state_unit(s));
+    controller_states(desc, discrete, dt, spin, names, units);
+    if (discrete) {
+      f.H = limits * f.H;  // the applied currents: the limits at u0 act on the commands
+      f.Hd = limits * f.Hd;
+      m.sampled = f.F + f.G * f.H;
+      m.sampled_layout = layout(names, {kH3, kTH3}, units);
+      m.sampled_loop = std::move(f);
+    } else {
+      const Eigen::MatrixXd closing = (Eigen::MatrixXd::Identity(6, 6) - f.J).inverse();
+      m.A_closed = f.F + f.G * closing * f.H;
+      m.closed_layout = layout(names, {kH3, kTH3}, units);
+      m.continuous_loop = std::move(f);
+    }
+  }
+
+  // Simulation: the Jacobian of one step with the blocks, in chunks of 32 dual variables.
+  {
+    const std::vector<double> z0 = block_step_point(c, p);
+    const int n = static_cast<int>(z0.size());
+    constexpr int kChunk = 32;
+    using J = Jet<kChunk>;
+    m.simulation.resize(n, n);
+    for (int first = 0; first < n; first += kChunk) {
+      std::vector<J> z(n), out(n);
+      for (int i = 0; i < n; ++i) z[i] = J(z0[i]);
+      for (int i = first; i < std::min(n, first + kChunk); ++i) z[i].v[i - first] = 1.0;
+      block_step(c, bc, p.current, z.data(), out.data());
+      for (int i = 0; i < n; ++i)
+        for (int j = first; j < std::min(n, first + kChunk); ++j) m.simulation(i, j) = out[i].v[j - first];
+    }
+    std::vector<std::string> names = plant_state_names(), units;
+    for (const auto& s : names) units.push_back(state_unit(s));
+    std::vector<int> neutral{kH3, kTH3};
+    if (c.run.integrator == Integrator::kAdamsBashforth2) {
+      for (const auto& s : plant_state_names()) names.push_back(s + "DT_prev"), units.push_back(state_unit(s + "DT_prev"));
+      neutral.push_back(12 + kH3);
+      neutral.push_back(12 + kTH3);
+    }
+    controller_states(desc, true, dt, spin, names, units);
+    m.simulation_layout = layout(names, neutral, units);
+  }
+}
+
+}  // namespace
+
+Eigen::VectorXd simulation_step(const SimulationCase& c_in, const Eigen::VectorXd& z,
+                                const CurrentVector<double>& previous_current) {
   const SimulationCase c = unwarped(c_in);
+  if (c.controller_blocks) {
+    const blocks::DiscreteController bc = blocks::discretize(*c.controller_blocks, c.run.time_step);
+    const int n = (c.run.integrator == Integrator::kAdamsBashforth2 ? 24 : 12) + controller_state_count(bc);
+    if (z.size() != n) throw std::invalid_argument("simulation_step: state size mismatch");
+    Eigen::VectorXd out(n);
+    block_step(c, bc, previous_current, z.data(), out.data());
+    return out;
+  }
   const int n = step_size(c.run);
   if (z.size() != n) throw std::invalid_argument("simulation_step: state size mismatch");
   StateVector<double> x, f_prev;
@@ -280,6 +825,11 @@ LinearModels linearize(const SimulationCase& c_in, double rpm) {
     m.D = std::move(j.D), m.E = std::move(j.E), m.F = std::move(j.F);
   }
   m.continuous_layout = layout(plant_state_names(), {kH3, kTH3});
+  if (c.controller_blocks) {
+    block_models(c, m);
+    return m;
+  }
+  m.closed_layout = m.continuous_layout;
 
   // Ideal analog PD: u = -Kp y - Kd y', y' = C x' (C B = 0: gaps do not depend on momenta).
   const ControllerParameters& k = c.controller;
@@ -295,12 +845,7 @@ LinearModels linearize(const SimulationCase& c_in, double rpm) {
 
   // Sampled: zero-order hold over dt, exp([[A B],[0 0]] dt) = [[Ad Bd],[0 I]].
   {
-    Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(18, 18);
-    augmented.topLeftCorner(12, 12) = m.A * m.dt;
-    augmented.topRightCorner(12, 6) = m.B * m.dt;
-    const Eigen::MatrixXd transition = augmented.exp();
-    m.Ad = transition.topLeftCorner(12, 12);
-    m.Bd = transition.topRightCorner(12, 6);
+    zero_order_hold(m);
     // The listing's control law (with its limits, as they stand at u0): u = Ky y + Ke e_prev.
     using J = Jet<12>;
     const Gaps<double> g0 = bearing_gaps(c.plant, p.state);
@@ -374,7 +919,22 @@ std::string state_unit(const std::string& name) {
   if (base[0] == 'H') return "slug*ft^2/s" + per_second;
   if (base[0] == 'P') return "slug*ft/s" + per_second;
   if (base[0] == 'X' || base[0] == 'G') return "ft" + per_second;
+  if (name.find('.') != std::string::npos) {  // a controller block's state
+    if (name.size() > 3 && name.compare(name.size() - 3, 3, ".sp") == 0) return "ft";
+    return "ft or A";
+  }
   return "";
+}
+
+std::string state_unit(const std::string& name, const SimulationCase& c) {
+  if (c.controller_blocks && name.find('.') != std::string::npos) {
+    // The step's (sampled, simulation) coordinates; the continuous model's own in its state_units.
+    std::vector<std::string> names, units;
+    controller_states(*c.controller_blocks, true, c.run.time_step, 0.0, names, units);
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return units[i];
+  }
+  return state_unit(name);
 }
 
 namespace {
@@ -393,7 +953,7 @@ StateSpaceModel on_states(StateSpaceModel s, const StateLayout& layout, bool kee
   s.C = Eigen::MatrixXd(s.C(Eigen::all, kept));
   for (int i : kept) {
     s.state_names.push_back(layout.names[i]);
-    s.state_units.push_back(state_unit(layout.names[i]));
+    s.state_units.push_back(i < static_cast<int>(layout.units.size()) ? layout.units[i] : state_unit(layout.names[i]));
   }
   s.output_names = output_names();
   s.output_units.assign(6, "ft");
@@ -426,6 +986,27 @@ StateSpaceModel closed_loop_model(const LinearModels& m, ModelKind kind, bool ke
   StateSpaceModel s;
   s.name = model_name(kind);
   s.D = Eigen::MatrixXd::Zero(6, 6);
+  if (m.controller_blocks) {
+    // w = (x, controller states): v added to the commands (continuous, closed through I - J) or
+    // to the applied currents (sampled, as the listing's model takes it).
+    const bool continuous = kind == ModelKind::kContinuous;
+    s.A = continuous ? m.A_closed : kind == ModelKind::kSampled ? m.sampled : m.simulation;
+    const int n = static_cast<int>(s.A.rows());
+    s.C = Eigen::MatrixXd::Zero(6, n);
+    s.C.leftCols(12) = m.C;
+    if (continuous) {
+      const ControllerLoopForm& f = m.continuous_loop;
+      s.B = f.G * (Eigen::MatrixXd::Identity(6, 6) - f.J).inverse();
+    } else if (kind == ModelKind::kSampled) {
+      s.B = m.sampled_loop.G;
+      s.sample_time = m.dt;
+    } else {
+      s.B = Eigen::MatrixXd::Zero(n, 0), s.D = Eigen::MatrixXd::Zero(6, 0);  // no input into the step
+      s.sample_time = m.dt;
+    }
+    const StateLayout& l = continuous ? m.closed_layout : kind == ModelKind::kSampled ? m.sampled_layout : m.simulation_layout;
+    return on_states(std::move(s), l, keep_neutral_states);
+  }
   if (kind == ModelKind::kContinuous) {
     s.A = m.A_closed;
     s.B = m.B;

@@ -33,7 +33,7 @@ ModelMatrix model_matrix(const LinearModels& m, ModelKind kind) {
   const StateLayout* l = nullptr;
   const Eigen::MatrixXd* full = nullptr;
   switch (kind) {
-    case ModelKind::kContinuous: l = &m.continuous_layout; full = &m.A_closed; break;
+    case ModelKind::kContinuous: l = &m.closed_layout; full = &m.A_closed; break;
     case ModelKind::kSampled: l = &m.sampled_layout; full = &m.sampled; out.discrete = true; break;
     case ModelKind::kSimulation: l = &m.simulation_layout; full = &m.simulation; out.discrete = true; break;
   }
@@ -55,6 +55,7 @@ StateInfo info(const std::string& name, const SimulationCase& c, double dt) {
   const RimParameters& r = c.plant.rim;
   const bool derivative_memory = name.find("DT_prev") != std::string::npos;
   if (!derivative_memory && name.find("_prev") != std::string::npos) return {Group::kController, 1.0};
+  if (name.find('.') != std::string::npos) return {Group::kController, 1.0};  // a controller block's state
   const std::string base = name.substr(0, name.find("DT_prev") == std::string::npos ? name.size() : name.find("DT_prev"));
   double scale = 1.0;
   Group g = Group::kAxial;

@@ -152,6 +152,18 @@ json to_json(const LinearizationReport& r) {
                           {"max_torque_residual_lb_ft", p.max_torque_residual},
                           {"refined_by_newton", p.refined},
                           {"current_limits_active", p.current_limits_active}};
+  if (m.controller_blocks) {
+    // The case's controller blocks run in place of the listing's PD (issue 13): the models carry
+    // their states (see the models' state_names); Kp, Kd, control_gain_* are the listing's PD only.
+    j["controller_blocks"] = true;
+    j["operating_point"]["set_point_in"] = {p.set_point[0] * kIn, p.set_point[1] * kIn, p.set_point[2] * kIn};
+    j["operating_point"]["commands_a"] = std::vector<double>(p.command.begin(), p.command.end());
+    json rest = json::object();
+    const std::vector<std::string>& names = m.sampled_layout.names;
+    for (std::size_t i = 0; i < p.controller_state.size() && 12 + i < names.size(); ++i)
+      rest[names[12 + i]] = p.controller_state[i];
+    j["operating_point"]["controller_state"] = rest;
+  }
   json segments = json::array();
   for (int i = 0; i < 12; ++i)
     segments.push_back({{"segment", std::string(1, 'A' + i / 4) + std::to_string(i % 4 + 1)},

@@ -16,6 +16,26 @@
 //            listing's PD law with its previous-sample difference: state (x, e_prev)
 //   simulation: the Jacobian of one step of the simulator itself (AB2 or RK4, with
 //            substeps): state (x, e_prev) for RK4, (x, f_prev, e_prev) for AB2.
+//
+// A case with controller blocks (c.controller_blocks, issue 13): the three models carry the
+// blocks' states in place of e_prev, loop by loop (0..5 = axial A, B, C, radial A, B, C): for each
+// loop its path blocks' states in path order, then its zero_power set point if it has one.
+// Names GROUP.STATION.BLOCK.xI and GROUP.STATION.BLOCK.sp ("axial.A.pd.x0", "axial.B.zero_power.sp").
+//   simulation, sampled: the step's own coordinates (pd x0 = e_prev; pid x0 = e_prev, x1 = the
+//     integral, A; filters their DF2T states; zero_power x0 = the set point, ft), except the
+//     synchronous block's weights, taken in the rotating frame v = Rot(-n TH3) (w_c, w_s):
+//     v0 = w . phi is the block's estimate, v1 its quadrature, and at a constant spin the step
+//     is time invariant in v (v+ = Rot(-n OMG3 dt)(v + mu dt Rot(phase) e1 s)), not in w.
+//   sampled: the loops' discrete forms at dt (blocks::discrete_state_space; synchronous as
+//     above), zero_power sp+ = sp + gain*dt*u, the loop's error e = y - sp; limits at u0.
+//   continuous: the loops' prototypes (blocks::continuous_state_space: pd no state, pid x0 the
+//     integral, filters and synchronous their canonical forms), u = C c + D e + E e' with
+//     e' = C x' - sp' (C B = 0), zero_power sp' = gain*u.
+// Scheduled blocks (n x rev notch, synchronous) are frozen at the operating point's spin rate.
+// Operating point with blocks: a loop with a zero_power block sits at its zero-power equilibrium
+// (current 0, set point = the gap where the magnets alone carry the station's weight); a loop
+// with an integral (pid, ki > 0) at zero error; any other at its starting DC gain in place of
+// KAA (as a run starts). The PID's supply headroom (the previous sample's currents) is held at u0.
 #pragma once
 
 #include <stdexcept>
@@ -67,6 +87,12 @@ struct OperatingPoint {
   bool refined = false;                      // Newton polish of (X3, TH1, TH2) was needed
   int newton_iterations = 0;
   bool current_limits_active = false;        // a driver or the supply limit binds at u0
+  // With controller blocks:
+  std::array<double, 3> set_point{};         // the axial loops' set points in effect, ft (a zero_power
+                                             // block's, else the case's)
+  CurrentVector<double> command{};           // the loops' commands before the limits, A
+  std::vector<double> controller_state;      // the blocks' states at rest, in the sampled/simulation
+                                             // models' order (synchronous in its rotating frame)
 };
 
 /// Residual tolerance for an equilibrium: |force| <= kEquilibriumTolerance * WEIGHT.
@@ -80,24 +106,41 @@ OperatingPoint operating_point(const SimulationCase& c, double rpm);
 /// Which states a model has, by name, and which of them are the neutral spin states.
 struct StateLayout {
   std::vector<std::string> names;
+  std::vector<std::string> units;    // per state (state_unit of the name for the plant's)
   std::vector<int> neutral;          // spin angle and spin rate (and their AB2 memory)
   std::vector<int> kept;             // all others, in order
 };
 
+/// A closed loop with the controller blocks' states w = (x, controller states, set points):
+///   w' (or w+) = F w + G u,   command = H w + J u,   closed by u = command,
+/// u the six applied currents (A), J the derivative term's feedthrough (continuous, through a
+/// zero-power set point's rate; zero for the sampled form, whose H includes the limits at u0).
+/// Warp d (disturbance_names): w' += Fd d (continuous: the plant's E d and the controllers' error;
+/// sampled: the controllers' rows only, the plant's held-warp integral is the caller's), and
+/// command += Hd d + Hd_rate d'.
+struct ControllerLoopForm {
+  Eigen::MatrixXd F, G, H, J, Fd, Hd, Hd_rate;
+};
+
 struct LinearModels {
   OperatingPoint point;
+  bool controller_blocks = false;  // the case's controller blocks run in place of the listing's PD
   double dt = 0.0;                 // controller period, s
   Integrator integrator = Integrator::kAdamsBashforth2;
   int substeps = 1;
   // Continuous open loop (12 states, 6 currents, 3 warp inputs, 6 gaps).
   Eigen::MatrixXd A, B, C, D, E, F;
   Eigen::MatrixXd position_gain, rate_gain;  // Kp, Kd: 6x6 diagonal (KAA.., KRA..), A/ft, A s/ft
-  Eigen::MatrixXd A_closed;                  // A - B (Kp C + Kd C A)
-  Eigen::MatrixXd sampled;                   // 18x18 transition of (x, e_prev)
-  Eigen::MatrixXd simulation;                // 18x18 (RK4) or 30x30 (AB2)
-  // Sampled-loop pieces: x+ = Ad x + Bd u, u = Ky y + Ke e_prev (the listing's law, limits at u0).
+  Eigen::MatrixXd A_closed;                  // A - B (Kp C + Kd C A); blocks: F + G (I - J)^-1 H
+  Eigen::MatrixXd sampled;                   // 18x18 transition of (x, e_prev); blocks: F + G H
+  Eigen::MatrixXd simulation;                // 18x18 (RK4) or 30x30 (AB2); blocks: (x, [f_prev], blocks)
+  // Sampled-loop pieces: x+ = Ad x + Bd u, u = Ky y + Ke e_prev (the listing's law, limits at u0;
+  // blocks: Ky, Ke empty, see sampled_loop).
   Eigen::MatrixXd Ad, Bd, control_gain_gap, control_gain_memory;
-  StateLayout continuous_layout, sampled_layout, simulation_layout;
+  // Layouts; closed_layout is A_closed's (the plant's continuous_layout without blocks).
+  StateLayout continuous_layout, closed_layout, sampled_layout, simulation_layout;
+  // With controller blocks: the loops in ControllerLoopForm (on closed_layout, sampled_layout).
+  ControllerLoopForm continuous_loop, sampled_loop;
 };
 
 /// Jacobians of the plant at any (x, u), warp inputs at zero: x' = A x + B u + E d, y = C x + D u + F d.
@@ -120,8 +163,10 @@ StateVector<double> plant_derivative(const SimulationCase& c, const StateVector<
                                      const CurrentVector<double>& u, const std::array<double, 3>& d);
 
 /// One simulator step of the linearized-around map (warp off), in double, for finite differences:
-/// z = (x, [f_prev,] e_prev) -> z+.
-Eigen::VectorXd simulation_step(const SimulationCase& c, const Eigen::VectorXd& z);
+/// z = (x, [f_prev,] e_prev) -> z+; with controller blocks z = (x, [f_prev,] the blocks' states)
+/// in the simulation model's order (the PID's supply headroom from the operating currents).
+Eigen::VectorXd simulation_step(const SimulationCase& c, const Eigen::VectorXd& z,
+                                const CurrentVector<double>& previous_current = {});
 
 /// The submatrix of M on `kept` rows and columns.
 Eigen::MatrixXd reduce(const Eigen::MatrixXd& M, const std::vector<int>& kept);
@@ -146,7 +191,11 @@ struct StateSpaceModel {
 
 /// The unit of a state by its name (H1 "slug*ft^2/s", P1 "slug*ft/s", TH1 "rad", X1 "ft", GAA_prev
 /// "ft", H1DT_prev "slug*ft^2/s^2", ...).
+/// A controller block state's name ("axial.A.pid.x1"): its unit for the case's blocks (ft for
+/// errors and set points, A after a pd/pid or for an integral, /s for a prototype's second state);
+/// without the case's blocks: ft for .sp, else "ft or A".
 std::string state_unit(const std::string& name);
+std::string state_unit(const std::string& name, const SimulationCase& c);
 
 /// The plant, the six coil currents IAA..IRC (A, deviations from the operating currents) in,
 /// the six gaps GAA..GRC (ft) out: continuous (A, B, C, D), or sampled with a zero-order hold
@@ -159,7 +208,8 @@ StateSpaceModel plant_model(const LinearModels& m, ModelKind kind, bool keep_neu
 ///   sampled:    Phi, [Bd; 0], [C 0], 0 (state x, e_prev; u = Ky y + Ke e_prev + v);
 ///   simulation: the step's Jacobian Phi, and B = (dz+/de_prev) Ke^-1 (a change of e_prev by
 ///               Ke^-1 v moves the command by v and nothing else); B has no columns when Ke is
-///               singular (a zero rate gain).
+///               singular (a zero rate gain) or with controller blocks.
+/// With controller blocks: continuous F + G (I - J)^-1 H, G (I - J)^-1; sampled F + G H, G.
 StateSpaceModel closed_loop_model(const LinearModels& m, ModelKind kind, bool keep_neutral_states = true);
 
 }  // namespace amcd::linearize
