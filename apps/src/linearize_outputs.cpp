@@ -320,9 +320,12 @@ std::string matlab_script(const lin::LinearizationReport& r) {
       "% period (zero-order hold), sample time amcd_dt.\n"
       "% L_continuous.<loop>, L_sampled.<loop> (axial_A .. radial_C): each station loop broken at its current\n"
       "% command with the other five closed, from the command (A) to the current the loop feeds back, in\n"
-      "% negative feedback: margin(L), nyquist(L), feedback(L, 1) as for any loop gain; S = 1/(1 + L).\n"
-      "% States of the loops: the plant's without the neutral spin states H3, TH3, and for the sampled\n"
-      "% loops the controller's previous-sample errors *_prev (ft).\n"
+      "% negative feedback: margin(L), nyquist(L), feedback(L, 1) as for any loop gain; S = 1/(1 + L).\n" +
+      std::string(m.controller_blocks
+                      ? "% States of the loops: the plant's without the neutral spin states H3, TH3, and the controller\n"
+                        "% blocks' states (GROUP.STATION.BLOCK.xI, .sp; the sampled loops' in the step's coordinates).\n"
+                      : "% States of the loops: the plant's without the neutral spin states H3, TH3, and for the sampled\n"
+                        "% loops the controller's previous-sample errors *_prev (ft).\n") +
       "amcd_rpm = " + number(r.options.rpm) + ";\namcd_dt = " + number(m.dt) + ";  % s\n";
   s += "plant_continuous = " + ss_call(pc.A, pc.B, pc.C, pc.D, 0.0, pc.state_names, pc.input_names, pc.output_names) +
        ";\n";
