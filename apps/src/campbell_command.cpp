@@ -105,6 +105,11 @@ std::string campbell_script(const lin::CampbellResult& r, const std::array<std::
   const char* none[] = {"#2ca02c", "#8c564b", "#bcbd22", "#7f7f7f"};
   const char* model_title[3] = {"continuous (ideal analog PD)", "sampled (ZOH plant, listing PD)",
                                 "simulation (listing integrator at dt)"};
+  if (r.controller_blocks) {
+    model_title[0] = "continuous (analog prototypes of the blocks)";
+    model_title[1] = "sampled (ZOH plant, controller blocks)";
+    model_title[2] = "simulation (integrator and controller blocks at dt)";
+  }
   for (int panel = 0; panel < 2; ++panel)
     for (int k = 0; k < 3; ++k) {
       const lin::ModelKind kind = lin::kAllModels[k];
@@ -289,6 +294,11 @@ int run_campbell(const CampbellCommandOptions& o) {
                 c.run.substeps, seconds);
     const char* meaning[3] = {"ideal analog PD", "the real sampled-data loop (ZOH plant, listing PD)",
                               "the listing's simulation (its integrator at dt)"};
+    if (r.controller_blocks) {
+      meaning[0] = "analog prototypes of the controller blocks";
+      meaning[1] = "the sampled-data loop (ZOH plant, controller blocks)";
+      meaning[2] = "the simulation's step (its integrator and controller blocks at dt)";
+    }
     for (int k = 0; k < 3; ++k) {
       if (r.first_unstable_rpm[k]) {
         std::printf("   %-10s first unstable at %9.3f rpm", lin::model_name(lin::kAllModels[k]), *r.first_unstable_rpm[k]);

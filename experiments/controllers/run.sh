@@ -5,7 +5,9 @@
 # Usage (from anywhere): bash experiments/controllers/run.sh
 # Writes, next to this script: out/<case>.csv (amcd simulate's interval rows), summary.csv (peak
 # GPPP, GPRMS, CRBAR, CRU over the run and over the critical-speed band), zero_power_rest.csv,
-# spinup.png (GPPP and CRU against rpm, one curve per controller).
+# spinup.png (GPPP and CRU against rpm, one curve per controller), campbell_<case>.png and
+# out/<case>_campbell.csv / _critical.csv (amcd campbell), sensitivity.csv and sensitivity.png
+# (the worst loop's sensitivity peak every 50 rpm, amcd linearize, with the ISO zone limits).
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -60,4 +62,53 @@ set ylabel "CRU, peak supply current (A)"
 plot for [i=1:6] "out/".word(files,i).".csv" skip 4 using 2:10 with linespoints pt 7 ps 0.4 lw 1.5 title word(titles,i)
 unset multiplot
 GP
-echo "run.sh: wrote summary.csv, zero_power_rest.csv, spinup.png in $here"
+# The linear models with the controllers' own states: Campbell diagrams (0..1000 rpm) and the
+# loops' sensitivity peaks (each loop broken at its command, the others closed) every 50 rpm,
+# against the ISO 14839-3 zone limits (A/B 3, B/C 4, C/D 5).
+for c in "${cases[@]}"; do
+  "$amcd" campbell --config "$c.toml" --rpm-min 0 --rpm-max 1000 --rpm-step 10 --quiet \
+    --csv "$out/${c}_campbell.csv" --critical-speeds "$out/${c}_critical.csv" --plot "campbell_$c.png"
+  for rpm in $(seq 0 50 1000); do
+    "$amcd" linearize --config "$c.toml" --rpm "$rpm" --json "$out/${c}_linear_$rpm.json" > /dev/null
+  done
+done
+python3 - "$out" "${cases[@]}" <<'PY' > sensitivity.csv
+import json, sys
+out, cases = sys.argv[1], sys.argv[2:]
+# The axial loops (the controllers differ there; the radial loops keep the listing's PD).
+print("controller,rpm,axial_peak_sensitivity_sampled,worst_axial_loop_sampled,axial_peak_sensitivity_continuous,"
+      "worst_axial_loop_continuous,radial_peak_sensitivity_sampled")
+for c in cases:
+    for rpm in range(0, 1001, 50):
+        j = json.load(open(f"{out}/{c}_linear_{rpm}.json"))
+        row = [c, str(rpm)]
+        for model in ("sampled", "continuous"):
+            loops = [l for l in j["sensitivity"][model] if l["loop"].startswith("axial")]
+            worst = max(loops, key=lambda l: l["peak_sensitivity"])
+            row += [f"{worst['peak_sensitivity']:.4f}", worst["loop"]]
+        radial = max(l["peak_sensitivity"] for l in j["sensitivity"]["sampled"] if l["loop"].startswith("radial"))
+        row.append(f"{radial:.4f}")
+        print(",".join(row))
+PY
+gnuplot <<GP
+set terminal pngcairo size 1000,560 font ",11"
+set output "sensitivity.png"
+set datafile separator ","
+set termoption noenhanced
+files = "listing_pd tuned_pd pd_notch pid zero_power synchronous"
+titles = "listing-PD tuned-PD PD+80Hz-notch PID zero-power PD+2/rev-synchronous"
+set title "Worst axial loop's sensitivity peak max|S| (sampled model, dt 0.5 ms) against spin speed"
+set grid
+set key outside right top
+set xlabel "spin speed (rpm)"
+set ylabel "max |S| over the axial loops A, B, C (ratio)"
+set yrange [1:5.5]
+set arrow from graph 0, first 3 to graph 1, first 3 nohead dt 2 lc rgb "#2a9d2a"
+set arrow from graph 0, first 4 to graph 1, first 4 nohead dt 2 lc rgb "#d08000"
+set arrow from graph 0, first 5 to graph 1, first 5 nohead dt 2 lc rgb "#c00000"
+set label "ISO A/B (3)" at graph 0.01, first 3 offset 0,0.5 tc rgb "#2a9d2a"
+set label "B/C (4)" at graph 0.01, first 4 offset 0,0.5 tc rgb "#d08000"
+set label "C/D (5)" at graph 0.01, first 5 offset 0,0.5 tc rgb "#c00000"
+plot for [i=1:6] "< grep '^".word(files,i).",' sensitivity.csv" using 2:3 with linespoints pt 7 ps 0.6 lw 1.5 title word(titles,i)
+GP
+echo "run.sh: wrote summary.csv, zero_power_rest.csv, spinup.png, sensitivity.csv, sensitivity.png, campbell_*.png in $here"

@@ -243,6 +243,7 @@ CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
   CampbellResult result;
   result.options = o;
   result.time_step = c.run.time_step;
+  result.controller_blocks = c.controller_blocks.has_value();
   result.integrator = c.run.integrator;
   result.substeps = c.run.substeps;
   result.rpms = rpm_grid(o);

@@ -132,12 +132,14 @@ const BlockDescription* zero_power_block(const blocks::LoopDescription& loop) {
 /// (rad/s): v+ = Rot(-a)(v + m Rot(phase) e1 s), a = n*OMG3*dt, m = gain*dt; gap_error: s = e,
 /// y = v0; current: y = e - v0, s = y.
 SisoStateSpace synchronous_rotating_form(const blocks::SynchronousParameters& q, double dt, double spin_rate) {
-  const double a = q.harmonic * spin_rate * dt, m = q.gain * dt;
-  const double ca = std::cos(a), sa = std::sin(a), cp = std::cos(q.phase), sp = std::sin(q.phase);
+  // The phase schedule and the min_frequency gate at this spin, as synchronous_step applies them.
+  const double phase = q.phase_at(spin_rate);
+  const double a = q.harmonic * spin_rate * dt, m = (q.adapts_at(spin_rate) ? q.gain : 0.0) * dt;
+  const double ca = std::cos(a), sa = std::sin(a), cp = std::cos(phase), sp = std::sin(phase);
   SisoStateSpace g;
   g.states = 2;
   g.sample_period = dt;
-  g.b = {m * std::cos(q.phase - a), m * std::sin(q.phase - a)};  // m Rot(-a) Rot(phase) e1
+  g.b = {m * std::cos(phase - a), m * std::sin(phase - a)};  // m Rot(-a) Rot(phase) e1
   if (q.target == blocks::SynchronousTarget::kGapError) {
     g.a = {ca, sa, -sa, ca};  // Rot(-a), row major
     g.c = {1.0, 0.0};

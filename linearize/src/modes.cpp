@@ -38,7 +38,10 @@ ModelMatrix model_matrix(const LinearModels& m, ModelKind kind) {
     case ModelKind::kSimulation: l = &m.simulation_layout; full = &m.simulation; out.discrete = true; break;
   }
   out.matrix = reduce(*full, l->kept);
-  for (int i : l->kept) out.names.push_back(l->names[i]);
+  for (int i : l->kept) {
+    out.names.push_back(l->names[i]);
+    out.units.push_back(i < static_cast<int>(l->units.size()) ? l->units[i] : "");
+  }
   return out;
 }
 
@@ -49,13 +52,22 @@ enum class Group { kAxial, kTilt, kRadial, kController, kIntegrator };
 struct StateInfo {
   Group group;
   double scale;  // to ft or ft/s (memory states: as their state, times dt for derivatives)
+  bool per_second = false;  // a controller prototype's rate state (unit ".../s"): weighed at 1/|s| of the mode
 };
 
-StateInfo info(const std::string& name, const SimulationCase& c, double dt) {
+StateInfo info(const std::string& name, const std::string& unit, const SimulationCase& c, double dt) {
   const RimParameters& r = c.plant.rim;
   const bool derivative_memory = name.find("DT_prev") != std::string::npos;
   if (!derivative_memory && name.find("_prev") != std::string::npos) return {Group::kController, 1.0};
-  if (name.find('.') != std::string::npos) return {Group::kController, 1.0};  // a controller block's state
+  if (name.find('.') != std::string::npos) {
+    // A controller block's state: in ft as it stands; in A as the gap error (ft) the loop's
+    // position gain turns into that current (1 A ~ 1/KAA ft), so an A state does not outweigh
+    // the rim's motion by KAA^2 in the mode's label.
+    const double kp = name.rfind("axial", 0) == 0 ? c.controller.axial_position_gain : c.controller.radial_position_gain;
+    const bool per_second = unit.size() > 2 && unit.compare(unit.size() - 2, 2, "/s") == 0;
+    const bool current = unit.rfind("A", 0) == 0;
+    return {Group::kController, current && kp > 0.0 ? 1.0 / kp : 1.0, per_second};
+  }
   const std::string base = name.substr(0, name.find("DT_prev") == std::string::npos ? name.size() : name.find("DT_prev"));
   double scale = 1.0;
   Group g = Group::kAxial;
@@ -92,7 +104,7 @@ ModalAnalysis analyse(const ModelMatrix& m, const SimulationCase& c) {
   Eigen::VectorXd scale(n);
   int th1 = -1, th2 = -1, x1 = -1, x2 = -1;
   for (int i = 0; i < n; ++i) {
-    states.push_back(info(m.names[i], c, m.dt));
+    states.push_back(info(m.names[i], i < static_cast<int>(m.units.size()) ? m.units[i] : "", c, m.dt));
     scale[i] = states.back().scale;
     if (m.names[i] == "TH1") th1 = i;
     if (m.names[i] == "TH2") th2 = i;
@@ -130,7 +142,10 @@ ModalAnalysis analyse(const ModelMatrix& m, const SimulationCase& c) {
     if (norm > 0.0) v /= norm;
     mode.shape = v;
     double weight[5] = {0, 0, 0, 0, 0};
-    for (int i = 0; i < n; ++i) weight[static_cast<int>(states[i].group)] += std::norm(v[i]);
+    // A rate state X/s of the mode e^(s t) is s times its X: weighed as X.
+    const double rate_weight = 1.0 / std::max(std::norm(mode.s), 1e-12);
+    for (int i = 0; i < n; ++i)
+      weight[static_cast<int>(states[i].group)] += std::norm(v[i]) * (states[i].per_second ? rate_weight : 1.0);
     const double memory = weight[3] + weight[4];
     const double physical = weight[0] + weight[1] + weight[2];
     // Whirl of the (x, y) pair a, b: see the header; +1 forward, -1 backward.
@@ -162,7 +177,7 @@ ModalAnalysis analyse(const ModelMatrix& m, const SimulationCase& c) {
 double growth_of(const ModelMatrix& m, const SimulationCase& c) {
   const int n = static_cast<int>(m.matrix.rows());
   Eigen::VectorXd scale(n);
-  for (int i = 0; i < n; ++i) scale[i] = info(m.names[i], c, m.dt).scale;
+  for (int i = 0; i < n; ++i) scale[i] = info(m.names[i], i < static_cast<int>(m.units.size()) ? m.units[i] : "", c, m.dt).scale;
   const Eigen::MatrixXd scaled = scale.asDiagonal() * m.matrix * scale.cwiseInverse().asDiagonal();
   Eigen::EigenSolver<Eigen::MatrixXd> solver(scaled, false);
   double g = -std::numeric_limits<double>::infinity();

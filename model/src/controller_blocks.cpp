@@ -1,6 +1,8 @@
 #include "amcd/model/controller_blocks.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -182,7 +184,11 @@ bool stable_filter(const BlockDescription& block, const std::string& field, cons
 
 double zero_power_gain_limit(double m, double kg, double ki, double kp, double kd) {
   if (!(kg > 0.0) || !(ki * kp > kg) || !(m > 0.0) || !(kp > 0.0)) return 0.0;
-  return kd * (ki * kp - kg) / (m * kp * kp);
+  double limit = std::numeric_limits<double>::infinity();
+  if (kd > 0.0) limit = std::min({limit, 1.0 / kd, ki * kd / (m * kp)});  // a3 > 0, a2 > 0
+  const double denominator = m * kp * kp - kg * kd * kd;                 // the Routh condition's
+  if (denominator > 0.0) limit = std::min(limit, kd * (ki * kp - kg) / denominator);
+  return std::isfinite(limit) ? limit : 0.0;
 }
 
 const char* block_kind_name(BlockKind kind) {

@@ -61,6 +61,41 @@ TEST(ControllerCases, ZeroPowerAndSynchronousSpinUpsRunThroughTheCriticalSpeed) 
   for (const std::string& f : {zp, sync, tuned}) std::remove(f.c_str());
 }
 
+TEST(ControllerCases, SynchronousLoopsAreStableOnTheLinearCheckFromZeroTo1000Rpm) {
+  // The condition on the synchronous design: every loop stable on the linear models
+  // (continuous, sampled, simulation; the controller's own states included) over 0..1000 rpm.
+  const std::string csv = temp_path("sync_campbell.csv");
+  const auto r = run_amcd("campbell --config " + study("synchronous.toml") +
+                          " --rpm-min 0 --rpm-max 1000 --rpm-step 25 --quiet --csv " + csv);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto t = testing::read_csv_lenient(csv);  // the model and label columns are words
+  ASSERT_GT(t.rows.size(), 41u * 3u);
+  int unstable = 0;
+  for (const auto& row : t.rows) unstable += row[t.column("unstable")] != 0.0;
+  EXPECT_EQ(unstable, 0);
+  // The control: a fixed 120 deg phase (no schedule) leaves the 2/rev adaptation unstable above
+  // about 800 rpm on the same check, so the check can fail.
+  const std::string fixed = temp_path("sync_fixed_phase.toml");
+  {
+    std::ifstream in(study("synchronous.toml"));
+    std::ofstream out(fixed);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("phase = ", 0) == 0) line = "phase = 120.0";
+      if (line.rfind("phase_slope = ", 0) == 0) line = "phase_slope = 0.0";
+      out << line << "\n";
+    }
+  }
+  const auto f = run_amcd("campbell --config " + fixed + " --rpm-min 850 --rpm-max 1000 --rpm-step 50 --quiet --csv " + csv);
+  ASSERT_EQ(f.status, 0) << f.err;
+  const auto u = testing::read_csv_lenient(csv);
+  int fixed_unstable = 0;
+  for (const auto& row : u.rows) fixed_unstable += row[u.column("unstable")] != 0.0;
+  EXPECT_GT(fixed_unstable, 0);
+  std::remove(csv.c_str());
+  std::remove(fixed.c_str());
+}
+
 TEST(ControllerCases, BadTablesExitTwoNamingFileLineAndKey) {
   struct Bad {
     const char* table;

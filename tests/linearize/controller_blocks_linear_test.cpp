@@ -75,6 +75,7 @@ SimulationCase every_block_case() {
   BlockDescription sync = block(BlockKind::kSynchronous);
   sync.parallel = true;
   sync.synchronous.harmonic = 3.0, sync.synchronous.gain = 2.0e3, sync.synchronous.phase = 0.3;
+  sync.synchronous.phase_slope = 0.01;  // rad/Hz: the schedule at the operating spin, in every model
   d.loops[3].blocks = {pd(k.radial_position_gain, k.radial_rate_gain), sync};
   BlockDescription notch_sync = block(BlockKind::kSynchronous);
   notch_sync.synchronous.target = blocks::SynchronousTarget::kCurrent;
@@ -364,8 +365,8 @@ TEST(ControllerBlocksLinear, ZeroPowerSlowPoleIsStableBelowTheRouthLimitAndNotAb
     EXPECT_TRUE(unstable(1.1 * limit, kind)) << model_name(kind);
   }
   // The continuous loop carries the rate term's response to the moving set point (as the
-  // simulator's PD differences the error), which raises its limit over the header's: the same
-  // station with that term, by bisection on its eigenvalues, is where the model's loop turns.
+  // simulator's PD differences the error), as the header's limit does: the same station, by
+  // bisection on its eigenvalues, is where the model's loop turns, and the formula's limit.
   double lo = 0.5 * limit, hi = 3.0 * limit;
   ASSERT_LT(station_growth(mass, kg, ki, kp, kd, lo), 0.0);
   ASSERT_GT(station_growth(mass, kg, ki, kp, kd, hi), 0.0);
@@ -374,7 +375,7 @@ TEST(ControllerBlocksLinear, ZeroPowerSlowPoleIsStableBelowTheRouthLimitAndNotAb
     (station_growth(mass, kg, ki, kp, kd, mid) < 0.0 ? lo : hi) = mid;
   }
   const double rate_limit = 0.5 * (lo + hi);
-  EXPECT_GT(rate_limit, 1.1 * limit);
+  EXPECT_NEAR(rate_limit, limit, 1e-9 * limit);
   EXPECT_FALSE(unstable(0.95 * rate_limit, ModelKind::kContinuous));
   EXPECT_TRUE(unstable(1.05 * rate_limit, ModelKind::kContinuous));
 }

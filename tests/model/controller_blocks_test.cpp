@@ -519,12 +519,14 @@ TEST(ControllerBlocks, JetDerivativesOfStepMatchFiniteDifferences) {
 }
 
 // The zero-power stability condition against the eigenvalues of the closed loop, states
-// (x, x', set point): m x'' = kg x + ki i, i = -kp (x - sp) - kd x', sp' = gain i.
+// (x, x', set point): m x'' = kg x + ki i, sp' = gain i, and the PD on the error e = x - sp as the
+// simulator's (its rate term sees sp move): i = -kp e - kd (x' - sp') = -(kp e + kd x')/(1 - kd gain).
 double largest_real_part(double m, double kg, double ki, double kp, double kd, double gain) {
+  const double beta = 1.0 / (1.0 - kd * gain);
   Eigen::Matrix3d a;
-  a << 0.0, 1.0, 0.0,                                      //
-      (kg - ki * kp) / m, -ki * kd / m, ki * kp / m,       //
-      -gain * kp, -gain * kd, gain * kp;
+  a << 0.0, 1.0, 0.0,                                                       //
+      (kg - ki * beta * kp) / m, -ki * beta * kd / m, ki * beta * kp / m,   //
+      -gain * beta * kp, -gain * beta * kd, gain * beta * kp;
   return a.eigenvalues().real().maxCoeff();
 }
 
@@ -532,7 +534,7 @@ TEST(ControllerBlocks, ZeroPowerStabilityConditionMatchesTheEigenvalues) {
   // The listing's axial station (issue 13's figures): kg = 388 lb/in, ki = 2.93 lb/A, m = M/3.
   const double m = 1.54 / 3.0, kg = 388.0 * 12.0, ki = 2.93, kp = 5965.0, kd = 20.2;
   const double limit = zero_power_gain_limit(m, kg, ki, kp, kd);
-  EXPECT_NEAR(limit, kd * (ki * kp - kg) / (m * kp * kp), 1e-15);
+  EXPECT_NEAR(limit, kd * (ki * kp - kg) / (m * kp * kp - kg * kd * kd), 1e-15);  // the Routh condition binds here
   EXPECT_GT(limit, 0.0);
   EXPECT_LT(largest_real_part(m, kg, ki, kp, kd, 0.99 * limit), 0.0);
   EXPECT_GT(largest_real_part(m, kg, ki, kp, kd, 1.01 * limit), 0.0);

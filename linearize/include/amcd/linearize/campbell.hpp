@@ -102,6 +102,7 @@ struct CampbellResult {
   double time_step = 0.0;       // controller period dt, s
   Integrator integrator = Integrator::kAdamsBashforth2;
   int substeps = 1;
+  bool controller_blocks = false;  // the case's controller blocks, not the listing's PD
   double seconds = 0.0;         // wall time of the sweep
   std::vector<double> rpms;
   std::vector<CampbellPoint> points;  // without eigenvectors (keep_points)

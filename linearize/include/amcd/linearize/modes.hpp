@@ -33,6 +33,7 @@ struct ModelMatrix {
   double dt = 0.0;
   Eigen::MatrixXd matrix;           // on the kept states
   std::vector<std::string> names;   // kept state names
+  std::vector<std::string> units;   // their units ("A", "ft", ...; empty when not known)
 };
 ModelMatrix model_matrix(const LinearModels& m, ModelKind kind);
 

@@ -162,10 +162,15 @@ struct SynchronousParameters {
 /// grows. Stability, at rest, one station of effective mass m = M/3 (heave and, for this thin rim
 /// with I1 = M*r^2/2, tilt alike), magnet stiffness kg = dF/dg > 0 (the permanent magnets'
 /// negative stiffness: force along the displacement), current gain ki = dF/di, the PD (kp, kd)
-/// taken as analog: the characteristic polynomial
-///   m*s^3 + (ki*kd - m*kp*gain)*s^2 + (ki*kp - kg)*s + kg*kp*gain = 0
-/// is Hurwitz (Routh) iff  ki*kp > kg  (the PD loop alone is stable) and
-///   0 < gain < kd*(ki*kp - kg)/(m*kp^2)                 (zero_power_gain_limit)
+/// taken as analog and, as the simulator's PD does, acting on the error e = g - sp, so its rate
+/// term also sees the set point move: i = -(kp + kd*s)*(g - sp), sp = gain*i/s. The characteristic
+/// polynomial
+///   m*(1 - kd*gain)*s^3 + (ki*kd - m*kp*gain)*s^2 + (ki*kp - kg*(1 - kd*gain))*s + kg*kp*gain = 0
+/// is Hurwitz (Routh; the gain^2 terms of a2*a1 - a3*a0 cancel) iff  ki*kp > kg  (the PD loop
+/// alone is stable), gain < 1/kd, gain < ki*kd/(m*kp), and
+///   0 < gain < kd*(ki*kp - kg)/(m*kp^2 - kg*kd^2)        (zero_power_gain_limit: the least of the three)
+/// The sampled loop's limit is lower (at dt = 0.5 ms the loop is already unstable at 0.85 times
+/// this analog limit, tests/linearize): keep well below it; `amcd linearize` checks the discrete loop.
 /// With kg = 0 (no permanent-magnet bias) the constant term vanishes: the set point drifts and no
 /// zero-power gap exists, so a zero_power block needs bias_current > 0.
 /// The slow pole is s ~ -gain*kg*kp/(ki*kp - kg); keep it a decade below the PD loop's.
@@ -175,8 +180,8 @@ struct ZeroPowerParameters {
   double set_point_max = 0.1 / 12.0;    // ft (inside +-nominal gap)
 };
 
-/// The largest stable zero_power gain (ft/(A*s)) of the condition above; 0 when the PD loop is
-/// unstable (ki*kp <= kg) or kg <= 0. m slug, kg lb/ft, ki lb/A, kp A/ft, kd A*s/ft.
+/// The largest stable zero_power gain (ft/(A*s)) of the analog condition above; 0 when the PD loop
+/// is unstable (ki*kp <= kg) or kg <= 0. m slug, kg lb/ft, ki lb/A, kp A/ft, kd A*s/ft.
 double zero_power_gain_limit(double mass, double magnet_stiffness, double current_gain, double kp, double kd);
 
 // ---------------------------------------------------------------------------------------------
