@@ -752,6 +752,28 @@ void block_models(const SimulationCase& c, LinearModels& m) {
     }
     controller_states(desc, true, dt, spin, names, units);
     m.simulation_layout = layout(names, neutral, units);
+    // The input of the simulation model: a current v added to loop k's command is, as for the
+    // listing's PD, a change of e_prev of the pd/pid block that makes the command by dt/kd*v
+    // (its output moves by kd/dt per ft of e_prev, and e_prev is overwritten by the next error).
+    // That block must be in the loop's last group (its output is the command, no filter after it).
+    for (int k = 0; k < blocks::kLoops; ++k) {
+      const std::vector<const BlockDescription*> path = path_blocks(desc.loops[k]);
+      std::size_t group = path.size();
+      while (group > 0 && path[group - 1]->parallel) --group;
+      if (group > 0) --group;  // the group's first block
+      for (std::size_t i = group; i < path.size(); ++i) {
+        const BlockDescription& b = *path[i];
+        const double kd = b.kind == BlockKind::kPd ? b.pd.kd : b.kind == BlockKind::kPid ? b.pid.kd : 0.0;
+        if (!(kd > 0.0)) continue;
+        const std::string name = loop_prefix(k) + b.display_name() + ".x0";
+        for (std::size_t j = 0; j < names.size(); ++j)
+          if (names[j] == name) {
+            m.simulation_command_state[k] = static_cast<int>(j);
+            m.simulation_command_gain[k] = kd / dt;
+          }
+        break;
+      }
+    }
   }
 }
 
@@ -1003,8 +1025,16 @@ StateSpaceModel closed_loop_model(const LinearModels& m, ModelKind kind, bool ke
       s.B = m.sampled_loop.G;
       s.sample_time = m.dt;
     } else {
-      s.B = Eigen::MatrixXd::Zero(n, 0), s.D = Eigen::MatrixXd::Zero(6, 0);  // no input into the step
       s.sample_time = m.dt;
+      bool every_loop = true;
+      for (int k = 0; k < 6; ++k) every_loop = every_loop && m.simulation_command_state[k] >= 0;
+      if (every_loop) {
+        // v into the step through each loop's pd/pid e_prev (see linearize): B = dz+/de_prev dt/kd.
+        s.B = Eigen::MatrixXd::Zero(n, 6);
+        for (int k = 0; k < 6; ++k) s.B.col(k) = m.simulation.col(m.simulation_command_state[k]) / m.simulation_command_gain[k];
+      } else {
+        s.B = Eigen::MatrixXd::Zero(n, 0), s.D = Eigen::MatrixXd::Zero(6, 0);  // a loop ends in a filter: no input
+      }
     }
     const StateLayout& l = continuous ? m.closed_layout : kind == ModelKind::kSampled ? m.sampled_layout : m.simulation_layout;
     return on_states(std::move(s), l, keep_neutral_states);

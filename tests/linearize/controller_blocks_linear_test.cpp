@@ -172,6 +172,31 @@ TEST(ControllerBlocksLinear, StepJacobianAgreesWithCentralDifferencesRk4Substeps
   check_step_jacobian(c, 600.0);
 }
 
+TEST(ControllerBlocksLinear, SimulationInputNeedsEveryLoopToEndInItsPdOrPid) {
+  // every_block_case: axial A and C end in a low pass, so a current added to their commands does
+  // not enter through an e_prev: the simulation model then has no input columns.
+  const LinearModels m = linearize(every_block_case(), 600.0);
+  EXPECT_EQ(closed_loop_model(m, ModelKind::kSimulation).B.cols(), 0);
+  EXPECT_EQ(closed_loop_model(m, ModelKind::kSampled).B.cols(), 6);
+  // PD + a parallel synchronous block on every axial loop (the command is their sum): the input
+  // enters through the pd's e_prev, and with RK4 x4 the step's response to a held current is the
+  // ZOH plant's (the sampled model's) on the rim's states.
+  SimulationCase c;
+  c.run.integrator = Integrator::kRungeKutta4;
+  c.run.substeps = 4;
+  c.controller_blocks = listing_blocks(c);
+  BlockDescription sync = block(BlockKind::kSynchronous);
+  sync.parallel = true;
+  sync.synchronous.gain = 3.0e3, sync.synchronous.phase = 2.0;
+  for (int st = 0; st < 3; ++st) c.controller_blocks->loops[st].blocks.push_back(sync);
+  const LinearModels s = linearize(c, 600.0);
+  const StateSpaceModel simulation = closed_loop_model(s, ModelKind::kSimulation, true);
+  const StateSpaceModel sampled = closed_loop_model(s, ModelKind::kSampled, true);
+  ASSERT_EQ(simulation.B.cols(), 6);
+  const Eigen::MatrixXd a = simulation.B.topRows(12), b = sampled.B.topRows(12);
+  EXPECT_LE((a - b).norm(), 1e-6 * b.norm()) << "simulation\n" << a << "\nsampled\n" << b;
+}
+
 TEST(ControllerBlocksLinear, TheListingsPdAsATableGivesTheSameModels) {
   for (const Integrator integrator : {Integrator::kAdamsBashforth2, Integrator::kRungeKutta4}) {
     SimulationCase plain;
@@ -186,6 +211,12 @@ TEST(ControllerBlocksLinear, TheListingsPdAsATableGivesTheSameModels) {
     // The step's own arithmetic: the same bits.
     ASSERT_EQ(a.simulation.rows(), b.simulation.rows());
     EXPECT_EQ((a.simulation - b.simulation).cwiseAbs().maxCoeff(), 0.0);
+    // The simulation model's input (a current added to each command), as MATLAB gets it.
+    const StateSpaceModel sa = closed_loop_model(a, ModelKind::kSimulation), sb = closed_loop_model(b, ModelKind::kSimulation);
+    ASSERT_EQ(sa.B.cols(), 6);
+    ASSERT_EQ(sb.B.cols(), 6);
+    ASSERT_EQ(sa.B.rows(), sb.B.rows());
+    EXPECT_LE((sa.B - sb.B).norm(), 1e-12 * sa.B.norm());
     // Sampled and continuous: the same matrices to rounding (the forms sum in another order).
     ASSERT_EQ(a.sampled.rows(), b.sampled.rows());
     EXPECT_LE((a.sampled - b.sampled).norm(), 1e-13 * a.sampled.norm());

@@ -38,6 +38,7 @@
 // KAA (as a run starts). The PID's supply headroom (the previous sample's currents) is held at u0.
 #pragma once
 
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -125,6 +126,11 @@ struct ControllerLoopForm {
 struct LinearModels {
   OperatingPoint point;
   bool controller_blocks = false;  // the case's controller blocks run in place of the listing's PD
+  // Blocks: per loop, the simulation state (index in `simulation`) through which a current added
+  // to the loop's command enters the step (its last pd/pid block's e_prev), and kd/dt (A/ft);
+  // -1 when the loop ends in another block (the simulation model then has no input).
+  std::array<int, 6> simulation_command_state{-1, -1, -1, -1, -1, -1};
+  std::array<double, 6> simulation_command_gain{};
   double dt = 0.0;                 // controller period, s
   Integrator integrator = Integrator::kAdamsBashforth2;
   int substeps = 1;
