@@ -7,7 +7,9 @@
 # GPPP, GPRMS, CRBAR, CRU over the run and over the critical-speed band), zero_power_rest.csv,
 # spinup.png (GPPP and CRU against rpm, one curve per controller), campbell_<case>.png and
 # out/<case>_campbell.csv / _critical.csv (amcd campbell), sensitivity.csv and sensitivity.png
-# (the worst loop's sensitivity peak every 50 rpm, amcd linearize, with the ISO zone limits).
+# (the worst loop's sensitivity peak every 50 rpm, amcd linearize, with the ISO zone limits),
+# tradeoff.csv and tradeoff.png (peak GPPP against peak CRU over the set point, tuned PD and
+# synchronous).
 set -euo pipefail
 
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -111,4 +113,39 @@ set label "B/C (4)" at graph 0.01, first 4 offset 0,0.5 tc rgb "#d08000"
 set label "C/D (5)" at graph 0.01, first 5 offset 0,0.5 tc rgb "#c00000"
 plot for [i=1:6] "< grep '^".word(files,i).",' sensitivity.csv" using 2:3 with linespoints pt 7 ps 0.6 lw 1.5 title word(titles,i)
 GP
-echo "run.sh: wrote summary.csv, zero_power_rest.csv, spinup.png, sensitivity.csv, sensitivity.png, campbell_*.png in $here"
+# The trade-off of GPPP against supply current: the tuned PD and the synchronous compensation
+# over the set point (the holding current falls as the set point nears the zero-power gap).
+for c in tuned_pd synchronous; do
+  for sp in 0.020 0.025 0.030 0.035 0.040 0.045; do
+    "$amcd" simulate --config "$c.toml" --set-point "$sp" --csv "$out/${c}_sp$sp.csv" --report none
+  done
+done
+python3 - "$out" <<'PY' > tradeoff.csv
+import csv, sys
+out = sys.argv[1]
+print("controller,set_point_in,peak_gppp_in,peak_cru_A,band_peak_gppp_in,band_peak_cru_A")
+for c in ("tuned_pd", "synchronous"):
+    for sp in ("0.020", "0.025", "0.030", "0.035", "0.040", "0.045"):
+        rows = [[float(x) for x in r] for r in csv.reader(l for l in open(f"{out}/{c}_sp{sp}.csv") if not l.startswith("#")) if r[0] != "TIME"][1:]
+        band = [r for r in rows if 400.0 <= r[1] <= 750.0]
+        print(f"{c},{sp},{max(r[6] for r in rows):.4e},{max(r[9] for r in rows):.3f},"
+              f"{max(r[6] for r in band):.4e},{max(r[9] for r in band):.3f}")
+PY
+gnuplot <<GP
+set terminal pngcairo size 900,560 font ",11"
+set output "tradeoff.png"
+set datafile separator ","
+set termoption noenhanced
+set title "Peak GPPP against peak supply current over the g2 spin-up, set point 0.020 to 0.045 in"
+set grid
+set key bottom right box opaque
+set logscale y
+set format y "%.0e"
+set xlabel "peak CRU over the run (A)"
+set ylabel "peak GPPP over the run (in)"
+plot "< grep '^tuned_pd,' tradeoff.csv" using 4:3 with linespoints pt 7 lw 1.5 title "tuned PD (KAA 4945, KAR 120)", \
+     "" using 4:3:(sprintf("%.3f", \$2)) with labels offset 0,1 font ",9" notitle, \
+     "< grep '^synchronous,' tradeoff.csv" using 4:3 with linespoints pt 5 lw 1.5 title "PD + 2/rev synchronous", \
+     "" using 4:3:(sprintf("%.3f", \$2)) with labels offset 0,-1 font ",9" notitle
+GP
+echo "run.sh: wrote summary.csv, zero_power_rest.csv, spinup.png, sensitivity.csv, sensitivity.png, campbell_*.png, tradeoff.csv, tradeoff.png in $here"
