@@ -287,6 +287,22 @@ std::optional<ControllerDescription> read_controller_table(const toml::table& ca
   return out;
 }
 
+std::optional<ControllerDescription> read_controller_text(const std::string& text, const std::string& source,
+                                                          const SimulationCase& c) {
+  check_toml_depth(text, source);
+  toml::table table;
+  try {
+    table = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
+  }
+  for (auto&& [key, node] : table)
+    if (key.str() != "controller")
+      throw InputError(where(source, node, std::string(key.str())) +
+                       ": only [controller.axial] / [controller.radial] tables belong here (set case keys on the case)");
+  return read_controller_table(table, source, c);
+}
+
 std::optional<ControllerDescription> read_controller_file(const std::string& path, const SimulationCase& c) {
   const toml::table table = parse_toml_input(path, "--config");
   return read_controller_table(table, path, c);

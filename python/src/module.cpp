@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "amcd/apps/case_options.hpp"
+#include "amcd/apps/controller_table.hpp"
 #include "amcd/apps/sweep_command.hpp"
 #include "amcd/linearize/campbell.hpp"
 #include "amcd/linearize/linear_model.hpp"
@@ -447,6 +448,26 @@ case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.
             return d;
           },
           "Every key and its value, in amcd.case_keys() order.")
+      .def(
+          "set_controller",
+          [](SimulationCase& c, const std::string& text) {
+            std::optional<blocks::ControllerDescription> d = apps::read_controller_text(text, "controller", c);
+            if (!d) throw py::value_error("controller: the text has no [controller.axial] or [controller.radial] table");
+            c.controller_blocks = std::move(d);
+          },
+          py::arg("toml"),
+          "Sets the controller blocks from TOML text with [controller.axial] / [controller.radial] tables, as in a "
+          "case file (README, 'Controller tables'); blocks that leave kp/kd out take the case's kaa, kar, kra, krr "
+          "as they are now. ValueError naming the line and key for a bad table.")
+      .def("clear_controller", [](SimulationCase& c) { c.controller_blocks.reset(); },
+           "Back to the listing's PD (no controller blocks).")
+      .def_property_readonly(
+          "controller_parameters",
+          [](const SimulationCase& c) {
+            return c.controller_blocks ? c.controller_blocks->parameter_names() : std::vector<std::string>{};
+          },
+          "The controller blocks' fields by name (axial.notch.frequency, ...), for get/set and tuning; empty "
+          "without blocks.")
       .def("copy", [](const SimulationCase& c) { return c; })
       .def("__copy__", [](const SimulationCase& c) { return c; })
       .def("__deepcopy__", [](const SimulationCase& c, py::object) { return c; })

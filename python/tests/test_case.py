@@ -106,3 +106,33 @@ def test_controller_tables_and_block_fields_by_name():
         case.set("axial.notch.frequency", 30.0)  # no notch block in this case
     with pytest.raises(ValueError, match="controller table"):
         amcd.Case().set("axial.pd.kp", 5000.0)
+
+
+def test_set_controller_from_toml_text():
+    """A controller built in Python from TOML text: a notch ahead of the PD; bad tables raise."""
+    case = amcd.Case(rpm_final=50.0, print_interval=5.0)
+    plain = amcd.simulate(case)
+    case.set_controller("""
+[controller.axial]
+[[controller.axial.block]]
+type = "notch"
+frequency = 80.0
+width = 10.0
+depth = 20.0
+[[controller.axial.block]]
+type = "pd"
+""")
+    assert "axial.notch.frequency" in case.controller_parameters
+    assert case.get("axial.notch.frequency") == 80.0
+    assert case.get("axial.pd.kp") == case.kaa  # left out: the case's KAA
+    notched = amcd.simulate(case)
+    assert notched.status == "completed"
+    assert notched.intervals["GPRMS"][-1] != plain.intervals["GPRMS"][-1]
+    case.clear_controller()
+    assert case.controller_parameters == []
+    again = amcd.simulate(case)
+    assert list(again.intervals["GPRMS"]) == list(plain.intervals["GPRMS"])
+    with pytest.raises(ValueError, match="controller:3"):
+        case.set_controller("[controller.axial]\n[[controller.axial.block]]\ntype = \"wobble\"\n")
+    with pytest.raises(ValueError, match="only"):
+        case.set_controller("kaa = 3\n")

@@ -26,6 +26,12 @@ std::optional<blocks::ControllerDescription> read_controller_table(const toml::t
                                                                    const std::string& source,
                                                                    const SimulationCase& c);
 
+/// The controller of a TOML text holding `[controller.axial]` / `[controller.radial]` tables (as
+/// in a case file; other keys refused), for the Python module's Case.set_controller. `source`
+/// names the text in messages ("FILE:LINE: ..."); the nesting-depth limit applies. Throws
+/// InputError; nullopt when the text has no controller table.
+std::optional<blocks::ControllerDescription> read_controller_text(const std::string& text, const std::string& source,
+                                                                  const SimulationCase& c);
 /// Reads a case file (parse_toml_input) and its controller table.
 std::optional<blocks::ControllerDescription> read_controller_file(const std::string& path, const SimulationCase& c);
 
