@@ -10,6 +10,7 @@
 
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/output_files.hpp"
+#include "amcd/model/case_parameters.hpp"
 #include "amcd/apps/plot.hpp"
 #include "amcd/apps/zone_options.hpp"
 #include "amcd/optimize/tune_report.hpp"
@@ -95,11 +96,16 @@ int run_tune(const TuneCommandOptions& o) {
   if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
   if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
   if (!o.intervals_file.empty()) intervals = std::make_unique<OutputFile>(o.intervals_file, "--intervals");
+  // Tuned controller block fields (axial.notch.frequency ...): reported after the listing's variables.
+  std::vector<std::string> block_variables;
+  for (const auto& v : t.variables)
+    if (is_controller_parameter(v.name)) block_variables.push_back(v.name);
   if (csv) {
     std::fprintf(csv->get(), "# amcd tune: every candidate as evaluated (set points in inches); objective %s\n",
                  t.placement ? "placement" : t.objective.describe().c_str());
     std::fprintf(csv->get(), "evaluation,thread,stage");
     for (const auto& name : opt::reported_variables()) std::fprintf(csv->get(), ",%s", name.c_str());
+    for (const auto& name : block_variables) std::fprintf(csv->get(), ",%s", name.c_str());
     std::fprintf(csv->get(), ",feasible,objective,score,gprms,gppp,saturation_pct,crbar,cru,touchdown,max_abs_z,"
                              "worst_sensitivity_peak,seconds,reason\n");
     csv->flush();
@@ -114,6 +120,7 @@ int run_tune(const TuneCommandOptions& o) {
       std::FILE* f = csv->get();
       std::fprintf(f, "%d,%d,%s", done, thread, stage);
       for (const auto& name : opt::reported_variables()) std::fprintf(f, ",%s", format_number(opt::get_variable(k.c, name)).c_str());
+      for (const auto& name : block_variables) std::fprintf(f, ",%s", format_number(opt::get_variable(k.c, name)).c_str());
       auto num = [](double v) { return std::isfinite(v) ? format_number(v) : std::string(); };
       std::fprintf(f, ",%d,%s,%s", k.feasible ? 1 : 0, k.simulated ? num(k.objective).c_str() : "", num(k.score).c_str());
       if (k.simulated)
@@ -165,6 +172,9 @@ int run_tune(const TuneCommandOptions& o) {
     std::printf(" %-12s %14.6g %14.6g %s\n", name.c_str(), opt::get_variable(r.baseline.c, name),
                 opt::get_variable(r.tuned.c, name), unit[i]);
   }
+  for (const auto& name : block_variables)  // file units, as in the case file's controller table
+    std::printf(" %-12s %14.6g %14.6g (controller block field)\n", name.c_str(), opt::get_variable(r.baseline.c, name),
+                opt::get_variable(r.tuned.c, name));
   for (const opt::VariableOnBound& b : r.on_bound) {
     const auto& names = opt::reported_variables();
     const std::size_t i = std::find(names.begin(), names.end(), b.name) - names.begin();

@@ -146,6 +146,8 @@ TEST(ControllerCases, TuneTakesABlockFieldByName) {
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string text = testing::slurp(json);
   EXPECT_NE(text.find("\"axial.notch.frequency\""), std::string::npos) << text;
+  EXPECT_NE(r.out.find("axial.notch.frequency"), std::string::npos) << r.out;  // the report's table
+  EXPECT_NE(r.out.find("axial.pd.kar"), std::string::npos) << r.out;
   const auto bad = run_amcd("tune --config " + study("pd_notch.toml") + " --tune axial.lead_lag.zero --max-evaluations 4");
   EXPECT_EQ(bad.status, 2) << bad.err;
   EXPECT_NE(bad.err.find("axial.notch.frequency"), std::string::npos) << bad.err;  // the known names listed
