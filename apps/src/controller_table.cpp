@@ -85,6 +85,7 @@ struct Reader {
     b.pd = {kp, kd};
     b.pid.kp = kp;
     b.pid.kd = kd;
+    b.kp_from_case = b.kd_from_case = true;  // until the table gives them (BlockField::set clears)
     b.synchronous.harmonic = group == 0 ? 2.0 : 3.0;
     // Keys whose meaning the others depend on first.
     if (const toml::node* n = t.get("target")) {

@@ -60,11 +60,18 @@ bool numeric_key(const std::string& key) {
   return false;
 }
 
-void check_key(const std::string& key, const std::string& at) {
+/// A key the study may vary: a numeric case key, or a field of the [case]'s controller blocks
+/// by name (a quoted key, "axial.notch.frequency" = [...]).
+void check_key(const std::string& key, const std::string& at, const SimulationCase& base) {
+  if (is_controller_parameter(key) && base.controller_blocks && base.controller_blocks->get(key)) return;
   if (!numeric_key(key)) {
     std::string known;
     for (const auto& k : case_keys())
       if (numeric_key(k)) known += (known.empty() ? "" : ", ") + k;
+    if (base.controller_blocks)
+      for (const std::string& n : base.controller_blocks->parameter_names()) known += ", " + n;
+    else
+      known += "; a controller block's field by name, \"axial.notch.frequency\", with a controller table in [case]";
     throw InputError(at + ": unknown parameter (known: " + known + ")");
   }
 }
@@ -100,7 +107,7 @@ Study read_study(const std::string& path) {
   if (grid) {
     for (const auto& [key, node] : in_file_order(*grid)) {
       const std::string at = where(path, *node, "[grid] " + key);
-      check_key(key, at);
+      check_key(key, at, s.base);
       optimize::StudySpec::GridAxis g{key, {}};
       if (const auto* list = node->as_array()) {
         for (const auto& item : *list) {
@@ -155,7 +162,7 @@ Study read_study(const std::string& path) {
         if (!i || i->get() < 0) throw InputError(at + ": must be a whole number >= 0");
         s.seed = static_cast<unsigned long long>(i->get());
       } else {
-        check_key(key, at);
+        check_key(key, at, s.base);
         const auto* t = node->as_table();
         if (!t || t->size() != 1) throw InputError(at + ": must be { normal = [mean, sd] } or { uniform = [low, high] }");
         const auto entry = t->begin();  // the iterator owns the key/value proxy: keep it alive

@@ -29,6 +29,7 @@ constexpr int kDisturbances = 3;  // WAL*sin2, WAL*cos2, WR
 /// The case with the warp removed: the operating point is the rim's mean shape.
 SimulationCase unwarped(const SimulationCase& c) {
   SimulationCase u = c;
+  follow_case_gains(u);  // the controller blocks as the simulator runs them
   u.plant.warp.axial_amplitude = 0.0;
   u.plant.warp.radial_amplitude = 0.0;
   u.plant.warp.harmonic_count = 0;

@@ -203,6 +203,7 @@ void set_case_parameter(SimulationCase& c, std::string_view key, double value, c
       std::string_view(p->key) == "nominal_gap" && c.run.touchdown_gap == c.plant.bearing.nominal_gap;
   p->set(c, value);
   if (nominal_gap_sets_touchdown) c.run.touchdown_gap = c.plant.bearing.nominal_gap;
+  follow_case_gains(c);  // blocks whose gains follow KAA, KAR, KRA, KRR
 }
 
 double get_case_parameter(const SimulationCase& c, std::string_view key) {

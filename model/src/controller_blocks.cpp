@@ -322,9 +322,25 @@ ControllerDescription ControllerDescription::listing(double axial_kp, double axi
     BlockDescription pd;
     pd.kind = BlockKind::kPd;
     pd.pd = k < 3 ? PdParameters{axial_kp, axial_kd} : PdParameters{radial_kp, radial_kd};
+    pd.kp_from_case = pd.kd_from_case = true;
     c.loops[k].blocks = {pd};
   }
   return c;
+}
+
+void ControllerDescription::follow_case_gains(double axial_kp, double axial_kd, double radial_kp, double radial_kd) {
+  for (int k = 0; k < kLoops; ++k) {
+    const double kp = k < 3 ? axial_kp : radial_kp, kd = k < 3 ? axial_kd : radial_kd;
+    for (BlockDescription& b : loops[k].blocks) {
+      if (b.kind == BlockKind::kPd) {
+        if (b.kp_from_case) b.pd.kp = kp;
+        if (b.kd_from_case) b.pd.kd = kd;
+      } else if (b.kind == BlockKind::kPid) {
+        if (b.kp_from_case) b.pid.kp = kp;
+        if (b.kd_from_case) b.pid.kd = kd;
+      }
+    }
+  }
 }
 
 namespace {
@@ -349,12 +365,12 @@ bool ControllerDescription::IsValid(const BlockCheckContext& cx, std::string* wh
 const std::vector<BlockField>& block_fields(BlockKind kind) {
   using B = BlockDescription;
   static const std::vector<BlockField> pd = {
-      {"kp", "A/ft", [](const B& b) { return b.pd.kp; }, [](B& b, double v) { b.pd.kp = v; }},
-      {"kd", "A*s/ft", [](const B& b) { return b.pd.kd; }, [](B& b, double v) { b.pd.kd = v; }}};
+      {"kp", "A/ft", [](const B& b) { return b.pd.kp; }, [](B& b, double v) { b.pd.kp = v, b.kp_from_case = false; }},
+      {"kd", "A*s/ft", [](const B& b) { return b.pd.kd; }, [](B& b, double v) { b.pd.kd = v, b.kd_from_case = false; }}};
   static const std::vector<BlockField> pid = {
-      {"kp", "A/ft", [](const B& b) { return b.pid.kp; }, [](B& b, double v) { b.pid.kp = v; }},
+      {"kp", "A/ft", [](const B& b) { return b.pid.kp; }, [](B& b, double v) { b.pid.kp = v, b.kp_from_case = false; }},
       {"ki", "A/(ft*s)", [](const B& b) { return b.pid.ki; }, [](B& b, double v) { b.pid.ki = v; }},
-      {"kd", "A*s/ft", [](const B& b) { return b.pid.kd; }, [](B& b, double v) { b.pid.kd = v; }},
+      {"kd", "A*s/ft", [](const B& b) { return b.pid.kd; }, [](B& b, double v) { b.pid.kd = v, b.kd_from_case = false; }},
       {"tracking_time", "s", [](const B& b) { return b.pid.tracking_time; },
        [](B& b, double v) { b.pid.tracking_time = v; }}};
   static const std::vector<BlockField> lead_lag = {

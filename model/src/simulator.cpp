@@ -34,7 +34,9 @@ std::string TouchdownEvent::describe() const {
   return buffer;
 }
 
-std::string validate_case(const SimulationCase& c) {
+std::string validate_case(const SimulationCase& c_in) {
+  SimulationCase c = c_in;
+  follow_case_gains(c);  // the blocks as they will run
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   auto nonnegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   const RunParameters& r = c.run;
@@ -198,7 +200,9 @@ StateVector<double> initial_state(const SimulationCase& c, const std::array<doub
 
 namespace detail {
 
-RunStart start_run(const SimulationCase& c) {
+RunStart start_run(const SimulationCase& c_in) {
+  SimulationCase c = c_in;
+  follow_case_gains(c);  // the blocks' gains that follow KAA, KAR, KRA, KRR
   if (std::string problem = validate_case(c); !problem.empty()) throw std::invalid_argument(problem);
   const PlantParameters& plant = c.plant;
   const ControllerParameters& controller = c.controller;

@@ -37,15 +37,19 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 double value_or_nan(const std::optional<double>& v) { return v && std::isfinite(*v) ? *v : kNaN; }
 double finite_or_nan(double v) { return std::isfinite(v) ? v : kNaN; }
 
-/// A numeric case parameter named by its canonical key (underscores).
-bool known_parameter(const std::string& name) {
+/// A numeric case parameter named by its canonical key (underscores), or a field of the base
+/// case's controller blocks by name (axial.notch.frequency).
+bool known_parameter(const std::string& name, const SimulationCase& base) {
+  if (is_controller_parameter(name)) return base.controller_blocks && base.controller_blocks->get(name).has_value();
   const CaseParameter* p = find_case_parameter(name);
   return p && name == p->key;
 }
 
-std::string known_parameters() {
+std::string known_parameters(const SimulationCase& base) {
   std::string known;
   for (const CaseParameter& p : case_parameters()) known += (known.empty() ? "" : ", ") + std::string(p.key);
+  if (base.controller_blocks)
+    for (const std::string& n : base.controller_blocks->parameter_names()) known += ", " + n;
   return known;
 }
 
@@ -140,7 +144,7 @@ bool StudySpec::IsValid(std::string* why) const {
     if (count < 1 || count > kMaximumCases) return fail(why, "count = " + std::to_string(count) + " must be in 1..1e8");
     if (distributions.empty()) return fail(why, "the Monte Carlo study varies nothing (no distributions)");
     for (const auto& d : distributions) {
-      if (!known_parameter(d.name)) return fail(why, d.name + ": unknown parameter (known: " + known_parameters() + ")");
+      if (!known_parameter(d.name, base)) return fail(why, d.name + ": unknown parameter (known: " + known_parameters(base) + ")");
       if (d.kind == DistributionKind::kNormal) {
         if (!std::isfinite(d.mean) || !std::isfinite(d.standard_deviation))
           return fail(why, d.name + ": the normal distribution's mean and standard deviation must be finite");
@@ -160,7 +164,7 @@ bool StudySpec::IsValid(std::string* why) const {
   if (grid.empty()) return fail(why, "the grid varies nothing (no axes)");
   double total = 1.0;
   for (const auto& axis : grid) {
-    if (!known_parameter(axis.name)) return fail(why, axis.name + ": unknown parameter (known: " + known_parameters() + ")");
+    if (!known_parameter(axis.name, base)) return fail(why, axis.name + ": unknown parameter (known: " + known_parameters(base) + ")");
     if (axis.values.empty()) return fail(why, axis.name + ": empty list of values");
     for (double v : axis.values) {  // each value must make a valid case
       SimulationCase probe = base;

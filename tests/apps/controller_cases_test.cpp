@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "test_support.hpp"
 
@@ -136,6 +137,31 @@ TEST(ControllerCases, CommandLineOverridesReachBlocksThatLeaveTheirGainsOut) {
   for (std::size_t i = 0; i < ta.rows.size(); ++i) EXPECT_EQ(ta.rows[i], tb.rows[i]) << "row " << i;
   std::remove(a.c_str());
   std::remove(b.c_str());
+}
+
+TEST(ControllerCases, SweepGridTakesABlockFieldByName) {
+  const std::string study_file = temp_path("block_study.toml"), out = temp_path("block_study.csv");
+  std::ofstream(study_file) << "[case]\ndt = 0.0005\nprint_interval = 5.0\nrpm_final = 100.0\n"
+                               "[case.controller.axial]\n[[case.controller.axial.block]]\ntype = \"notch\"\n"
+                               "frequency = 80.0\n[[case.controller.axial.block]]\ntype = \"pd\"\n"
+                               "[grid]\n\"axial.notch.frequency\" = [60.0, 100.0]\nkar = [20.0, 40.0]\n";
+  const auto r = run_amcd("sweep --study " + study_file + " --out " + out + " --threads 2 --no-plot --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto t = testing::read_csv_lenient(out);
+  ASSERT_EQ(t.rows.size(), 4u);
+  const int f = t.column("axial.notch.frequency"), g = t.column("gprms");
+  std::set<double> frequencies, gprms;
+  for (const auto& row : t.rows) frequencies.insert(row[f]), gprms.insert(row[g]);
+  EXPECT_EQ(frequencies, (std::set<double>{60.0, 100.0}));
+  EXPECT_EQ(gprms.size(), 4u);  // each case ran its own notch and gain
+  // A block field the [case] has no block for is refused, naming the known ones.
+  std::ofstream(study_file) << "[case]\n[[case.controller.axial.block]]\ntype = \"pd\"\n"
+                               "[grid]\n\"axial.notch.frequency\" = [60.0]\n";
+  const auto bad = run_amcd("sweep --study " + study_file + " --out " + out + " --no-plot");
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("axial.pd.kp"), std::string::npos) << bad.err;
+  std::remove(study_file.c_str());
+  std::remove(out.c_str());
 }
 
 TEST(ControllerCases, TuneTakesABlockFieldByName) {

@@ -81,6 +81,26 @@ TEST(BlockController, ChangingABlockChangesTheRun) {
   EXPECT_THROW(set_case_parameter(with_blocks, "axial.notch.frequency", 30.0), ParameterError);  // no such block
 }
 
+TEST(BlockController, GainsLeftOutFollowTheCaseAndGivenOnesStay) {
+  SimulationCase c = short_case();
+  c.controller_blocks = listing_blocks(c);  // the listing's PD: its gains follow KAA, KAR, KRA, KRR
+  set_case_parameter(c, "kar", 40.0);
+  EXPECT_EQ(get_case_parameter(c, "axial.pd.kd"), 40.0);
+  EXPECT_EQ(get_case_parameter(c, "axial.B.pd.kar"), 40.0);
+  SimulationCase plain = short_case();
+  set_case_parameter(plain, "kar", 40.0);
+  expect_same_rows(simulate(plain), simulate(c));  // the table runs the new gain
+  set_case_parameter(c, "axial.pd.kp", 7000.0);  // given: no longer follows KAA
+  set_case_parameter(c, "kaa", 5000.0);
+  EXPECT_EQ(get_case_parameter(c, "axial.pd.kp"), 7000.0);
+  EXPECT_EQ(get_case_parameter(c, "radial.pd.kp"), c.controller.radial_position_gain);
+  // A direct edit of the case's gains reaches the run too (start_run follows them).
+  SimulationCase direct = short_case();
+  direct.controller_blocks = listing_blocks(direct);
+  direct.controller.axial_rate_gain = 40.0;
+  expect_same_rows(simulate(plain), simulate(direct));
+}
+
 TEST(BlockController, PidIntegralRemovesTheSetPointError) {
   // At rest with the PD alone the gap sits off the set point by the error that makes the
   // holding current (e = -I/KAA); the integral drives that error to zero.

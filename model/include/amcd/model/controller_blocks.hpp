@@ -207,6 +207,10 @@ struct BlockDescription {
   LowPassParameters low_pass;
   SynchronousParameters synchronous;
   ZeroPowerParameters zero_power;
+  // A pd/pid gain left out of the table follows the case's KAA/KAR (axial) or KRA/KRR (radial),
+  // whatever sets them later (an option, a grid, a tuning); setting the field by name fixes it.
+  bool kp_from_case = false;
+  bool kd_from_case = false;
   std::string display_name() const { return name.empty() ? block_kind_name(kind) : name; }
 };
 
@@ -235,8 +239,12 @@ inline constexpr int kLoops = 6;  // axial A, B, C, radial A, B, C (CurrentIndex
 struct ControllerDescription {
   std::array<LoopDescription, kLoops> loops;
 
-  /// The listing's PD on every loop (axial kp, kd; radial kp, kd).
+  /// The listing's PD on every loop (axial kp, kd; radial kp, kd), its gains following the case's.
   static ControllerDescription listing(double axial_kp, double axial_kd, double radial_kp, double radial_kd);
+
+  /// Sets the pd/pid gains that follow the case (kp_from_case, kd_from_case) to the case's
+  /// KAA, KAR (axial loops) and KRA, KRR (radial loops), A/ft and A*s/ft.
+  void follow_case_gains(double axial_kp, double axial_kd, double radial_kp, double radial_kd);
 
   bool IsValid(const BlockCheckContext& context, std::string* why) const;
 

@@ -157,6 +157,15 @@ struct SimulationCase {
   std::optional<blocks::ControllerDescription> controller_blocks;
 };
 
+/// The controller blocks' pd/pid gains that follow the case (left out of the table) set to the
+/// case's KAA, KAR, KRA, KRR. set_case_parameter does it after every change; call it after
+/// setting c.controller's gains directly. No blocks: nothing to do.
+inline void follow_case_gains(SimulationCase& c) {
+  if (c.controller_blocks)
+    c.controller_blocks->follow_case_gains(c.controller.axial_position_gain, c.controller.axial_rate_gain,
+                                           c.controller.radial_position_gain, c.controller.radial_rate_gain);
+}
+
 const char* integrator_name(Integrator integrator);
 
 }  // namespace amcd
