@@ -55,6 +55,16 @@ struct IgnoreSample {
   void operator()(const SampleOutputs<T>&) const {}
 };
 
+/// The block controller's sample, out of line: the listing's PD path of controller_step stays as
+/// small as it was (the blocks' code inlined into the hot loop slowed the PD run, measured).
+template <class T, class S>
+[[gnu::noinline]] BasicControllerOutput<T> block_command(const BasicControllerParameters<S>& controller,
+                                                         const blocks::DiscreteController& block_controller,
+                                                         const Gaps<T>& gaps, const T& spin_rate, const T& rim_angle,
+                                                         BlockControllerMemory<T>& memory) {
+  return block_controller_sample(controller, block_controller, gaps, spin_rate, rim_angle, memory);
+}
+
 /// One controller sample. `gaps_ok(state, gaps)` is asked at the sample and at every plant
 /// evaluation inside the integration (AB2 substeps, RK4 stages); on false the step stops there.
 /// `observe(outputs)` runs after the sample's derivative, before the integration.
@@ -77,7 +87,7 @@ AMCD_PHYSICS StepOutcome controller_step(const BasicPlantParameters<S>& plant, c
   if constexpr (std::is_same_v<mask_t<T>, bool>) {
     if (block_controller) {
       const T spin_rate = x[kH3] / plant.rim.inertia_polar;  // OMG3, rad/s, the measured speed
-      out.command = block_controller_sample(controller, *block_controller, out.gaps, spin_rate, x[kTH3], s.block_memory);
+      out.command = block_command(controller, *block_controller, out.gaps, spin_rate, x[kTH3], s.block_memory);
     } else {
       out.command = controller_sample(controller, run.time_step, out.gaps, s.memory);
     }
@@ -111,7 +121,12 @@ AMCD_PHYSICS StepOutcome controller_step(const BasicPlantParameters<S>& plant, c
     StateVector<T> k1 = out.derivative;
     for (int j = 0; j < run.substeps; ++j) {
       if (j > 0 && !derivative_at(x, k1)) return StepOutcome::kGapsRejected;
-      if (!runge_kutta4_step(x, k1, h, derivative_at)) return StepOutcome::kGapsRejected;
+      bool advanced;
+      if constexpr (std::is_same_v<mask_t<T>, bool>)
+        advanced = runge_kutta4_step(x, k1, h, derivative_at);  // double, Jet
+      else
+        advanced = runge_kutta4_step_inlined(x, k1, h, derivative_at);  // a batch's packs
+      if (!advanced) return StepOutcome::kGapsRejected;
     }
   }
   // TH3 wrapped once it passes a full turn (the listing: IF (TH3.GT.360.*RAD) TH3 = TH3 - 360.*RAD).
