@@ -191,8 +191,8 @@ SimulationCase build_case(const CaseOptions& o, bool validate) try {
   }
   if (o.fix_radial_option && o.fix_radial_option->count() > 0 && o.fix_radial)
     c.plant.radial_resolution = RadialResolution::kConsistent;
-  // The controller tables again, for the case the options made: blocks that leave kp/kd out
-  // take the final KAA/KAR/KRA/KRR, and the checks (Nyquist, spin range) see the final dt and rpm.
+  // The controller tables again, for the case the options made: their checks (Nyquist, the
+  // n x rev at the fastest spin) see the final dt and rpm and name the file's line and key.
   if (c.controller_blocks) {
     const toml::table table = parse_toml_input(o.config_file, "--config");
     c.controller_blocks = read_controller_table(case_table_of(table), o.config_file, c);

@@ -290,13 +290,7 @@ std::optional<ControllerDescription> read_controller_table(const toml::table& ca
 
 std::optional<ControllerDescription> read_controller_text(const std::string& text, const std::string& source,
                                                           const SimulationCase& c) {
-  check_toml_depth(text, source);
-  toml::table table;
-  try {
-    table = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
-  }
+  const toml::table table = parse_toml_text(text, source);
   for (auto&& [key, node] : table)
     if (key.str() != "controller")
       throw InputError(where(source, node, std::string(key.str())) +

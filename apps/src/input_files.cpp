@@ -97,16 +97,19 @@ void check_toml_depth(std::string_view text, const std::string& path, int max_de
   }
 }
 
-toml::table parse_toml_input(const std::string& path, const std::string& what) {
-  const std::string text = read_input_file(path, what, kMaxTomlFileBytes);
-  check_toml_depth(text, path);
+toml::table parse_toml_text(const std::string& text, const std::string& source) {
+  check_toml_depth(text, source);
   try {
-    return toml::parse(text, path);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     std::ostringstream msg;
-    msg << path << ":" << e.source().begin.line << ": malformed TOML: " << e.description();
+    msg << source << ":" << e.source().begin.line << ": malformed TOML: " << e.description();
     throw InputError(msg.str());
   }
+}
+
+toml::table parse_toml_input(const std::string& path, const std::string& what) {
+  return parse_toml_text(read_input_file(path, what, kMaxTomlFileBytes), path);
 }
 
 }  // namespace amcd::apps

@@ -19,6 +19,7 @@ out="$here/out"
 mkdir -p "$out"
 cd "$here"
 cases=(listing_pd tuned_pd pd_notch pid zero_power synchronous)
+titles="listing-PD tuned-PD PD+80Hz-notch PID zero-power PD+2/rev-synchronous"  # the legend, in cases' order
 for c in "${cases[@]}"; do
   "$amcd" simulate --config "$c.toml" --csv "$out/$c.csv" --report none
 done
@@ -48,8 +49,8 @@ set terminal pngcairo size 1100,800 font ",11"
 set output "spinup.png"
 set datafile separator ","
 set termoption noenhanced
-files = "listing_pd tuned_pd pd_notch pid zero_power synchronous"
-titles = "listing-PD tuned-PD PD+80Hz-notch PID zero-power PD+2/rev-synchronous"
+files = "${cases[*]}"
+titles = "$titles"
 set multiplot layout 2,1 title "g2 spin-up 0 → 1000 rpm, axial warp 0.005 in, dt 0.5 ms: six axial controllers"
 set grid
 set key outside right top
@@ -57,11 +58,11 @@ set logscale y
 set format y "%.0e"
 set xlabel "spin speed (rpm)"
 set ylabel "GPPP, station A gap peak-to-peak (in)"
-plot for [i=1:6] "out/".word(files,i).".csv" skip 4 using 2:7 with linespoints pt 7 ps 0.4 lw 1.5 title word(titles,i)
+plot for [i=1:words(files)] "out/".word(files,i).".csv" skip 4 using 2:7 with linespoints pt 7 ps 0.4 lw 1.5 title word(titles,i)
 unset logscale y
 set format y "%g"
 set ylabel "CRU, peak supply current (A)"
-plot for [i=1:6] "out/".word(files,i).".csv" skip 4 using 2:10 with linespoints pt 7 ps 0.4 lw 1.5 title word(titles,i)
+plot for [i=1:words(files)] "out/".word(files,i).".csv" skip 4 using 2:10 with linespoints pt 7 ps 0.4 lw 1.5 title word(titles,i)
 unset multiplot
 GP
 # The linear models with the controllers' own states: Campbell diagrams (0..1000 rpm) and the
@@ -97,8 +98,8 @@ set terminal pngcairo size 1000,560 font ",11"
 set output "sensitivity.png"
 set datafile separator ","
 set termoption noenhanced
-files = "listing_pd tuned_pd pd_notch pid zero_power synchronous"
-titles = "listing-PD tuned-PD PD+80Hz-notch PID zero-power PD+2/rev-synchronous"
+files = "${cases[*]}"
+titles = "$titles"
 set title "Worst axial loop's sensitivity peak max|S| (sampled model, dt 0.5 ms) against spin speed"
 set grid
 set key outside right top
@@ -111,7 +112,7 @@ set arrow from graph 0, first 5 to graph 1, first 5 nohead dt 2 lc rgb "#c00000"
 set label "ISO A/B (3)" at graph 0.01, first 3 offset 0,0.5 tc rgb "#2a9d2a"
 set label "B/C (4)" at graph 0.01, first 4 offset 0,0.5 tc rgb "#d08000"
 set label "C/D (5)" at graph 0.01, first 5 offset 0,0.5 tc rgb "#c00000"
-plot for [i=1:6] "< grep '^".word(files,i).",' sensitivity.csv" using 2:3 with linespoints pt 7 ps 0.6 lw 1.5 title word(titles,i)
+plot for [i=1:words(files)] "< grep '^".word(files,i).",' sensitivity.csv" using 2:3 with linespoints pt 7 ps 0.6 lw 1.5 title word(titles,i)
 GP
 # The trade-off of GPPP against supply current: the tuned PD and the synchronous compensation
 # over the set point (the holding current falls as the set point nears the zero-power gap).

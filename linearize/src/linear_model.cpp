@@ -324,6 +324,34 @@ bool frozen_at_spin(const blocks::LoopDescription& loop) {  // states at rest de
 }
 
 /// The operating point with controller blocks (see the header). `p` has rpm and spin_rate.
+/// The gaps of the equilibrium state x; LinearizationError if an axial gap is at or beyond a pole face.
+Gaps<double> equilibrium_gaps(const SimulationCase& c, const StateVector<double>& x) {
+  const Gaps<double> gaps = bearing_gaps(c.plant, x);
+  for (int st = 0; st < 3; ++st)
+    if (!(std::abs(gaps.axial[st]) < c.plant.bearing.nominal_gap))
+      throw LinearizationError("the equilibrium puts station " + std::string(1, char('A' + st)) +
+                               "'s gap at or beyond the pole face");
+  return gaps;
+}
+
+/// The rest of an operating point once p.state and p.current are set: f(x0, u0), the force and
+/// torque residuals, and whether a driver limit binds at `command` (the commands before the
+/// limits; the listing's PD passes p.current) or the supply limit at p.current.
+void finish_operating_point(const SimulationCase& c, const StateVector<double>& x, const Gaps<double>& gaps,
+                            const CurrentVector<double>& command, OperatingPoint& p) {
+  const double weight = c.plant.rim.weight();
+  const BearingLoads<double> loads = bearing_loads(c.plant, gaps, p.current);
+  p.derivative = momentum_derivatives(c.plant, x, loads);
+  p.max_force_residual = std::max({std::abs(loads.force_x), std::abs(loads.force_y), std::abs(loads.force_z - weight)});
+  p.max_torque_residual = std::max(std::abs(loads.torque_x), std::abs(loads.torque_y));
+  double supply = 0.0;
+  for (int i = 0; i < 6; ++i) supply += std::abs(p.current[i]);
+  for (int st = 0; st < 3; ++st)
+    p.current_limits_active = p.current_limits_active || !(command[st] < c.controller.positive_current_limit) ||
+                              !(command[st] > c.controller.negative_current_limit);
+  p.current_limits_active = p.current_limits_active || !(supply < c.controller.supply_current_limit);
+}
+
 OperatingPoint operating_point_with_blocks(const SimulationCase& c, OperatingPoint p) {
   const blocks::ControllerDescription& desc = *c.controller_blocks;
   const double dt = c.run.time_step;
@@ -432,11 +460,7 @@ OperatingPoint operating_point_with_blocks(const SimulationCase& c, OperatingPoi
     p.newton_iterations = iteration + 1;
   }
   p.state = x;
-  const Gaps<double> gaps = bearing_gaps(c.plant, x);
-  for (int st = 0; st < 3; ++st)
-    if (!(std::abs(gaps.axial[st]) < c.plant.bearing.nominal_gap))
-      throw LinearizationError("the equilibrium puts station " + std::string(1, char('A' + st)) +
-                               "'s gap at or beyond the pole face");
+  const Gaps<double> gaps = equilibrium_gaps(c, x);
   for (int st = 0; st < kStations; ++st)  // the zero-power set points: at their gaps (zero error)
     if (rest[st] == Rest::kZeroPower) p.set_point[st] = gaps.axial[st];
   {
@@ -477,16 +501,7 @@ OperatingPoint operating_point_with_blocks(const SimulationCase& c, OperatingPoi
     p.controller_state.insert(p.controller_state.end(), states.begin(), states.end());
     if (bc.loops[k].has_zero_power) p.controller_state.push_back(p.set_point[k]);
   }
-  const BearingLoads<double> loads = bearing_loads(c.plant, gaps, p.current);
-  p.derivative = momentum_derivatives(c.plant, x, loads);
-  p.max_force_residual = std::max({std::abs(loads.force_x), std::abs(loads.force_y), std::abs(loads.force_z - weight)});
-  p.max_torque_residual = std::max(std::abs(loads.torque_x), std::abs(loads.torque_y));
-  double supply = 0.0;
-  for (int i = 0; i < 6; ++i) supply += std::abs(p.current[i]);
-  for (int st = 0; st < 3; ++st)
-    p.current_limits_active = p.current_limits_active || !(p.command[st] < c.controller.positive_current_limit) ||
-                              !(p.command[st] > c.controller.negative_current_limit);
-  p.current_limits_active = p.current_limits_active || !(supply < c.controller.supply_current_limit);
+  finish_operating_point(c, x, gaps, p.command, p);
   return p;
 }
 
@@ -558,22 +573,9 @@ OperatingPoint operating_point(const SimulationCase& c_in, double rpm) {
     p.newton_iterations = iteration + 1;
   }
   p.state = x;
-  const Gaps<double> gaps = bearing_gaps(c.plant, x);
-  for (int st = 0; st < 3; ++st)
-    if (!(std::abs(gaps.axial[st]) < c.plant.bearing.nominal_gap))
-      throw LinearizationError("the equilibrium puts station " + std::string(1, char('A' + st)) +
-                               "'s gap at or beyond the pole face");
+  const Gaps<double> gaps = equilibrium_gaps(c, x);
   p.current = currents_at_rest(c.controller, c.run.time_step, gaps);
-  const BearingLoads<double> loads = bearing_loads(c.plant, gaps, p.current);
-  p.derivative = momentum_derivatives(c.plant, x, loads);
-  p.max_force_residual = std::max({std::abs(loads.force_x), std::abs(loads.force_y), std::abs(loads.force_z - weight)});
-  p.max_torque_residual = std::max(std::abs(loads.torque_x), std::abs(loads.torque_y));
-  double supply = 0.0;
-  for (int i = 0; i < 6; ++i) supply += std::abs(p.current[i]);
-  for (int st = 0; st < 3; ++st)
-    p.current_limits_active = p.current_limits_active || !(p.current[st] < c.controller.positive_current_limit) ||
-                              !(p.current[st] > c.controller.negative_current_limit);
-  p.current_limits_active = p.current_limits_active || !(supply < c.controller.supply_current_limit);
+  finish_operating_point(c, x, gaps, p.current, p);
   return p;
 }
 

@@ -34,9 +34,7 @@ std::string TouchdownEvent::describe() const {
   return buffer;
 }
 
-std::string validate_case(const SimulationCase& c_in) {
-  SimulationCase c = c_in;
-  follow_case_gains(c);  // the blocks as they will run
+std::string validate_case(const SimulationCase& c) {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   auto nonnegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   const RunParameters& r = c.run;
@@ -121,9 +119,10 @@ std::string validate_case(const SimulationCase& c_in) {
     context.sample_period = r.time_step;
     context.max_spin_rate = std::max(std::abs(r.rpm_initial), std::abs(r.rpm_final)) / 60.0;
     std::string why;
-    if (!c.controller_blocks->IsValid(context, &why)) return "controller." + why;
+    const blocks::ControllerDescription running = running_controller_blocks(c);  // the gains that follow the case
+    if (!running.IsValid(context, &why)) return "controller." + why;
     for (int st = 0; st < kStations; ++st)
-      for (const blocks::BlockDescription& block : c.controller_blocks->loops[st].blocks)
+      for (const blocks::BlockDescription& block : running.loops[st].blocks)
         if (block.kind == blocks::BlockKind::kZeroPower && !(b.bias_current > 0.0))
           return std::string("controller.axial.") + "ABC"[st] +
                  ".zero_power: needs the permanent magnets' bias (bias-current > 0 A; it is " +
@@ -200,9 +199,7 @@ StateVector<double> initial_state(const SimulationCase& c, const std::array<doub
 
 namespace detail {
 
-RunStart start_run(const SimulationCase& c_in) {
-  SimulationCase c = c_in;
-  follow_case_gains(c);  // the blocks' gains that follow KAA, KAR, KRA, KRR
+RunStart start_run(const SimulationCase& c) {
   if (std::string problem = validate_case(c); !problem.empty()) throw std::invalid_argument(problem);
   const PlantParameters& plant = c.plant;
   const ControllerParameters& controller = c.controller;
@@ -216,7 +213,7 @@ RunStart start_run(const SimulationCase& c_in) {
   std::optional<blocks::DiscreteController> block_controller;
   std::array<ControllerParameters, 3> station_controller{controller, controller, controller};
   if (c.controller_blocks) {
-    block_controller = blocks::discretize(*c.controller_blocks, run.time_step);
+    block_controller = blocks::discretize(running_controller_blocks(c), run.time_step);  // gains that follow KAA..KRR
     for (int st = 0; st < kStations; ++st)
       station_controller[st].axial_position_gain = -blocks::starting_dc_gain(block_controller->loops[st]);
   }

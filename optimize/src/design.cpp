@@ -100,9 +100,9 @@ std::vector<DesignVariable> parse_design_variables(const std::string& list, cons
   for (const std::string& raw : split(list, ',')) {
     std::string name = normalize(raw);
     if (name.empty()) continue;
+    for (const auto& chosen : out)
+      if (chosen.name == name) throw std::invalid_argument("tune: '" + raw + "' is given twice");
     if (is_controller_parameter(name)) {
-      for (const auto& chosen : out)
-        if (chosen.name == name) throw std::invalid_argument("tune: '" + raw + "' is given twice");
       out.push_back(controller_variable(raw, name, base));
       continue;
     }
@@ -110,8 +110,6 @@ std::vector<DesignVariable> parse_design_variables(const std::string& list, cons
     const auto it = std::find_if(all.begin(), all.end(), [&](const DesignVariable& v) { return v.name == name; });
     if (it == all.end())
       throw std::invalid_argument("tune: '" + raw + "' is not a design variable (known: " + known_names() + ")");
-    for (const auto& chosen : out)
-      if (chosen.name == name) throw std::invalid_argument("tune: '" + raw + "' is given twice");
     out.push_back(*it);
   }
   if (out.empty()) throw std::invalid_argument("tune: give at least one design variable (known: " + known_names() + ")");

@@ -12,6 +12,7 @@
 #include "amcd/linearize/modes.hpp"
 #include "amcd/linearize/stiffness.hpp"
 #include "amcd/model/simulator.hpp"
+#include "physics_support.hpp"
 
 namespace amcd::linearize {
 namespace {
@@ -317,21 +318,7 @@ TEST(ControllerBlocksLinear, ContinuousNotchAddsAPolePairNearItsPoles) {
   }
 }
 
-// The zero-power gap by bisection on the force balance at zero current (4 segments per station).
-double zero_power_gap(const PlantParameters& p) {
-  const double weight_per_station = p.rim.weight() / 3.0;
-  auto magnet_force = [&](double gap) {
-    const BasicBearingParameters<double>& b = p.bearing;
-    const double upper = b.nominal_gap - gap, lower = b.nominal_gap + gap;
-    return 4.0 * b.axial_force_constant * b.bias_current * b.bias_current * (1.0 / (upper * upper) - 1.0 / (lower * lower));
-  };
-  double lo = 0.0, hi = 0.9 * p.bearing.nominal_gap;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (magnet_force(mid) < weight_per_station ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
+using testing::zero_power_gap;
 
 SimulationCase zero_power_case(double gain) {
   SimulationCase c;

@@ -10,7 +10,9 @@
 
 #include "amcd/model/batch_simulator.hpp"
 #include "amcd/model/case_parameters.hpp"
+#include "amcd/model/columns.hpp"
 #include "amcd/model/simulator.hpp"
+#include "physics_support.hpp"
 
 namespace amcd {
 namespace {
@@ -37,22 +39,8 @@ void expect_same_rows(const SimulationResult& a, const SimulationResult& b) {
   ASSERT_EQ(a.rows.size(), b.rows.size());
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.samples, b.samples);
-  for (std::size_t i = 0; i < a.rows.size(); ++i) {
-    const IntervalRow &x = a.rows[i], &y = b.rows[i];
-    EXPECT_EQ(x.time, y.time) << "row " << i;
-    EXPECT_EQ(x.rpm, y.rpm) << "row " << i;
-    EXPECT_EQ(x.gpbar, y.gpbar) << "row " << i;
-    EXPECT_EQ(x.gprms, y.gprms) << "row " << i;
-    EXPECT_EQ(x.gpl, y.gpl) << "row " << i;
-    EXPECT_EQ(x.gpu, y.gpu) << "row " << i;
-    EXPECT_EQ(x.crbar, y.crbar) << "row " << i;
-    EXPECT_EQ(x.crl, y.crl) << "row " << i;
-    EXPECT_EQ(x.cru, y.cru) << "row " << i;
-    EXPECT_EQ(x.cng, y.cng) << "row " << i;
-    EXPECT_EQ(x.cps, y.cps) << "row " << i;
-    EXPECT_EQ(x.rbl, y.rbl) << "row " << i;
-    EXPECT_EQ(x.rbu, y.rbu) << "row " << i;
-  }
+  for (std::size_t i = 0; i < a.rows.size(); ++i)  // every column of the interval table, NP included
+    EXPECT_EQ(interval_values(a.rows[i]), interval_values(b.rows[i])) << "row " << i;
 }
 
 TEST(BlockController, ListingPdTableGivesTheListingsNumbersBitForBit) {
@@ -145,21 +133,8 @@ TEST(BlockController, ZeroPowerFindsTheZeroPowerGap) {
   const SimulationResult r = simulate(c);
   ASSERT_EQ(r.status, RunStatus::kCompleted);
   const IntervalRow& last = r.rows.back();
-  // The zero-power gap, where the permanent magnets alone hold the weight: K1*IBIAS^2/g^2 per
-  // segment pair... found independently by bisection on the force balance at zero current.
-  const PlantParameters& p = c.plant;
-  const double weight_per_station = p.rim.weight() / 3.0;
-  auto magnet_force = [&](double gap) {  // 4 segments per station, listing eq. 42 at I = 0
-    const BasicBearingParameters<double>& b = p.bearing;
-    const double upper = b.nominal_gap - gap, lower = b.nominal_gap + gap;
-    return 4.0 * b.axial_force_constant * b.bias_current * b.bias_current * (1.0 / (upper * upper) - 1.0 / (lower * lower));
-  };
-  double lo = 0.0, hi = 0.9 * p.bearing.nominal_gap;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (magnet_force(mid) < weight_per_station ? lo : hi) = mid;
-  }
-  const double zero_power_gap_in = 0.5 * (lo + hi) * 12.0;
+  // The zero-power gap, where the permanent magnets alone hold the weight, found independently.
+  const double zero_power_gap_in = testing::zero_power_gap(c.plant) * 12.0;
   EXPECT_NEAR(zero_power_gap_in, 0.0465, 0.0465 * 0.02);  // the set-point study's figure
   EXPECT_NEAR(last.gpbar, zero_power_gap_in, 0.02 * zero_power_gap_in);
   EXPECT_LT(last.crbar, 1.0);              // A, from ~12.4 A at the listing's set point

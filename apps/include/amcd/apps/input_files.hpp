@@ -36,4 +36,8 @@ void check_toml_depth(std::string_view text, const std::string& path, int max_de
 /// Throws InputError naming the file (and line for malformed TOML).
 toml::table parse_toml_input(const std::string& path, const std::string& what);
 
+/// Checks the depth of and parses TOML text that did not come from a file (`source` names it
+/// in messages, "SOURCE:LINE: malformed TOML: ..."). Throws InputError.
+toml::table parse_toml_text(const std::string& text, const std::string& source);
+
 }  // namespace amcd::apps

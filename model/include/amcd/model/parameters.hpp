@@ -165,6 +165,14 @@ inline void follow_case_gains(SimulationCase& c) {
     c.controller_blocks->follow_case_gains(c.controller.axial_position_gain, c.controller.axial_rate_gain,
                                            c.controller.radial_position_gain, c.controller.radial_rate_gain);
 }
+/// The case's controller blocks as they run (follow_case_gains applied to a copy); call only
+/// when c.controller_blocks is set.
+inline blocks::ControllerDescription running_controller_blocks(const SimulationCase& c) {
+  blocks::ControllerDescription d = *c.controller_blocks;
+  d.follow_case_gains(c.controller.axial_position_gain, c.controller.axial_rate_gain, c.controller.radial_position_gain,
+                      c.controller.radial_rate_gain);
+  return d;
+}
 
 const char* integrator_name(Integrator integrator);
 
