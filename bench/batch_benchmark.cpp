@@ -3,8 +3,8 @@
 // 4, 8, 16 lanes (one case per lane, the gains varied by 1% per lane), against simulate() on
 // the same cases one after another (lanes = 0). CPU time, not wall time: on a shared machine
 // it is the work one core does.
-//   build/bench/amcd_benchmarks --benchmark_filter=BatchG2 --benchmark_repetitions=3 \
-//     --benchmark_report_aggregates_only=true
+//   build/bench/amcd_benchmarks --benchmark_filter=BatchG2 --benchmark_repetitions=3
+//     (with --benchmark_report_aggregates_only=true)
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -30,12 +30,15 @@ std::vector<amcd::SimulationCase> g2_cases(int count) {
   return cases;
 }
 
-// state.range(0): lanes (0: simulate() per case, on 8 cases); state.range(1): 0 AB2, 1 RK4.
+// state.range(0): lanes (0: simulate() per case, on 8 cases); state.range(1): 0 AB2, 1 RK4;
+// state.range(2): the warp's sin/cos, 0 library (the listing's bits), 1 polynomial (trig.hpp).
 void BM_BatchG2(benchmark::State& state) {
   const int lanes = static_cast<int>(state.range(0));
   std::vector<amcd::SimulationCase> cases = g2_cases(lanes == 0 ? 8 : lanes);
   if (state.range(1) == 1)
     for (auto& c : cases) c.run.integrator = amcd::Integrator::kRungeKutta4;
+  if (state.range(2) == 1)
+    for (auto& c : cases) c.plant.warp.trigonometry = amcd::Trigonometry::kPolynomial;
   amcd::BatchOptions options;
   options.lanes = lanes;
   long samples = 0;
@@ -53,14 +56,17 @@ void BM_BatchG2(benchmark::State& state) {
     }
   }
   state.SetLabel(std::string(lanes == 0 ? "simulate()" : amcd::batch_instruction_set()) + " " +
-                 amcd::integrator_name(cases.front().run.integrator));
+                 amcd::integrator_name(cases.front().run.integrator) +
+                 (state.range(2) == 1 ? " polynomial sin/cos" : " library sin/cos"));
   state.counters["lanes"] = lanes;
   state.counters["steps_cases_per_s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_BatchG2)
-    ->ArgsProduct({{0, 1, 2, 4, 8, 16}, {0}})
-    ->Args({0, 1})
-    ->Args({8, 1})
+    ->ArgsProduct({{0, 1, 2, 4, 8, 16}, {0}, {0, 1}})
+    ->Args({0, 1, 0})
+    ->Args({8, 1, 0})
+    ->Args({0, 1, 1})
+    ->Args({8, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -12,6 +12,7 @@ add_executable(amcd_tests
   model/statistics_test.cpp
   model/warp_test.cpp
   model/batch_simulator_test.cpp
+  model/trig_test.cpp
   model/input_file_test.cpp
   linearize/linear_model_test.cpp
   linearize/modes_test.cpp

@@ -66,6 +66,12 @@ void add_case_options(CLI::App& app, CaseOptions& o, CaseOptionSet set) {
                                        "integrator of the plant: ab2 (the listing's Adams-Bashforth 2) or rk4")
                             ->check(CLI::IsMember({"ab2", "rk4"}))
                             ->group("Case");
+  o.trig_option = app.add_option("--trig", o.trig,
+                                 "sin and cos of the rim warp: library (the listing's numbers, bit for bit) or polynomial "
+                                 "(vectorized in a batch, within 1 ulp of the library; for sweeps, tuning and fits) "
+                                 "[default library]")
+                      ->check(CLI::IsMember({"library", "polynomial"}))
+                      ->group("Case");
   o.substeps_option = app.add_option("--substeps", o.substeps,
                                      "plant steps per controller sample (currents held between samples) [default 1]")
                           ->group("Case");
@@ -99,6 +105,10 @@ void apply_case_table(const toml::table& table, const std::string& source, Simul
       const auto* s = node->as_string();
       if (!s) throw InputError(where + ": must be a string, \"ab2\" or \"rk4\"");
       set_integrator(c, s->get(), where);
+    } else if (key == "trig") {
+      const auto* s = node->as_string();
+      if (!s) throw InputError(where + ": must be a string, \"library\" or \"polynomial\"");
+      set_trigonometry(c, s->get(), where);
     } else if (key == "warp_harmonics" || key == "warp_harmonic") {  // the option is --warp-harmonic
       // warp_harmonics = [[order, amplitude_in, phase_deg], ...]
       const auto* list = node->as_array();
@@ -185,6 +195,7 @@ SimulationCase build_case(const CaseOptions& o, bool validate) try {
   if (o.integrator_option && o.integrator_option->count() > 0)
     set_integrator(c, o.integrator, "--integrator");
   if (o.substeps_option && o.substeps_option->count() > 0) set_substeps(c, o.substeps, "--substeps");
+  if (o.trig_option && o.trig_option->count() > 0) set_trigonometry(c, o.trig, "--trig");
   if (o.harmonics_option && o.harmonics_option->count() > 0) {
     c.plant.warp.harmonic_count = 0;
     for (const std::string& h : o.harmonics) add_warp_harmonic(c, h, "--warp-harmonic " + h);

@@ -29,8 +29,9 @@ void print_case_header(const SimulationCase& c) {
               c.controller.axial_position_gain, c.controller.axial_rate_gain, c.controller.radial_position_gain,
               c.controller.radial_rate_gain, c.controller.set_point[0] * 12, c.controller.set_point[1] * 12,
               c.controller.set_point[2] * 12);
-  std::printf(" integrator %s, %d step(s) per sample; radial resolution %s; spin torque T3 = %g lb*ft%s\n",
+  std::printf(" integrator %s, %d step(s) per sample%s; radial resolution %s; spin torque T3 = %g lb*ft%s\n",
               integrator_name(r.integrator), r.substeps,
+              c.plant.warp.trigonometry == Trigonometry::kPolynomial ? ", warp sin/cos polynomial" : "",
               c.plant.radial_resolution == RadialResolution::kListing ? "as listed (FRA-FRB)" : "fixed (FRA+FRB)",
               c.plant.spin_torque, r.duration > 0 ? (", duration " + std::to_string(r.duration) + " s").c_str() : "");
 }
@@ -54,11 +55,12 @@ class Writer : public SimulationObserver {
       std::fprintf(csv_->get(), "# equilibrium axial gap X30 (in) = %.15e\n", x30[0] * 12);
       std::fprintf(csv_->get(),
                    "# amcd simulate: dt %g s, print interval %g s, rpm %g -> %g, axial warp %g in, radial warp %g in, "
-                   "integrator %s x%d, radial resolution %s\n",
+                   "integrator %s x%d, radial resolution %s%s\n",
                    c_.run.time_step, c_.run.print_interval, c_.run.rpm_initial, c_.run.rpm_final,
                    c_.plant.warp.axial_amplitude * 12, c_.plant.warp.radial_amplitude * 12,
                    integrator_name(c_.run.integrator), c_.run.substeps,
-                   c_.plant.radial_resolution == RadialResolution::kListing ? "listing" : "fixed");
+                   c_.plant.radial_resolution == RadialResolution::kListing ? "listing" : "fixed",
+                   c_.plant.warp.trigonometry == Trigonometry::kPolynomial ? ", warp sin/cos polynomial" : "");
       std::fprintf(csv_->get(), "%s\n", kIntervalCsvHeader);
       csv_->flush();
     }

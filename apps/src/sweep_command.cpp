@@ -56,7 +56,8 @@ std::vector<std::pair<std::string, const toml::node*>> in_file_order(const toml:
 
 bool numeric_key(const std::string& key) {
   for (const auto& k : case_keys())
-    if (k == key) return key != "integrator" && key != "fix_radial" && key != "warp_harmonics" && key != "substeps";
+    if (k == key) return key != "integrator" && key != "fix_radial" && key != "warp_harmonics" && key != "substeps" &&
+             key != "trig";
   return false;
 }
 

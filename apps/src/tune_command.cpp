@@ -25,8 +25,8 @@ namespace {
 
 struct TuneCommandOptions {
   CaseOptions case_options;
-  std::string tune, objective = "gprms", bounds, algorithm = "direct-l+bobyqa", zone = "A";
-  int max_evaluations = 200, threads = 0, linear_points = 5;
+  std::string tune, objective = "gprms", bounds, algorithm = "halton+pattern", zone = "A", search_trig = "polynomial";
+  int max_evaluations = 200, threads = 0, linear_points = 5, batch = 0;
   double max_time = 0.0, global_fraction = 0.6, z_margin = 0.0;
   unsigned seed = 1;
   bool no_saturation = false, allow_supply_limit = false, quiet = false, no_early_stop = false;
@@ -62,6 +62,8 @@ int run_tune(const TuneCommandOptions& o) {
   request.algorithm = o.algorithm;
   request.max_evaluations = o.max_evaluations;
   request.early_stop = !o.no_early_stop;
+  request.batch = o.batch;
+  request.search_trig = o.search_trig;
   request.max_time = o.max_time;
   request.seed = o.seed;
   request.threads = o.threads;
@@ -80,7 +82,8 @@ int run_tune(const TuneCommandOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw InputError(with_flags(e.what(), {"tune", "objective", "bounds", "algorithm", "max_evaluations", "max_time", "seed",
                                            "threads", "global_fraction", "z_margin", "linear_points", "iso_zone",
-                                           "iso_ab", "iso_bc", "iso_cd", "target_damping", "target_frequency"}));
+                                           "iso_ab", "iso_bc", "iso_cd", "target_damping", "target_frequency", "batch",
+                                           "search_trig"}));
   }
 
   // Option combinations and output paths first: nothing is opened before they pass.
@@ -273,12 +276,22 @@ std::function<int()> add_tune_command(CLI::App& app) {
                   "units), or placement [default gprms]")
       ->group("Tuning");
   sub->add_option("--bounds", o->bounds, bounds_help())->group("Tuning");
-  sub->add_option("--algorithm", o->algorithm, "GLOBAL+LOCAL, GLOBAL or LOCAL; " + opt::known_algorithms() + " [default direct-l+bobyqa]")
+  sub->add_option("--algorithm", o->algorithm, "GLOBAL+LOCAL, GLOBAL or LOCAL; " + opt::known_algorithms() + " [default halton+pattern]")
       ->group("Tuning");
   sub->add_option("--max-evaluations", o->max_evaluations, "candidate evaluations, all threads [default 200]")->group("Tuning");
   sub->add_option("--max-time", o->max_time, "stop after S seconds (0: no limit; results then depend on the machine)")->group("Tuning");
   sub->add_option("--seed", o->seed, "seed of the stochastic algorithms (thread t uses seed + t) [default 1]")->group("Tuning");
   sub->add_option("--threads", o->threads, "worker threads [default 0: all cores]")->group("Tuning");
+  sub->add_option("--batch", o->batch,
+                  "candidates simulated in lock-step per thread by the batched stages (halton, pattern): 0 the CPU's "
+                  "natural width, or 1, 2, 4, 8, 16 [default 0]")
+      ->group("Tuning");
+  sub->add_option("--search-trig", o->search_trig,
+                  "sin/cos of the search's candidate runs: polynomial (vectorized, within rounding of the library's) "
+                  "or library; the baseline and the tuned candidate are re-run with the case's own (--trig) "
+                  "[default polynomial]")
+      ->check(CLI::IsMember({"polynomial", "library"}))
+      ->group("Tuning");
   sub->add_flag("--no-early-stop", o->no_early_stop,
                 "run every candidate to its end (by default a run whose max-over-intervals objective\n"
                 "(gprms, gppp, cru) already exceeds its thread's best feasible score is stopped as beaten)")

@@ -4,6 +4,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "amcd/model/geometry.hpp"
@@ -26,13 +27,48 @@ const std::vector<std::string>& loop_names() {
   return names;
 }
 
+void LoopModel::prepare() {
+  // A = Q H Q^T (H upper Hessenberg): L(lambda) = (C Q)(lambda I - H)^-1 (Q^T B) + D, an O(n^2)
+  // solve per frequency in place of an O(n^3) LU (the method of Laub, "Efficient multivariable
+  // frequency response computations", IEEE TAC 26(2), 1981).
+  const Eigen::HessenbergDecomposition<MatrixXd> h(A);
+  hessenberg_ = h.matrixH();
+  const MatrixXd Q = h.matrixQ();
+  rotated_input_ = Q.transpose() * B.col(0);
+  rotated_output_ = C.row(0) * Q;
+  prepared_ = true;
+}
+
 Complex LoopModel::evaluate(double hz) const {
   const double w = 2.0 * geometry().pi * hz;
   const Complex lambda = discrete ? std::exp(Complex(0.0, w * dt)) : Complex(0.0, w);
   const int n = static_cast<int>(A.rows());
-  const MatrixXcd M = lambda * MatrixXcd::Identity(n, n) - A.cast<Complex>();
-  const Eigen::VectorXcd x = M.partialPivLu().solve(B.col(0).cast<Complex>());
-  return (C.row(0).cast<Complex>() * x)(0) + D;
+  if (!prepared_ || hessenberg_.rows() != n) {
+    const MatrixXcd M = lambda * MatrixXcd::Identity(n, n) - A.cast<Complex>();
+    const Eigen::VectorXcd x = M.partialPivLu().solve(B.col(0).cast<Complex>());
+    return (C.row(0).cast<Complex>() * x)(0) + D;
+  }
+  // (lambda I - H) x = Q^T B by Gaussian elimination with pivoting between neighbouring rows
+  // (the only rows with an entry below the diagonal), then back substitution.
+  MatrixXcd T = -hessenberg_.cast<Complex>();
+  T.diagonal().array() += lambda;
+  Eigen::VectorXcd x = rotated_input_.cast<Complex>();
+  for (int k = 0; k + 1 < n; ++k) {
+    if (std::abs(T(k + 1, k)) > std::abs(T(k, k))) {
+      T.row(k).segment(k, n - k).swap(T.row(k + 1).segment(k, n - k));
+      std::swap(x(k), x(k + 1));
+    }
+    if (T(k + 1, k) == 0.0) continue;
+    const Complex factor = T(k + 1, k) / T(k, k);
+    T.row(k + 1).segment(k + 1, n - k - 1) -= factor * T.row(k).segment(k + 1, n - k - 1);
+    x(k + 1) -= factor * x(k);
+  }
+  for (int k = n - 1; k >= 0; --k) {
+    Complex sum = x(k);
+    for (int i = k + 1; i < n; ++i) sum -= T(k, i) * x(i);
+    x(k) = sum / T(k, k);
+  }
+  return (rotated_output_.cast<Complex>() * x)(0) + D;
 }
 
 namespace {
@@ -64,7 +100,11 @@ LoopModel block_loop_model(const LinearModels& m, ModelKind kind, int j) {
 
 LoopModel loop_model(const LinearModels& m, ModelKind kind, int j) {
   if (j < 0 || j >= 6) throw std::invalid_argument("loop_model: loop " + std::to_string(j) + " is out of range 0..5");
-  if (m.controller_blocks) return block_loop_model(m, kind == ModelKind::kSimulation ? ModelKind::kSampled : kind, j);
+  if (m.controller_blocks) {
+    LoopModel loop = block_loop_model(m, kind == ModelKind::kSimulation ? ModelKind::kSampled : kind, j);
+    loop.prepare();
+    return loop;
+  }
   const ReducedPlant plant = reduced_plant(m);
   const MatrixXd &A = plant.A, &B = plant.B, &C = plant.C;
   const int n = static_cast<int>(A.rows());
@@ -98,6 +138,7 @@ LoopModel loop_model(const LinearModels& m, ModelKind kind, int j) {
     loop.dt = m.dt;
     for (const std::string& y : output_names()) loop.state_names.push_back(y + "_prev");
   }
+  loop.prepare();
   return loop;
 }
 

@@ -51,6 +51,7 @@ class Engine {
     run_ = first.run;
     // The integers and flags every lane shares (batch_compatible).
     plant_.warp.harmonic_count = first.plant.warp.harmonic_count;
+    plant_.warp.trigonometry = first.plant.warp.trigonometry;
     for (int h = 0; h < WarpParameters::kMaxHarmonics; ++h) plant_.warp.harmonics[h].order = first.plant.warp.harmonics[h].order;
     plant_.radial_resolution = first.plant.radial_resolution;
     plant_.bearings_enabled = first.plant.bearings_enabled;
@@ -173,6 +174,7 @@ class Engine {
       BatchCaseResult& out = (*stream_.results)[static_cast<std::size_t>(lane.index)];
       out.result = std::move(lane.result);
       out.stopped = lane.stopped;
+      if (stream_.options->on_case_done) stream_.options->on_case_done(static_cast<std::size_t>(lane.index), out);
       take_next_case(l);
       any_ended = true;
     }
@@ -206,6 +208,7 @@ class Engine {
         return;
       } catch (...) {
         (*stream_.results)[index].error = std::current_exception();
+        if (stream_.options->on_case_done) stream_.options->on_case_done(index, (*stream_.results)[index]);
       }
     }
     owned_.set(l, false);
@@ -279,7 +282,7 @@ bool batch_compatible(const SimulationCase& a, const SimulationCase& b) {
   const RunParameters &ra = a.run, &rb = b.run;
   const WarpParameters &wa = a.plant.warp, &wb = b.plant.warp;
   if (!(ra.time_step == rb.time_step && ra.print_interval == rb.print_interval && ra.integrator == rb.integrator &&
-        ra.substeps == rb.substeps && wa.harmonic_count == wb.harmonic_count &&
+        ra.substeps == rb.substeps && wa.harmonic_count == wb.harmonic_count && wa.trigonometry == wb.trigonometry &&
         a.plant.radial_resolution == b.plant.radial_resolution && a.plant.bearings_enabled == b.plant.bearings_enabled))
     return false;
   for (int h = 0; h < WarpParameters::kMaxHarmonics; ++h)

@@ -144,7 +144,7 @@ const CaseParameter* find_case_parameter(std::string_view key) {
 std::vector<std::string> case_keys() {
   std::vector<std::string> keys;
   for (const CaseParameter& p : case_parameters()) keys.push_back(p.key);
-  keys.insert(keys.end(), {"integrator", "substeps", "fix_radial", "warp_harmonics"});
+  keys.insert(keys.end(), {"integrator", "substeps", "fix_radial", "warp_harmonics", "trig"});
   return keys;
 }
 
@@ -225,6 +225,19 @@ void set_integrator(SimulationCase& c, std::string_view name, const std::string&
     c.run.integrator = Integrator::kRungeKutta4;
   else
     throw ParameterError(where + " = '" + std::string(name) + "' is not an integrator: must be ab2 or rk4");
+}
+
+void set_trigonometry(SimulationCase& c, std::string_view name, const std::string& where) {
+  if (name == "library")
+    c.plant.warp.trigonometry = Trigonometry::kLibrary;
+  else if (name == "polynomial")
+    c.plant.warp.trigonometry = Trigonometry::kPolynomial;
+  else
+    throw ParameterError(where + " = '" + std::string(name) + "' is not a trigonometry: must be library or polynomial");
+}
+
+const char* trigonometry_name(Trigonometry trigonometry) {
+  return trigonometry == Trigonometry::kPolynomial ? "polynomial" : "library";
 }
 
 void set_substeps(SimulationCase& c, double v, const std::string& where) {

@@ -61,6 +61,12 @@ TuneOptions make_tune_options(const SimulationCase& base, const TuneRequest& q) 
   if (std::string why; !linearize::IsValid(q.zones, &why)) throw std::invalid_argument(why);
   t.minimizer.max_evaluations = q.max_evaluations;
   t.early_stop = q.early_stop;
+  if (!(q.batch == 0 || q.batch == 1 || q.batch == 2 || q.batch == 4 || q.batch == 8 || q.batch == 16))
+    throw std::invalid_argument("batch " + std::to_string(q.batch) + " is not a lane count: 0 (the CPU's natural width), 1, 2, 4, 8 or 16");
+  t.batch = q.batch;
+  if (q.search_trig == "polynomial") t.search_trigonometry = Trigonometry::kPolynomial;
+  else if (q.search_trig == "library") t.search_trigonometry = Trigonometry::kLibrary;
+  else throw std::invalid_argument("search_trig '" + q.search_trig + "' is not known: polynomial or library");
   t.minimizer.max_time = q.max_time;
   t.minimizer.seed = q.seed;
   t.minimizer.threads = q.threads;
@@ -124,6 +130,8 @@ json to_json(const TuneResult& r, const TuneOptions& t, const TuneRequest& q) {
   j["seconds"] = r.seconds;
   j["threads"] = r.threads;
   j["seed"] = q.seed;
+  j["search_trig"] = q.search_trig;
+  j["batch_lanes"] = r.batch_lanes;
   j["stopped_by_time"] = r.stopped_by_time;
   // Early stop of beaten candidates: runs ended once their running objective passed the best.
   j["early_stop"] = {{"enabled", t.early_stop}, {"runs_stopped", r.stopped_early}, {"samples_saved", r.samples_saved}};

@@ -10,6 +10,8 @@
 
 #include <ceres/ceres.h>
 
+#include "amcd/model/batch_simulator.hpp"
+
 #include "amcd/linearize/modes.hpp"
 
 namespace amcd::optimize {
@@ -55,7 +57,8 @@ namespace {
 // row 0 at TIME = 0 left out as there), and asks for a stop once it exceeds the bound.
 class EarlyStop : public SimulationObserver {
  public:
-  EarlyStop(const Objective& objective, double beaten_above) : objective_(objective), beaten_above_(beaten_above) {}
+  /// beaten_above: the bound, read at every row (a batch lowers it as its cases finish).
+  EarlyStop(const Objective& objective, const double* beaten_above) : objective_(&objective), beaten_above_(beaten_above) {}
   void on_interval(const IntervalRow& r) override {
     if (rows_++ == 0) return;
     running_.gprms = std::max(running_.gprms, r.gprms);
@@ -63,17 +66,19 @@ class EarlyStop : public SimulationObserver {
     running_.cru = std::max(running_.cru, r.cru);
   }
   bool keep_running() override {
-    if (rows_ > 1 && objective_.evaluate(running_) > beaten_above_) stopped_ = true;
+    if (rows_ > 1 && objective_->evaluate(running_) > *beaten_above_) stopped_ = true, bound_at_stop_ = *beaten_above_;
     return !stopped_;
   }
   bool stopped() const { return stopped_; }
+  double bound_at_stop() const { return bound_at_stop_; }
 
  private:
-  const Objective& objective_;
-  double beaten_above_;
+  const Objective* objective_;
+  const double* beaten_above_;
   Metrics running_;
   long rows_ = 0;
   bool stopped_ = false;
+  double bound_at_stop_ = 0.0;
 };
 
 // The samples a full run of c takes, about (validate_case's estimate: to the print at or after
@@ -93,20 +98,26 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, c
   return evaluate_candidate(base, o, values, std::numeric_limits<double>::infinity());
 }
 
-Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, const std::vector<double>& values,
-                             double beaten_above) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+Candidate infeasible_candidate(Candidate k, const std::string& why, double violation,
+                               std::chrono::steady_clock::time_point start) {
+  k.feasible = false;
+  k.reason = why;
+  k.score = kInfeasibleScore * (1.0 + std::min(violation, 1e6));
+  k.seconds = seconds_since(start);
+  return k;
+}
+
+/// The candidate's case and its linear checks; linear_ok tells whether it goes on to the
+/// nonlinear run (else it is final, scored infeasible).
+Candidate linear_stage(const SimulationCase& base, const TuneOptions& o, const std::vector<double>& values,
+                       std::chrono::steady_clock::time_point start) {
   Candidate k;
   k.values = values;
   k.c = base;
   for (std::size_t i = 0; i < o.variables.size(); ++i) set_variable(k.c, o.variables[i].name, values[i]);
-  auto infeasible = [&](const std::string& why, double violation) {
-    k.feasible = false;
-    k.reason = why;
-    k.score = kInfeasibleScore * (1.0 + std::min(violation, 1e6));
-    k.seconds = seconds_since(start);
-    return k;
-  };
+  auto infeasible = [&](const std::string& why, double violation) { return infeasible_candidate(k, why, violation, start); };
   if (std::string problem = validate_case(k.c); !problem.empty()) return infeasible("invalid: " + problem, 1e3);
   bool axial = false, radial = false;
   for (const auto& v : o.variables) (v.axial ? axial : radial) = true;
@@ -136,15 +147,14 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, c
                           std::string(1, con.iso_zone),
                       1.0 + (k.worst_peak - peak_limit));
   k.linear_ok = true;
-  // The nonlinear run: the only judge of the metrics.
-  SimulationResult run;
-  const bool may_stop = o.early_stop && std::isfinite(beaten_above) && monotone_objective(o.objective);
-  EarlyStop early_stop(o.objective, beaten_above);
-  try {
-    run = simulate(k.c, may_stop ? &early_stop : nullptr);
-  } catch (const std::exception& e) {
-    return infeasible(std::string("simulation refused: ") + e.what(), 1e3);
-  }
+  return k;
+}
+
+/// The nonlinear run's verdict on a candidate that passed the linear checks.
+Candidate nonlinear_stage(Candidate k, const TuneOptions& o, SimulationResult run, const EarlyStop& early_stop,
+                          std::chrono::steady_clock::time_point start) {
+  auto infeasible = [&](const std::string& why, double violation) { return infeasible_candidate(k, why, violation, start); };
+  const TuneConstraints& con = o.constraints;
   k.simulated = true;
   k.metrics = metrics_of(run);
   k.rows = std::move(run.rows);
@@ -154,8 +164,9 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, c
     k.samples_saved = std::max(0L, static_cast<long>(full_run_samples(k.c)) - run.samples);
     k.feasible = false;
     k.reason = "beaten: objective " + std::to_string(k.objective) + " above the best feasible " +
-               std::to_string(beaten_above) + " at TIME " + std::to_string(k.rows.back().time) + " s (run stopped early)";
-    k.score = k.objective;  // > beaten_above: never the minimizer's best
+               std::to_string(early_stop.bound_at_stop()) + " at TIME " + std::to_string(k.rows.back().time) +
+               " s (run stopped early)";
+    k.score = k.objective;  // > the bound: never the minimizer's best
     k.seconds = seconds_since(start);
     return k;
   }
@@ -175,6 +186,72 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, c
   return k;
 }
 
+bool may_stop_early(const TuneOptions& o, double beaten_above) {
+  return o.early_stop && std::isfinite(beaten_above) && monotone_objective(o.objective);
+}
+
+}  // namespace
+
+Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, const std::vector<double>& values,
+                             double beaten_above) {
+  const auto start = std::chrono::steady_clock::now();
+  Candidate k = linear_stage(base, o, values, start);
+  if (!k.linear_ok) return k;
+  // The nonlinear run: the only judge of the metrics.
+  SimulationResult run;
+  EarlyStop early_stop(o.objective, &beaten_above);
+  try {
+    run = simulate(k.c, may_stop_early(o, beaten_above) ? &early_stop : nullptr);
+  } catch (const std::exception& e) {
+    return infeasible_candidate(k, std::string("simulation refused: ") + e.what(), 1e3, start);
+  }
+  return nonlinear_stage(std::move(k), o, std::move(run), early_stop, start);
+}
+
+std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const TuneOptions& o,
+                                           const std::vector<std::vector<double>>& values, double* beaten_above) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Candidate> out;
+  out.reserve(values.size());
+  std::vector<std::size_t> to_run;  // candidates past the linear checks
+  std::vector<SimulationCase> cases;
+  for (const auto& v : values) {
+    out.push_back(linear_stage(base, o, v, start));
+    if (out.back().linear_ok) to_run.push_back(out.size() - 1), cases.push_back(out.back().c);
+  }
+  if (cases.empty()) return out;
+  const bool may_stop = o.early_stop && monotone_objective(o.objective);
+  std::vector<EarlyStop> stops;
+  stops.reserve(cases.size());
+  for (std::size_t i = 0; i < cases.size(); ++i) stops.emplace_back(o.objective, beaten_above);
+  BatchOptions batch;
+  batch.lanes = o.batch;
+  if (batch.lanes == 0) {  // the natural width, or fewer lanes for a smaller batch
+    batch.lanes = 1;
+    while (batch.lanes < natural_batch_lanes() && batch.lanes < static_cast<int>(cases.size())) batch.lanes *= 2;
+  }
+  if (may_stop)
+    batch.keep_running = [&](std::size_t i, const IntervalRow& row) {
+      stops[i].on_interval(row);
+      return stops[i].keep_running();
+    };
+  batch.on_case_done = [&](std::size_t i, const BatchCaseResult& r) {
+    Candidate& k = out[to_run[i]];
+    if (r.error) {
+      try {
+        std::rethrow_exception(r.error);
+      } catch (const std::exception& e) {
+        k = infeasible_candidate(k, std::string("simulation refused: ") + e.what(), 1e3, start);
+      }
+      return;
+    }
+    k = nonlinear_stage(std::move(k), o, r.result, stops[i], start);
+    if (k.feasible) *beaten_above = std::min(*beaten_above, k.score);  // the next rows' bound
+  };
+  simulate_batch(cases, batch);
+  return out;
+}
+
 TuneResult tune(const SimulationCase& base, const TuneOptions& o, const CandidateCallback& on_candidate) {
   const auto start = std::chrono::steady_clock::now();
   TuneResult r;
@@ -185,6 +262,10 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
     start_unit.push_back(to_unit(v, baseline_values.back()));
   }
   r.baseline = evaluate_candidate(base, o, baseline_values);
+  // The search's candidates with the search's sin/cos; the baseline and the tuned candidate
+  // with the case's own.
+  SimulationCase search_base = base;
+  search_base.plant.warp.trigonometry = o.search_trigonometry;
   std::mutex lock;
   std::atomic<int> nonlinear{0}, rejected{0}, count{0};
   std::vector<double> best_values;
@@ -196,37 +277,55 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
     // Candidates keep their results so the callback can see them; the minimizer sees the score.
     // Each thread's best feasible score so far: the early stop's bound (per thread, so a
     // thread's sequence of candidates, and the result, do not depend on the other threads' timing).
+    // The bound starts at the baseline's score when the baseline is feasible: a candidate
+    // beaten by it is never reported (see below), so its run need not go on.
+    const double first_bound = r.baseline.feasible ? r.baseline.score : std::numeric_limits<double>::infinity();
     std::map<int, double> best_feasible;
     std::atomic<int> stopped_early{0};
     std::atomic<long> samples_saved{0};
-    auto f = [&](const std::vector<double>& unit, int thread, const char* stage) {
-      std::vector<double> values(n);
-      for (int i = 0; i < n; ++i) values[i] = from_unit(o.variables[i], unit[i]);
-      double bound = std::numeric_limits<double>::infinity();
+    auto f = [&](const std::vector<std::vector<double>>& units, int thread, const char* stage) {
+      std::vector<std::vector<double>> values(units.size(), std::vector<double>(n));
+      for (std::size_t p = 0; p < units.size(); ++p)
+        for (int i = 0; i < n; ++i) values[p][i] = from_unit(o.variables[i], units[p][i]);
+      double bound = first_bound;
       {
         std::lock_guard<std::mutex> guard(lock);
         if (auto it = best_feasible.find(thread); it != best_feasible.end()) bound = it->second;
       }
-      const Candidate k = evaluate_candidate(base, o, values, bound);
-      if (k.feasible) {
-        std::lock_guard<std::mutex> guard(lock);
-        auto [it, added] = best_feasible.emplace(thread, k.score);
-        if (!added) it->second = std::min(it->second, k.score);
+      // One point (NLopt's stages): simulate(), the fastest for one case; several: the batch.
+      std::vector<Candidate> candidates;
+      if (values.size() == 1) {
+        candidates.push_back(evaluate_candidate(search_base, o, values[0], bound));
+        if (candidates[0].feasible) bound = std::min(bound, candidates[0].score);
+      } else {
+        candidates = evaluate_candidates(search_base, o, values, &bound);
       }
-      if (k.stopped_early) ++stopped_early, samples_saved += k.samples_saved;
-      (k.simulated ? nonlinear : rejected)++;
-      const int done = ++count;
-      if (on_candidate) {
+      {
         std::lock_guard<std::mutex> guard(lock);
-        on_candidate(k, thread, stage, done);
+        best_feasible[thread] = bound;
       }
-      return k.score;
+      std::vector<double> scores;
+      for (const Candidate& k : candidates) {
+        if (k.stopped_early) ++stopped_early, samples_saved += k.samples_saved;
+        (k.simulated ? nonlinear : rejected)++;
+        const int done = ++count;
+        if (on_candidate) {
+          std::lock_guard<std::mutex> guard(lock);
+          on_candidate(k, thread, stage, done);
+        }
+        scores.push_back(k.score);
+      }
+      return scores;
     };
-    const MinimizerResult m = minimize_box(n, f, start_unit, o.minimizer);
+    MinimizerOptions minimizer = o.minimizer;
+    if (o.batch > 0) minimizer.lanes = o.batch;
+    else minimizer.lanes = natural_batch_lanes();
+    const MinimizerResult m = minimize_box(n, BatchObjective(f), start_unit, minimizer);
     for (int i = 0; i < n; ++i) best_values.push_back(from_unit(o.variables[i], m.best_unit[i]));
     r.evaluations = m.evaluations;
     r.stopped_by_time = m.stopped_by_time;
     r.threads = m.threads;
+    r.batch_lanes = minimizer.lanes;
     r.method = o.minimizer.global + "+" + o.minimizer.local;
     r.stopped_early = stopped_early;
     r.samples_saved = samples_saved;

@@ -1,5 +1,7 @@
 #include "amcd/optimize/warp_fit.hpp"
 
+#include "amcd/model/batch_simulator.hpp"
+
 #include "amcd/model/case_parameters.hpp"
 
 #include <algorithm>
@@ -207,6 +209,45 @@ Prediction predict(const RunModel& m, const SimulationCase& c) {
   }
 }
 
+/// Predictions for several cases of one run on `threads` threads. A per-interval table's cases
+/// run in lock-step batches (simulate_batch: the same rows, bit for bit, as simulate()), one
+/// batch per thread of about cases/threads lanes; a time history's need every sample, which
+/// only simulate() reports, so they run one by one.
+std::vector<Prediction> predict_all(const RunModel& m, const std::vector<SimulationCase>& cases, int threads) {
+  std::vector<Prediction> out(cases.size());
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(cases.size())));
+  std::vector<std::thread> pool;
+  if (m.data->kind == DataKind::kIntervals && cases.size() > 1) {
+    const std::size_t chunk = (cases.size() + threads - 1) / threads;
+    auto work = [&](std::size_t first) {
+      const std::size_t last = std::min(cases.size(), first + chunk);
+      BatchOptions options;
+      options.lanes = 1;
+      while (options.lanes < static_cast<int>(last - first) && options.lanes < 8) options.lanes *= 2;
+      const std::vector<BatchCaseResult> results =
+          simulate_batch(std::span<const SimulationCase>(cases.data() + first, last - first), options);
+      for (std::size_t i = first; i < last; ++i) {
+        Collector collector(m);
+        const BatchCaseResult& r = results[i - first];
+        if (!r.error)
+          for (const IntervalRow& row : r.result.rows) collector.on_interval(row);
+        out[i] = collector.take(!r.error && r.result.status == RunStatus::kCompleted);
+      }
+    };
+    for (std::size_t first = chunk; first < cases.size(); first += chunk) pool.emplace_back(work, first);
+    work(0);
+  } else {
+    std::atomic<std::size_t> next{0};
+    auto work = [&]() {
+      for (std::size_t i; (i = next.fetch_add(1)) < cases.size();) out[i] = predict(m, cases[i]);
+    };
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+  }
+  for (auto& t : pool) t.join();
+  return out;
+}
+
 std::string at_line(const MeasuredRun& d, std::size_t row) { return d.path + ":" + std::to_string(d.line[row]) + ": "; }
 
 RunModel build_run(const SimulationCase& base, const MeasuredRun& d, const WarpFitOptions& o) {
@@ -276,32 +317,37 @@ class RunCost : public ceres::CostFunction {
     const int k = static_cast<int>(f_.specs.size());
     const std::size_t rows = d.time.size(), cols = d.columns.size();
     const bool want_shared = jacobians && jacobians[0];
-    // Cases to simulate: the point, then +h and -h along each shared parameter.
-    std::vector<SimulationCase> cases{with_parameters(m.c, f_, parameters[0])};
-    std::vector<double> steps(k);
-    if (want_shared) {
-      for (int j = 0; j < k; ++j) {
-        steps[j] = step_for(f_.specs, j, parameters[0]);
-        std::vector<double> plus(parameters[0], parameters[0] + k), minus = plus;
-        plus[j] += steps[j];
-        minus[j] -= steps[j];
-        cases.push_back(with_parameters(m.c, f_, plus.data()));
-        cases.push_back(with_parameters(m.c, f_, minus.data()));
+    const std::vector<double> point(parameters[0], parameters[0] + k);
+    // A per-interval table's residuals alone (Ceres trying a step) are computed with the
+    // Jacobian's perturbed runs beside them, in the same batch: if Ceres takes the step, it
+    // asks for the Jacobian at this very point next, and gets these (the same bits).
+    const bool with_perturbed = want_shared || m.data->kind == DataKind::kIntervals;
+    const bool cached = cached_point_ == point && cached_with_perturbed_ >= want_shared;
+    if (!cached) {
+      // Cases to simulate: the point, then +h and -h along each shared parameter.
+      std::vector<SimulationCase> cases{with_parameters(m.c, f_, parameters[0])};
+      cached_steps_.assign(k, 0.0);
+      if (with_perturbed) {
+        for (int j = 0; j < k; ++j) {
+          cached_steps_[j] = step_for(f_.specs, j, parameters[0]);
+          std::vector<double> plus = point, minus = point;
+          plus[j] += cached_steps_[j];
+          minus[j] -= cached_steps_[j];
+          cases.push_back(with_parameters(m.c, f_, plus.data()));
+          cases.push_back(with_parameters(m.c, f_, minus.data()));
+        }
       }
+      cached_ = predict_all(m, cases, f_.threads);
+      cached_point_ = point;
+      cached_with_perturbed_ = with_perturbed;
+      f_.evaluations += static_cast<int>(cases.size());
     }
-    std::vector<Prediction> out(cases.size());
-    std::atomic<std::size_t> next{0};
-    auto work = [&]() {
-      for (std::size_t i; (i = next.fetch_add(1)) < cases.size();) out[i] = predict(m, cases[i]);
-    };
-    const int threads = std::max(1, std::min<int>(f_.threads, static_cast<int>(cases.size())));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-    f_.evaluations += static_cast<int>(cases.size());
-    for (const auto& p : out)
-      if (!p.ok) return false;  // touchdown or divergence: Ceres shrinks its step
+    const std::vector<Prediction>& out = cached_;
+    const std::vector<double>& steps = cached_steps_;
+    if (!out[0].ok) return false;  // touchdown or divergence: Ceres shrinks its step
+    if (want_shared)
+      for (const auto& p : out)
+        if (!p.ok) return false;
     const double* offset = offsets_ ? parameters[1] : nullptr;
     for (std::size_t c = 0; c < cols; ++c)
       for (std::size_t r = 0; r < rows; ++r) {
@@ -321,6 +367,11 @@ class RunCost : public ceres::CostFunction {
   FitContext& f_;
   int run_;
   bool offsets_;
+  // The last point's predictions (Ceres evaluates one cost at a time: options.num_threads = 1).
+  mutable std::vector<double> cached_point_;
+  mutable bool cached_with_perturbed_ = false;
+  mutable std::vector<Prediction> cached_;
+  mutable std::vector<double> cached_steps_;
 };
 
 double rms(const std::vector<double>& v) {

@@ -76,6 +76,7 @@ double number(py::handle value, const std::string& key) {
 py::object get_value(const SimulationCase& c, const std::string& key) {
   if (key == "integrator") return py::str(integrator_name(c.run.integrator));
   if (key == "substeps") return py::int_(c.run.substeps);
+  if (key == "trig") return py::str(trigonometry_name(c.plant.warp.trigonometry));
   if (key == "fix_radial") return py::bool_(c.plant.radial_resolution == RadialResolution::kConsistent);
   if (key == "warp_harmonics") {
     py::list list;
@@ -103,6 +104,10 @@ void set_value(SimulationCase& c, const std::string& key, py::handle value) {
     if (!py::isinstance<py::str>(value))
       throw py::value_error("integrator: must be a string, \"ab2\" or \"rk4\" (given " + python_repr(value) + ")");
     set_integrator(c, value.cast<std::string>(), "integrator");
+  } else if (key == "trig") {
+    if (!py::isinstance<py::str>(value))
+      throw py::value_error("trig: must be a string, \"library\" or \"polynomial\" (given " + python_repr(value) + ")");
+    set_trigonometry(c, value.cast<std::string>(), "trig");
   } else if (key == "substeps") {
     set_substeps(c, number(value, key), "substeps");
   } else if (key == "fix_radial") {
@@ -304,8 +309,12 @@ py::object tune_case(const SimulationCase& c, const std::vector<std::string>& tu
                      const py::object& bounds, const std::string& algorithm, int max_evaluations, double max_time,
                      unsigned seed, int threads, double global_fraction, bool no_saturation, bool allow_supply_limit,
                      double z_margin, const std::string& iso_zone, double iso_ab, double iso_bc, double iso_cd,
-                     int linear_points, double target_damping, double target_frequency) {
+                     int linear_points, double target_damping, double target_frequency, int batch,
+                     const std::string& search_trig, bool early_stop) {
   optimize::TuneRequest request;
+  request.batch = batch;
+  request.search_trig = search_trig;
+  request.early_stop = early_stop;
   request.tune = tune;
   request.objective = objective;
   request.bounds = bounds_text(bounds);
@@ -541,7 +550,8 @@ rpm and the refined stability boundary of each model). Releases the GIL; Ctrl-C 
         py::arg("iso_ab") = zones.ab, py::arg("iso_bc") = zones.bc, py::arg("iso_cd") = zones.cd,
         py::arg("linear_points") = tune_defaults.linear_points,
         py::arg("target_damping") = tune_defaults.target_damping,
-        py::arg("target_frequency") = tune_defaults.target_frequency, R"doc(
+        py::arg("target_frequency") = tune_defaults.target_frequency, py::arg("batch") = tune_defaults.batch,
+        py::arg("search_trig") = tune_defaults.search_trig, py::arg("early_stop") = tune_defaults.early_stop, R"doc(
 Tunes the design variables `tune` (kaa, kar, kra, krr, set_point, set_point_a/_b/_c) as `amcd tune`
 does, every candidate run in the nonlinear simulation: a dict with the keys of `amcd tune --json`.
 bounds: {"kaa": (3000, 12000)} or "kaa=3000:12000". Releases the GIL; Ctrl-C stops it.)doc");

@@ -42,6 +42,10 @@ def test_bad_keys_and_values_raise_value_error_naming_the_key():
         case.integrator = "euler"
     with pytest.raises(ValueError, match="substeps"):
         case.substeps = 0
+    with pytest.raises(ValueError, match="trig"):
+        case.trig = "fast"
+    with pytest.raises(ValueError, match="trig"):
+        case.trig = 1
     with pytest.raises(ValueError, match="fix_radial"):
         case.fix_radial = "yes"
     with pytest.raises(ValueError, match="warp_harmonics"):
@@ -52,6 +56,17 @@ def test_bad_keys_and_values_raise_value_error_naming_the_key():
     assert case.kaa == amcd.Case().kaa
     assert case.integrator == "ab2"
     assert case.warp_harmonics == []
+
+
+def test_trig_chooses_the_warps_sin_cos():
+    case = amcd.Case(trig="polynomial", rpm_final=60, dt=0.002, print_interval=1)
+    assert case.trig == "polynomial"
+    assert amcd.Case().trig == "library"
+    polynomial = amcd.simulate(case)
+    case.trig = "library"
+    library = amcd.simulate(case)
+    # The two differ by rounding only.
+    assert polynomial.intervals["GPPP"] == pytest.approx(library.intervals["GPPP"], rel=1e-12, abs=1e-15)
 
 
 def test_warp_harmonics_round_trip():

@@ -66,6 +66,14 @@ void expect_error(const std::string& text, const std::string& fragment) {
   }
 }
 
+TEST(CaseOptions, TrigChoosesTheWarpsSinCosFromTheOptionOrTheFile) {
+  EXPECT_EQ(parse({}).plant.warp.trigonometry, Trigonometry::kLibrary);
+  EXPECT_EQ(parse({"--trig", "polynomial"}).plant.warp.trigonometry, Trigonometry::kPolynomial);
+  const std::string path = write_file("trig.toml", "trig = \"polynomial\"\n");
+  EXPECT_EQ(parse({"--config", path}).plant.warp.trigonometry, Trigonometry::kPolynomial);
+  EXPECT_EQ(parse({"--config", path, "--trig", "library"}).plant.warp.trigonometry, Trigonometry::kLibrary);
+}
+
 TEST(CaseOptions, CaseFileErrorsNameTheKeyAndLine) {
   expect_error("kaa = 6000\nbogus = 1\n", ":2: key 'bogus': unknown key");
   expect_error("dt = \"fast\"\n", ":1: key 'dt': must be a number");
@@ -73,6 +81,8 @@ TEST(CaseOptions, CaseFileErrorsNameTheKeyAndLine) {
   expect_error("dt = 0\n", ":1: key 'dt' = 0 is out of range");
   expect_error("integrator = \"euler\"\n", ":1: key 'integrator'");
   expect_error("fix_radial = 1\n", ":1: key 'fix_radial': must be a boolean");
+  expect_error("\ntrig = \"fast\"\n", ":2: key 'trig' = 'fast' is not a trigonometry: must be library or polynomial");
+  expect_error("trig = 1\n", ":1: key 'trig': must be a string");
   expect_error("kaa = nan\n", ":1: key 'kaa' = nan is out of range");
   expect_error("kaa = = 3\n", ":1: malformed TOML");
   expect_error("set_point = 0.2\n", "set-point-a");  // outside the 0.14 in gap
@@ -122,6 +132,7 @@ TEST(CaseOptions, EveryCaseOptionHasTheCaseFileKeyItsNameGives) {
     if (key == "integrator") line << key << " = \"rk4\"";
     else if (key == "fix_radial") line << key << " = true";
     else if (key == "substeps") line << key << " = 2";
+    else if (key == "trig") line << key << " = \"polynomial\"";
     else if (key == "warp_harmonic") line << key << " = [[3, 0.001, 10]]";
     else line << key << " = " << get_case_parameter(defaults, key);  // a numeric parameter: its default
     const std::string path = write_file("rule.toml", line.str() + "\n");
@@ -129,7 +140,7 @@ TEST(CaseOptions, EveryCaseOptionHasTheCaseFileKeyItsNameGives) {
     EXPECT_NO_THROW(apply_case_file(path, c)) << line.str();
     ++checked;
   }
-  EXPECT_EQ(checked, static_cast<int>(case_parameters().size()) + 4);  // the table, integrator, substeps, fix_radial, harmonics
+  EXPECT_EQ(checked, static_cast<int>(case_parameters().size()) + 5);  // the table, integrator, trig, substeps, fix_radial, harmonics
   SimulationCase c;
   apply_case_file(write_file("singular.toml", "warp_harmonic = [[3, 0.001, 10]]\n"), c);
   EXPECT_EQ(c.plant.warp.harmonic_count, 1);

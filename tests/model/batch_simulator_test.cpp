@@ -112,6 +112,40 @@ TEST(BatchSimulator, EveryCaseEqualsItsSingleRunBitForBitAtEveryLaneWidth) {
   }
 }
 
+// With the polynomial sin/cos (trig.hpp) the lanes compute the warp in vector registers, and
+// every case still equals its single polynomial run bit for bit; a library case beside them
+// goes to a stream of its own.
+TEST(BatchSimulator, PolynomialTrigonometryCasesEqualTheirSingleRunsBitForBit) {
+  std::vector<SimulationCase> cases = mixed_cases();
+  for (auto& c : cases) c.plant.warp.trigonometry = Trigonometry::kPolynomial;
+  cases.push_back(short_case());  // the library's
+  EXPECT_FALSE(batch_compatible(cases.front(), cases.back()));
+  for (int lanes : {4, 8}) {
+    BatchOptions options;
+    options.lanes = lanes;
+    const std::vector<BatchCaseResult> batched = simulate_batch(cases, options);
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const std::string what = "case " + std::to_string(i) + ", " + std::to_string(lanes) + " lanes";
+      SimulationResult single;
+      try {
+        single = simulate(cases[i]);
+      } catch (const std::exception&) {
+        EXPECT_TRUE(batched[i].error) << what;
+        continue;
+      }
+      ASSERT_FALSE(batched[i].error) << what;
+      expect_same_bits(single, batched[i].result, what);
+    }
+  }
+  // The two trigonometries differ (by rounding) on a run with warp.
+  SimulationCase library = short_case(), polynomial = short_case();
+  polynomial.plant.warp.trigonometry = Trigonometry::kPolynomial;
+  const SimulationResult a = simulate(library), b = simulate(polynomial);
+  bool differ = false;
+  for (std::size_t k = 0; k < a.rows.size(); ++k) differ = differ || a.rows[k].gppp != b.rows[k].gppp;
+  EXPECT_TRUE(differ);
+}
+
 TEST(BatchSimulator, ManyMoreCasesThanLanesKeepTheirOwnResults) {
   // 37 spin-ups of different lengths through 8 lanes: lanes are refilled many times.
   std::vector<SimulationCase> cases;

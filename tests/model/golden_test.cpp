@@ -173,5 +173,59 @@ TEST(GoldenG4, MatchesToTheStabilityBoundaryAndJumpsInTheSameInterval) {
   EXPECT_EQ(jump(gppp, rpm), golden_jump);
 }
 
+// The polynomial sin/cos (trig.hpp, --trig polynomial): the golden cases through the batch
+// equal their single polynomial runs bit for bit, stay within the golden bound, and differ
+// from the library runs by rounding only (every cell within 1e-12 relative; cells near zero,
+// under 1e-12 of the column's largest value, within 1e-9 of it).
+TEST(GoldenPolynomialTrig, BatchedRunsEqualTheirSingleRunsAndTheLibraryRunsToRounding) {
+  const GoldenCase goldens[] = {{"g1_short_spinup.csv", 0.001, 1, 0, 10, 0.005, false},
+                                {"g2_critical_speed.csv", 0.0005, 10, 0, 1000, 0.005, false},
+                                {"g3_current_limits.csv", 0.0005, 10, 0, 1000, 0.01, false},
+                                {"g5_overrides_fixed_radial.csv", 0.001, 5, 100, 400, 0.004, true}};
+  std::vector<SimulationCase> cases;
+  for (const GoldenCase& g : goldens) {
+    cases.push_back(make_case(g));
+    cases.back().plant.warp.trigonometry = Trigonometry::kPolynomial;
+  }
+  BatchOptions options;
+  options.lanes = 4;
+  const std::vector<BatchCaseResult> batched = simulate_batch(cases, options);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    ASSERT_FALSE(batched[i].error) << i;
+    const SimulationResult& r = batched[i].result;
+    const SimulationResult single = simulate(cases[i]);
+    ASSERT_EQ(r.rows.size(), single.rows.size()) << goldens[i].file;
+    for (std::size_t k = 0; k < r.rows.size(); ++k)
+      ASSERT_EQ(std::memcmp(&r.rows[k], &single.rows[k], sizeof(IntervalRow)), 0) << goldens[i].file << " row " << k;
+    const testing::Table golden = testing::read_csv(testing::data_path(goldens[i].file));
+    ASSERT_EQ(r.rows.size(), golden.rows.size());
+    std::string where;
+    EXPECT_LE(worst_difference(golden, r.rows, 0, golden.rows.size(), &where), kRelative) << goldens[i].file << where;
+    // Against the library run, as a table of its own (the same near-zero rule, at 1e-12).
+    SimulationCase library_case = cases[i];
+    library_case.plant.warp.trigonometry = Trigonometry::kLibrary;
+    const SimulationResult library = simulate(library_case);
+    // GPRMS is the listing's one-pass variance, (sum g^2 - n GPBAR^2)/(n - 1): its subtraction
+    // multiplies a rounding-level change of the sums by (GPBAR/GPRMS)^2, up to 4e5 here (1e-16
+    // becomes 6e-11). So GPRMS is compared through what the run accumulates, the mean square
+    // GPRMS^2 (n - 1)/n + GPBAR^2 (column 3 of both tables).
+    auto mean_square = [](const IntervalRow& row) {
+      const double n = static_cast<double>(row.samples);
+      return n > 0 ? row.gprms * row.gprms * (n - 1) / n + row.gpbar * row.gpbar : 0.0;
+    };
+    testing::Table library_table = golden;
+    std::vector<IntervalRow> polynomial_rows = r.rows;
+    for (std::size_t k = 0; k < library.rows.size(); ++k) {
+      library_table.rows[k] = as_vector(library.rows[k]);
+      library_table.rows[k][3] = mean_square(library.rows[k]);
+      polynomial_rows[k].gprms = mean_square(r.rows[k]);
+    }
+    const double worst = worst_difference(library_table, polynomial_rows, 0, r.rows.size(), &where);
+    EXPECT_LE(worst, 1e-12) << goldens[i].file << " " << where;
+    std::printf("%s: polynomial against library sin/cos, worst cell %.3g (relative, near-zero cells by scale)\n",
+                goldens[i].file, worst);
+  }
+}
+
 }  // namespace
 }  // namespace amcd

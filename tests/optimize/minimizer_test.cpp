@@ -37,7 +37,8 @@ TEST_P(ClosedForm, FindsTheKnownMinimum) {
 
 INSTANTIATE_TEST_SUITE_P(Algorithms, ClosedForm,
                          ::testing::Combine(::testing::Values("direct-l+bobyqa", "crs2+sbplx", "isres+cobyla", "bobyqa",
-                                                              "direct+neldermead"),
+                                                              "direct+neldermead", "halton+pattern", "pattern",
+                                                              "halton+bobyqa", "direct-l+pattern"),
                                             ::testing::Values(1, 2)),
                          [](const auto& info) {  // direct_l_bobyqa_1_thread, ..., direct_neldermead_2_threads
                            const int threads = std::get<1>(info.param);
@@ -79,6 +80,64 @@ TEST(Minimizer, SameSeedAndThreadCountGiveTheSameSearch) {
   EXPECT_EQ(a.first.best_value, b.first.best_value);
   EXPECT_EQ(a.second, b.second);  // every thread's sequence of points, bit for bit
   EXPECT_NE(a.second, c.second);  // and the seed matters
+}
+
+// The batched stages hand the objective many points at once: halton its slab's whole share in
+// one call, pattern a round (the stencil, and the parabolas' minimum when a lane is free); the
+// budget holds, and the search is a function of the seed and thread count alone.
+TEST(Minimizer, BatchedStagesEvaluateBatchesWithinTheBudget) {
+  auto run = [](unsigned seed, int lanes) {
+    MinimizerOptions o;  // halton+pattern, the default
+    o.max_evaluations = 100;
+    o.threads = 2;
+    o.seed = seed;
+    o.lanes = lanes;
+    std::mutex m;
+    std::vector<std::vector<double>> per_thread(2);
+    std::vector<std::vector<std::pair<std::string, std::size_t>>> calls(2);
+    BatchObjective f = [&](const std::vector<std::vector<double>>& points, int t, const char* stage) {
+      std::vector<double> values;
+      std::lock_guard<std::mutex> g(m);
+      calls[t].emplace_back(stage, points.size());
+      for (const auto& u : points) {
+        per_thread[t].insert(per_thread[t].end(), u.begin(), u.end());
+        values.push_back(bowl(u) + 0.1 * std::sin(20 * u[0]));
+      }
+      return values;
+    };
+    const MinimizerResult r = minimize_box(3, f, {0.5, 0.5, 0.5}, o);
+    return std::make_tuple(r, per_thread, calls);
+  };
+  const auto [r, points, calls] = run(7, 4);
+  EXPECT_LE(r.evaluations, 100);
+  for (int t = 0; t < 2; ++t) {
+    ASSERT_GE(calls[t].size(), 2u);
+    EXPECT_EQ(calls[t][0].first, "global");
+    EXPECT_EQ(calls[t][0].second, 30u);  // floor(100 * 0.6 / 2): the slab's share, one batch
+    std::size_t local = 0;
+    for (std::size_t i = 1; i < calls[t].size(); ++i) {
+      EXPECT_EQ(calls[t][i].first, "local");
+      EXPECT_LE(calls[t][i].second, 6u);  // 2n stencil points, no free lane for a seventh
+      EXPECT_GE(calls[t][i].second, 1u);
+      local += calls[t][i].second;
+    }
+    EXPECT_LE(local, 20u);
+    EXPECT_GE(local, 10u);
+    for (std::size_t k = 0; k < points[t].size(); k += 3) {  // the global points lie in the thread's slab
+      if (k / 3 >= 30) break;
+      EXPECT_GE(points[t][k], 0.5 * t);
+      EXPECT_LE(points[t][k], 0.5 * (t + 1));
+    }
+  }
+  EXPECT_LT(r.best_value, 1.0);  // the sine's dip below the bowl's floor was found
+  const auto again = run(7, 4), other_seed = run(8, 4), wider = run(7, 8);
+  EXPECT_EQ(std::get<1>(again), points);  // every thread's points, bit for bit
+  EXPECT_EQ(std::get<0>(again).best_unit, r.best_unit);
+  EXPECT_NE(std::get<1>(other_seed), points);
+  // 8 lanes leave room for the parabolas' minimum beside the 6 stencil points.
+  bool seven = false;
+  for (const auto& c : std::get<2>(wider)[0]) seven = seven || c.second == 7;
+  EXPECT_TRUE(seven);
 }
 
 TEST(Minimizer, NonFiniteValuesAreTreatedAsWorst) {

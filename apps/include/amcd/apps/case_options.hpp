@@ -38,6 +38,8 @@ struct CaseOptions {
   std::vector<CLI::Option*> options;    // the CLI11 option of each numeric parameter
   std::string integrator = "ab2";
   CLI::Option* integrator_option = nullptr;
+  std::string trig = "library";
+  CLI::Option* trig_option = nullptr;
   int substeps = 1;
   CLI::Option* substeps_option = nullptr;
   bool fix_radial = false;

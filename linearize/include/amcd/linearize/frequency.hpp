@@ -63,6 +63,15 @@ struct LoopModel {
   std::vector<std::string> state_names;  // n
   /// L at `hz` (lambda = j 2 pi hz, or e^{j 2 pi hz dt}).
   std::complex<double> evaluate(double hz) const;
+  /// Reduces A to Hessenberg form once, so evaluate() costs O(n^2) per frequency; loop_model()
+  /// calls it. Call it again after changing A, B or C (without it, evaluate() solves by LU).
+  void prepare();
+
+ private:
+  bool prepared_ = false;
+  Eigen::MatrixXd hessenberg_;       // H = Q^T A Q
+  Eigen::VectorXd rotated_input_;    // Q^T B
+  Eigen::RowVectorXd rotated_output_;  // C Q
 };
 /// kSimulation is taken as kSampled (the loop the hardware has).
 LoopModel loop_model(const LinearModels& m, ModelKind kind, int loop);

@@ -19,6 +19,8 @@
 
 namespace amcd {
 
+struct BatchCaseResult;
+
 struct BatchOptions {
   /// Lanes per stream: 1, 2, 4, 8 or 16; 0 picks natural_batch_lanes() for this CPU.
   int lanes = 0;
@@ -26,6 +28,11 @@ struct BatchOptions {
   /// ends that case's run there (an early stop: its result keeps the rows so far). Empty: all
   /// cases run to their end.
   std::function<bool(std::size_t index, const IntervalRow& row)> keep_running;
+  /// Called once per case as soon as its result is final (a lane's run ended, or the case was
+  /// refused), in the order the stream finishes them (the same for the same cases and lanes),
+  /// before its lane takes the next case: keep_running may use what it learns (an early
+  /// stop's bound from the cases finished so far).
+  std::function<void(std::size_t index, const BatchCaseResult& result)> on_case_done;
 };
 
 /// One case's outcome: its result, or the exception simulate() would have thrown for it

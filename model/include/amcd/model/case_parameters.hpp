@@ -67,6 +67,10 @@ double get_case_parameter(const SimulationCase& c, std::string_view key);
 void set_integrator(SimulationCase& c, std::string_view name, const std::string& where = "integrator");
 /// Plant steps per controller sample, a whole number in 1..10000; throws ParameterError.
 void set_substeps(SimulationCase& c, double substeps, const std::string& where = "substeps");
+/// The warp's sin and cos: "library" (the listing's numbers) or "polynomial" (trig.hpp,
+/// vectorized in a batch, within 1 ulp); ParameterError otherwise.
+void set_trigonometry(SimulationCase& c, std::string_view name, const std::string& where = "trig");
+const char* trigonometry_name(Trigonometry trigonometry);
 /// Appends an extra axial warp harmonic: order 1..8, amplitude in inches, phase in degrees.
 void add_warp_harmonic(SimulationCase& c, double order, double amplitude_in, double phase_deg,
                        const std::string& where = "warp_harmonics");

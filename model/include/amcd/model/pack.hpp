@@ -317,6 +317,12 @@ AMCD_PHYSICS void sin_cos(const Pack<N>& x, Pack<N>& sine, Pack<N>& cosine) {
   std::memcpy(&cosine.v, c, sizeof c);
 }
 
+/// True for Pack<N>.
+template <class T>
+inline constexpr bool is_pack_v = false;
+template <int N>
+inline constexpr bool is_pack_v<Pack<N>> = true;
+
 /// The mask type of a scalar: bool for double and ceres::Jet, Mask<N> for Pack<N>.
 template <class T>
 struct MaskOf {

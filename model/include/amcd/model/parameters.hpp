@@ -56,8 +56,15 @@ struct BasicControllerParameters {
 };
 using ControllerParameters = BasicControllerParameters<double>;
 
+/// How the warp's sin and cos are computed (the only transcendental calls of the plant's step).
+enum class Trigonometry {
+  kLibrary,     // the C library's sin, cos (the listing's numbers, bit for bit)
+  kPolynomial,  // trig.hpp: + - * only, vectorized in a batch; within 1 ulp, so a run differs
+                // from a library run by rounding only (not in the listing)
+};
+
 /// Rim warp: axial 2/rev, radial 3/rev, station A centre as zero reference.
-// The harmonics' count and orders are integers, shared by a batch's lanes.
+// The harmonics' count and orders and the trigonometry are shared by a batch's lanes.
 template <class S>
 struct BasicWarpParameters {
   S axial_amplitude = 0.005 / 12.0;   // WAL, ft (no listing default: case input)
@@ -74,6 +81,7 @@ struct BasicWarpParameters {
   static constexpr int kMaxHarmonics = 4;
   std::array<Harmonic, kMaxHarmonics> harmonics{};
   int harmonic_count = 0;
+  Trigonometry trigonometry = Trigonometry::kLibrary;
 };
 using WarpParameters = BasicWarpParameters<double>;
 
@@ -98,7 +106,8 @@ using PlantParameters = BasicPlantParameters<double>;
 
 /// Calls f(field...) on every scalar field the physics reads, the same field of each of the
 /// plants given (for a batch: a case's parameters into and out of a lane). The integers and
-/// flags (harmonic count and orders, radial resolution, bearings enabled) are not visited.
+/// flags (harmonic count and orders, trigonometry, radial resolution, bearings enabled) are
+/// not visited.
 template <class F, class... Plants>
 void visit_plant_scalars(F&& f, Plants&... p) {
   f(p.rim.mass...), f(p.rim.gravity...), f(p.rim.inertia_transverse...), f(p.rim.inertia_polar...),

@@ -6,11 +6,13 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include "amcd/model/geometry.hpp"
 #include "amcd/model/pack.hpp"
 #include "amcd/model/parameters.hpp"
 #include "amcd/model/state.hpp"  // AMCD_PHYSICS
+#include "amcd/model/trig.hpp"
 
 namespace amcd {
 
@@ -22,6 +24,16 @@ struct WarpPhase {
   // Extra harmonics h < harmonic_count: sin and cos of (order*TH3 + phase).
   std::array<T, WarpParameters::kMaxHarmonics> extra_sin{}, extra_cos{};
 };
+
+/// sin and cos of x as the warp's trigonometry asks; ceres::Jet (the linearization) always
+/// takes the library's, whose derivatives it carries.
+template <class T>
+AMCD_PHYSICS void warp_sin_cos(Trigonometry trigonometry, const T& x, T& sine, T& cosine) {
+  if constexpr (std::is_same_v<T, double> || is_pack_v<T>) {
+    if (trigonometry == Trigonometry::kPolynomial) return polynomial_sin_cos(x, sine, cosine);
+  }
+  sin_cos(x, sine, cosine);
+}
 
 /// (S: the parameters' scalar, double or a Pack like T.)
 template <class T, class S>
@@ -35,11 +47,17 @@ AMCD_PHYSICS WarpPhase<T> warp_phase(const BasicWarpParameters<S>& warp, const T
   if (any(axial_shifted)) two_theta = select(axial_shifted, T(two_theta + warp.axial_phase), two_theta);
   if (any(radial_shifted)) three_theta = select(radial_shifted, T(three_theta + warp.radial_phase), three_theta);
   WarpPhase<T> out;
-  sin_cos(two_theta, out.sin2, out.cos2);
-  out.radial = warp.radial_amplitude * sin(three_theta);
+  warp_sin_cos(warp.trigonometry, two_theta, out.sin2, out.cos2);
+  if (warp.trigonometry == Trigonometry::kLibrary) {
+    out.radial = warp.radial_amplitude * sin(three_theta);
+  } else {
+    T radial_sine, radial_cosine;  // the cosine is a by-product (the vector kernel gives both)
+    warp_sin_cos(warp.trigonometry, three_theta, radial_sine, radial_cosine);
+    out.radial = warp.radial_amplitude * radial_sine;
+  }
   for (int h = 0; h < warp.harmonic_count; ++h) {
     const T angle = double(warp.harmonics[h].order) * spin_angle + warp.harmonics[h].phase;
-    sin_cos(angle, out.extra_sin[h], out.extra_cos[h]);
+    warp_sin_cos(warp.trigonometry, angle, out.extra_sin[h], out.extra_cos[h]);
   }
   return out;
 }

@@ -1,9 +1,20 @@
-// Bounded derivative-free minimization on the unit box with NLopt, in parallel:
-// the global stage splits the box along its first coordinate into one slab per thread and
-// runs the global algorithm (DIRECT-L, CRS2, ISRES, ...) on each; the local stage polishes
-// each slab's best over the whole box (BOBYQA, COBYLA, Sbplx, ...). Every thread has a
-// fixed share of the evaluation budget and its own seed (seed + thread), so the result
-// depends only on the seed and the thread count (and on the clock when --max-time stops it).
+// Bounded derivative-free minimization on the unit box, in parallel: the global stage splits
+// the box along its first coordinate into one slab per thread and searches each; the local
+// stage polishes each slab's best over the whole box. Every thread has a fixed share of the
+// evaluation budget and its own seed (seed + thread), so the result depends only on the seed
+// and the thread count (and on the clock when --max-time stops it).
+//
+// Two kinds of algorithm:
+//   - NLopt's, one point at a time: global DIRECT-L, DIRECT, CRS2, ISRES, ESCH; local BOBYQA,
+//     COBYLA, Sbplx, Nelder-Mead;
+//   - batched, many points per call of the objective (so a batch of simulations can run in
+//     lock-step): global "halton", the slab's share of a randomly shifted Halton sequence
+//     (bases 2, 3, 5, ...; the shift drawn from the thread's seed), all in one batch; local
+//     "pattern", a compass search: each round evaluates x +- h e_i along every axis (clamped to
+//     the box) together with, when a lane is free, the minimum of the per-axis parabolas
+//     through the last round's points; it moves to the best point found, halves h when none is
+//     better or when the parabolas' minimum was the best, and ends when h < 1e-6 or the budget
+//     is spent.
 #pragma once
 
 #include <functional>
@@ -13,8 +24,9 @@
 namespace amcd::optimize {
 
 struct MinimizerOptions {
-  std::string global = "direct-l";  // direct-l, direct, crs2, isres, esch, none
-  std::string local = "bobyqa";     // bobyqa, cobyla, sbplx, neldermead, none
+  std::string global = "halton";    // halton (batched), direct-l, direct, crs2, isres, esch, none
+  std::string local = "pattern";    // pattern (batched), bobyqa, cobyla, sbplx, neldermead, none
+  int lanes = 4;                    // points a batched stage can evaluate at no extra wall time
   int max_evaluations = 200;        // all threads, both stages
   double max_time = 0.0;            // s; 0: no limit
   unsigned seed = 1;
@@ -44,8 +56,16 @@ struct MinimizerResult {
   int threads = 1;
 };
 
-/// f(unit point, thread, stage) must be thread-safe; stage is "global" or "local". on_evaluation is called under a lock after
-/// every evaluation, in whatever order threads finish.
+/// The objective on several points at once (unit box): one value per point, in order.
+using BatchObjective =
+    std::function<std::vector<double>(const std::vector<std::vector<double>>& points, int thread, const char* stage)>;
+
+/// f(points, thread, stage) must be thread-safe; stage is "global" or "local"; NLopt's
+/// algorithms pass one point per call. on_evaluation is called under a lock after every
+/// evaluation (in a batch's order), in whatever order threads finish.
+MinimizerResult minimize_box(int dimension, const BatchObjective& f, const std::vector<double>& start_unit,
+                             const MinimizerOptions& options, const std::function<void(const Evaluation&)>& on_evaluation = {});
+/// The same for a one-point objective f(unit point, thread, stage).
 MinimizerResult minimize_box(int dimension, const std::function<double(const std::vector<double>&, int, const char*)>& f,
                              const std::vector<double>& start_unit, const MinimizerOptions& options,
                              const std::function<void(const Evaluation&)>& on_evaluation = {});

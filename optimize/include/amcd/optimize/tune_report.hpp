@@ -17,7 +17,7 @@ struct TuneRequest {
   std::vector<std::string> tune;           // design variables: kaa, kar, kra, krr, set_point or set_point_a/_b/_c
   std::string objective = "gprms";         // gprms|gppp|saturation|crbar|cru, "gprms=1,cru=1e-4", or placement
   std::string bounds;                      // "kaa=3000:12000,kar=10:80" (report units)
-  std::string algorithm = "direct-l+bobyqa";
+  std::string algorithm = "halton+pattern";
   int max_evaluations = 200;               // 1..1e6, all threads
   double max_time = 0.0;                   // s, 0: no limit
   unsigned seed = 1;
@@ -32,6 +32,8 @@ struct TuneRequest {
   double target_damping = NAN;             // placement
   double target_frequency = NAN;           // placement, Hz
   bool early_stop = true;                  // stop beaten candidates' runs (TuneOptions::early_stop)
+  int batch = 0;                           // batch simulator lanes (TuneOptions::batch): 0 natural, 1..16
+  std::string search_trig = "polynomial";  // the search's sin/cos: polynomial or library
 };
 
 /// Validated options for tune(); throws std::invalid_argument naming the field

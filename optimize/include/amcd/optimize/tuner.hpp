@@ -48,6 +48,14 @@ struct TuneOptions {
   /// scored with that running value and marked infeasible ("beaten"), so it is never chosen.
   /// The final candidate is re-simulated in full.
   bool early_stop = true;
+  /// Lanes of the batch simulator for the candidates a stage proposes together (the halton
+  /// design, a pattern round): 0 the CPU's natural width (fewer for a smaller batch), 1 one
+  /// at a time. The results do not depend on it.
+  int batch = 0;
+  /// The sin/cos of the search's candidate runs (the polynomial: vectorized in a batch, within
+  /// rounding of the library's). The baseline and the tuned candidate are always re-run with
+  /// the case's own, and those are the numbers reported.
+  Trigonometry search_trigonometry = Trigonometry::kPolynomial;
 };
 
 struct Candidate {
@@ -75,6 +83,13 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& opti
 /// options.early_stop and the objective is monotone; +infinity: never).
 Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& options, const std::vector<double>& values,
                              double beaten_above);
+/// Several candidates: each one's linear checks, then the nonlinear runs of those that pass,
+/// in lock-step on the batch simulator (options.batch lanes). With early stop, a run stops once
+/// its running objective exceeds *beaten_above, which every feasible candidate lowers to its
+/// score as it finishes (in the stream's order: the same for the same candidates and lanes).
+/// Each candidate equals evaluate_candidate's with the bound it met.
+std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const TuneOptions& options,
+                                           const std::vector<std::vector<double>>& values, double* beaten_above);
 /// True if the objective can only grow as a run goes on: a non-empty sum of gprms, gppp and
 /// cru (maxima over the print intervals) with weights >= 0.
 bool monotone_objective(const Objective& objective);
@@ -101,6 +116,7 @@ struct TuneResult {
   double seconds = 0.0;
   bool stopped_by_time = false;
   int threads = 1;
+  int batch_lanes = 1;              // the batched stages' lanes per thread
   std::string method;               // "direct-l+bobyqa", "ceres placement", ...
   int stopped_early = 0;            // candidates whose run the early stop ended (beaten)
   long samples_saved = 0;           // controller samples those runs did not take (an estimate)
