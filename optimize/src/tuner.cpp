@@ -317,15 +317,13 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
       }
       return scores;
     };
-    MinimizerOptions minimizer = o.minimizer;
-    if (o.batch > 0) minimizer.lanes = o.batch;
-    else minimizer.lanes = natural_batch_lanes();
+    const MinimizerOptions& minimizer = o.minimizer;
     const MinimizerResult m = minimize_box(n, BatchObjective(f), start_unit, minimizer);
     for (int i = 0; i < n; ++i) best_values.push_back(from_unit(o.variables[i], m.best_unit[i]));
     r.evaluations = m.evaluations;
     r.stopped_by_time = m.stopped_by_time;
     r.threads = m.threads;
-    r.batch_lanes = minimizer.lanes;
+    r.batch_lanes = o.batch > 0 ? o.batch : natural_batch_lanes();
     r.method = o.minimizer.global + "+" + o.minimizer.local;
     r.stopped_early = stopped_early;
     r.samples_saved = samples_saved;

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -221,6 +222,10 @@ std::vector<Prediction> predict_all(const RunModel& m, const std::vector<Simulat
     const std::size_t chunk = (cases.size() + threads - 1) / threads;
     auto work = [&](std::size_t first) {
       const std::size_t last = std::min(cases.size(), first + chunk);
+      if (last - first == 1) {  // one case: simulate(), faster than a batch of one lane
+        out[first] = predict(m, cases[first]);
+        return;
+      }
       BatchOptions options;
       options.lanes = 1;
       while (options.lanes < static_cast<int>(last - first) && options.lanes < 8) options.lanes *= 2;
@@ -292,7 +297,26 @@ struct FitContext {
   SimulationCase base;
   int threads = 1;
   std::atomic<int> evaluations{0};
+  // Each run's predictions at the points already simulated (internal parameters z, bit for
+  // bit): the schedule check's run is the first cost evaluation's, and the final residuals are
+  // the last one's, so neither is simulated twice. (Ceres evaluates one cost at a time.)
+  std::vector<std::map<std::vector<double>, Prediction>> known;
+
+  /// Run r's prediction at z, simulated only if not known yet.
+  const Prediction& prediction(std::size_t r, const std::vector<double>& z);
 };
+
+SimulationCase with_parameters(const SimulationCase& c, const FitContext& f, const double* z);
+
+const Prediction& FitContext::prediction(std::size_t r, const std::vector<double>& z) {
+  if (known.size() < runs.size()) known.resize(runs.size());
+  auto it = known[r].find(z);
+  if (it == known[r].end()) {
+    it = known[r].emplace(z, predict(runs[r], with_parameters(runs[r].c, *this, z.data()))).first;
+    ++evaluations;
+  }
+  return it->second;
+}
 
 /// The run's case with the fit's internal parameters z.
 SimulationCase with_parameters(const SimulationCase& c, const FitContext& f, const double* z) {
@@ -324,8 +348,12 @@ class RunCost : public ceres::CostFunction {
     const bool with_perturbed = want_shared || m.data->kind == DataKind::kIntervals;
     const bool cached = cached_point_ == point && cached_with_perturbed_ >= want_shared;
     if (!cached) {
-      // Cases to simulate: the point, then +h and -h along each shared parameter.
-      std::vector<SimulationCase> cases{with_parameters(m.c, f_, parameters[0])};
+      // Cases to simulate: the point (unless known), then +h and -h along each shared parameter.
+      if (f_.known.size() < f_.runs.size()) f_.known.resize(f_.runs.size());
+      const auto known = f_.known[run_].find(point);
+      const bool point_known = known != f_.known[run_].end();
+      std::vector<SimulationCase> cases;
+      if (!point_known) cases.push_back(with_parameters(m.c, f_, parameters[0]));
       cached_steps_.assign(k, 0.0);
       if (with_perturbed) {
         for (int j = 0; j < k; ++j) {
@@ -337,10 +365,12 @@ class RunCost : public ceres::CostFunction {
           cases.push_back(with_parameters(m.c, f_, minus.data()));
         }
       }
-      cached_ = predict_all(m, cases, f_.threads);
+      cached_ = cases.empty() ? std::vector<Prediction>{} : predict_all(m, cases, f_.threads);
+      f_.evaluations += static_cast<int>(cases.size());
+      if (point_known) cached_.insert(cached_.begin(), known->second);
+      else f_.known[run_].emplace(point, cached_.front());
       cached_point_ = point;
       cached_with_perturbed_ = with_perturbed;
-      f_.evaluations += static_cast<int>(cases.size());
     }
     const std::vector<Prediction>& out = cached_;
     const std::vector<double>& steps = cached_steps_;
@@ -516,8 +546,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
   {
     std::vector<double> start(z);
     for (const RunModel& m : f.runs) {
-      const Prediction p = predict(m, with_parameters(m.c, f, start.data()));
-      ++f.evaluations;
+      const Prediction& p = f.prediction(static_cast<std::size_t>(&m - f.runs.data()), start);
       if (!p.ok)
         throw DataError(m.data->path + ": the run cannot be simulated over the data's span with the starting warp "
                         "(touchdown or divergence); check dt, the gains and the data's rpm range");
@@ -609,8 +638,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
     for (std::size_t r = 0; r < f.runs.size(); ++r) {
       const RunModel& m = f.runs[r];
       const MeasuredRun& d = *m.data;
-      const Prediction p = predict(m, with_parameters(m.c, f, z.data()));
-      ++f.evaluations;
+      const Prediction p = f.prediction(r, z);
       RunFit fit;
       fit.path = d.path;
       fit.kind = d.kind;

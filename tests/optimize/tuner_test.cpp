@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <tuple>
+#include <vector>
 
 #include "amcd/linearize/modes.hpp"
 #include "amcd/optimize/tuner.hpp"
@@ -136,6 +138,83 @@ TEST(Tuner, EarlyStopEndsOnlyRunsAlreadyBeatenAndNeverTheBest) {
   // Off: the same candidates run in full.
   o.early_stop = false;
   EXPECT_FALSE(evaluate_candidate(c, o, {kar[2]}, full[0].score).stopped_early);
+}
+
+// The batched evaluation: the candidates run in lock-step, each one that finishes feasible
+// lowering the bound for the others' later rows. With two lanes and the winner last, it starts
+// only after a beaten one has stopped, meets the lowest bound, and is still run in full and
+// kept; every candidate equals its evaluate_candidate() at the bound it met.
+TEST(Tuner, BatchedCandidatesStopOnlyBeatenRunsAndKeepTheLateWinner) {
+  SimulationCase c = short_case();
+  c.run.rpm_final = 40.0;
+  TuneOptions o = gains_options("kar", "gprms");
+  o.constraints.iso_zone = 0;
+  o.constraints.linear_points = 1;
+  o.batch = 2;
+  const std::vector<std::vector<double>> kar = {{20.2}, {12.0}, {8.0}, {10.0}, {30.0}};
+  std::vector<Candidate> full;
+  for (const auto& v : kar) full.push_back(evaluate_candidate(c, o, v));
+  std::size_t winner = 0;
+  for (std::size_t i = 0; i < kar.size(); ++i) {
+    ASSERT_TRUE(full[i].feasible) << kar[i][0] << ": " << full[i].reason;
+    if (full[i].score < full[winner].score) winner = i;
+  }
+  ASSERT_EQ(winner, kar.size() - 1) << "the test needs its winner last";
+  double bound = std::numeric_limits<double>::infinity();
+  const std::vector<Candidate> batched = evaluate_candidates(c, o, kar, &bound);
+  ASSERT_EQ(batched.size(), kar.size());
+  int stopped = 0;
+  for (std::size_t i = 0; i < kar.size(); ++i) {
+    const Candidate& k = batched[i];
+    if (k.stopped_early) {
+      ++stopped;
+      EXPECT_FALSE(k.feasible);
+      EXPECT_GT(full[i].objective, full[winner].objective);  // truly beaten
+      EXPECT_LE(k.objective, full[i].objective);
+      for (std::size_t r = 0; r < k.rows.size(); ++r) EXPECT_EQ(k.rows[r].gprms, full[i].rows[r].gprms);
+    } else {
+      EXPECT_EQ(k.feasible, full[i].feasible) << i;
+      EXPECT_EQ(k.score, full[i].score) << i;  // not stopped: the full run, bit for bit
+      EXPECT_EQ(k.rows.size(), full[i].rows.size()) << i;
+    }
+  }
+  EXPECT_GE(stopped, 1);
+  EXPECT_TRUE(batched[winner].feasible);
+  EXPECT_EQ(bound, full[winner].score);  // the late winner was run in full and kept
+  // The same candidates one lane at a time, or four, give the same verdicts where no bound
+  // intervenes: early stop off, every run in full, equal to the single runs.
+  o.early_stop = false;
+  for (int lanes : {1, 4}) {
+    o.batch = lanes;
+    double unused = std::numeric_limits<double>::infinity();
+    const std::vector<Candidate> all = evaluate_candidates(c, o, kar, &unused);
+    for (std::size_t i = 0; i < kar.size(); ++i) {
+      EXPECT_FALSE(all[i].stopped_early);
+      EXPECT_EQ(all[i].score, full[i].score) << i << " at " << lanes << " lanes";
+    }
+  }
+}
+
+// The batched search is deterministic for a seed, thread count and lane count; without early
+// stop the lanes do not matter (the batch's rows are simulate()'s).
+TEST(Tuner, TheBatchedSearchIsDeterministic) {
+  const SimulationCase c = short_case();
+  TuneOptions o = gains_options("kaa,kar", "gprms");
+  o.minimizer.max_evaluations = 24;
+  o.constraints.linear_points = 2;
+  auto run = [&](int lanes, bool early_stop) {
+    o.batch = lanes;
+    o.early_stop = early_stop;
+    std::vector<std::vector<double>> seen[2];  // per thread, in order
+    const TuneResult r = tune(c, o, [&](const Candidate& k, int thread, const char*, int) {
+      seen[thread].push_back({k.values[0], k.values[1], k.score});
+    });
+    EXPECT_EQ(r.method, "halton+pattern");
+    EXPECT_EQ(r.batch_lanes, lanes);
+    return std::make_tuple(seen[0], seen[1], r.tuned.values);
+  };
+  EXPECT_EQ(run(4, true), run(4, true));
+  EXPECT_EQ(run(1, false), run(4, false));
 }
 
 TEST(Tuner, PlacementPutsTheAxialModeAtTheTarget) {

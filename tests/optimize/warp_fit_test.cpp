@@ -64,6 +64,36 @@ INSTANTIATE_TEST_SUITE_P(Truths, IntervalFit,
                                   std::to_string(std::get<1>(info.param));
                          });
 
+// The interval fit's runs go through the batch simulator in batches split over the threads:
+// one thread (one batch of the point and its two perturbed runs) and two threads (a batch of
+// two beside a single run) give the same fit bit for bit, and the polynomial sin/cos the same
+// to rounding.
+TEST(WarpFit, IntervalFitIsTheSameOnOneAndTwoThreads) {
+  const std::string path = temp_path("intervals_threads.csv");
+  SynthOptions s;
+  s.noise_relative = 0.02;
+  s.seed = 21;
+  write_synthetic_data(spin_up(0.0055), s, path);
+  const MeasuredRun data = read_measured(path, {"GPPP", "GPRMS"});
+  WarpFitOptions o;
+  o.noise_relative = 0.02;
+  o.threads = 1;
+  const WarpFitResult one = fit_warp(spin_up(0.005), {data}, o);
+  o.threads = 2;
+  const WarpFitResult two = fit_warp(spin_up(0.005), {data}, o);
+  const FittedParameter &a1 = parameter(one, "axial_warp"), &a2 = parameter(two, "axial_warp");
+  EXPECT_EQ(a1.value, a2.value);
+  ASSERT_TRUE(a1.stddev && a2.stddev);
+  EXPECT_EQ(*a1.stddev, *a2.stddev);
+  EXPECT_EQ(one.residual_rms, two.residual_rms);
+  EXPECT_EQ(one.evaluations, two.evaluations);
+  SimulationCase polynomial = spin_up(0.005);
+  polynomial.plant.warp.trigonometry = Trigonometry::kPolynomial;
+  const WarpFitResult three = fit_warp(polynomial, {data}, o);
+  EXPECT_NEAR(parameter(three, "axial_warp").value, a1.value, 1e-10 * a1.value);
+  std::remove(path.c_str());
+}
+
 TEST(WarpFit, EstimatedNoiseGivesAnHonestStandardDeviation) {
   const std::string path = temp_path("intervals_estimated.csv");
   SynthOptions s;

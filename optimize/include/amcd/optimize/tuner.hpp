@@ -49,8 +49,10 @@ struct TuneOptions {
   /// The final candidate is re-simulated in full.
   bool early_stop = true;
   /// Lanes of the batch simulator for the candidates a stage proposes together (the halton
-  /// design, a pattern round): 0 the CPU's natural width (fewer for a smaller batch), 1 one
-  /// at a time. The results do not depend on it.
+  /// design, a pattern round): 0 the natural width (4 on every CPU; fewer for a smaller batch),
+  /// 1 one at a time. With early stop the lanes decide which runs finish first and so lower
+  /// the bound for the others: the search is a function of the seed, the thread count and
+  /// this (without early stop, of the seed and the thread count alone).
   int batch = 0;
   /// The sin/cos of the search's candidate runs (the polynomial: vectorized in a batch, within
   /// rounding of the library's). The baseline and the tuned candidate are always re-run with
