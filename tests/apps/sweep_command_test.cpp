@@ -107,6 +107,36 @@ TEST(SweepCommand, SameBytesWhateverTheBatchWidth) {
   for (const auto& p : {study, single, single + ".summary.json"}) std::remove(p.c_str());
 }
 
+// With the polynomial sin/cos the batch computes the warp in vector registers: the bytes are
+// still the same for every batch width and thread count, and differ from the library's run
+// only in the last digits.
+TEST(SweepCommand, PolynomialTrigGivesTheSameBytesWhateverTheBatchWidth) {
+  std::string grid = kGrid;
+  grid.replace(grid.find("axial_warp"), 0, "trig = \"polynomial\"\n");
+  const std::string study = temp_path("poly_grid.toml"), single = temp_path("poly1.csv");
+  write(study, grid);
+  const auto one = run_amcd("sweep --study " + study + " --out " + single + " --threads 1 --batch 1 --no-plot");
+  ASSERT_EQ(one.status, 0) << one.err;
+  for (const char* width : {"0", "8"}) {
+    const std::string out = temp_path(std::string("poly") + width + ".csv");
+    const auto r = run_amcd("sweep --study " + study + " --out " + out + " --threads 2 --batch " + width + " --no-plot");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(slurp(out), slurp(single)) << "--batch " << width;
+    for (const auto& p : {out, out + ".summary.json"}) std::remove(p.c_str());
+  }
+  const std::string library_study = temp_path("library_grid.toml"), library = temp_path("library.csv");
+  write(library_study, kGrid);
+  ASSERT_EQ(run_amcd("sweep --study " + library_study + " --out " + library + " --threads 2 --no-plot").status, 0);
+  const auto a = testing::read_csv_lenient(single), b = testing::read_csv_lenient(library);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    const double x = a.rows[i][a.column("gppp")], y = b.rows[i][b.column("gppp")];
+    EXPECT_NEAR(x, y, 1e-11 * std::abs(y)) << "case " << i;
+  }
+  for (const auto& p : {study, single, single + ".summary.json", library_study, library, library + ".summary.json"})
+    std::remove(p.c_str());
+}
+
 TEST(SweepCommand, MonteCarloCasesDoNotDependOnTheCount) {
   const std::string s10 = temp_path("mc10.toml"), s20 = temp_path("mc20.toml"), a = temp_path("mc10.csv"), b = temp_path("mc20.csv");
   write(s10, monte_carlo(10));
