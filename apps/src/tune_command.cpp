@@ -110,7 +110,7 @@ int run_tune(const TuneCommandOptions& o) {
     for (const auto& name : opt::reported_variables()) std::fprintf(csv->get(), ",%s", name.c_str());
     for (const auto& name : block_variables) std::fprintf(csv->get(), ",%s", name.c_str());
     std::fprintf(csv->get(), ",feasible,objective,score,gprms,gppp,saturation_pct,crbar,cru,touchdown,max_abs_z,"
-                             "worst_sensitivity_peak,seconds,reason\n");
+                             "worst_sensitivity_peak,seconds,reason,elapsed_s\n");
     csv->flush();
   }
   const auto start = std::chrono::steady_clock::now();
@@ -134,7 +134,9 @@ int run_tune(const TuneCommandOptions& o) {
         std::fprintf(f, ",,,,,,");
       std::string reason = k.reason;
       for (char& ch : reason) if (ch == ',' || ch == '\n') ch = ';';
-      std::fprintf(f, ",%s,%s,%s,%s\n", num(k.max_abs_z).c_str(), num(k.worst_peak).c_str(), num(k.seconds).c_str(), reason.c_str());
+      const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(f, ",%s,%s,%s,%s,%s\n", num(k.max_abs_z).c_str(), num(k.worst_peak).c_str(), num(k.seconds).c_str(),
+                   reason.c_str(), num(elapsed_s).c_str());
       csv->flush();  // readable as it grows (in the temporary file); errors are checked after the search
       csv->keep_partial();
     }

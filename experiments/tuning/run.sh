@@ -35,7 +35,9 @@ tune_study() {
     local name="$1"; shift
     local t0=$SECONDS rc=0
     echo "== tune $name: $*"
-    "$amcd" tune "$@" --seed 1 --json "$out/$name.json" --csv "$out/${name}_history.csv" \
+    # direct-l+bobyqa, one candidate at a time with the library's sin/cos: the default before
+    # issue 12, pinned so the study keeps the algorithm its README describes.
+    "$amcd" tune "$@" --algorithm direct-l+bobyqa --search-trig library --seed 1 --json "$out/$name.json" --csv "$out/${name}_history.csv" \
         --intervals "$out/${name}_intervals.csv" --plot "$here/$name.png" \
         > "$out/$name.txt" 2> "$out/$name.log" || rc=$?
     cat "$out/$name.txt"

@@ -209,7 +209,8 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, c
 }
 
 std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const TuneOptions& o,
-                                           const std::vector<std::vector<double>>& values, double* beaten_above) {
+                                           const std::vector<std::vector<double>>& values, double* beaten_above,
+                                           const std::function<void(std::size_t, const Candidate&)>& on_done) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<Candidate> out;
   out.reserve(values.size());
@@ -218,6 +219,7 @@ std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const Tun
   for (const auto& v : values) {
     out.push_back(linear_stage(base, o, v, start));
     if (out.back().linear_ok) to_run.push_back(out.size() - 1), cases.push_back(out.back().c);
+    else if (on_done) on_done(out.size() - 1, out.back());
   }
   if (cases.empty()) return out;
   const bool may_stop = o.early_stop && monotone_objective(o.objective);
@@ -243,10 +245,12 @@ std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const Tun
       } catch (const std::exception& e) {
         k = infeasible_candidate(k, std::string("simulation refused: ") + e.what(), 1e3, start);
       }
+      if (on_done) on_done(to_run[i], k);
       return;
     }
     k = nonlinear_stage(std::move(k), o, r.result, stops[i], start);
     if (k.feasible) *beaten_above = std::min(*beaten_above, k.score);  // the next rows' bound
+    if (on_done) on_done(to_run[i], k);
   };
   simulate_batch(cases, batch);
   return out;
@@ -292,20 +296,8 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
         std::lock_guard<std::mutex> guard(lock);
         if (auto it = best_feasible.find(thread); it != best_feasible.end()) bound = it->second;
       }
-      // One point (NLopt's stages): simulate(), the fastest for one case; several: the batch.
-      std::vector<Candidate> candidates;
-      if (values.size() == 1) {
-        candidates.push_back(evaluate_candidate(search_base, o, values[0], bound));
-        if (candidates[0].feasible) bound = std::min(bound, candidates[0].score);
-      } else {
-        candidates = evaluate_candidates(search_base, o, values, &bound);
-      }
-      {
-        std::lock_guard<std::mutex> guard(lock);
-        best_feasible[thread] = bound;
-      }
-      std::vector<double> scores;
-      for (const Candidate& k : candidates) {
+      // Each candidate is reported as soon as it is final (a batch's while the others run on).
+      auto report = [&](std::size_t, const Candidate& k) {
         if (k.stopped_early) ++stopped_early, samples_saved += k.samples_saved;
         (k.simulated ? nonlinear : rejected)++;
         const int done = ++count;
@@ -313,8 +305,22 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
           std::lock_guard<std::mutex> guard(lock);
           on_candidate(k, thread, stage, done);
         }
-        scores.push_back(k.score);
+      };
+      // One point (NLopt's stages): simulate(), the fastest for one case; several: the batch.
+      std::vector<Candidate> candidates;
+      if (values.size() == 1) {
+        candidates.push_back(evaluate_candidate(search_base, o, values[0], bound));
+        if (candidates[0].feasible) bound = std::min(bound, candidates[0].score);
+        report(0, candidates[0]);
+      } else {
+        candidates = evaluate_candidates(search_base, o, values, &bound, report);
       }
+      {
+        std::lock_guard<std::mutex> guard(lock);
+        best_feasible[thread] = bound;
+      }
+      std::vector<double> scores;
+      for (const Candidate& k : candidates) scores.push_back(k.score);
       return scores;
     };
     const MinimizerOptions& minimizer = o.minimizer;

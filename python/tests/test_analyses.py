@@ -86,6 +86,18 @@ def test_tune_equals_cli_json(run_cli, tmp_path):
     same(t, cli, skip=("seconds",))
     with pytest.raises(ValueError, match="tune"):
         amcd.tune(amcd.Case(), tune=["no_such_variable"], max_evaluations=2)
+    # The issue-12 options as the CLI's: --batch, --search-trig, --no-early-stop.
+    run_cli("tune", *short, "--tune", "kaa,kar", "--objective", "gprms", "--max-evaluations", 8, "--threads", 1,
+            "--batch", 2, "--search-trig", "library", "--no-early-stop", "--json", out)
+    cli = json.loads(out.read_text())
+    t = amcd.tune(amcd.Case(rpm_final=100, dt=0.002), tune=["kaa", "kar"], objective="gprms", max_evaluations=8,
+                  threads=1, batch=2, search_trig="library", early_stop=False)
+    same(t, cli, skip=("seconds",))
+    assert t["search_trig"] == "library" and t["batch_lanes"] == 2 and t["early_stop"]["enabled"] is False
+    with pytest.raises(ValueError, match="batch"):
+        amcd.tune(amcd.Case(), tune=["kaa"], max_evaluations=2, batch=3)
+    with pytest.raises(ValueError, match="search_trig"):
+        amcd.tune(amcd.Case(), tune=["kaa"], max_evaluations=2, search_trig="fast")
 
 
 def test_fit_warp_equals_cli_json(run_cli, tmp_path):

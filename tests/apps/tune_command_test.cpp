@@ -78,6 +78,14 @@ TEST(TuneCommand, BadInputIsRefusedWithExitTwo) {
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << args;
   }
+  // The batched search's options name themselves and their values.
+  const auto lanes = run_amcd("tune --tune kaa --batch 3");
+  EXPECT_EQ(lanes.status, 2);
+  EXPECT_NE(lanes.err.find("--batch"), std::string::npos) << lanes.err;
+  EXPECT_NE(lanes.err.find("1, 2, 4, 8 or 16"), std::string::npos) << lanes.err;
+  const auto trig = run_amcd("tune --tune kaa --search-trig fast");
+  EXPECT_EQ(trig.status, 2);
+  EXPECT_NE(trig.err.find("--search-trig"), std::string::npos) << trig.err;
 }
 
 // A variable that ends on a bound of its search box is named in the JSON (on_bound, and in its
