@@ -6,24 +6,15 @@
 # two alternate run by run and the ratio is printed.
 # Usage: bash scripts/fit_benchmark.sh [repetitions, default 5] [other amcd binary]
 set -euo pipefail
-top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-amcd="$top/build/apps/amcd"
-[ -x "$amcd" ] || bash "$top/scripts/setup.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/benchmark_support.sh"
 reps="${1:-5}"
 other="${2:-}"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
 "$amcd" synth-data --dt 0.001 --print-interval 2 --rpm-initial 300 --rpm-final 700 --axial-warp 0.006 \
   --noise-relative 0.02 --seed 11 --out "$work/data.csv" >/dev/null
 fit() {  # binary, json: prints the wall time in seconds
-  local start end
-  start=$(date +%s.%N)
-  "$1" fit-warp --data "$work/data.csv" --dt 0.001 --columns GPPP,GPRMS --noise-relative 0.02 --axial-warp 0.005 \
-    --json "$2" >/dev/null 2>&1
-  end=$(date +%s.%N)
-  awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f\n", b - a }'
+  wall_seconds "$1" fit-warp --data "$work/data.csv" --dt 0.001 --columns GPPP,GPRMS --noise-relative 0.02 \
+    --axial-warp 0.005 --json "$2"
 }
-median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 value() { python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print(j['axial_warp'], j['evaluations'])" "$1"; }
 for ((r = 0; r < reps; ++r)); do
   fit "$amcd" "$work/this.json" >> "$work/this"

@@ -6,13 +6,9 @@
 # and the batched/one-at-a-time ratio.
 # Usage: bash scripts/sweep_benchmark.sh [repetitions, default 3] [library|polynomial, default polynomial]
 set -euo pipefail
-top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-amcd="$top/build/apps/amcd"
-[ -x "$amcd" ] || bash "$top/scripts/setup.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/benchmark_support.sh"
 reps="${1:-3}"
 trig="${2:-polynomial}"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
 cat > "$work/grid.toml" <<'TOML'
 [case]
 dt = 0.0005
@@ -31,7 +27,6 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 rate() {  # the sweep's own figure: "N cases computed in T s (R cases/s)"
   grep -o '([0-9.]* cases/s)' "$1" | tr -d '(' | awk '{print $1}'
 }
-median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 declare -A results
 for config in threads1 threads2 mpi2; do
   for mode in one batched; do

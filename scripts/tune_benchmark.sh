@@ -5,22 +5,13 @@
 # the two alternate run by run and the ratio is printed. Extra arguments go to both runs.
 # Usage: bash scripts/tune_benchmark.sh [repetitions, default 3] [other amcd binary or -] [tune options...]
 set -euo pipefail
-top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-amcd="$top/build/apps/amcd"
-[ -x "$amcd" ] || bash "$top/scripts/setup.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/benchmark_support.sh"
 reps="${1:-3}"
 other="${2:--}"
 shift $(( $# < 2 ? $# : 2 ))
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-tune() {  # binary, json: prints the wall time in seconds
-  local start end
-  start=$(date +%s.%N)
-  "$1" tune --tune kaa,kar --objective gprms --max-evaluations 200 --threads 2 --quiet --json "$2" "${@:3}" >/dev/null 2>&1
-  end=$(date +%s.%N)
-  awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f\n", b - a }'
+tune() {  # binary, json, options: prints the wall time in seconds
+  wall_seconds "$1" tune --tune kaa,kar --objective gprms --max-evaluations 200 --threads 2 --quiet --json "$2" "${@:3}"
 }
-median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 summary() {
   python3 -c "import json,sys; j=json.load(open(sys.argv[1])); t=j['metrics']['tuned']
 print('GPRMS %r in, KAA %.6g, KAR %.6g, %s, %d evaluations' % (t['gprms'], j['tuned']['kaa'], j['tuned']['kar'], j['algorithm'], j['evaluations']))" "$1"
