@@ -105,12 +105,15 @@ double radical_inverse(unsigned long i, unsigned b) {
   return inverse;
 }
 
-// "halton": the slab's points of a Halton sequence shifted by a seeded random vector (mod 1), one batch.
+// "halton": the slab's points of a Halton sequence shifted by a seeded random vector (mod 1), in
+// batches of up to kHaltonBatch points (the clock is checked between them).
+constexpr int kHaltonBatch = 64;
 void halton_stage(const std::vector<double>& lower, const std::vector<double>& upper, int budget, unsigned long seed,
-                  ThreadState& state) {
+                  const std::function<double()>& seconds_left, ThreadState& state) {
   if (budget <= 0) return;
   state.stage_count = 0;
   state.stage_budget = budget;
+  // One base per variable (past 20 variables the bases repeat, their shifts still differ).
   static constexpr unsigned kPrimes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71};
   const int n = static_cast<int>(lower.size());
   std::mt19937_64 random(seed);
@@ -125,8 +128,12 @@ void halton_stage(const std::vector<double>& lower, const std::vector<double>& u
       x[d] = lower[d] + (upper[d] - lower[d]) * y;
     }
     points.push_back(std::move(x));
+    if (static_cast<int>(points.size()) == kHaltonBatch || i == budget) {
+      state.evaluate(std::move(points));
+      points.clear();
+      if (seconds_left() <= 0) return;
+    }
   }
-  state.evaluate(std::move(points));
 }
 
 // "pattern": the batched compass search with per-axis parabola steps (see the header).
@@ -150,11 +157,14 @@ void pattern_stage(std::vector<double> x, int budget, double step, int lanes, co
   while (state.budget_left() > 0 && h >= 1e-6 && seconds_left() > 0) {
     std::vector<std::vector<double>> points;
     std::vector<int> axis, side;  // each stencil point's axis and side (-1, +1)
+    std::vector<bool> full_step;  // at x +- h exactly (not clamped to the box)
     for (int i = 0; i < n; ++i)
       for (int sign : {-1, 1}) {
         std::vector<double> p = x;
-        p[i] = std::clamp(x[i] + sign * h, 0.0, 1.0);
+        const double target = x[i] + sign * h;
+        p[i] = std::clamp(target, 0.0, 1.0);
         if (p[i] == x[i]) continue;  // on the bound
+        full_step.push_back(p[i] == target);
         points.push_back(std::move(p));
         axis.push_back(i), side.push_back(sign);
       }
@@ -173,8 +183,8 @@ void pattern_stage(std::vector<double> x, int budget, double step, int lanes, co
       bool has_minus = false, has_plus = false;
       for (std::size_t k = 0; k < std::min(stencil, values.size()); ++k) {
         if (axis[k] != i) continue;
-        if (side[k] < 0) minus = values[k], has_minus = std::abs(points[k][i] - x[i] + h) < 1e-15;
-        else plus = values[k], has_plus = std::abs(points[k][i] - x[i] - h) < 1e-15;
+        if (side[k] < 0) minus = values[k], has_minus = full_step[k];
+        else plus = values[k], has_plus = full_step[k];
       }
       const double curvature = plus + minus - 2.0 * fx;
       if (has_minus && has_plus && curvature > 0.0) {
@@ -254,6 +264,8 @@ MinimizerResult minimize_box(int dimension, const BatchObjective& f, const std::
     const double used = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return std::max(1e-3, o.max_time - used);
   };
+  // > 0 while the batched stages may go on (always without --max-time).
+  const std::function<double()> clock_left = [&]() { return o.max_time > 0 ? seconds_left() - 1e-3 : 1.0; };
   std::mutex lock;
   std::vector<ThreadState> states(threads);
   auto work = [&](int t) {
@@ -269,7 +281,7 @@ MinimizerResult minimize_box(int dimension, const BatchObjective& f, const std::
       for (int i = 0; i < dimension; ++i) x[i] = std::clamp(x[i], slab_lower[i], slab_upper[i]);
       s.stage = "global";
       if (batched_global(o.global))
-        halton_stage(slab_lower, slab_upper, global_share, o.seed + static_cast<unsigned long>(t), s);
+        halton_stage(slab_lower, slab_upper, global_share, o.seed + static_cast<unsigned long>(t), clock_left, s);
       else
         run_stage(global_algorithms().at(o.global), slab_lower, slab_upper, x, global_share, seconds_left(), 0.0, s);
       if (!s.best.empty()) x = s.best;
@@ -281,8 +293,7 @@ MinimizerResult minimize_box(int dimension, const BatchObjective& f, const std::
     if (has_local && (o.max_time <= 0 || seconds_left() > 1e-3)) {
       s.stage = "local";
       if (batched_local(o.local))
-        pattern_stage(x, local_share, o.local_initial_step, std::max(1, o.lanes),
-                      [&]() { return o.max_time > 0 ? seconds_left() - 1e-3 : 1.0; }, s);
+        pattern_stage(x, local_share, o.local_initial_step, std::max(1, o.lanes), clock_left, s);
       else
         run_stage(local_algorithms().at(o.local), lower, upper, x, local_share, seconds_left(), o.local_initial_step, s);
     }

@@ -82,8 +82,8 @@ TEST(Minimizer, SameSeedAndThreadCountGiveTheSameSearch) {
   EXPECT_NE(a.second, c.second);  // and the seed matters
 }
 
-// The batched stages hand the objective many points at once: halton its slab's whole share in
-// one call, pattern a round (the stencil, and the parabolas' minimum when a lane is free); the
+// The batched stages hand the objective many points at once: halton its slab's share in
+// calls of up to 64 points, pattern a round (the stencil, and the parabolas' minimum when a lane is free); the
 // budget holds, and the search is a function of the seed and thread count alone.
 TEST(Minimizer, BatchedStagesEvaluateBatchesWithinTheBudget) {
   auto run = [](unsigned seed, int lanes) {
@@ -130,6 +130,23 @@ TEST(Minimizer, BatchedStagesEvaluateBatchesWithinTheBudget) {
     }
   }
   EXPECT_LT(r.best_value, 1.0);  // the sine's dip below the bowl's floor was found
+  // A larger share comes in batches of 64: halton alone, 250 points per thread as 64 + 64 + 64 + 58.
+  {
+    MinimizerOptions o;
+    o.max_evaluations = 500;
+    o.threads = 2;
+    parse_algorithm("halton", o);
+    std::mutex m;
+    std::vector<std::size_t> sizes;
+    BatchObjective f = [&](const std::vector<std::vector<double>>& points, int t, const char*) {
+      std::lock_guard<std::mutex> g(m);
+      if (t == 0) sizes.push_back(points.size());
+      return std::vector<double>(points.size(), 1.0);
+    };
+    const MinimizerResult big = minimize_box(2, f, {0.5, 0.5}, o);
+    EXPECT_EQ(sizes, (std::vector<std::size_t>{64, 64, 64, 58}));
+    EXPECT_EQ(big.evaluations, 500);
+  }
   const auto again = run(7, 4), other_seed = run(8, 4), wider = run(7, 8);
   EXPECT_EQ(std::get<1>(again), points);  // every thread's points, bit for bit
   EXPECT_EQ(std::get<0>(again).best_unit, r.best_unit);

@@ -9,7 +9,7 @@
 //     COBYLA, Sbplx, Nelder-Mead;
 //   - batched, many points per call of the objective (so a batch of simulations can run in
 //     lock-step): global "halton", the slab's share of a randomly shifted Halton sequence
-//     (bases 2, 3, 5, ...; the shift drawn from the thread's seed), all in one batch; local
+//     (bases 2, 3, 5, ...; the shift drawn from the thread's seed), in batches of 64; local
 //     "pattern", a compass search: each round evaluates x +- h e_i along every axis (clamped to
 //     the box) together with, when a lane is free, the minimum of the per-axis parabolas
 //     through the last round's points; it moves to the best point found, halves h when none is
