@@ -210,45 +210,45 @@ Prediction predict(const RunModel& m, const SimulationCase& c) {
   }
 }
 
-/// Predictions for several cases of one run on `threads` threads. A per-interval table's cases
-/// run in lock-step batches (simulate_batch: the same rows, bit for bit, as simulate()), one
-/// batch per thread of about cases/threads lanes; a time history's need every sample, which
-/// only simulate() reports, so they run one by one.
-std::vector<Prediction> predict_all(const RunModel& m, const std::vector<SimulationCase>& cases, int threads) {
+/// Predictions for several cases (case i of the run model[i]) on `threads` threads. The cases
+/// of per-interval tables run in lock-step batches (simulate_batch: the same rows, bit for bit,
+/// as simulate(); cases of different runs share a batch when their step and print interval
+/// agree), one batch per thread of about (cases)/(threads) lanes; a time history's cases need
+/// every sample, which only simulate() reports, so they run one by one after them.
+std::vector<Prediction> predict_all(const std::vector<const RunModel*>& model, const std::vector<SimulationCase>& cases,
+                                    int threads) {
   std::vector<Prediction> out(cases.size());
+  std::vector<std::size_t> batched, single;  // indices of interval-table cases, history cases
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    (model[i]->data->kind == DataKind::kIntervals ? batched : single).push_back(i);
   threads = std::max(1, std::min<int>(threads, static_cast<int>(cases.size())));
-  std::vector<std::thread> pool;
-  if (m.data->kind == DataKind::kIntervals && cases.size() > 1) {
-    const std::size_t chunk = (cases.size() + threads - 1) / threads;
-    auto work = [&](std::size_t first) {
-      const std::size_t last = std::min(cases.size(), first + chunk);
-      if (last - first == 1) {  // one case: simulate(), faster than a batch of one lane
-        out[first] = predict(m, cases[first]);
-        return;
-      }
+  const std::size_t chunk = (batched.size() + threads - 1) / threads;
+  std::atomic<std::size_t> next_single{0};
+  auto work = [&](int t) {
+    const std::size_t first = std::min(batched.size(), t * chunk), last = std::min(batched.size(), first + chunk);
+    if (last - first == 1) {  // one case: simulate(), faster than a batch of one lane
+      out[batched[first]] = predict(*model[batched[first]], cases[batched[first]]);
+    } else if (last > first) {
+      std::vector<SimulationCase> mine;
+      for (std::size_t k = first; k < last; ++k) mine.push_back(cases[batched[k]]);
       BatchOptions options;
       options.lanes = 1;
-      while (options.lanes < static_cast<int>(last - first) && options.lanes < 8) options.lanes *= 2;
-      const std::vector<BatchCaseResult> results =
-          simulate_batch(std::span<const SimulationCase>(cases.data() + first, last - first), options);
-      for (std::size_t i = first; i < last; ++i) {
-        Collector collector(m);
-        const BatchCaseResult& r = results[i - first];
+      while (options.lanes < static_cast<int>(mine.size()) && options.lanes < 8) options.lanes *= 2;
+      const std::vector<BatchCaseResult> results = simulate_batch(mine, options);
+      for (std::size_t k = first; k < last; ++k) {
+        const std::size_t i = batched[k];
+        Collector collector(*model[i]);
+        const BatchCaseResult& r = results[k - first];
         if (!r.error)
           for (const IntervalRow& row : r.result.rows) collector.on_interval(row);
         out[i] = collector.take(!r.error && r.result.status == RunStatus::kCompleted);
       }
-    };
-    for (std::size_t first = chunk; first < cases.size(); first += chunk) pool.emplace_back(work, first);
-    work(0);
-  } else {
-    std::atomic<std::size_t> next{0};
-    auto work = [&]() {
-      for (std::size_t i; (i = next.fetch_add(1)) < cases.size();) out[i] = predict(m, cases[i]);
-    };
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-  }
+    }
+    for (std::size_t k; (k = next_single.fetch_add(1)) < single.size();) out[single[k]] = predict(*model[single[k]], cases[single[k]]);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
   for (auto& t : pool) t.join();
   return out;
 }
@@ -304,9 +304,56 @@ struct FitContext {
 
   /// Run r's prediction at z, simulated only if not known yet.
   const Prediction& prediction(std::size_t r, const std::vector<double>& z);
+
+  // The cost evaluations' runs at the last point, every run's at once: Ceres evaluates all the
+  // runs' costs at one point in turn, and the first of them simulates them all, in batches.
+  std::vector<double> point;                   // z
+  bool with_perturbed = false;                 // the perturbed runs are in `at_point` too
+  std::vector<double> steps;                   // central-difference step of each parameter
+  std::vector<std::vector<Prediction>> at_point;  // [run]: the point's, then +h, -h per parameter
+  /// Fills point, steps and at_point for z (the perturbed runs too when asked).
+  void evaluate_runs(const std::vector<double>& z, bool perturbed);
 };
 
 SimulationCase with_parameters(const SimulationCase& c, const FitContext& f, const double* z);
+
+void FitContext::evaluate_runs(const std::vector<double>& z, bool perturbed) {
+  if (known.size() < runs.size()) known.resize(runs.size());
+  const std::size_t k = specs.size();
+  steps.assign(k, 0.0);
+  if (perturbed)
+    for (std::size_t j = 0; j < k; ++j) steps[j] = step_for(specs, j, z.data());
+  // Cases to simulate: per run, the point (unless known), then +h and -h along each parameter.
+  std::vector<const RunModel*> model;
+  std::vector<SimulationCase> cases;
+  std::vector<std::pair<std::size_t, std::size_t>> slot;  // (run, place in at_point[run])
+  at_point.assign(runs.size(), {});
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    at_point[r].resize(perturbed ? 1 + 2 * k : 1);
+    if (const auto it = known[r].find(z); it != known[r].end()) {
+      at_point[r][0] = it->second;
+    } else {
+      model.push_back(&runs[r]), cases.push_back(with_parameters(runs[r].c, *this, z.data())), slot.emplace_back(r, 0);
+    }
+    if (!perturbed) continue;
+    for (std::size_t j = 0; j < k; ++j)
+      for (int side = 0; side < 2; ++side) {
+        std::vector<double> shifted = z;
+        shifted[j] += side == 0 ? steps[j] : -steps[j];
+        model.push_back(&runs[r]), cases.push_back(with_parameters(runs[r].c, *this, shifted.data()));
+        slot.emplace_back(r, 1 + 2 * j + side);
+      }
+  }
+  std::vector<Prediction> out = predict_all(model, cases, threads);
+  evaluations += static_cast<int>(cases.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const auto [r, place] = slot[i];
+    if (place == 0) known[r].emplace(z, out[i]);
+    at_point[r][place] = std::move(out[i]);
+  }
+  point = z;
+  with_perturbed = perturbed;
+}
 
 const Prediction& FitContext::prediction(std::size_t r, const std::vector<double>& z) {
   if (known.size() < runs.size()) known.resize(runs.size());
@@ -342,38 +389,16 @@ class RunCost : public ceres::CostFunction {
     const std::size_t rows = d.time.size(), cols = d.columns.size();
     const bool want_shared = jacobians && jacobians[0];
     const std::vector<double> point(parameters[0], parameters[0] + k);
-    // A per-interval table's residuals alone (Ceres trying a step) are computed with the
-    // Jacobian's perturbed runs beside them, in the same batch: if Ceres takes the step, it
-    // asks for the Jacobian at this very point next, and gets these (the same bits).
-    const bool with_perturbed = want_shared || m.data->kind == DataKind::kIntervals;
-    const bool cached = cached_point_ == point && cached_with_perturbed_ >= want_shared;
-    if (!cached) {
-      // Cases to simulate: the point (unless known), then +h and -h along each shared parameter.
-      if (f_.known.size() < f_.runs.size()) f_.known.resize(f_.runs.size());
-      const auto known = f_.known[run_].find(point);
-      const bool point_known = known != f_.known[run_].end();
-      std::vector<SimulationCase> cases;
-      if (!point_known) cases.push_back(with_parameters(m.c, f_, parameters[0]));
-      cached_steps_.assign(k, 0.0);
-      if (with_perturbed) {
-        for (int j = 0; j < k; ++j) {
-          cached_steps_[j] = step_for(f_.specs, j, parameters[0]);
-          std::vector<double> plus = point, minus = point;
-          plus[j] += cached_steps_[j];
-          minus[j] -= cached_steps_[j];
-          cases.push_back(with_parameters(m.c, f_, plus.data()));
-          cases.push_back(with_parameters(m.c, f_, minus.data()));
-        }
-      }
-      cached_ = cases.empty() ? std::vector<Prediction>{} : predict_all(m, cases, f_.threads);
-      f_.evaluations += static_cast<int>(cases.size());
-      if (point_known) cached_.insert(cached_.begin(), known->second);
-      else f_.known[run_].emplace(point, cached_.front());
-      cached_point_ = point;
-      cached_with_perturbed_ = with_perturbed;
+    // Residuals alone (Ceres trying a step) are computed with the Jacobian's perturbed runs
+    // beside them in the same batches when every run is a per-interval table: if Ceres takes
+    // the step, it asks for the Jacobian at this very point next, and gets these (same bits).
+    if (!(f_.point == point && f_.with_perturbed >= want_shared) || f_.at_point.size() != f_.runs.size()) {
+      bool all_intervals = true;
+      for (const RunModel& run : f_.runs) all_intervals = all_intervals && run.data->kind == DataKind::kIntervals;
+      f_.evaluate_runs(point, want_shared || all_intervals);
     }
-    const std::vector<Prediction>& out = cached_;
-    const std::vector<double>& steps = cached_steps_;
+    const std::vector<Prediction>& out = f_.at_point[run_];
+    const std::vector<double>& steps = f_.steps;
     if (!out[0].ok) return false;  // touchdown or divergence: Ceres shrinks its step
     if (want_shared)
       for (const auto& p : out)
@@ -397,11 +422,6 @@ class RunCost : public ceres::CostFunction {
   FitContext& f_;
   int run_;
   bool offsets_;
-  // The last point's predictions (Ceres evaluates one cost at a time: options.num_threads = 1).
-  mutable std::vector<double> cached_point_;
-  mutable bool cached_with_perturbed_ = false;
-  mutable std::vector<Prediction> cached_;
-  mutable std::vector<double> cached_steps_;
 };
 
 double rms(const std::vector<double>& v) {
@@ -589,7 +609,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
     options.parameter_tolerance = 1e-10;
     options.gradient_tolerance = 1e-14;
     options.logging_type = ceres::SILENT;
-    options.num_threads = 1;  // each cost runs its perturbed simulations in parallel itself
+    options.num_threads = 1;  // the first cost at a point runs every run's simulations in parallel itself
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
     result.iterations += static_cast<int>(summary.iterations.size());

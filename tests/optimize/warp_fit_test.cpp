@@ -94,6 +94,37 @@ TEST(WarpFit, IntervalFitIsTheSameOnOneAndTwoThreads) {
   std::remove(path.c_str());
 }
 
+// Two per-interval tables (two spin-ups) share the warp: at each point the first cost
+// evaluation simulates both runs' point and perturbed cases in one set of batches. The fit
+// finds the truth and is the same on one and two threads.
+TEST(WarpFit, TwoIntervalRunsAreFittedTogetherTheSameOnAnyThreadCount) {
+  const std::string a = temp_path("two_runs_a.csv"), b = temp_path("two_runs_b.csv");
+  SynthOptions s;
+  s.noise_relative = 0.02;
+  s.seed = 31;
+  write_synthetic_data(spin_up(0.0045), s, a);
+  SimulationCase second = spin_up(0.0045);
+  second.run.rpm_initial = 450.0, second.run.rpm_final = 650.0, second.run.print_interval = 1.0;
+  s.seed = 32;
+  write_synthetic_data(second, s, b);
+  const std::vector<MeasuredRun> data{read_measured(a, {"GPPP", "GPRMS"}), read_measured(b, {"GPPP"})};
+  WarpFitOptions o;
+  o.noise_relative = 0.02;
+  o.threads = 1;
+  const WarpFitResult one = fit_warp(spin_up(0.005), data, o);
+  o.threads = 2;
+  const WarpFitResult two = fit_warp(spin_up(0.005), data, o);
+  const FittedParameter& fitted = parameter(two, "axial_warp");
+  ASSERT_TRUE(fitted.stddev.has_value());
+  EXPECT_NEAR(fitted.value, 0.0045, 0.03 * 0.0045);
+  EXPECT_LE(std::abs(fitted.value - 0.0045), 5.0 * *fitted.stddev);
+  EXPECT_EQ(parameter(one, "axial_warp").value, fitted.value);
+  EXPECT_EQ(one.evaluations, two.evaluations);
+  ASSERT_EQ(two.runs.size(), 2u);
+  EXPECT_NEAR(two.runs[1].rpm_initial, 450.0, 1e-9);
+  for (const auto& p : {a, b}) std::remove(p.c_str());
+}
+
 TEST(WarpFit, EstimatedNoiseGivesAnHonestStandardDeviation) {
   const std::string path = temp_path("intervals_estimated.csv");
   SynthOptions s;
