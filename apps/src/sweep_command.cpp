@@ -879,6 +879,9 @@ int run_sweep(const SweepOptions& o) {
   if (!o.quiet)
     std::fprintf(stderr, "amcd sweep: %ld cases computed in %.1f s (%.2f cases/s) on %d rank(s) x %d thread(s)\n",
                  written, seconds, written / std::max(seconds, 1e-9), size, result.threads);
+  if (!o.quiet && rank == 0 && o.batch != 1 && written >= 16 && s.base.plant.warp.trigonometry == Trigonometry::kLibrary)
+    std::fprintf(stderr, "amcd sweep: note: trig = \"polynomial\" in [case] runs the batches about 1.5 times faster "
+                         "(the warp's sin/cos vectorized; results differ from the library's by rounding only)\n");
   if (static_cast<long>(all.size()) != total)
     throw std::runtime_error("the output has " + std::to_string(all.size()) + " of " + std::to_string(total) + " cases");
   report(study, summary_path, plot_file, rows, !o.no_plot);
