@@ -1,8 +1,10 @@
 #include "amcd/model/batch_simulator.hpp"
 
+#include <atomic>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "amcd/model/interrupt.hpp"
 #include "amcd/model/pack.hpp"
@@ -305,10 +307,52 @@ int natural_batch_lanes() {
   return 4;
 }
 
+namespace {
+std::vector<BatchCaseResult> simulate_batch_threads(std::span<const SimulationCase> cases, const BatchOptions& options,
+                                                    int threads) {
+  const int lanes = options.lanes == 0 ? natural_batch_lanes() : options.lanes;
+  const std::size_t block = 8 * static_cast<std::size_t>(lanes);
+  std::vector<BatchCaseResult> results(cases.size());
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> failure(threads);
+  auto work = [&](int t) {
+    try {
+      for (std::size_t first; (first = next.fetch_add(block)) < cases.size();) {
+        const std::size_t count = std::min(block, cases.size() - first);
+        BatchOptions mine = options;
+        mine.threads = 1;
+        // The callbacks see the cases' own indices.
+        if (options.keep_running)
+          mine.keep_running = [&, first](std::size_t i, const IntervalRow& row) { return options.keep_running(first + i, row); };
+        if (options.on_case_done)
+          mine.on_case_done = [&, first](std::size_t i, const BatchCaseResult& r) { options.on_case_done(first + i, r); };
+        std::vector<BatchCaseResult> part = simulate_batch(cases.subspan(first, count), mine);
+        for (std::size_t i = 0; i < count; ++i) results[first + i] = std::move(part[i]);
+      }
+    } catch (...) {
+      failure[t] = std::current_exception();
+      next = cases.size();  // the others stop at their next block
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  for (const auto& f : failure)
+    if (f) std::rethrow_exception(f);  // an interrupt (or a logic error), not a case's error
+  return results;
+}
+}  // namespace
+
 std::vector<BatchCaseResult> simulate_batch(std::span<const SimulationCase> cases, const BatchOptions& options) {
   const int lanes = options.lanes == 0 ? natural_batch_lanes() : options.lanes;
   if (lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8 && lanes != 16)
     throw std::invalid_argument("batch lanes = " + std::to_string(options.lanes) + ": must be 0, 1, 2, 4, 8 or 16");
+  if (options.threads < 0 || options.threads > 4096)
+    throw std::invalid_argument("batch threads = " + std::to_string(options.threads) + ": must be 0 (all cores) or 1..4096");
+  const int threads = options.threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
+                                           : options.threads;
+  if (threads > 1 && cases.size() > 1) return simulate_batch_threads(cases, options, threads);
   std::vector<BatchCaseResult> results(cases.size());
   // A case with controller blocks runs alone, through simulate() (the blocks run on double and
   // Jet, not on the lanes' packs); the same result as ever.

@@ -30,6 +30,7 @@
 #include "amcd/model/equilibrium.hpp"
 #include "amcd/model/interrupt.hpp"
 #include "amcd/model/parameters.hpp"
+#include "amcd/model/batch_simulator.hpp"
 #include "amcd/model/simulator.hpp"
 #include "amcd/optimize/fit_report.hpp"
 #include "amcd/optimize/measured_data.hpp"
@@ -217,21 +218,55 @@ struct PySimulationResult {
   long samples = 0;
 };
 
+PySimulationResult to_python_result(const SimulationResult& r, const HistoryCollector* history);
+
 PySimulationResult simulate_case(const SimulationCase& c, long history_every) {
   if (history_every < 0)
     throw py::value_error("history_every = " + std::to_string(history_every) +
                           " is out of range: 0 (no history) or a whole number >= 1");
   HistoryCollector history(history_every);
   const SimulationCase run_case = c;
-  SimulationResult r = run_interruptible([&] { return simulate(run_case, &history); });
+  const SimulationResult r = run_interruptible([&] { return simulate(run_case, &history); });
+  return to_python_result(r, history_every > 0 ? &history : nullptr);
+}
 
+/// Many cases on the batch simulator (simulate_batch), over `threads` threads: each result
+/// equals simulate()'s for its case, bit for bit. A case simulate() would refuse raises its
+/// error, naming the case's index, before anything runs (invalid) or after (no equilibrium).
+py::list simulate_batch_cases(const std::vector<SimulationCase>& cases, int batch, int threads) {
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    if (const std::string problem = validate_case(cases[i]); !problem.empty())
+      throw py::value_error("case " + std::to_string(i) + ": " + problem);
+  if (!(batch == 0 || batch == 1 || batch == 2 || batch == 4 || batch == 8 || batch == 16))
+    throw py::value_error("batch = " + std::to_string(batch) + " is not a lane count: 0 (the CPU's natural width), 1, 2, 4, 8 or 16");
+  if (threads < 0 || threads > 4096) throw py::value_error("threads = " + std::to_string(threads) + ": must be 0 (all cores) or 1..4096");
+  BatchOptions options;
+  options.lanes = batch;
+  options.threads = threads;
+  const std::vector<SimulationCase> run_cases = cases;
+  const std::vector<BatchCaseResult> results = run_interruptible([&] { return simulate_batch(run_cases, options); });
+  py::list out;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (results[i].error) {
+      try {
+        std::rethrow_exception(results[i].error);
+      } catch (const std::exception& e) {
+        throw py::value_error("case " + std::to_string(i) + ": " + e.what());
+      }
+    }
+    out.append(to_python_result(results[i].result, nullptr));
+  }
+  return out;
+}
+
+PySimulationResult to_python_result(const SimulationResult& r, const HistoryCollector* history) {
   PySimulationResult out;
   out.status = status_name(r.status);
   std::vector<std::array<double, kIntervalColumnCount>> rows;
   rows.reserve(r.rows.size());
   for (const IntervalRow& row : r.rows) rows.push_back(interval_values(row));
   out.intervals = columns_dict(interval_columns(), rows);
-  if (history_every > 0) out.history = columns_dict(history_columns(), history.rows);
+  if (history) out.history = columns_dict(history_columns(), history->rows);
   for (int i = 0; i < 3; ++i) out.equilibrium_gap_in[i] = r.equilibrium_gap[i] * kInchesPerFoot;
   out.last_row_partial = r.last_row_partial;
   out.samples = r.samples;
@@ -523,6 +558,12 @@ case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.
   m.def("simulate", &simulate_case, py::arg("case"), py::arg("history_every") = 0, R"doc(
 Runs the nonlinear simulation (as `amcd simulate`). history_every = N > 0 also keeps every N-th
 sample (the first included) in result.history. Releases the GIL; Ctrl-C stops it.)doc");
+  m.def("simulate_batch", &simulate_batch_cases, py::arg("cases"), py::arg("batch") = 0, py::arg("threads") = 0, R"doc(
+Runs many cases on the batch simulator: `batch` lanes in lock-step per thread (0: the CPU's
+natural width), on `threads` threads (0: all cores). A list of results, one per case, in order,
+each equal to amcd.simulate(case)'s bit for bit (no history). A case simulate() would refuse
+raises ValueError naming its index. With trig="polynomial" cases the warp's sin/cos run in the
+vector lanes (faster). Releases the GIL; Ctrl-C stops it.)doc");
 
   const linearize::IsoZoneLimits zones;
   m.def("linearize", &linearize_case, py::arg("case"), py::arg("rpm") = 0.0, py::arg("points") = 1200,

@@ -96,3 +96,26 @@ def test_bad_history_every_and_invalid_case_raise_value_error():
         amcd.simulate(amcd.Case(mass=1e6, **SHORT))
     # The module still works after failures on the worker thread.
     assert amcd.simulate(amcd.Case(**SHORT)).status == "completed"
+
+
+def test_simulate_batch_equals_simulate_case_by_case():
+    cases = [amcd.Case(kaa=k, trig=t, **SHORT) for k in (5000, 6000, 7000) for t in ("library", "polynomial")]
+    cases.append(amcd.Case(kaa=0, kar=0, **SHORT))  # a touchdown beside them
+    results = amcd.simulate_batch(cases, batch=4, threads=2)
+    assert len(results) == len(cases)
+    for case, r in zip(cases, results):
+        one = amcd.simulate(case)
+        assert r.status == one.status
+        assert r.samples == one.samples
+        for column, values in one.intervals.items():
+            assert np.array_equal(r.intervals[column], values), column  # bit for bit
+    assert results[-1].status == "touchdown"
+    with pytest.raises(ValueError, match="case 1: .*print-interval"):
+        bad = amcd.Case(**SHORT)
+        bad.print_interval = 1e-4
+        amcd.simulate_batch([amcd.Case(**SHORT), bad])
+    with pytest.raises(ValueError, match="case 0: .*equilibrium"):
+        amcd.simulate_batch([amcd.Case(mass=1e6, **SHORT)])
+    with pytest.raises(ValueError, match="batch"):
+        amcd.simulate_batch(cases, batch=3)
+    assert amcd.simulate_batch([]) == []

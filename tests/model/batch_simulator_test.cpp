@@ -5,6 +5,7 @@
 
 #include <cstring>
 #include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include "amcd/model/batch_simulator.hpp"
@@ -144,6 +145,42 @@ TEST(BatchSimulator, PolynomialTrigonometryCasesEqualTheirSingleRunsBitForBit) {
   bool differ = false;
   for (std::size_t k = 0; k < a.rows.size(); ++k) differ = differ || a.rows[k].gppp != b.rows[k].gppp;
   EXPECT_TRUE(differ);
+}
+
+// On several threads the cases go out in blocks to whichever thread is free: every result is
+// still its single run's, and the callbacks see the cases' own indices.
+TEST(BatchSimulator, SeveralThreadsGiveEveryCaseItsSingleRun) {
+  std::vector<SimulationCase> cases;
+  for (int copy = 0; copy < 3; ++copy)
+    for (SimulationCase c : mixed_cases()) {
+      c.controller.axial_rate_gain *= 1.0 + 0.01 * copy;
+      cases.push_back(c);
+    }
+  BatchOptions options;
+  options.lanes = 2;  // blocks of 16: 51 cases in 4 blocks
+  options.threads = 3;
+  std::mutex lock;
+  std::vector<int> done(cases.size(), 0);
+  options.on_case_done = [&](std::size_t i, const BatchCaseResult&) {
+    std::lock_guard<std::mutex> guard(lock);
+    ++done.at(i);
+  };
+  const std::vector<BatchCaseResult> batched = simulate_batch(cases, options);
+  ASSERT_EQ(batched.size(), cases.size());
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    EXPECT_EQ(done[i], 1) << i;
+    SimulationResult single;
+    try {
+      single = simulate(cases[i]);
+    } catch (const std::exception&) {
+      EXPECT_TRUE(batched[i].error) << i;
+      continue;
+    }
+    ASSERT_FALSE(batched[i].error) << i;
+    expect_same_bits(single, batched[i].result, "case " + std::to_string(i) + ", 3 threads");
+  }
+  options.threads = -1;
+  EXPECT_THROW(simulate_batch(cases, options), std::invalid_argument);
 }
 
 TEST(BatchSimulator, ManyMoreCasesThanLanesKeepTheirOwnResults) {

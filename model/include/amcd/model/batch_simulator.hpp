@@ -24,6 +24,11 @@ struct BatchCaseResult;
 struct BatchOptions {
   /// Lanes per stream: 1, 2, 4, 8 or 16; 0 picks natural_batch_lanes() for this CPU.
   int lanes = 0;
+  /// Threads, each running its own streams: 1 (the calling thread only), 0 all cores, or N. With
+  /// more than one, the cases are handed out in blocks of 8 x lanes, in order, to whichever
+  /// thread is free, and keep_running and on_case_done are called from the thread running the
+  /// case (they must be thread-safe). The results do not depend on it.
+  int threads = 1;
   /// Called after every printed row of case `index` (its position in the cases given); false
   /// ends that case's run there (an early stop: its result keeps the rows so far). Empty: all
   /// cases run to their end.
