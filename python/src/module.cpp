@@ -595,7 +595,8 @@ rpm and the refined stability boundary of each model). Releases the GIL; Ctrl-C 
         py::arg("search_trig") = tune_defaults.search_trig, py::arg("early_stop") = tune_defaults.early_stop, R"doc(
 Tunes the design variables `tune` (kaa, kar, kra, krr, set_point, set_point_a/_b/_c) as `amcd tune`
 does, every candidate run in the nonlinear simulation: a dict with the keys of `amcd tune --json`.
-bounds: {"kaa": (3000, 12000)} or "kaa=3000:12000". Releases the GIL; Ctrl-C stops it.)doc");
+bounds: {"kaa": (3000, 12000)} or "kaa=3000:12000". batch, search_trig and early_stop are the
+CLI's --batch, --search-trig and --no-early-stop. Releases the GIL; Ctrl-C stops it.)doc");
 
   const optimize::FitRequest fit_defaults;
   m.def("fit_warp", &fit_warp_case, py::arg("case"), py::arg("data"), py::arg("fit") = fit_defaults.fit,
