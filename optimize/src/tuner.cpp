@@ -210,13 +210,25 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, c
 
 std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const TuneOptions& o,
                                            const std::vector<std::vector<double>>& values, double* beaten_above,
-                                           const std::function<void(std::size_t, const Candidate&)>& on_done) {
+                                           const std::function<void(std::size_t, const Candidate&)>& on_done,
+                                           std::optional<std::chrono::steady_clock::time_point> deadline) {
   const auto start = std::chrono::steady_clock::now();
+  auto late = [&] { return deadline && std::chrono::steady_clock::now() > *deadline; };
+  const std::string too_late = "stopped by the time limit (--max-time) before its run ended";
   std::vector<Candidate> out;
   out.reserve(values.size());
   std::vector<std::size_t> to_run;  // candidates past the linear checks
   std::vector<SimulationCase> cases;
   for (const auto& v : values) {
+    if (late()) {
+      Candidate k;
+      k.values = v;
+      k.c = base;
+      for (std::size_t i = 0; i < o.variables.size(); ++i) set_variable(k.c, o.variables[i].name, v[i]);
+      out.push_back(infeasible_candidate(k, too_late, 1e3, start));
+      if (on_done) on_done(out.size() - 1, out.back());
+      continue;
+    }
     out.push_back(linear_stage(base, o, v, start));
     if (out.back().linear_ok) to_run.push_back(out.size() - 1), cases.push_back(out.back().c);
     else if (on_done) on_done(out.size() - 1, out.back());
@@ -232,8 +244,14 @@ std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const Tun
     batch.lanes = 1;
     while (batch.lanes < natural_batch_lanes() && batch.lanes < static_cast<int>(cases.size())) batch.lanes *= 2;
   }
-  if (may_stop)
+  std::vector<bool> timed_out(cases.size(), false);
+  if (may_stop || deadline)
     batch.keep_running = [&](std::size_t i, const IntervalRow& row) {
+      if (late()) {
+        timed_out[i] = true;
+        return false;
+      }
+      if (!may_stop) return true;
       stops[i].on_interval(row);
       return stops[i].keep_running();
     };
@@ -245,6 +263,11 @@ std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const Tun
       } catch (const std::exception& e) {
         k = infeasible_candidate(k, std::string("simulation refused: ") + e.what(), 1e3, start);
       }
+      if (on_done) on_done(to_run[i], k);
+      return;
+    }
+    if (timed_out[i]) {
+      k = infeasible_candidate(k, too_late, 1e3, start);
       if (on_done) on_done(to_run[i], k);
       return;
     }
@@ -266,6 +289,12 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
     start_unit.push_back(to_unit(v, baseline_values.back()));
   }
   r.baseline = evaluate_candidate(base, o, baseline_values);
+  // --max-time: the batched evaluations end their runs at it (NLopt's stages stop between
+  // candidates, checking the same clock).
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  if (o.minimizer.max_time > 0)
+    deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                       std::chrono::duration<double>(o.minimizer.max_time));
   // The search's candidates with the search's sin/cos; the baseline and the tuned candidate
   // with the case's own.
   SimulationCase search_base = base;
@@ -313,7 +342,7 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
         if (candidates[0].feasible) bound = std::min(bound, candidates[0].score);
         report(0, candidates[0]);
       } else {
-        candidates = evaluate_candidates(search_base, o, values, &bound, report);
+        candidates = evaluate_candidates(search_base, o, values, &bound, report, deadline);
       }
       {
         std::lock_guard<std::mutex> guard(lock);

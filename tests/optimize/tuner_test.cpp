@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <tuple>
 #include <vector>
 
@@ -215,6 +216,29 @@ TEST(Tuner, TheBatchedSearchIsDeterministic) {
   };
   EXPECT_EQ(run(4, true), run(4, true));
   EXPECT_EQ(run(1, false), run(4, false));
+}
+
+// --max-time ends a batch's runs at the deadline: those candidates are infeasible ("stopped by
+// the time limit"), never chosen, and the tuned answer is still a full, verified run.
+TEST(Tuner, TheTimeLimitEndsABatchesRunsAndNeverChoosesThem) {
+  const SimulationCase c;  // the spin-up through the critical speed: 0.2 s a run
+  TuneOptions o = gains_options("kaa,kar", "gprms");
+  o.minimizer.max_evaluations = 200;
+  o.minimizer.max_time = 0.5;  // well inside the first Halton batch of 60 runs per thread
+  int stopped_by_time = 0;
+  std::mutex m;
+  const TuneResult r = tune(c, o, [&](const Candidate& k, int, const char*, int) {
+    if (k.reason.find("time limit") == std::string::npos) return;
+    std::lock_guard<std::mutex> g(m);
+    ++stopped_by_time;
+    EXPECT_FALSE(k.feasible);
+    EXPECT_GE(k.score, kInfeasibleScore);
+  });
+  EXPECT_TRUE(r.stopped_by_time);
+  EXPECT_GE(stopped_by_time, 1);
+  ASSERT_TRUE(r.tuned.feasible) << r.tuned.reason;
+  EXPECT_EQ(r.tuned.reason.find("time limit"), std::string::npos);
+  EXPECT_LE(r.tuned.metrics.gprms, r.baseline.metrics.gprms);
 }
 
 TEST(Tuner, PlacementPutsTheAxialModeAtTheTarget) {

@@ -6,6 +6,7 @@
 // above every feasible one (kInfeasibleScore plus the size of the violation).
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <optional>
 #include <string>
@@ -91,10 +92,13 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& opti
 /// score as it finishes (in the stream's order: the same for the same candidates and lanes).
 /// Each candidate equals evaluate_candidate's with the bound it met.
 /// on_done(i, candidate), if given, is called as each candidate becomes final (at once for a
-/// linear rejection, when its run ends otherwise), in that order.
-std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const TuneOptions& options,
-                                           const std::vector<std::vector<double>>& values, double* beaten_above,
-                                           const std::function<void(std::size_t, const Candidate&)>& on_done = {});
+/// linear rejection, when its run ends otherwise), in that order. Past `deadline` (when given)
+/// the candidates not yet final are ended and scored infeasible ("stopped by the time limit"),
+/// so a batch ends within a print interval's work of it.
+std::vector<Candidate> evaluate_candidates(
+    const SimulationCase& base, const TuneOptions& options, const std::vector<std::vector<double>>& values,
+    double* beaten_above, const std::function<void(std::size_t, const Candidate&)>& on_done = {},
+    std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt);
 /// True if the objective can only grow as a run goes on: a non-empty sum of gprms, gppp and
 /// cru (maxima over the print intervals) with weights >= 0.
 bool monotone_objective(const Objective& objective);
