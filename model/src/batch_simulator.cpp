@@ -309,8 +309,7 @@ int natural_batch_lanes() {
 
 namespace {
 std::vector<BatchCaseResult> simulate_batch_threads(std::span<const SimulationCase> cases, const BatchOptions& options,
-                                                    int threads) {
-  const int lanes = options.lanes == 0 ? natural_batch_lanes() : options.lanes;
+                                                    int lanes, int threads) {
   const std::size_t block = 8 * static_cast<std::size_t>(lanes);
   std::vector<BatchCaseResult> results(cases.size());
   std::atomic<std::size_t> next{0};
@@ -352,7 +351,7 @@ std::vector<BatchCaseResult> simulate_batch(std::span<const SimulationCase> case
     throw std::invalid_argument("batch threads = " + std::to_string(options.threads) + ": must be 0 (all cores) or 1..4096");
   const int threads = options.threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
                                            : options.threads;
-  if (threads > 1 && cases.size() > 1) return simulate_batch_threads(cases, options, threads);
+  if (threads > 1 && cases.size() > 1) return simulate_batch_threads(cases, options, lanes, threads);
   std::vector<BatchCaseResult> results(cases.size());
   // A case with controller blocks runs alone, through simulate() (the blocks run on double and
   // Jet, not on the lanes' packs); the same result as ever.
@@ -398,7 +397,13 @@ std::vector<BatchCaseResult> simulate_batch(std::span<const SimulationCase> case
     home->members.push_back(i);
   }
   for (const Stream& s : streams) {
-    switch (lanes) {
+    // Lanes 0: the natural width, or the fewest lanes that hold a smaller stream at once.
+    int stream_lanes = lanes;
+    if (options.lanes == 0) {
+      stream_lanes = 1;
+      while (stream_lanes < lanes && stream_lanes < static_cast<int>(s.members.size())) stream_lanes *= 2;
+    }
+    switch (stream_lanes) {
       case 1: run_stream_1(s); break;
       case 2: run_stream_2(s); break;
       case 4: run_stream_4(s); break;

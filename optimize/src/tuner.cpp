@@ -109,14 +109,20 @@ Candidate infeasible_candidate(Candidate k, const std::string& why, double viola
   return k;
 }
 
-/// The candidate's case and its linear checks; linear_ok tells whether it goes on to the
-/// nonlinear run (else it is final, scored infeasible).
-Candidate linear_stage(const SimulationCase& base, const TuneOptions& o, const std::vector<double>& values,
-                       std::chrono::steady_clock::time_point start) {
+/// A candidate with its values and its case (the base with the tuned variables set).
+Candidate new_candidate(const SimulationCase& base, const TuneOptions& o, const std::vector<double>& values) {
   Candidate k;
   k.values = values;
   k.c = base;
   for (std::size_t i = 0; i < o.variables.size(); ++i) set_variable(k.c, o.variables[i].name, values[i]);
+  return k;
+}
+
+/// The candidate's case and its linear checks; linear_ok tells whether it goes on to the
+/// nonlinear run (else it is final, scored infeasible).
+Candidate linear_stage(const SimulationCase& base, const TuneOptions& o, const std::vector<double>& values,
+                       std::chrono::steady_clock::time_point start) {
+  Candidate k = new_candidate(base, o, values);
   auto infeasible = [&](const std::string& why, double violation) { return infeasible_candidate(k, why, violation, start); };
   if (std::string problem = validate_case(k.c); !problem.empty()) return infeasible("invalid: " + problem, 1e3);
   bool axial = false, radial = false;
@@ -221,11 +227,7 @@ std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const Tun
   std::vector<SimulationCase> cases;
   for (const auto& v : values) {
     if (late()) {
-      Candidate k;
-      k.values = v;
-      k.c = base;
-      for (std::size_t i = 0; i < o.variables.size(); ++i) set_variable(k.c, o.variables[i].name, v[i]);
-      out.push_back(infeasible_candidate(k, too_late, 1e3, start));
+      out.push_back(infeasible_candidate(new_candidate(base, o, v), too_late, 1e3, start));
       if (on_done) on_done(out.size() - 1, out.back());
       continue;
     }
@@ -239,11 +241,7 @@ std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const Tun
   stops.reserve(cases.size());
   for (std::size_t i = 0; i < cases.size(); ++i) stops.emplace_back(o.objective, beaten_above);
   BatchOptions batch;
-  batch.lanes = o.batch;
-  if (batch.lanes == 0) {  // the natural width, or fewer lanes for a smaller batch
-    batch.lanes = 1;
-    while (batch.lanes < natural_batch_lanes() && batch.lanes < static_cast<int>(cases.size())) batch.lanes *= 2;
-  }
+  batch.lanes = o.batch;  // 0: the natural width, or fewer lanes for a smaller batch
   std::vector<bool> timed_out(cases.size(), false);
   if (may_stop || deadline)
     batch.keep_running = [&](std::size_t i, const IntervalRow& row) {

@@ -213,7 +213,7 @@ Prediction predict(const RunModel& m, const SimulationCase& c) {
 /// Predictions for several cases (case i of the run model[i]) on `threads` threads. The cases
 /// of per-interval tables run in lock-step batches (simulate_batch: the same rows, bit for bit,
 /// as simulate(); cases of different runs share a batch when their step and print interval
-/// agree), one batch per thread of about (cases)/(threads) lanes; a time history's cases need
+/// agree), one batch per thread of about (cases)/(threads) cases; a time history's cases need
 /// every sample, which only simulate() reports, so they run one by one after them.
 std::vector<Prediction> predict_all(const std::vector<const RunModel*>& model, const std::vector<SimulationCase>& cases,
                                     int threads) {
@@ -231,10 +231,7 @@ std::vector<Prediction> predict_all(const std::vector<const RunModel*>& model, c
     } else if (last > first) {
       std::vector<SimulationCase> mine;
       for (std::size_t k = first; k < last; ++k) mine.push_back(cases[batched[k]]);
-      BatchOptions options;
-      options.lanes = 1;
-      while (options.lanes < static_cast<int>(mine.size()) && options.lanes < 8) options.lanes *= 2;
-      const std::vector<BatchCaseResult> results = simulate_batch(mine, options);
+      const std::vector<BatchCaseResult> results = simulate_batch(mine);  // lanes: the natural width or fewer
       for (std::size_t k = first; k < last; ++k) {
         const std::size_t i = batched[k];
         Collector collector(*model[i]);
@@ -300,7 +297,7 @@ struct FitContext {
   // Each run's predictions at the points already simulated (internal parameters z, bit for
   // bit): the schedule check's run is the first cost evaluation's, and the final residuals are
   // the last one's, so neither is simulated twice. (Ceres evaluates one cost at a time.)
-  std::vector<std::map<std::vector<double>, Prediction>> known;
+  std::vector<std::map<std::vector<double>, Prediction>> known;  // [run], sized with runs
 
   /// Run r's prediction at z, simulated only if not known yet.
   const Prediction& prediction(std::size_t r, const std::vector<double>& z);
@@ -315,10 +312,15 @@ struct FitContext {
   void evaluate_runs(const std::vector<double>& z, bool perturbed);
 };
 
-SimulationCase with_parameters(const SimulationCase& c, const FitContext& f, const double* z);
+/// The run's case with the fit's internal parameters z.
+SimulationCase with_parameters(const SimulationCase& c, const FitContext& f, const double* z) {
+  SimulationCase out = c;
+  const std::vector<double> theta = to_report(f.specs, z);
+  for (std::size_t j = 0; j < f.specs.size(); ++j) set_parameter(out, f.specs[j], theta[j]);
+  return out;
+}
 
 void FitContext::evaluate_runs(const std::vector<double>& z, bool perturbed) {
-  if (known.size() < runs.size()) known.resize(runs.size());
   const std::size_t k = specs.size();
   steps.assign(k, 0.0);
   if (perturbed)
@@ -356,21 +358,12 @@ void FitContext::evaluate_runs(const std::vector<double>& z, bool perturbed) {
 }
 
 const Prediction& FitContext::prediction(std::size_t r, const std::vector<double>& z) {
-  if (known.size() < runs.size()) known.resize(runs.size());
   auto it = known[r].find(z);
   if (it == known[r].end()) {
     it = known[r].emplace(z, predict(runs[r], with_parameters(runs[r].c, *this, z.data()))).first;
     ++evaluations;
   }
   return it->second;
-}
-
-/// The run's case with the fit's internal parameters z.
-SimulationCase with_parameters(const SimulationCase& c, const FitContext& f, const double* z) {
-  SimulationCase out = c;
-  const std::vector<double> theta = to_report(f.specs, z);
-  for (std::size_t j = 0; j < f.specs.size(); ++j) set_parameter(out, f.specs[j], theta[j]);
-  return out;
 }
 
 class RunCost : public ceres::CostFunction {
@@ -392,7 +385,7 @@ class RunCost : public ceres::CostFunction {
     // Residuals alone (Ceres trying a step) are computed with the Jacobian's perturbed runs
     // beside them in the same batches when every run is a per-interval table: if Ceres takes
     // the step, it asks for the Jacobian at this very point next, and gets these (same bits).
-    if (!(f_.point == point && f_.with_perturbed >= want_shared) || f_.at_point.size() != f_.runs.size()) {
+    if (!(f_.point == point && f_.with_perturbed >= want_shared)) {  // point: empty before the first
       bool all_intervals = true;
       for (const RunModel& run : f_.runs) all_intervals = all_intervals && run.data->kind == DataKind::kIntervals;
       f_.evaluate_runs(point, want_shared || all_intervals);
@@ -507,6 +500,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
       throw DataError(d.path + ": fit offsets applies to time histories (sensor offsets), not per-interval tables");
     f.runs.push_back(build_run(f.base, d, o));
   }
+  f.known.resize(f.runs.size());
   const int k = static_cast<int>(f.specs.size());
   std::vector<double> theta(k);
   for (int j = 0; j < k; ++j) theta[j] = get_parameter(f.base, f.specs[j]);

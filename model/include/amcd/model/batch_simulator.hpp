@@ -22,7 +22,8 @@ namespace amcd {
 struct BatchCaseResult;
 
 struct BatchOptions {
-  /// Lanes per stream: 1, 2, 4, 8 or 16; 0 picks natural_batch_lanes() for this CPU.
+  /// Lanes per stream: 1, 2, 4, 8 or 16; 0 picks natural_batch_lanes() for this CPU, or the
+  /// fewest lanes that hold a stream of fewer cases at once.
   int lanes = 0;
   /// Threads, each running its own streams: 1 (the calling thread only), 0 all cores, or N. With
   /// more than one, the cases are handed out in blocks of 8 x lanes, in order, to whichever
