@@ -338,13 +338,12 @@ int run_campbell(const CampbellCommandOptions& o) {
     js->commit();
   }
   if (!o.plot_file.empty()) {
-    OutputFile probe(o.plot_file, "--plot");
-    const std::string script = campbell_script(r, lines, real_poles, o.real_poles, o.plot_file);
     if (script_out) {
-      script_out->write(script);
+      script_out->write(campbell_script(r, lines, real_poles, o.real_poles, o.plot_file));
       script_out->commit();
     }
-    if (std::string e = run_gnuplot(script); !e.empty()) std::fprintf(stderr, "amcd campbell: --plot: %s\n", e.c_str());
+    draw_picture([&](const std::string& file) { return campbell_script(r, lines, real_poles, o.real_poles, file); },
+                 o.plot_file, "--plot");
   }
   return kExitOk;
 }

@@ -162,9 +162,7 @@ int run_fit(const FitOptions& o) {
     csv->commit();
   }
   if (!o.plot_file.empty()) {
-    OutputFile probe(o.plot_file, "--plot");
-    const FitPlot picture = fit_plot(runs, r, o.plot_file);
-    if (std::string e = run_gnuplot(picture.script); !e.empty()) std::fprintf(stderr, "amcd fit-warp: --plot: %s\n", e.c_str());
+    draw_picture([&](const std::string& file) { return fit_plot(runs, r, file).script; }, o.plot_file, "--plot");
   }
   return kExitOk;
 }

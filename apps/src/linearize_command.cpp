@@ -165,13 +165,16 @@ int run_linearize(const LinearizeOptions& o) {
     matlab_out->write(matlab_script(report));
     matlab_out->commit();
   }
-  const std::pair<const std::string*, std::string (*)(const lin::LinearizationReport&, const std::string&)> plots[] = {
-      {&o.plot_file, sensitivity_plot_script}, {&o.bode_file, bode_plot_script}, {&o.nyquist_file, nyquist_plot_script}};
-  for (const auto& [file, script] : plots) {
-    if (file->empty()) continue;
-    OutputFile probe(*file, "--plot");  // writable?
-    if (std::string e = run_gnuplot(script(report, *file)); !e.empty())
-      std::fprintf(stderr, "amcd linearize: %s: %s\n", file->c_str(), e.c_str());
+  struct Picture {
+    const std::string* file;
+    const char* option;
+    std::string (*script)(const lin::LinearizationReport&, const std::string&);
+  };
+  for (const Picture& p : {Picture{&o.plot_file, "--plot", sensitivity_plot_script},
+                           Picture{&o.bode_file, "--bode", bode_plot_script},
+                           Picture{&o.nyquist_file, "--nyquist", nyquist_plot_script}}) {
+    if (p.file->empty()) continue;
+    draw_picture([&](const std::string& file) { return p.script(report, file); }, *p.file, p.option);
   }
   return kExitOk;
 }

@@ -15,6 +15,7 @@
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/fit_command.hpp"
 #include "amcd/apps/linearize_command.hpp"
+#include "amcd/apps/option_checks.hpp"
 #include "amcd/apps/simulate_command.hpp"
 #include "amcd/apps/sweep_command.hpp"
 #include "amcd/apps/tune_command.hpp"
@@ -111,6 +112,7 @@ int main(int argc, char** argv) {
   commands["fit-warp"] = add_fit_warp_command(app);
   commands["synth-data"] = add_synth_data_command(app);
   commands["sweep"] = add_sweep_command(app);
+  add_option_checks(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -123,33 +125,32 @@ int main(int argc, char** argv) {
     // A misspelled subcommand or option is named with the closest valid one; other errors
     // (a bad value, a missing required option) are CLI11's own message.
     if (const std::string unknown = unknown_name_message(app, argc, argv); !unknown.empty()) {
-      std::fprintf(stderr, "%s\n", unknown.c_str());
+      std::fprintf(stderr, "%s\n", printable(unknown).c_str());
       return kExitBadInput;
     }
-    std::fprintf(stderr, "amcd: %s\nRun with --help for the options and their ranges.\n", e.what());
+    std::fprintf(stderr, "amcd: %s\nRun with --help for the options and their ranges.\n", printable(e.what()).c_str());
     return kExitBadInput;
   }
   for (CLI::App* sub : app.get_subcommands()) {
+    // One line each, control characters escaped (a message may quote the user's input).
+    auto fail = [&](int status, const char* kind, const char* what) {
+      std::fprintf(stderr, "amcd %s: %s%s\n", sub->get_name().c_str(), kind, printable(what).c_str());
+      return status;
+    };
     try {
       return commands.at(sub->get_name())();
     } catch (const InputError& e) {
-      std::fprintf(stderr, "amcd %s: %s\n", sub->get_name().c_str(), e.what());
-      return kExitBadInput;
+      return fail(kExitBadInput, "", e.what());
     } catch (const std::invalid_argument& e) {  // ParameterError and the libraries' range checks
-      std::fprintf(stderr, "amcd %s: %s\n", sub->get_name().c_str(), e.what());
-      return kExitBadInput;
+      return fail(kExitBadInput, "", e.what());
     } catch (const amcd::EquilibriumError& e) {  // the case has no equilibrium: a property of the input
-      std::fprintf(stderr, "amcd %s: %s\n", sub->get_name().c_str(), e.what());
-      return kExitBadInput;
+      return fail(kExitBadInput, "", e.what());
     } catch (const amcd::linearize::LinearizationError& e) {
-      std::fprintf(stderr, "amcd %s: %s\n", sub->get_name().c_str(), e.what());
-      return kExitBadInput;
+      return fail(kExitBadInput, "", e.what());
     } catch (const amcd::optimize::DataError& e) {
-      std::fprintf(stderr, "amcd %s: %s\n", sub->get_name().c_str(), e.what());
-      return kExitBadInput;
+      return fail(kExitBadInput, "", e.what());
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "amcd %s: internal error: %s\n", sub->get_name().c_str(), e.what());
-      return kExitInternal;
+      return fail(kExitInternal, "internal error: ", e.what());
     }
   }
   return kExitInternal;

@@ -1,9 +1,21 @@
 #include "amcd/apps/plot.hpp"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "amcd/apps/output_files.hpp"
+
+extern char** environ;
 
 namespace amcd::apps {
 
@@ -39,15 +51,111 @@ std::vector<std::string> gnuplot_legend(const std::string& script) {
   return entries;
 }
 
-std::string run_gnuplot(const std::string& script) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
-    return "gnuplot is not installed (Debian package gnuplot-nox); the tables are written, the plot is not";
-  std::FILE* pipe = popen("gnuplot 1>&2", "w");
-  if (!pipe) return "cannot start gnuplot";
-  std::fputs(script.c_str(), pipe);
-  const int status = pclose(pipe);
-  if (status != 0) return "gnuplot failed (status " + std::to_string(status) + ")";
-  return "";
+namespace {
+
+std::string os_error_text(int error) { return std::strerror(error ? error : EIO); }
+
+/// A private temporary folder (mkdtemp under TMPDIR or /tmp), removed with what is in it.
+class TemporaryFolder {
+ public:
+  TemporaryFolder() {
+    const char* tmp = std::getenv("TMPDIR");
+    std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/amcd-picture-XXXXXX";
+    std::vector<char> buffer(pattern.begin(), pattern.end());
+    buffer.push_back('\0');
+    if (::mkdtemp(buffer.data())) path_ = buffer.data();
+    else error_ = errno;
+  }
+  ~TemporaryFolder() {
+    if (path_.empty()) return;
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::string& path() const { return path_; }
+  int error() const { return error_; }
+
+ private:
+  std::string path_;
+  int error_ = 0;
+};
+
+/// Runs `gnuplot script_file` with its standard output on standard error and LC_ALL=C.UTF-8.
+/// Returns "" on success, else what went wrong.
+std::string run_gnuplot_file(const std::string& script_file) {
+  std::vector<std::string> environment;
+  for (char** e = environ; e && *e; ++e)
+    if (std::strncmp(*e, "LC_ALL=", 7) != 0) environment.emplace_back(*e);
+  environment.emplace_back("LC_ALL=C.UTF-8");
+  std::vector<char*> envp;
+  for (std::string& e : environment) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  std::string program = "gnuplot", script = script_file;
+  char* argv[] = {program.data(), script.data(), nullptr};
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+  pid_t pid = 0;
+  const int spawned = ::posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned == ENOENT) return "gnuplot is not installed (Debian package gnuplot-nox)";
+  if (spawned != 0) return "cannot start gnuplot (" + os_error_text(spawned) + ")";
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return "cannot wait for gnuplot (" + os_error_text(errno) + ")";
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) return "gnuplot is not installed (Debian package gnuplot-nox)";
+  if (WIFSIGNALED(status)) return "gnuplot was killed by signal " + std::to_string(WTERMSIG(status));
+  return "gnuplot failed (exit status " + std::to_string(WEXITSTATUS(status)) + "; its messages are above)";
+}
+
+/// The whole of a file, or nullopt with *error set.
+std::optional<std::string> read_whole(const std::string& path, int* error) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) {
+    *error = errno;
+    return std::nullopt;
+  }
+  std::string bytes;
+  char buffer[65536];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) bytes.append(buffer, n);
+  const bool failed = std::ferror(f) != 0;
+  *error = failed ? (errno ? errno : EIO) : 0;
+  std::fclose(f);
+  if (failed) return std::nullopt;
+  return bytes;
+}
+
+}  // namespace
+
+void draw_picture(const std::function<std::string(const std::string& file)>& script_for, const std::string& path,
+                  const std::string& option) {
+  if (path.empty()) throw InputError(option + ": an empty file name");
+  OutputFile out(path, option);  // opened first: an unwritable destination is refused before gnuplot runs
+  TemporaryFolder folder;
+  if (folder.path().empty())
+    throw OutputError(option + " " + path + ": cannot make a temporary folder for gnuplot (" +
+                      os_error_text(folder.error()) + ")");
+  const std::string picture = folder.path() + "/picture.png", script_file = folder.path() + "/picture.gp";
+  {
+    std::FILE* f = std::fopen(script_file.c_str(), "w");
+    const std::string script = script_for(picture);
+    const bool written = f && std::fwrite(script.data(), 1, script.size(), f) == script.size();
+    const int error = errno;
+    if (!f || std::fclose(f) != 0 || !written)
+      throw OutputError(option + " " + path + ": cannot write gnuplot's script in " + folder.path() + " (" +
+                        os_error_text(error) + ")");
+  }
+  if (const std::string failure = run_gnuplot_file(script_file); !failure.empty())
+    throw OutputError(option + " " + path + ": " + failure + "; the picture is not written (the tables are)");
+  int error = 0;
+  const std::optional<std::string> bytes = read_whole(picture, &error);
+  if (!bytes) throw OutputError(option + " " + path + ": gnuplot wrote no picture (" + os_error_text(error) + ")");
+  if (bytes->empty()) throw OutputError(option + " " + path + ": gnuplot wrote an empty picture");
+  out.write(*bytes);
+  out.commit();
 }
 
 }  // namespace amcd::apps

@@ -14,6 +14,8 @@
 #include <set>
 #include <sstream>
 #include <thread>
+
+#include <sys/stat.h>
 #include <variant>
 
 #include <nlohmann/json.hpp>
@@ -92,11 +94,11 @@ Study read_study(const std::string& path) {
       apply_case_table(*t, path, s.base);
     } else if (key == "grid" || key == "monte_carlo" || key == "metrics") {
       if (!node->as_table()) throw InputError(where(path, *node, key) + ": must be a table");
-    } else if (key == "out" || key == "output") {
+    } else if (key == "out") {
       const auto* str = node->as_string();
-      if (str) study.out = str->get();
-      else if (const auto* t = node->as_table(); t && (*t)["file"].as_string()) study.out = (*t)["file"].as_string()->get();
-      else throw InputError(where(path, *node, key) + ": must be a file name string (or a table with file = \"...\")");
+      if (!str) throw InputError(where(path, *node, key) + ": must be a file name string, out = \"FILE.csv\"");
+      if (str->get().empty()) throw InputError(where(path, *node, key) + ": an empty file name");
+      study.out = str->get();
     } else {
       throw InputError(where(path, *node, key) + ": unknown section (known: [case], [grid], [monte_carlo], [metrics], out)");
     }
@@ -665,8 +667,8 @@ std::map<long, CaseResult> read_done(const std::string& path, const StudySpec& s
     if (line.empty() || line[0] == '#') continue;
     if (!header_seen) {
       if (line != header)
-        throw InputError("--resume: " + path + " has the header\n  " + line + "\nbut this study writes\n  " + header +
-                         "\n(a different study?); remove the file or give another --out");
+        throw InputError("--resume: " + path + " has the header '" + line + "' but this study writes '" + header +
+                         "' (a different study?); remove the file or give another --out");
       header_seen = true;
       continue;
     }
@@ -727,8 +729,7 @@ void report(const Study& study, const std::string& summary_path, const std::stri
     for (const auto& [name, b] : summary.best) std::printf("   best %-22s %.5g at case %ld\n", name.c_str(), b.value, b.index);
   }
   if (!plot) return;
-  const SweepPlot picture = sweep_plot(study, plot_file, rows, summary);
-  if (std::string e = run_gnuplot(picture.script); !e.empty()) std::fprintf(stderr, "amcd sweep: --plot: %s\n", e.c_str());
+  draw_picture([&](const std::string& file) { return sweep_plot(study, file, rows, summary).script; }, plot_file, "--plot");
 }
 
 int run_sweep(const SweepOptions& o) {
@@ -755,9 +756,20 @@ int run_sweep(const SweepOptions& o) {
   const std::string summary_path = !o.json_file.empty() ? o.json_file : out + ".summary.json";
   const std::string plot_file = !o.plot_file.empty() ? o.plot_file : default_plot_file(s, out);
   if (o.no_plot && !o.plot_file.empty()) throw InputError("--plot and --no-plot exclude each other");
+  // The rows stream into a regular file that the sweep completes, sorts and --resume reads back:
+  // standard output, a device or a FIFO cannot be.
+  if (is_standard_output(out))
+    throw InputError("--out -: a sweep streams its rows into a file that it sorts when done and --resume completes; "
+                     "standard output cannot be (give a file; the summary can go to standard output, --json -)");
+  if (struct stat st {}; ::stat(out.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
+    throw InputError("--out " + out + ": not a regular file (a device or a FIFO); a sweep streams its rows into a file "
+                     "that it sorts when done and --resume completes");
+  const std::string lock_path = out + ".lock";
   check_output_path({"--out", out}, {{"--study", o.study}});
-  check_output_path({"--json", summary_path}, {{"--study", o.study}, {"--out", out}});
-  if (!o.no_plot) check_output_path({"--plot", plot_file}, {{"--study", o.study}, {"--out", out}, {"--json", summary_path}});
+  check_output_path({"--json", summary_path}, {{"--study", o.study}, {"--out", out}, {"--out's lock file", lock_path}});
+  if (!o.no_plot)
+    check_output_path({"--plot", plot_file}, {{"--study", o.study}, {"--out", out}, {"--json", summary_path},
+                                               {"--out's lock file", lock_path}});
 
   // Rank 0 owns the file. It holds an advisory lock (flock on OUT.lock beside it, kept for the
   // whole run) so a second sweep on the same --out is refused at once; then the header and what

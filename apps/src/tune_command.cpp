@@ -89,6 +89,9 @@ int run_tune(const TuneCommandOptions& o) {
   // Option combinations and output paths first: nothing is opened before they pass.
   if (!o.plot_file.empty() && o.intervals_file.empty())
     throw InputError("--plot needs --intervals FILE (the plot reads that table)");
+  if (!o.plot_file.empty() && !readable_output(o.intervals_file))
+    throw InputError("--plot reads --intervals " + o.intervals_file +
+                     " back, which standard output, a device or a FIFO cannot be: give --intervals a file");
   const std::string& config = o.case_options.config_file;
   check_output_path({"--json", o.json_file}, {{"--config", config}, {"--csv", o.csv_file},
                                               {"--intervals", o.intervals_file}, {"--plot", o.plot_file}});
@@ -222,9 +225,8 @@ int run_tune(const TuneCommandOptions& o) {
     intervals->commit();
   }
   if (!o.plot_file.empty()) {
-    OutputFile probe(o.plot_file, "--plot");
-    const std::string script = tune_plot_script(o.intervals_file, o.plot_file, r.method);
-    if (std::string e = run_gnuplot(script); !e.empty()) std::fprintf(stderr, "amcd tune: --plot: %s\n", e.c_str());
+    draw_picture([&](const std::string& file) { return tune_plot_script(o.intervals_file, file, r.method); }, o.plot_file,
+                 "--plot");
   }
   if (!r.tuned.feasible) {
     std::fprintf(stderr, "amcd tune: no feasible candidate: %s\n", r.tuned.reason.c_str());

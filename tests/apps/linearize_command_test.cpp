@@ -61,7 +61,10 @@ TEST(CampbellCommand, BadSweepsAreRefusedWithExitTwo) {
     const auto r = run_amcd(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << args;
-    EXPECT_EQ(r.err.find("nan"), std::string::npos) << args << r.err;
+    // No computed NaN in the message; the refused input may be quoted back ('nan').
+    std::string err = r.err;
+    for (std::size_t at = err.find("'nan'"); at != std::string::npos; at = err.find("'nan'")) err.erase(at, 5);
+    EXPECT_EQ(err.find("nan"), std::string::npos) << args << r.err;
   }
   const auto r = run_amcd("campbell --rpm-min 0 --rpm-max 100 --rpm-step 0");
   EXPECT_NE(r.err.find("--rpm-step"), std::string::npos) << r.err;

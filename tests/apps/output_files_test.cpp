@@ -91,6 +91,7 @@ TEST_P(WriteErrorOnDevFull, ExitsTwoNamingTheFileAndTheOsError) {
     write(study, kGrid);
     args.replace(args.find("STUDY"), 5, study);
   }
+  if (args.find("CSV") != std::string::npos) args.replace(args.find("CSV"), 3, temp_path("full_table.csv"));
   args.replace(args.find("OUT"), 3, "/dev/full");
   const auto r = run_amcd(args);
   EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
@@ -114,7 +115,15 @@ INSTANTIATE_TEST_SUITE_P(
         FullCase{"fit_json", "fit-warp --data DATA --dt 0.001 --max-iterations 2 --json OUT"},
         FullCase{"fit_csv", "fit-warp --data DATA --dt 0.001 --max-iterations 2 --csv OUT"},
         FullCase{"synth_data", std::string("synth-data ") + kShort + "--out OUT"},
-        FullCase{"sweep_out", "sweep --study STUDY --no-plot --threads 1 --out OUT"}),
+        FullCase{"sweep_json", "sweep --study STUDY --no-plot --threads 1 --out CSV --json OUT"},
+        // Pictures: gnuplot's own write is not checked by gnuplot (it exits 0 on a full device).
+        FullCase{"linearize_plot", "linearize --rpm 300 --points 50 --plot OUT"},
+        FullCase{"linearize_bode", "linearize --rpm 300 --points 50 --bode OUT"},
+        FullCase{"linearize_nyquist", "linearize --rpm 300 --points 50 --nyquist OUT"},
+        FullCase{"campbell_plot", "campbell --rpm-min 0 --rpm-max 200 --rpm-step 100 --csv CSV --plot OUT"},
+        FullCase{"tune_plot", std::string("tune ") + kShort + "--tune kar --max-evaluations 3 --intervals CSV --plot OUT"},
+        FullCase{"fit_plot", "fit-warp --data DATA --dt 0.001 --max-iterations 2 --csv CSV --plot OUT"},
+        FullCase{"sweep_plot", "sweep --study STUDY --threads 1 --out CSV --plot OUT"}),
     [](const ::testing::TestParamInfo<FullCase>& info) { return info.param.name; });
 
 TEST(OutputFiles, SynthDataLibraryWriteToAFullDeviceThrowsNamingIt) {

@@ -95,6 +95,9 @@ class OutputLock {
 /// are skipped.
 void check_output_path(const std::pair<std::string, std::string>& output,
                        const std::vector<std::pair<std::string, std::string>>& others);
+/// Whether an output can be read back once written (by a picture that plots it): not standard
+/// output, and not an existing device, FIFO or directory.
+bool readable_output(const std::string& path);
 /// Whether two paths name the same file (as check_output_path decides it).
 bool same_file(const std::string& a, const std::string& b);
 

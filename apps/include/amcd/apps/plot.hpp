@@ -1,14 +1,22 @@
-// Pictures for people: a gnuplot script piped to gnuplot (PNG output).
+// Pictures for people: a gnuplot script run by gnuplot (PNG output), written like every other
+// output file.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace amcd::apps {
 
-/// Runs gnuplot on `script`. Returns "" on success, else what went wrong (gnuplot missing,
-/// gnuplot's error). A failed plot never loses data: the tables are written first.
-std::string run_gnuplot(const std::string& script);
+/// Draws a picture into `path` (`option` names it in messages, "--plot"): `script_for(file)` is
+/// the gnuplot script that draws it into `file`. gnuplot runs on a private temporary file in
+/// the C.UTF-8 locale (so labels keep their symbols, the degree sign among them, in any locale
+/// of the user's); its exit status is checked and the picture it made is then written to `path`
+/// as every output is (OutputFile: checked writes, flush, fsync, rename; "-" is standard
+/// output). Any failure, gnuplot missing included, throws OutputError naming the option, the
+/// file and the reason (exit 2). Call it after the tables: a failed picture never loses them.
+void draw_picture(const std::function<std::string(const std::string& file)>& script_for, const std::string& path,
+                  const std::string& option);
 
 /// A path quoted for a gnuplot string literal.
 std::string gnuplot_quote(const std::string& path);
