@@ -9,3 +9,6 @@ if [[ ! -x "$amcd" ]]; then
 fi
 command -v python3 >/dev/null || { echo "run.sh: python3 is required" >&2; exit 1; }
 command -v gnuplot >/dev/null || { echo "run.sh: gnuplot is required" >&2; exit 1; }
+# gnuplot in a UTF-8 locale whatever the caller's (in the POSIX locale it cannot convert the
+# degree sign and warns); C.UTF-8 is part of Debian's libc.
+export LC_ALL=C.UTF-8

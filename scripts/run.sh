@@ -7,6 +7,6 @@ top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 mkdir -p "$top/out"
 "$top/build/apps/amcd" simulate --csv "$top/out/simulate.csv" "$@"
 if command -v gnuplot >/dev/null 2>&1; then
-  gnuplot -e "input='$top/out/simulate.csv'; output='$top/out/simulate.png'" "$top/scripts/plot_intervals.gp"
+  LC_ALL=C.UTF-8 gnuplot -e "input='$top/out/simulate.csv'; output='$top/out/simulate.png'" "$top/scripts/plot_intervals.gp"
   echo " plot of GPPP, GPRMS and CRBAR versus RPM: out/simulate.png; per-interval table: out/simulate.csv"
 fi
