@@ -188,7 +188,8 @@ int run_campbell(const CampbellCommandOptions& o) {
   if (o.speed_range_min >= 0.0) s.speed_range_min = o.speed_range_min;
   if (o.speed_range_max >= 0.0) s.speed_range_max = o.speed_range_max;
   if (std::string why; !lin::IsValid(s, &why))
-    throw InputError(with_flags(why, {"rpm_min", "rpm_max", "rpm_step", "threads", "speed_range_min", "speed_range_max"}));
+    throw InputError(with_flags(why, {"rpm_min", "rpm_max", "rpm_step", "threads", "speed_range_min", "speed_range_max",
+                                      "max_memory_mb"}));
   // Option combinations and output paths first: nothing is opened before they pass.
   if (!o.plot_file.empty() && o.csv_file.empty()) throw InputError("--plot needs --csv FILE (the plot's modes are that table)");
   if (!o.plot_script_file.empty() && o.plot_file.empty()) throw InputError("--plot-script needs --plot FILE.png");
@@ -374,6 +375,10 @@ std::function<int()> add_campbell_command(CLI::App& app) {
   sub->add_option("--rpm-max,--rpm-final", o->sweep.rpm_max, "last spin rate of the sweep, rev/min")->required()->group("Sweep");
   sub->add_option("--rpm-step", o->sweep.rpm_step, "step of the sweep, rev/min")->required()->group("Sweep");
   sub->add_option("--threads", o->sweep.threads, "worker threads [default 0: all cores]")->group("Sweep");
+  sub->add_option("--max-memory-mb", o->sweep.max_memory_mb,
+                  "work bound: a sweep estimated to need more memory than this is refused before it starts (about 10 KB "
+                  "a point), MB [default 4096]")
+      ->group("Sweep");
   sub->add_flag("--no-refine", o->no_refine, "do not bisect each model's stability boundary between sweep points")->group("Sweep");
   sub->add_option("--speed-range-min", o->speed_range_min,
                   "lowest operating speed for the critical speeds' separation margins, rev/min [default: the case's "

@@ -27,6 +27,7 @@
 
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/input_files.hpp"
+#include "amcd/apps/option_checks.hpp"
 #include "amcd/apps/output_files.hpp"
 #include "amcd/apps/plot.hpp"
 
@@ -525,15 +526,33 @@ std::string cell(double v) {
 }
 std::string cell(const std::optional<double>& v) { return v ? cell(*v) : std::string(); }
 
+/// The CSV's columns: the study's (optimize::study_columns, status last), then row_check.
 std::string header_of(const StudySpec& s) {
   std::string h;
   for (const auto& c : optimize::study_columns(s)) h += (h.empty() ? "" : ",") + c;
-  return h;
+  return h + ",row_check";
+}
+
+/// What a row's check cell is computed over besides the row: the study's identity
+/// (optimize::study_identity), hashed once per study. A row copied from another study, or
+/// kept after its study's [case] changed, fails its check.
+std::string study_key(const StudySpec& s) {
+  char b[24];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(optimize::fnv1a64(optimize::study_identity(s))));
+  return b;
+}
+
+/// The check cell of a row's text (its cells up to the status word): FNV-1a-64 over the study
+/// key and the text, 16 hexadecimal digits.
+std::string row_check(const std::string& key, const std::string& text) {
+  char b[24];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(optimize::fnv1a64(key + "\n" + text)));
+  return b;
 }
 
 /// A case's CSV row (no newline): the index, parameters, metrics (empty cells where none),
-/// linear results, status word.
-std::string row_of(const StudySpec& s, const CaseResult& r) {
+/// linear results, status word, row check.
+std::string row_of(const StudySpec& s, const std::string& key, const CaseResult& r) {
   std::string row = std::to_string(r.index);
   for (double v : r.parameters) row += "," + format_number(v);
   if (r.metrics) {
@@ -549,7 +568,8 @@ std::string row_of(const StudySpec& s, const CaseResult& r) {
     for (const auto& f : linear.first_unstable_rpm) row += "," + cell(f);
     row += "," + cell(linear.sensitivity_peak);
   }
-  return row + "," + optimize::to_string(r.status);
+  row += "," + std::string(optimize::to_string(r.status));
+  return row + "," + row_check(key, row);
 }
 
 std::vector<std::string> cells_of(const std::string& row) {
@@ -577,10 +597,57 @@ bool number_cell(const std::string& text, std::optional<double>* value) {
   return true;
 }
 
+/// Whether a row's cells agree with its status, as the writer makes them: "" if they do, else
+/// what disagrees. `metrics` are the five metric cells' values, `touchdown` the flag cell,
+/// `linear` the four linear cells' (empty without [metrics] linear).
+///   ok             every metric, touchdown 0
+///   touchdown      touchdown 1 (the run ended on a pole face)
+///   diverged       touchdown 1 (the run did not complete)
+///   linear_failed  touchdown 0 (then every metric) or 1, every linear cell empty
+///   invalid        no metric, no touchdown, no linear cell
+///   no_equilibrium no metric, touchdown 1, no linear cell
+std::string consistency(CaseStatus status, const std::vector<std::optional<double>>& metrics,
+                        const std::string& touchdown, const std::vector<std::optional<double>>& linear) {
+  const auto none = [](const std::vector<std::optional<double>>& v) {
+    return std::none_of(v.begin(), v.end(), [](const auto& x) { return x.has_value(); });
+  };
+  const auto all = [](const std::vector<std::optional<double>>& v) {
+    return std::all_of(v.begin(), v.end(), [](const auto& x) { return x.has_value(); });
+  };
+  const std::string word = optimize::to_string(status);
+  switch (status) {
+    case CaseStatus::kOk:
+      if (touchdown != "0") return "status ok with touchdown '" + touchdown + "' (an ok run has touchdown 0)";
+      if (!all(metrics)) return "status ok with an empty metric cell (an ok run has every metric)";
+      return "";
+    case CaseStatus::kTouchdown:
+    case CaseStatus::kDiverged:
+      if (touchdown != "1") return "status " + word + " with touchdown '" + touchdown + "' (such a run has touchdown 1)";
+      return "";
+    case CaseStatus::kLinearFailed:
+      if (touchdown != "0" && touchdown != "1") return "status linear_failed with touchdown '" + touchdown + "'";
+      if (touchdown == "0" && !all(metrics)) return "status linear_failed of a completed run with an empty metric cell";
+      if (!none(linear)) return "status linear_failed with a linear result (its linear cells are empty)";
+      return "";
+    case CaseStatus::kInvalid:
+      if (!none(metrics) || !touchdown.empty() || !none(linear)) return "status invalid with a result (an invalid case has none)";
+      return "";
+    case CaseStatus::kNoEquilibrium:
+      if (!none(metrics) || !none(linear)) return "status no_equilibrium with a result (such a case is not simulated)";
+      if (touchdown != "1") return "status no_equilibrium with touchdown '" + touchdown + "' (it has touchdown 1)";
+      return "";
+  }
+  return "an unknown status";
+}
+
 /// Why a kept row cannot be kept, or "" for a good row read into *r. `out_of_range` is set
-/// for a well-formed case number outside the study.
-std::string check_row(const StudySpec& s, const std::string& line, std::size_t columns, CaseResult* r,
-                      bool* out_of_range) {
+/// for a well-formed case number outside the study. In order: the cell count, the case number,
+/// the parameter cells (the study's values for that case), the status word, the number cells,
+/// the status's consistency with the cells, the row check (over the row's text and the study's
+/// identity: an edited or damaged row, or one written under another [case], fails it), and the
+/// row rewritten from what was read equal to the line.
+std::string check_row(const StudySpec& s, const std::string& key, const std::string& line, std::size_t columns,
+                      CaseResult* r, bool* out_of_range) {
   *out_of_range = false;
   const std::vector<std::string> c = cells_of(line);
   if (c.size() != columns)
@@ -605,17 +672,28 @@ std::string check_row(const StudySpec& s, const std::string& line, std::size_t c
       return names[k] + " is '" + c[1 + k] + "' but case " + index_text + " of this study has " + want;
     r->parameters.push_back(expected[k]);
   }
-  const auto status = optimize::case_status_from_string(c.back());
-  if (!status) return "the status '" + c.back() + "' is not one of ok, invalid, touchdown, diverged, no_equilibrium";
+  const std::string& status_text = c[c.size() - 2];
+  const auto status = optimize::case_status_from_string(status_text);
+  if (!status)
+    return "the status '" + status_text + "' is not one of ok, invalid, touchdown, diverged, no_equilibrium, linear_failed";
   r->status = *status;
   const std::vector<std::string> all = optimize::study_columns(s);
   std::vector<std::optional<double>> numbers(c.size());
-  for (std::size_t k = 1 + names.size(); k + 1 < c.size(); ++k)
+  for (std::size_t k = 1 + names.size(); k + 2 < c.size(); ++k)
     if (!number_cell(c[k], &numbers[k])) return all[k] + " is '" + c[k] + "', not a finite number or an empty cell";
   const std::size_t m = 1 + names.size();
   if (c[m + 5] != "" && c[m + 5] != "0" && c[m + 5] != "1") return "touchdown is '" + c[m + 5] + "', not 0, 1 or empty";
+  const std::vector<std::optional<double>> metric_cells(numbers.begin() + m, numbers.begin() + m + 5);
+  const std::vector<std::optional<double>> linear_cells =
+      s.linear ? std::vector<std::optional<double>>(numbers.begin() + m + 6, numbers.begin() + m + 10)
+               : std::vector<std::optional<double>>{};
+  if (const std::string why = consistency(r->status, metric_cells, c[m + 5], linear_cells); !why.empty()) return why;
+  const std::string text = line.substr(0, line.size() - c.back().size() - 1);
+  if (c.back() != row_check(key, text))
+    return "its row_check '" + c.back() + "' does not match its cells: the row was edited or damaged, or written " +
+           "under another [case] or [metrics]";
   r->metrics.reset();
-  if (r->status == CaseStatus::kOk || r->status == CaseStatus::kTouchdown || r->status == CaseStatus::kDiverged) {
+  if (r->status != CaseStatus::kInvalid && r->status != CaseStatus::kNoEquilibrium) {
     optimize::Metrics metrics;
     metrics.gprms = numbers[m].value_or(NAN);
     metrics.gppp = numbers[m + 1].value_or(NAN);
@@ -632,25 +710,27 @@ std::string check_row(const StudySpec& s, const std::string& line, std::size_t c
     linear.sensitivity_peak = numbers[m + 9];
     r->linear = linear;
   }
-  if (row_of(s, *r) != line) return "is not the row this study writes for case " + index_text + " (status " + c.back() + ")";
+  if (row_of(s, key, *r) != line) return "is not the row this study writes for case " + index_text + " (status " + status_text + ")";
   return "";
 }
 
 /// Completed rows of an existing output (whole lines this study writes), by case. Each kept
 /// row is checked completely (check_row); a bad one is reported with its line and left out
-/// (its case is recomputed), as are all rows of a case that appears twice.
-std::map<long, CaseResult> read_done(const std::string& path, const StudySpec& s, const std::string& header) {
+/// (its case is recomputed), as are all rows of a case that appears twice. `resuming`: a
+/// linear_failed row is recomputed too, so that the summary can give its reason.
+std::map<long, CaseResult> read_done(const std::string& path, const StudySpec& s, const std::string& key,
+                                     const std::string& header, bool resuming) {
   std::map<long, CaseResult> done;
   // A regular file only (a FIFO or directory is refused, not waited on or read); no size limit
   // beyond the file's own.
   const std::optional<std::string> content = read_input_file_if_exists(path, "--resume --out", std::size_t{1} << 46);
   if (!content) return done;
   const std::string& text = *content;
-  const std::size_t columns = optimize::study_columns(s).size();
+  const std::size_t columns = optimize::study_columns(s).size() + 1;
   std::map<long, long> line_of;  // case -> line of its kept row
   std::set<long> duplicated;  // cases with two rows: none kept
   auto note = [&](long line, const std::string& what) {
-    std::fprintf(stderr, "amcd sweep: --resume: %s:%ld: %s\n", path.c_str(), line, what.c_str());
+    std::fprintf(stderr, "amcd sweep: --resume: %s:%ld: %s\n", path.c_str(), line, printable(what).c_str());
   };
   std::size_t pos = 0;
   long line_number = 0;
@@ -674,8 +754,12 @@ std::map<long, CaseResult> read_done(const std::string& path, const StudySpec& s
     }
     CaseResult r;
     bool out_of_range = false;
-    if (const std::string why = check_row(s, line, columns, &r, &out_of_range); !why.empty()) {
+    if (const std::string why = check_row(s, key, line, columns, &r, &out_of_range); !why.empty()) {
       note(line_number, why + (out_of_range ? ": row dropped" : ": the row is not kept, its case is recomputed"));
+      continue;
+    }
+    if (resuming && r.status == CaseStatus::kLinearFailed) {
+      note(line_number, "case " + std::to_string(r.index) + " is linear_failed: recomputed, so that the summary gives its reason");
       continue;
     }
     if (duplicated.count(r.index)) {
@@ -700,6 +784,7 @@ struct SweepOptions {
   std::string study, out, json_file, plot_file;
   int threads = 0;
   int batch = 0;  // cases in lock-step per thread (StudyRunOptions::batch)
+  double max_memory_mb = optimize::StudyRunOptions{}.max_memory_mb;
   bool resume = false, no_plot = false, quiet = false;
 };
 
@@ -728,6 +813,12 @@ void report(const Study& study, const std::string& summary_path, const std::stri
   } else {
     for (const auto& [name, b] : summary.best) std::printf("   best %-22s %.5g at case %ld\n", name.c_str(), b.value, b.index);
   }
+  if (summary.linear_failed > 0) {
+    const auto& [first, reason] = *summary.linear_failures.begin();
+    std::printf("   linear check failed for %ld case(s) (status linear_failed, counted as not stable; reasons in %s): "
+                "case %ld: %s\n",
+                summary.linear_failed, summary_path.c_str(), first, printable(reason).c_str());
+  }
   if (!plot) return;
   draw_picture([&](const std::string& file) { return sweep_plot(study, file, rows, summary).script; }, plot_file, "--plot");
 }
@@ -748,7 +839,11 @@ int run_sweep(const SweepOptions& o) {
   const std::string out = !o.out.empty() ? o.out : study.out;
   if (out.empty()) throw InputError("--out FILE.csv is required (or out = \"FILE.csv\" in the study)");
   if (o.threads < 0 || o.threads > 1024) throw InputError("--threads must be in 0..1024 (0: all cores)");
-  const std::string header = header_of(s);
+  // The work bound, before anything is written: the rows held for the sorted file and the
+  // summary, and the linear sweeps on the threads.
+  if (std::string why = optimize::check_study_work(s, o.threads, o.max_memory_mb); !why.empty())
+    throw InputError(o.study + ": " + with_flags(why, {"max_memory_mb"}));
+  const std::string header = header_of(s), key = study_key(s);
   const long total = s.cases();
 
   // The output, its summary and picture: not the study, not a directory, not each other
@@ -781,11 +876,11 @@ int run_sweep(const SweepOptions& o) {
   OutputLock lock;
   if (rank == 0) {
     lock = OutputLock(out, "--out");
-    if (o.resume) done = read_done(out, s, header);
+    if (o.resume) done = read_done(out, s, key, header, true);
     {
       OutputFile start(out, "--out");
       start.write(header + "\n");
-      for (const auto& [i, r] : done) start.write(row_of(s, r) + "\n");
+      for (const auto& [i, r] : done) start.write(row_of(s, key, r) + "\n");
       start.commit();
     }
     file = std::make_unique<OutputFile>(out, "--out", OutputFile::Mode::kAppend);
@@ -823,6 +918,7 @@ int run_sweep(const SweepOptions& o) {
     }
   };
   int ranks_finished = 1;  // rank 0 counts itself when its workers are done
+  std::map<long, std::string> linear_failures;  // case -> why its linear check failed (rank 0)
 #ifdef AMCD_HAVE_MPI
   // Rows (tag 1) and end-of-work notes (tag 2) from the other ranks.
   auto receive = [&](bool wait) {
@@ -836,8 +932,17 @@ int run_sweep(const SweepOptions& o) {
       MPI_Get_count(&st, MPI_CHAR, &n);
       std::string row(static_cast<std::size_t>(n), '\0');
       MPI_Recv(row.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      if (st.MPI_TAG == 1) write_row(row);
-      else ++ranks_finished;
+      if (st.MPI_TAG == 1) {
+        // A row, then after a newline the reason of a linear_failed case.
+        const std::size_t newline = row.find('\n');
+        if (newline != std::string::npos) {
+          linear_failures[std::stol(row.substr(0, row.find(',')))] = row.substr(newline + 1);
+          row.resize(newline);
+        }
+        write_row(row);
+      } else {
+        ++ranks_finished;
+      }
       if (wait) return;
     }
   };
@@ -847,16 +952,19 @@ int run_sweep(const SweepOptions& o) {
   run.batch = o.batch;
   run.cases = mine;
   run.keep_results = false;
+  run.max_memory_mb = o.max_memory_mb;
 #ifdef AMCD_HAVE_MPI
   if (rank == 0 && size > 1) run.on_wait = [&] { receive(false); };
 #endif
   const optimize::StudyResult result = optimize::run_study(s, run, [&](const CaseResult& r) {
-    const std::string row = row_of(s, r);
+    const std::string row = row_of(s, key, r);
     if (rank == 0) {
+      if (!r.linear_failure.empty()) linear_failures[r.index] = r.linear_failure;
       write_row(row);
     } else {
 #ifdef AMCD_HAVE_MPI
-      MPI_Send(row.data(), static_cast<int>(row.size()), MPI_CHAR, 0, 1, MPI_COMM_WORLD);
+      const std::string message = r.linear_failure.empty() ? row : row + "\n" + r.linear_failure;
+      MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, 1, MPI_COMM_WORLD);
 #endif
     }
   });
@@ -875,15 +983,16 @@ int run_sweep(const SweepOptions& o) {
   // checked: a failure here (a full disk) is exit 2 and leaves the streamed rows as they were.
   file->commit();
   file.reset();
-  const std::map<long, CaseResult> all = read_done(out, s, header);
+  const std::map<long, CaseResult> all = read_done(out, s, key, header, false);
   std::vector<CaseResult> rows;
   rows.reserve(all.size());
   {
     OutputFile sorted(out, "--out");
     sorted.write(header + "\n");
     for (const auto& [i, r] : all) {
-      sorted.write(row_of(s, r) + "\n");
+      sorted.write(row_of(s, key, r) + "\n");
       rows.push_back(r);
+      if (const auto reason = linear_failures.find(i); reason != linear_failures.end()) rows.back().linear_failure = reason->second;
     }
     sorted.commit();
   }
@@ -904,7 +1013,7 @@ int run_sweep(const SweepOptions& o) {
 
 std::string check_kept_row(const optimize::StudySpec& s, const std::string& line, optimize::CaseResult* r,
                            bool* out_of_range) {
-  return check_row(s, line, optimize::study_columns(s).size(), r, out_of_range);
+  return check_row(s, study_key(s), line, optimize::study_columns(s).size() + 1, r, out_of_range);
 }
 
 std::function<int()> add_sweep_command(CLI::App& app) {
@@ -925,6 +1034,9 @@ std::function<int()> add_sweep_command(CLI::App& app) {
                   "cases simulated in lock-step per thread (the batch simulator's lanes): 0 the CPU's natural width,\n"
                   "1 one case at a time; the output is the same, byte for byte, for every value [default 0]")
       ->check(CLI::IsMember({0, 1, 2, 4, 8, 16}));
+  sub->add_option("--max-memory-mb", o->max_memory_mb,
+                  "work bound: a study estimated to need more memory than this is refused before it starts (about "
+                  "600 B a case, and 10 KB a linear-sweep point per thread), MB [default 4096]");
   sub->add_flag("--resume", o->resume, "keep the cases already in --out and compute only the missing ones");
   sub->add_flag("--no-plot", o->no_plot, "skip the heat maps / histograms");
   sub->add_flag("--quiet", o->quiet, "no progress on stderr (errors and notes on kept rows stay)");

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <map>
 #include <mutex>
@@ -212,6 +213,14 @@ double refine_boundary(const SimulationCase& c, ModelKind kind, double stable_rp
   return 0.5 * (lo + hi);
 }
 
+CampbellWork campbell_work(const CampbellOptions& o) {
+  CampbellWork w;
+  w.points = std::floor((o.rpm_max - o.rpm_min) / o.rpm_step) + 1.0;
+  w.memory_mb = w.points * kCampbellBytesPerPoint / 1e6;
+  w.seconds_one_core = w.points * kCampbellSecondsPerPoint;
+  return w;
+}
+
 bool IsValid(const CampbellOptions& o, std::string* why) {
   auto fail = [&](const std::string& message) {
     if (why) *why = message;
@@ -224,8 +233,17 @@ bool IsValid(const CampbellOptions& o, std::string* why) {
                 ": must be rpm_min <= rpm_max");
   if (!std::isfinite(o.rpm_step)) return fail("rpm_step must be a finite number of rev/min > 0");
   if (!(o.rpm_step > 0.0)) return fail("rpm_step " + std::to_string(o.rpm_step) + " is out of range: must be > 0");
-  if ((o.rpm_max - o.rpm_min) / o.rpm_step > 1e7)
-    return fail("rpm_step is too fine: more than 10 million points from rpm_min to rpm_max");
+  if (!(std::isfinite(o.max_memory_mb) && o.max_memory_mb > 0.0))
+    return fail("max_memory_mb must be a finite number of MB > 0");
+  if (const CampbellWork work = campbell_work(o); !(work.memory_mb <= o.max_memory_mb)) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "rpm_step %.4g from rpm_min %.6g to rpm_max %.6g is %.4g points, about %.4g MB of memory and %.4g s "
+                  "on one core, above the bound max_memory_mb %.6g: give a coarser rpm_step or a narrower range, "
+                  "or raise max_memory_mb",
+                  o.rpm_step, o.rpm_min, o.rpm_max, work.points, work.memory_mb, work.seconds_one_core, o.max_memory_mb);
+    return fail(text);
+  }
   if (o.threads < 0 || o.threads > 1024) return fail("threads must be in 0..1024 (0: all cores)");
   if (o.speed_range_min && !(std::isfinite(*o.speed_range_min) && *o.speed_range_min >= 0.0))
     return fail("speed_range_min must be a finite number of rev/min >= 0");

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -64,7 +65,9 @@ double percentile(const std::vector<double>& sorted, double p) {
   return k + 1 < sorted.size() ? sorted[k] + (x - k) * (sorted[k + 1] - sorted[k]) : sorted[k];
 }
 
-CaseLinearResults linear_results(const StudySpec& spec, const SimulationCase& c) {
+// The linear results over the case's rpm range; a check that cannot be made over the whole
+// range (no equilibrium at some rpm, a sweep refused) leaves them empty and says why in *failure.
+CaseLinearResults linear_results(const StudySpec& spec, const SimulationCase& c, std::string* failure) {
   CaseLinearResults out;
   try {
     linearize::CampbellOptions o;
@@ -82,8 +85,10 @@ CaseLinearResults linear_results(const StudySpec& spec, const SimulationCase& c)
         out.sensitivity_peak = std::max(*out.sensitivity_peak, loop.peak);
   } catch (const Interrupted&) {
     throw;
-  } catch (const std::exception&) {
-    // No linear model here (no equilibrium at some rpm): what was found so far stands.
+  } catch (const std::exception& e) {
+    *failure = e.what();
+    if (failure->empty()) *failure = "the linear check failed";
+    return CaseLinearResults{};
   }
   return out;
 }
@@ -180,6 +185,70 @@ bool StudySpec::IsValid(std::string* why) const {
   return true;
 }
 
+namespace {
+
+/// The rpm values a case of the study can start or end at, widest: the base case's, a grid
+/// axis's values, a distribution's ends (uniform) or mean +- 6 sd (normal).
+std::pair<double, double> widest_rpm_range(const StudySpec& spec) {
+  double lo = std::min(spec.base.run.rpm_initial, spec.base.run.rpm_final);
+  double hi = std::max(spec.base.run.rpm_initial, spec.base.run.rpm_final);
+  auto take = [&](double v) {
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  };
+  for (const auto& axis : spec.grid)
+    if (axis.name == "rpm_initial" || axis.name == "rpm_final")
+      for (double v : axis.values) take(v);
+  for (const auto& d : spec.distributions)
+    if (d.name == "rpm_initial" || d.name == "rpm_final") {
+      if (d.kind == DistributionKind::kUniform) take(d.low), take(d.high);
+      else take(d.mean - 6 * d.standard_deviation), take(d.mean + 6 * d.standard_deviation);
+    }
+  return {lo, hi};
+}
+
+constexpr double kStudyBytesPerCase = 600.0;
+constexpr double kStudyBytesPerParameter = 16.0;
+
+}  // namespace
+
+StudyWork study_work(const StudySpec& spec, int threads) {
+  StudyWork w;
+  w.cases = spec.monte_carlo ? static_cast<double>(spec.count) : 1.0;
+  if (!spec.monte_carlo)
+    for (const auto& axis : spec.grid) w.cases *= static_cast<double>(axis.values.size());
+  const double parameters = static_cast<double>(spec.monte_carlo ? spec.distributions.size() : spec.grid.size());
+  w.memory_mb = w.cases * (kStudyBytesPerCase + kStudyBytesPerParameter * parameters) / 1e6;
+  if (spec.linear && spec.linear_rpm_step > 0.0) {
+    const auto [lo, hi] = widest_rpm_range(spec);
+    linearize::CampbellOptions o;
+    o.rpm_min = lo, o.rpm_max = hi, o.rpm_step = spec.linear_rpm_step;
+    const linearize::CampbellWork linear = linearize::campbell_work(o);
+    w.linear_points = linear.points;
+    const double workers = std::max(1.0, std::min<double>(threads > 0 ? threads : std::thread::hardware_concurrency(), w.cases));
+    w.memory_mb += workers * linear.memory_mb;
+  }
+  return w;
+}
+
+std::string check_study_work(const StudySpec& spec, int threads, double max_memory_mb) {
+  if (!(std::isfinite(max_memory_mb) && max_memory_mb > 0.0)) return "max_memory_mb must be a finite number of MB > 0";
+  const StudyWork w = study_work(spec, threads);
+  if (w.memory_mb <= max_memory_mb) return "";
+  char text[400];
+  if (w.linear_points > 0.0)
+    std::snprintf(text, sizeof text,
+                  "the study needs about %.4g MB of memory (%.4g cases at about 600 B each, and per thread a linear "
+                  "sweep of up to %.4g points at linear_rpm_step %.4g, 10 KB a point), above the bound max_memory_mb "
+                  "%.6g: give fewer cases or a coarser linear_rpm_step, or raise max_memory_mb",
+                  w.memory_mb, w.cases, w.linear_points, spec.linear_rpm_step, max_memory_mb);
+  else
+    std::snprintf(text, sizeof text,
+                  "the study needs about %.4g MB of memory (%.4g cases at about 600 B each), above the bound "
+                  "max_memory_mb %.6g: give fewer cases, or raise max_memory_mb",
+                  w.memory_mb, w.cases, max_memory_mb);
+  return text;
+}
+
 const char* to_string(CaseStatus status) {
   switch (status) {
     case CaseStatus::kOk: return "ok";
@@ -187,13 +256,14 @@ const char* to_string(CaseStatus status) {
     case CaseStatus::kTouchdown: return "touchdown";
     case CaseStatus::kDiverged: return "diverged";
     case CaseStatus::kNoEquilibrium: return "no_equilibrium";
+    case CaseStatus::kLinearFailed: return "linear_failed";
   }
   return "invalid";
 }
 
 std::optional<CaseStatus> case_status_from_string(std::string_view word) {
   for (CaseStatus s : {CaseStatus::kOk, CaseStatus::kInvalid, CaseStatus::kTouchdown, CaseStatus::kDiverged,
-                       CaseStatus::kNoEquilibrium})
+                       CaseStatus::kNoEquilibrium, CaseStatus::kLinearFailed})
     if (word == to_string(s)) return s;
   return std::nullopt;
 }
@@ -240,7 +310,16 @@ void finish_case(const StudySpec& spec, const SimulationCase& c, const Simulatio
   }
   if (spec.linear) {
     result.linear.emplace();
-    if (result.metrics) *result.linear = linear_results(spec, c);
+    if (result.metrics) {
+      *result.linear = linear_results(spec, c, &result.linear_failure);
+      // Empty linear cells then mean "not computed", not "stable": the status says so (a
+      // touchdown stays in the touchdown column; a run that diverged is named in the reason).
+      if (!result.linear_failure.empty()) {
+        if (result.status != CaseStatus::kOk)
+          result.linear_failure = std::string("the run ended: ") + to_string(result.status) + "; " + result.linear_failure;
+        result.status = CaseStatus::kLinearFailed;
+      }
+    }
   }
 }
 
@@ -296,6 +375,8 @@ StudyResult run_study(const StudySpec& spec, const StudyRunOptions& options,
                       const std::function<void(const CaseResult&)>& on_case) {
   if (std::string why; !spec.IsValid(&why)) throw ParameterError("study: " + why);
   if (options.threads < 0) throw ParameterError("study: threads = " + std::to_string(options.threads) + " must be >= 0");
+  if (std::string why = check_study_work(spec, options.threads, options.max_memory_mb); !why.empty())
+    throw ParameterError("study: " + why);
   if (options.batch != 0 && options.batch != 1 && options.batch != 2 && options.batch != 4 && options.batch != 8 &&
       options.batch != 16)
     throw ParameterError("study: batch = " + std::to_string(options.batch) + " must be 0, 1, 2, 4, 8 or 16");
@@ -385,6 +466,44 @@ StudyResult run_study(const StudySpec& spec, const StudyRunOptions& options,
   return out;
 }
 
+std::uint64_t fnv1a64(std::string_view text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
+  return h;
+}
+
+std::string study_identity(const StudySpec& spec) {
+  std::string t;
+  auto number = [&](double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%a;", v);
+    t += b;
+  };
+  SimulationCase base = spec.base;
+  t += "plant:";
+  visit_plant_scalars([&](double& v) { number(v); }, base.plant);
+  t += "controller:";
+  visit_controller_scalars([&](double& v) { number(v); }, base.controller);
+  t += "parameters:";
+  for (const CaseParameter& p : case_parameters()) number(p.get(base));
+  const RunParameters& run = base.run;
+  t += "run:" + std::to_string(static_cast<int>(run.integrator)) + "," + std::to_string(run.substeps) + ";";
+  const PlantParameters& plant = base.plant;
+  t += "flags:" + std::to_string(static_cast<int>(plant.warp.trigonometry)) + "," +
+       std::to_string(static_cast<int>(plant.radial_resolution)) + "," + std::to_string(plant.bearings_enabled) + ";";
+  t += "harmonics:" + std::to_string(plant.warp.harmonic_count);
+  for (int h = 0; h < plant.warp.harmonic_count; ++h) t += "," + std::to_string(plant.warp.harmonics[h].order);
+  t += ";blocks:";
+  if (base.controller_blocks)
+    for (const std::string& name : base.controller_blocks->parameter_names()) {
+      t += name + "=";
+      number(base.controller_blocks->get(name).value_or(kNaN));
+    }
+  t += "linear:" + std::to_string(spec.linear) + ",";
+  number(spec.linear_rpm_step);
+  return t;
+}
+
 std::vector<std::string> study_columns(const StudySpec& spec) {
   std::vector<std::string> columns = {"case"};
   for (const auto& name : spec.parameter_names()) columns.push_back(name);
@@ -436,12 +555,16 @@ StudySummary summarize(const StudySpec& spec, const std::vector<CaseResult>& res
     const bool touchdown = r.touchdown().value_or(false);
     const bool saturated = r.metrics && std::isfinite(r.metrics->saturation_pct) && r.metrics->saturation_pct > 0.0;
     const CaseLinearResults linear = r.linear.value_or(CaseLinearResults{});
-    const bool unstable = spec.linear && !std::isnan(value_or_nan(linear.first_unstable_rpm[1]));
+    // Not known to be stable counts as unstable: a failed linear check is never a pass.
+    const bool linear_failed = r.status == CaseStatus::kLinearFailed;
+    const bool unstable = spec.linear && (linear_failed || !std::isnan(value_or_nan(linear.first_unstable_rpm[1])));
     s.failed_cases += !ok;
+    s.linear_failed += linear_failed;
+    if (linear_failed && s.linear_failures.size() < 100) s.linear_failures[index] = r.linear_failure;
     s.touchdown += touchdown;
     s.saturated += saturated;
     s.unstable += unstable;
-    s.simulation_unstable += spec.linear && !std::isnan(value_or_nan(linear.first_unstable_rpm[2]));
+    s.simulation_unstable += spec.linear && (linear_failed || !std::isnan(value_or_nan(linear.first_unstable_rpm[2])));
     s.good += ok && !touchdown && !saturated && !unstable;
     const auto row = study_values(spec, r);
     for (std::size_t k = first_metric; k + 1 < columns.size(); ++k) {
@@ -503,6 +626,15 @@ nlohmann::json to_json(const StudySummary& s) {
     j["best"] = best;
   }
   j["failed_cases"] = s.failed_cases;
+  json counts = json::object();
+  for (const auto& [status, n] : s.status_counts) counts[to_string(status)] = n;
+  j["status_counts"] = counts;
+  if (s.linear) {
+    j["linear_failed"] = s.linear_failed;
+    json failures = json::array();  // the first 100 by case
+    for (const auto& [index, reason] : s.linear_failures) failures.push_back({{"case", index}, {"reason", reason}});
+    j["linear_failures"] = failures;
+  }
   return j;
 }
 

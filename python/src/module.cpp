@@ -305,8 +305,9 @@ py::object linearize_case(const SimulationCase& c, double rpm, int points, doubl
 }
 
 py::object campbell_case(const SimulationCase& c, double rpm_min, double rpm_max, double rpm_step, int threads,
-                         bool refine, bool transmissibility) {
+                         bool refine, bool transmissibility, double max_memory_mb) {
   linearize::CampbellOptions options;
+  options.max_memory_mb = max_memory_mb;
   options.rpm_min = rpm_min;
   options.rpm_max = rpm_max;
   options.rpm_step = rpm_step;
@@ -575,9 +576,12 @@ as 2-D numpy arrays (e.g. lin["continuous"]["A"]).)doc");
   m.def("campbell", &campbell_case, py::arg("case"), py::arg("rpm_min") = campbell_defaults.rpm_min,
         py::arg("rpm_max") = campbell_defaults.rpm_max, py::arg("rpm_step") = campbell_defaults.rpm_step,
         py::arg("threads") = campbell_defaults.threads, py::arg("refine") = campbell_defaults.refine,
-        py::arg("transmissibility") = campbell_defaults.transmissibility, R"doc(
+        py::arg("transmissibility") = campbell_defaults.transmissibility,
+        py::arg("max_memory_mb") = campbell_defaults.max_memory_mb, R"doc(
 Eigenvalues versus spin rate: a dict with the keys of `amcd campbell --json` (the first unstable
-rpm and the refined stability boundary of each model). Releases the GIL; Ctrl-C stops it.)doc");
+rpm and the refined stability boundary of each model). A sweep estimated to need more than
+max_memory_mb (about 10 KB a point) raises ValueError before it starts. Releases the GIL; Ctrl-C
+stops it.)doc");
 
   const optimize::TuneRequest tune_defaults;
   m.def("tune", &tune_case, py::arg("case"), py::arg("tune"), py::arg("objective") = tune_defaults.objective,

@@ -209,13 +209,14 @@ linear_rpm_step = 15
   const auto columns = optimize::study_columns(spec.spec);
   std::string header;
   for (const auto& c : columns) header += (header.empty() ? "" : ",") + c;
-  EXPECT_EQ(line, header);
+  EXPECT_EQ(line, header + ",row_check");  // the library's columns, then the file's row check
   std::set<std::string> statuses;
   for (const optimize::CaseResult& c : run.cases) {
     ASSERT_TRUE(std::getline(in, line));
-    const auto cells = testing::split(line);  // the status word ends every row
+    const auto cells = testing::split(line);  // the status word, then the row check, end every row
     const auto values = optimize::study_values(spec.spec, c);
-    ASSERT_EQ(cells.size(), values.size()) << line;
+    ASSERT_EQ(cells.size(), values.size() + 1) << line;
+    EXPECT_EQ(cells.back().size(), 16u) << line;
     for (std::size_t k = 0; k < values.size(); ++k) {
       if (const auto* word = std::get_if<std::string>(&values[k])) {
         EXPECT_EQ(cells[k], *word);

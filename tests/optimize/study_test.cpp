@@ -391,7 +391,7 @@ TEST(Study, MonteCarloSummaryMatchesTheCaseResults) {
   const nlohmann::json j = to_json(named);
   std::set<std::string> keys;
   for (const auto& [key, value] : j.items()) keys.insert(key);
-  EXPECT_EQ(keys, (std::set<std::string>{"study", "cases", "yield", "yield_definitions", "percentiles", "failed_cases"}));
+  EXPECT_EQ(keys, (std::set<std::string>{"study", "cases", "yield", "yield_definitions", "percentiles", "failed_cases", "status_counts"}));
   EXPECT_EQ(j["study"], "study.toml");
   EXPECT_EQ(j["failed_cases"], failed);
   EXPECT_TRUE(j["yield"]["stable"].is_null());
@@ -414,7 +414,7 @@ TEST(Study, GridSummaryBestIsTheSmallestAmongCasesThatHeld) {
   const nlohmann::json j = to_json(summary);
   std::set<std::string> keys;
   for (const auto& [key, value] : j.items()) keys.insert(key);
-  EXPECT_EQ(keys, (std::set<std::string>{"study", "cases", "best", "failed_cases"}));
+  EXPECT_EQ(keys, (std::set<std::string>{"study", "cases", "best", "failed_cases", "status_counts"}));
   EXPECT_EQ(j["best"]["gppp"]["case"], best->index);
   EXPECT_EQ(j["best"]["gppp"]["parameters"]["kaa"], s.parameters(best->index)[0]);
   EXPECT_EQ(j["cases"], 4);

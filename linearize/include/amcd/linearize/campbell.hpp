@@ -47,7 +47,22 @@ struct CampbellOptions {
   /// The machine's operating speed range for the separation margins, rev/min; unset: the
   /// case's run, rpm_initial .. rpm_final (either order).
   std::optional<double> speed_range_min, speed_range_max;
+  /// Work bound: a sweep whose estimated memory (campbell_work) exceeds it is refused, MB.
+  double max_memory_mb = 4096.0;
 };
+
+/// What a sweep needs, estimated before it runs: its points ((rpm_max - rpm_min) / rpm_step + 1),
+/// memory (about 10 KB a point: three models' modes and their tracking, measured with
+/// `/usr/bin/time -f %M amcd campbell` over 1,000 and 4,000 points), and time on one core
+/// (about 0.4 ms a point, the same runs).
+struct CampbellWork {
+  double points = 0.0;
+  double memory_mb = 0.0;
+  double seconds_one_core = 0.0;
+};
+CampbellWork campbell_work(const CampbellOptions& options);
+inline constexpr double kCampbellBytesPerPoint = 10.0e3;
+inline constexpr double kCampbellSecondsPerPoint = 0.4e-3;
 
 /// An excitation line n x rev: frequency order * rpm / 60 Hz.
 struct ExcitationOrder {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
@@ -66,8 +67,10 @@ enum class CaseStatus {
   kTouchdown,      // the rim hit a pole face
   kDiverged,       // the run became non-finite
   kNoEquilibrium,  // no equilibrium gap for these parameters: the rim cannot be held
+  kLinearFailed,   // simulated to the end, but the linear check could not be made over the whole rpm range
+                   // (no equilibrium at some rpm, or the sweep refused): its cells are empty, never "stable"
 };
-/// "ok", "invalid", "touchdown", "diverged", "no_equilibrium" (the CSV's status words).
+/// "ok", "invalid", "touchdown", "diverged", "no_equilibrium", "linear_failed" (the CSV's status words).
 const char* to_string(CaseStatus status);
 /// The status named by its word, or nullopt.
 std::optional<CaseStatus> case_status_from_string(std::string_view word);
@@ -87,6 +90,7 @@ struct CaseResult {
   CaseStatus status = CaseStatus::kOk;
   std::optional<Metrics> metrics;           // when simulated (ok, touchdown, diverged)
   std::optional<CaseLinearResults> linear;  // when the spec asks for linear results
+  std::string linear_failure;               // kLinearFailed: why the linear check could not be made
   /// The touchdown column: the run's touchdown flag, true for no equilibrium, absent for
   /// an invalid case.
   std::optional<bool> touchdown() const;
@@ -107,7 +111,25 @@ struct StudyRunOptions {
   int batch = 0;
   /// Called on the calling thread about every 20 ms while cases run (an MPI transport polls here).
   std::function<void()> on_wait;
+  /// Work bound: a study estimated (study_work) to need more memory than this is refused, MB.
+  double max_memory_mb = 4096.0;
 };
+
+/// What a study needs, estimated before it runs: its cases; the widest linear sweep of a case
+/// (points at linear_rpm_step over the widest rpm range any case can have: the base case's,
+/// the grid's rpm values, a uniform distribution's ends or a normal one's mean +- 6 sd); and
+/// memory: about 600 B a case for the rows the sweep sorts and summarizes (measured with
+/// `/usr/bin/time -f %M amcd sweep` on 20,000 and 60,000 one-parameter Monte Carlo cases) plus,
+/// per thread, the linear sweep's 10 KB a point (linearize::campbell_work).
+struct StudyWork {
+  double cases = 0.0;
+  double linear_points = 0.0;  // of the widest case; 0 without [metrics] linear
+  double memory_mb = 0.0;
+};
+StudyWork study_work(const StudySpec& spec, int threads);
+/// "" if study_work(spec, threads) fits max_memory_mb, else why not, with the figures (names
+/// max_memory_mb and linear_rpm_step).
+std::string check_study_work(const StudySpec& spec, int threads, double max_memory_mb);
 
 struct StudyResult {
   std::vector<CaseResult> cases;  // sorted by index (empty unless keep_results)
@@ -124,6 +146,15 @@ struct StudyResult {
 StudyResult run_study(const StudySpec& spec, const StudyRunOptions& options = {},
                       const std::function<void(const CaseResult&)>& on_case = {});
 
+/// What makes a case's result what it is besides its varied parameters, as text: every number
+/// of the base case (its physics, controller, run and controller blocks, as hexadecimal
+/// floating point), its integer and flag settings, and the linear metrics' settings. Two specs
+/// with the same identity give the same row for the same case parameters (so a Monte Carlo
+/// study's count, and a grid's axes, may grow without changing it).
+std::string study_identity(const StudySpec& spec);
+/// A 64-bit FNV-1a hash of `text` (not cryptographic: it catches damage and edits, not forgery).
+std::uint64_t fnv1a64(std::string_view text);
+
 /// The CSV columns: case, the parameter names, gprms, gppp, saturation_pct, crbar, cru,
 /// touchdown, [first_unstable_continuous, first_unstable_sampled, first_unstable_simulation,
 /// sensitivity_peak when linear], status.
@@ -139,11 +170,14 @@ struct StudySummary {
   std::vector<std::string> parameter_names;
   long cases = 0;
   long failed_cases = 0;                  // status other than ok
+  long linear_failed = 0;                 // status linear_failed: stability unknown, counted as not stable
+  /// The reasons of the linear_failed cases (the first 100 by case), case -> reason.
+  std::map<long, std::string> linear_failures;
   std::map<CaseStatus, long> status_counts;
   long touchdown = 0;                     // touchdown flag set, or no equilibrium
   long saturated = 0;                     // saturation_pct > 0
-  long unstable = 0;                      // sampled loop unstable somewhere in the range (linear)
-  long simulation_unstable = 0;           // the simulation's own integration unstable (linear)
+  long unstable = 0;                      // sampled loop unstable somewhere in the range, or unknown (linear)
+  long simulation_unstable = 0;           // the simulation's own integration unstable, or unknown (linear)
   long good = 0;                          // ok, no touchdown, no saturation, stable
 
   struct Yield {  // fractions of the cases, 0..1
