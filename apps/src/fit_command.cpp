@@ -115,14 +115,21 @@ int run_fit(const FitOptions& o) {
   std::printf(" amcd fit-warp: %zu run(s), %d simulations, %d Ceres iterations, %s; linear solver %s\n", runs.size(),
               r.evaluations, r.iterations, r.converged ? "converged" : ("stopped: " + r.termination).c_str(),
               r.linear_solver.c_str());
+  // Four significant digits for every figure (a standard deviation of 4.3e-6 in is not "0.000004").
+  auto figure = [](const std::optional<double>& v) {
+    if (!v) return std::string("-");
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", *v);
+    return std::string(b);
+  };
   std::printf(" %-24s %14s %14s %14s\n", "parameter", "start", "estimate", "std dev");
   for (const auto& p : r.parameters)
     std::printf(" %-24s %14.6g %14.6g %14s %s\n", p.name.c_str(), p.start, p.value,
-                p.stddev ? std::to_string(*p.stddev).c_str() : "-", p.unit.c_str());
+                figure(p.stddev).c_str(), p.unit.c_str());
   for (const auto& run : r.runs)
     for (const auto& p : run.offsets)
       std::printf(" %-24s %14s %14.6g %14s in (%s)\n", p.name.c_str(), "0", p.value,
-                  p.stddev ? std::to_string(*p.stddev).c_str() : "-", run.path.c_str());
+                  figure(p.stddev).c_str(), run.path.c_str());
   std::printf(" residual RMS %.4g (normalized by the noise%s), %.4E raw\n", r.residual_rms,
               r.noise_estimated ? ", estimated from the residuals" : "", r.residual_rms_raw);
   if (!r.covariance_note.empty()) std::printf(" note: %s\n", r.covariance_note.c_str());
@@ -236,7 +243,7 @@ FitPlot fit_plot(const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitRe
   std::string estimates;
   for (const auto& p : r.parameters) {
     char b[160];
-    if (p.stddev) std::snprintf(b, sizeof b, "%s %.4g +- %.2g %s", p.name.c_str(), p.value, *p.stddev, p.unit.c_str());
+    if (p.stddev) std::snprintf(b, sizeof b, "%s %.4g +- %.3g %s", p.name.c_str(), p.value, *p.stddev, p.unit.c_str());
     else std::snprintf(b, sizeof b, "%s %.4g %s", p.name.c_str(), p.value, p.unit.c_str());
     estimates += (estimates.empty() ? "" : ", ") + std::string(b);
   }
@@ -303,7 +310,7 @@ FitPlot fit_plot(const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitRe
                   "set tmargin at screen %.4f\nset bmargin at screen %.4f\nset yrange [%.6g:%.6g]\nset ytics (%.6g, 0, %.6g)\n",
                   split - 0.005, block_bottom, -1.25 * largest, 1.25 * largest, -tick, tick);
     g += geometry;
-    g += "set format x '%g'\nset format y '%.2g'\nset xlabel " + gnuplot_quote(xlabel) + "\nset ylabel " +
+    g += "set format x '%g'\nset format y '%.3g'\nset xlabel " + gnuplot_quote(xlabel) + "\nset ylabel " +
          gnuplot_quote("residual (" + unit_of(column) + ")") + "\n" + residuals + ", 0 with lines lc rgb 'black' notitle\n";
   }
   g += "unset multiplot\n";

@@ -240,10 +240,13 @@ std::string metric_label(const std::string& column) {
   return it != labels.end() ? it->second : column;
 }
 
-// A study parameter with its unit, "kaa (A/ft)".
-std::string parameter_label(const std::string& key) {
-  const CaseParameter* p = find_case_parameter(key);
-  return p && p->unit && *p->unit ? key + " (" + p->unit + ")" : key;
+// A study parameter with its unit, "kaa (A/ft)", "axial.notch.frequency (Hz)".
+std::string parameter_label(const StudySpec& s, const std::string& key) {
+  std::string unit;
+  if (is_controller_parameter(key) && s.base.controller_blocks) unit = s.base.controller_blocks->unit(key).value_or("");
+  else if (const CaseParameter* p = find_case_parameter(key); p && p->unit) unit = p->unit;
+  if (unit == "1") unit = "dimensionless";
+  return unit.empty() ? key : key + " (" + unit + ")";
 }
 
 // A number as a short tick label or legend figure.
@@ -284,18 +287,38 @@ std::string tick_list(const std::vector<double>& values, std::size_t most) {
   return "(" + t + ")";
 }
 
-// A gnuplot range "[lo:hi]" around the finite values of `v`, widened when they are all equal
-// (gnuplot warns on an empty range); "" when no value is finite.
+// A gnuplot range "[lo:hi]" around the finite values of `v`, widened around their middle when
+// they are equal but for rounding (optimize::equal_at_rounding: drawn as the constant they
+// are, not as noise magnified to fill the axis); "" when no value is finite.
 std::string range_of(const std::vector<double>& v) {
   double lo = INFINITY, hi = -INFINITY;
   for (double x : v)
     if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
   if (!(lo <= hi)) return "";
-  if (hi == lo) {
-    const double pad = lo != 0.0 ? std::abs(lo) * 0.05 : 1.0;
-    lo -= pad, hi += pad;
+  if (optimize::equal_at_rounding(lo, hi)) {
+    const double middle = 0.5 * (lo + hi);
+    const double pad = middle != 0.0 ? std::abs(middle) * 0.05 : 1.0;
+    lo = middle - pad, hi = middle + pad;
   }
   return "[" + format_number(lo) + ":" + format_number(hi) + "]";
+}
+
+// The finite values' smallest and largest (NaN, NaN if none).
+std::pair<double, double> extent_of(const std::vector<double>& v) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double x : v)
+    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  if (!(lo <= hi)) return {NAN, NAN};
+  return {lo, hi};
+}
+
+// A tick format with the significant digits that tell lo and hi apart (at least 3, at most
+// 10): '%.3g' for 1..5, '%.6g' for 5.3801..5.3812.
+std::string tick_format(double lo, double hi) {
+  int digits = 3;
+  const double scale = std::max(std::abs(lo), std::abs(hi));
+  if (hi > lo && scale > 0.0) digits = std::clamp(static_cast<int>(std::ceil(std::log10(scale / (hi - lo)))) + 2, 3, 10);
+  return "'%." + std::to_string(digits) + "g'";
 }
 
 }  // namespace
@@ -371,11 +394,11 @@ SweepPlot sweep_plot(const Study& study, const std::string& file, const std::vec
     }
     g += "set multiplot layout 2,3 title " + gp_text(heading + (fixed.empty() ? "" : "; " + fixed)) +
          " margins 0.05,0.93,0.07,0.91 spacing 0.13,0.13\n";
-    g += "set xlabel " + gp_text(parameter_label(ax.name)) + "\nset ylabel " + gp_text(parameter_label(ay.name)) + "\n";
+    g += "set xlabel " + gp_text(parameter_label(s, ax.name)) + "\nset ylabel " + gp_text(parameter_label(s, ay.name)) + "\n";
     g += "set xrange [-0.5:" + std::to_string(nx - 0.5) + "]\nset yrange [-0.5:" + std::to_string(ny - 0.5) + "]\n";
     g += "set xtics " + tick_list(ax.values, 8) + "\nset ytics " + tick_list(ay.values, 10) + "\n";
     g += "set tics out nomirror\nset palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n";
-    g += "set format cb '%.3g'\nunset grid\n";
+    g += "unset grid\n";
     g += any_failed ? "set key at screen 0.99, screen 0.02 bottom right opaque box\n" : "unset key\n";
     for (std::size_t m = 0; m < metrics.size(); ++m) {
       std::vector<double> values;
@@ -386,11 +409,12 @@ SweepPlot sweep_plot(const Study& study, const std::string& file, const std::vec
         g += "set label 1 'no case has a value' at graph 0.5, graph 0.5 center\nplot [0:1] [0:1] NaN notitle\nunset label 1\n";
         continue;
       }
-      double lo = INFINITY, hi = -INFINITY;
-      for (double v : values)
-        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-      const bool equal = lo == hi;  // one colour: the value is written on the map
-      if (equal) g += "set label 2 " + gp_text("every case: " + short_number(lo)) + " at graph 0.5, graph 0.5 center front\n";
+      const auto [lo, hi] = extent_of(values);
+      const bool equal = optimize::equal_at_rounding(lo, hi);  // one colour: the value is written on the map
+      if (equal)
+        g += "set label 2 " + gp_text("every case: " + short_number(0.5 * (lo + hi)) + " (constant)") +
+             " at graph 0.5, graph 0.5 center front\n";
+      g += "set format cb " + (equal ? std::string("'%.3g'") : tick_format(lo, hi)) + "\n";
       g += "set cbrange " + range + "\nplot $m" + std::to_string(m) + " using 1:2:3 with image notitle";
       if (any_failed)
         g += ", $failed using 1:2 with points pt 2 ps 2.5 lw 2 lc rgb 'red' title " +
@@ -404,8 +428,8 @@ SweepPlot sweep_plot(const Study& study, const std::string& file, const std::vec
   if (!s.monte_carlo) {
     // One parameter: each metric against it.
     const auto& ax = s.grid[0];
-    g += "set multiplot layout 2,3 title " + gp_text(heading) + " margins 0.07,0.98,0.08,0.91 spacing 0.09,0.13\nset grid\nset xlabel " + gp_text(parameter_label(ax.name)) +
-         "\nset format y '%.3g'\n";
+    g += "set multiplot layout 2,3 title " + gp_text(heading) + " margins 0.07,0.98,0.08,0.91 spacing 0.09,0.13\nset grid\nset xlabel " + gp_text(parameter_label(s, ax.name)) +
+         "\n";
     for (std::size_t m = 0; m < metrics.size(); ++m) {
       std::vector<double> values;
       g += "$m" + std::to_string(m) + " << EOD\n";
@@ -415,13 +439,17 @@ SweepPlot sweep_plot(const Study& study, const std::string& file, const std::vec
         g += format_number(r.parameters[0]) + " " + (std::isfinite(v) ? format_number(v) : "NaN") + "\n";
       }
       g += "EOD\n";
-      panel(metric_label(metrics[m].first));
       g += "set ylabel " + gp_text(metric_label(metrics[m].first)) + "\n";
       const std::string range = range_of(values);
+      const auto [lo, hi] = extent_of(values);
+      const bool equal = !range.empty() && optimize::equal_at_rounding(lo, hi);
+      panel(metric_label(metrics[m].first) +
+            (equal ? ": every case " + short_number(0.5 * (lo + hi)) + " (constant)" : std::string()));
       if (range.empty()) {
         g += "set label 1 'no case has a value' at graph 0.5, graph 0.5 center\nplot [0:1] [0:1] NaN notitle\nunset label 1\n";
         continue;
       }
+      g += "set format y " + (equal ? std::string("'%.3g'") : tick_format(lo, hi)) + "\n";
       g += "set xrange " + range_of(ax.values) + "\nset yrange " + range + "\nset offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n";
       g += "plot $m" + std::to_string(m) + " using 1:2 with linespoints pt 7 notitle\n";
     }
@@ -442,14 +470,25 @@ SweepPlot sweep_plot(const Study& study, const std::string& file, const std::vec
     std::vector<double> v;
     for (const CaseResult& r : rows)
       if (const double x = value_of(s, r, metrics[m].second); std::isfinite(x)) v.push_back(x);
-    panel(metric_label(name));
     g += "set xlabel " + gp_text(metric_label(name)) + "\n";
     if (v.empty()) {
+      panel(metric_label(name));
       g += "set label 1 'no case has a value' at graph 0.5, graph 0.5 center\nplot [0:1] [0:1] NaN notitle\nunset label 1\n";
       continue;
     }
     const auto [lo_it, hi_it] = std::minmax_element(v.begin(), v.end());
     double lo = *lo_it, hi = *hi_it;
+    // Equal but for rounding: one bar at the value on an axis of +-5 % of it (+-1 for 0),
+    // and said so in the title, not rounding noise spread over 30 bins.
+    const bool constant = optimize::equal_at_rounding(lo, hi);
+    const double middle = 0.5 * (lo + hi);
+    if (constant) {
+      const double pad = middle != 0.0 ? std::abs(middle) * 0.05 : 1.0;
+      lo = middle - pad, hi = middle + pad;
+      panel(metric_label(name) + ": every case " + short_number(middle) + " (constant)");
+    } else {
+      panel(metric_label(name));
+    }
     std::optional<double> limit;
     std::string limit_title;
     if (name == "saturation_pct") {
@@ -468,10 +507,9 @@ SweepPlot sweep_plot(const Study& study, const std::string& file, const std::vec
     }
     if (limit) lo = std::min(lo, *limit), hi = std::max(hi, *limit);
     const int bins = 30;
-    double width = (hi - lo) / bins;
-    if (!(width > 0.0)) width = std::max(std::abs(hi) * 0.02, 1e-12), lo -= width * bins / 2, hi = lo + width * bins;
+    const double width = (hi - lo) / bins;
     std::vector<long> count(bins, 0);
-    for (double x : v) count[std::min(bins - 1, static_cast<int>((x - lo) / width))]++;
+    for (double x : v) count[std::min(bins - 1, static_cast<int>(((constant ? middle : x) - lo) / width))]++;
     const long top = *std::max_element(count.begin(), count.end());
     g += "$h" + std::to_string(m) + " << EOD\n";
     for (int b = 0; b < bins; ++b) g += format_number(lo + (b + 0.5) * width) + " " + std::to_string(count[b]) + "\n";
@@ -480,6 +518,7 @@ SweepPlot sweep_plot(const Study& study, const std::string& file, const std::vec
     if (limit)
       g += "$l" + std::to_string(m) + " << EOD\n" + format_number(*limit) + " 0\n" + format_number(*limit) + " " +
            std::to_string(ceiling) + "\nEOD\n";
+    g += "set format x " + (constant ? std::string("'%.3g'") : tick_format(lo, hi)) + "\n";
     g += "set xrange [" + format_number(lo - width) + ":" + format_number(hi + width) + "]\nset yrange [0:" + std::to_string(ceiling) + "]\nset boxwidth " + format_number(width * 0.9) + " absolute\n";
     g += "plot $h" + std::to_string(m) + " using 1:2 with boxes lc rgb '#3b6fb6' title " +
          legend(std::to_string(v.size()) + " cases");
@@ -811,7 +850,15 @@ void report(const Study& study, const std::string& summary_path, const std::stri
     for (const auto& [name, v] : summary.spread)
       std::printf("   %-26s p05 %.5g  p50 %.5g  p95 %.5g\n", name.c_str(), v.p05, v.p50, v.p95);
   } else {
-    for (const auto& [name, b] : summary.best) std::printf("   best %-22s %.5g at case %ld\n", name.c_str(), b.value, b.index);
+    for (const auto& [name, b] : summary.best) {
+      if (b.candidates > 1 && b.tied == b.candidates)
+        std::printf("   best %-22s %.5g: a tie, every one of the %ld cases has it\n", name.c_str(), b.value, b.candidates);
+      else if (b.tied > 1)
+        std::printf("   best %-22s %.5g at case %ld, a tie with %ld more case(s)\n", name.c_str(), b.value, b.index,
+                    b.tied - 1);
+      else
+        std::printf("   best %-22s %.5g at case %ld\n", name.c_str(), b.value, b.index);
+    }
   }
   if (summary.linear_failed > 0) {
     const auto& [first, reason] = *summary.linear_failures.begin();

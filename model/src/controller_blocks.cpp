@@ -504,6 +504,16 @@ std::optional<double> ControllerDescription::get(const std::string& name) const 
   return std::nullopt;
 }
 
+std::optional<std::string> ControllerDescription::unit(const std::string& name) const {
+  const std::optional<ParsedName> p = parse_name(name);
+  if (!p) return std::nullopt;
+  for (int k = p->first_loop; k <= p->last_loop; ++k)
+    for (const BlockDescription& b : loops[k].blocks)
+      if (b.display_name() == p->block)
+        if (const BlockField* f = find_field(b.kind, p->field)) return std::string(f->unit ? f->unit : "");
+  return std::nullopt;
+}
+
 bool ControllerDescription::set(const std::string& name, double value, std::string* why) {
   const std::optional<ParsedName> p = parse_name(name);
   if (!p)

@@ -535,6 +535,8 @@ std::vector<std::variant<double, std::string>> study_values(const StudySpec& spe
   return values;
 }
 
+bool equal_at_rounding(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
+
 StudySummary summarize(const StudySpec& spec, const std::vector<CaseResult>& results) {
   // By case index, later duplicates replacing earlier ones.
   std::map<long, const CaseResult*> by_index;
@@ -548,6 +550,7 @@ StudySummary summarize(const StudySpec& spec, const std::vector<CaseResult>& res
   const std::vector<std::string> columns = study_columns(spec);
   const std::size_t first_metric = 1 + s.parameter_names.size();
   std::map<std::string, std::vector<double>> values;
+  std::map<std::string, std::vector<double>> candidates;  // the values of the ok cases without touchdown
   for (const auto& [index, result] : by_index) {
     const CaseResult& r = *result;
     ++s.status_counts[r.status];
@@ -571,10 +574,16 @@ StudySummary summarize(const StudySpec& spec, const std::vector<CaseResult>& res
       const double x = std::get<double>(row[k]);
       if (std::isnan(x) || columns[k] == "touchdown") continue;
       values[columns[k]].push_back(x);
+      if (!ok || touchdown) continue;
+      candidates[columns[k]].push_back(x);
       auto best = s.best.find(columns[k]);
-      if (ok && !touchdown && (best == s.best.end() || x < best->second.value))
-        s.best[columns[k]] = {index, x, r.parameters};
+      if (best == s.best.end() || x < best->second.value) s.best[columns[k]] = {index, x, r.parameters};
     }
+  }
+  for (auto& [name, best] : s.best) {
+    const std::vector<double>& v = candidates[name];
+    best.candidates = static_cast<long>(v.size());
+    best.tied = std::count_if(v.begin(), v.end(), [&](double x) { return equal_at_rounding(x, best.value); });
   }
   const double n = static_cast<double>(s.cases);
   s.yield.no_touchdown = 1.0 - s.touchdown / n;
@@ -621,7 +630,8 @@ nlohmann::json to_json(const StudySummary& s) {
       json parameters;
       for (std::size_t k = 0; k < s.parameter_names.size() && k < b.parameters.size(); ++k)
         parameters[s.parameter_names[k]] = b.parameters[k];
-      best[name] = {{"case", b.index}, {"value", b.value}, {"parameters", parameters}};
+      best[name] = {{"case", b.index}, {"value", b.value}, {"parameters", parameters}, {"tied_cases", b.tied},
+                    {"all_tie", b.tied == b.candidates}};
     }
     j["best"] = best;
   }

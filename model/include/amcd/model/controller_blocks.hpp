@@ -256,6 +256,8 @@ struct ControllerDescription {
   std::vector<std::string> parameter_names() const;
   /// The value (of loop A of the group for a group name); nullopt for an unknown name.
   std::optional<double> get(const std::string& name) const;
+  /// The unit of a field by name ("Hz", "A/ft", "" for a number without one); nullopt if no block has it.
+  std::optional<std::string> unit(const std::string& name) const;
   /// Sets it (every loop of the group holding that block); false with `why` for an unknown name.
   /// Ranges are checked by IsValid afterwards.
   bool set(const std::string& name, double value, std::string* why);

@@ -195,12 +195,19 @@ struct StudySummary {
   std::map<std::string, Spread> spread;  // by column name (touchdown excluded)
 
   struct Best {  // the smallest value among the ok cases without touchdown
-    long index = 0;
+    long index = 0;  // the first case with it
     double value = 0.0;
     std::vector<double> parameters;  // in parameter_names order
+    long tied = 1;       // cases with this value (equal_at_rounding), this one included
+    long candidates = 0; // the ok cases without touchdown that have a value: tied == candidates means all tie
   };
   std::map<std::string, Best> best;  // by column name (touchdown excluded)
 };
+
+/// Whether two results are the same number but for rounding: |a - b| <= 1e-9 max(|a|, |b|)
+/// (two paths through the arithmetic, or cases that differ only in the last digits). Summaries
+/// say such values tie, and pictures draw such a spread as a constant.
+bool equal_at_rounding(double a, double b);
 
 /// Summary of a study's results (any order; of several results for one index, the last counts).
 StudySummary summarize(const StudySpec& spec, const std::vector<CaseResult>& results);
