@@ -196,6 +196,8 @@ int run_synth(const SynthCommandOptions& o) {
     throw InputError("--history-every applies to --kind history (a per-interval table has one row per print)");
   s.noise = o.noise, s.noise_relative = o.noise_relative, s.noise_current = o.noise_current;
   s.seed = o.seed, s.history_every = o.history_every;
+  if (std::string why; !opt::IsValid(s, &why))
+    throw InputError(with_flags(why, {"noise_relative", "noise_current", "noise", "history_every"}));
   check_output_path({"--out", o.out}, {{"--config", o.case_options.config_file}});
   OutputFile out(o.out, "--out");  // a temporary file beside --out, renamed into place when complete
   int rows = 0;

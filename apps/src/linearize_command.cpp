@@ -91,9 +91,6 @@ int run_linearize(const LinearizeOptions& o) {
     others.insert(others.end(), outputs.begin() + i + 1, outputs.end());
     check_output_path(outputs[i], others);
   }
-  for (const auto& [option, path] : outputs)
-    if (path == "-" && (option == "--plot" || option == "--bode" || option == "--nyquist"))
-      throw InputError(option + " -: a picture is written to a file, give a .png name");
   std::unique_ptr<OutputFile> json_out, sens_out, matlab_out;
   if (!o.json_file.empty()) json_out = std::make_unique<OutputFile>(o.json_file, "--json");
   if (!o.sensitivity_file.empty()) sens_out = std::make_unique<OutputFile>(o.sensitivity_file, "--sensitivity");

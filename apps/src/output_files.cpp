@@ -223,6 +223,9 @@ void check_output_path(const std::pair<std::string, std::string>& output,
       if (is_standard_output(other_path))
         throw InputError(option + " - and " + other_option + " -: only one output can go to standard output "
                          "(nothing was written)");
+    // Claimed now, before the command prints its report: the report goes to standard error and
+    // standard output carries the one document (a picture written at the end included).
+    if (std::FILE* f = open_standard_output()) std::fclose(f);
     return;
   }
   struct stat st {};

@@ -906,6 +906,12 @@ int run_sweep(const SweepOptions& o) {
   if (struct stat st {}; ::stat(out.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
     throw InputError("--out " + out + ": not a regular file (a device or a FIFO); a sweep streams its rows into a file "
                      "that it sorts when done and --resume completes");
+  // /dev/stdout, /proc/self/fd/1 and the like name the process's own streams, whatever file
+  // they are redirected to: the sweep would rename its file over the shell's.
+  if (out.rfind("/dev/", 0) == 0 || out.rfind("/proc/", 0) == 0 || same_file(out, "/dev/stdout") ||
+      same_file(out, "/dev/stderr"))
+    throw InputError("--out " + out + ": names a standard stream or a device, not a file of its own; a sweep streams "
+                     "its rows into a file that it sorts when done and --resume completes");
   const std::string lock_path = out + ".lock";
   check_output_path({"--out", out}, {{"--study", o.study}});
   check_output_path({"--json", summary_path}, {{"--study", o.study}, {"--out", out}, {"--out's lock file", lock_path}});

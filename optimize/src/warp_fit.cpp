@@ -775,8 +775,14 @@ std::string number(double v) {
 class SynthWriter : public SimulationObserver {
  public:
   SynthWriter(std::FILE* f, const SynthOptions& o) : f_(f), o_(o), random_(o.seed) {}
-  double gap(double v) { return v + noise(o_.noise + o_.noise_relative * std::abs(v)); }
-  double current(double v) { return v + noise(o_.noise_current + o_.noise_relative * std::abs(v)); }
+  double gap(double v) { return checked(v + noise(o_.noise + o_.noise_relative * std::abs(v))); }
+  double current(double v) { return checked(v + noise(o_.noise_current + o_.noise_relative * std::abs(v))); }
+  // A value the data reader takes (finite, within kMaxDataMagnitude), or the run stops here.
+  static double checked(double v) {
+    if (!(std::abs(v) <= kMaxDataMagnitude))
+      throw DataError("a synthetic value is not finite or beyond +-1e6 (the measured-data limit): the run diverged");
+    return v;
+  }
   void on_interval(const IntervalRow& r) override {
     if (o_.kind != DataKind::kIntervals) return;
     const double v[] = {r.time, r.rpm, gap(r.gpbar), gap(r.gprms), gap(r.gpl), gap(r.gpu), gap(r.gppp), current(r.crbar),
@@ -804,7 +810,28 @@ class SynthWriter : public SimulationObserver {
 };
 }  // namespace
 
+bool IsValid(const SynthOptions& o, std::string* why) {
+  auto check = [&](double v, const char* name, double most, const char* unit) {
+    if (std::isfinite(v) && v >= 0.0 && v <= most) return true;
+    if (why) {
+      char b[200];
+      std::snprintf(b, sizeof b, "%s = %.6g must be a finite number in 0..%g%s", name, v, most, unit);
+      *why = b;
+    }
+    return false;
+  };
+  if (!check(o.noise, "noise", 1.0, " in") || !check(o.noise_relative, "noise_relative", 10.0, "") ||
+      !check(o.noise_current, "noise_current", 100.0, " A"))
+    return false;
+  if (o.history_every < 1) {
+    if (why) *why = "history_every must be a whole number >= 1";
+    return false;
+  }
+  return true;
+}
+
 int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, std::FILE* f) {
+  if (std::string why; !IsValid(o, &why)) throw std::invalid_argument(why);
   std::fprintf(f, "# amcd synth-data: simulated %s, axial warp %.9g in, radial warp %.9g in, phases %.9g/%.9g deg; "
                   "noise %g in + %g*|value|, currents %g A, seed %lu\n",
                o.kind == DataKind::kIntervals ? "per-interval table" : "time history", c.plant.warp.axial_amplitude * 12,

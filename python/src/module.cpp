@@ -79,7 +79,7 @@ py::object get_value(const SimulationCase& c, const std::string& key) {
   if (key == "substeps") return py::int_(c.run.substeps);
   if (key == "trig") return py::str(trigonometry_name(c.plant.warp.trigonometry));
   if (key == "fix_radial") return py::bool_(c.plant.radial_resolution == RadialResolution::kConsistent);
-  if (key == "warp_harmonics") {
+  if (key == "warp_harmonics" || key == "warp_harmonic") {
     py::list list;
     const WarpParameters& w = c.plant.warp;
     for (int i = 0; i < w.harmonic_count; ++i)
@@ -116,8 +116,8 @@ void set_value(SimulationCase& c, const std::string& key, py::handle value) {
     if (!PyBool_Check(value.ptr()) && type != "bool_")
       throw py::value_error("fix_radial: must be a bool (given " + python_repr(value) + ")");
     c.plant.radial_resolution = value.cast<bool>() ? RadialResolution::kConsistent : RadialResolution::kListing;
-  } else if (key == "warp_harmonics") {
-    const std::string shape = "warp_harmonics: must be a list of (order, amplitude_in, phase_deg) triples";
+  } else if (key == "warp_harmonics" || key == "warp_harmonic") {  // case files take both, and --warp-harmonic
+    const std::string shape = key + ": must be a list of (order, amplitude_in, phase_deg) triples";
     if (py::isinstance<py::str>(value) || !py::isinstance<py::sequence>(value))
       throw py::value_error(shape + " (given " + python_repr(value) + ")");
     SimulationCase updated = c;

@@ -151,3 +151,11 @@ type = "pd"
         case.set_controller("[controller.axial]\n[[controller.axial.block]]\ntype = \"wobble\"\n")
     with pytest.raises(ValueError, match="only"):
         case.set_controller("kaa = 3\n")
+
+
+def test_warp_harmonic_is_the_case_files_key_too():
+    # Case files and the command line name it warp_harmonic (--warp-harmonic); both spellings work.
+    a = amcd.Case(warp_harmonic=[[3, 0.001, 0.0]])
+    b = amcd.Case(warp_harmonics=[[3, 0.001, 0.0]])
+    assert a.warp_harmonics == b.warp_harmonics == [(3, 0.001, 0.0)]
+    assert a.warp_harmonic == a.warp_harmonics

@@ -92,7 +92,8 @@ class OutputLock {
 /// Throws InputError (before anything is opened) if `output` is an existing directory, or is
 /// the same file as one of `others` (stat's st_dev + st_ino when both exist, otherwise the
 /// canonical paths): {option, path} pairs of the inputs and the other outputs. Empty paths
-/// are skipped.
+/// are skipped. An output named "-" claims standard output at once (the report moves to
+/// standard error), so that a document written at the end is alone there.
 void check_output_path(const std::pair<std::string, std::string>& output,
                        const std::vector<std::pair<std::string, std::string>>& others);
 /// Whether an output can be read back once written (by a picture that plots it): not standard

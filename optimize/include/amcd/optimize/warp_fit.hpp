@@ -83,11 +83,15 @@ struct SynthOptions {
   unsigned long seed = 1;
   long history_every = 1;
 };
+/// Noise within what measured data can hold (every value fit-warp reads is within +-1e6):
+/// noise 0..1 in, noise_relative 0..10, noise_current 0..100 A, each finite; history_every >= 1.
+bool IsValid(const SynthOptions& options, std::string* why);
 /// Into `path` through a temporary file beside it, renamed into place when written; a failed
 /// write throws DataError naming the file and the OS error and leaves the previous file.
 int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, const std::string& path);
-/// Into an open stream (the caller owns and checks it). Throws DataError, after writing the
-/// rows up to it, if the run touches down or diverges.
+/// Into an open stream (the caller owns and checks it). Throws std::invalid_argument for options
+/// that are not valid (IsValid), DataError, after writing the rows up to it, if the run touches
+/// down or diverges; never writes a value that is not finite.
 int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, std::FILE* out);
 
 }  // namespace amcd::optimize
