@@ -159,7 +159,7 @@ TEST(LinearizeCommand, BadInputIsRefusedWithExitTwo) {
   for (const char* args : {"linearize", "linearize --rpm abc", "linearize --rpm nan", "linearize --rpm 100 --kaa -1",
                            "linearize --rpm 100 --iso-ab 5 --iso-bc 4", "linearize --rpm 100 --points 3",
                            "linearize --rpm 100 --set-point 0.2", "linearize --rpm 100 --json - --matlab -",
-                           "linearize --rpm 100 --bode -"}) {
+                           "linearize --rpm 100 --bode - --json -"}) {
     const auto r = run_amcd(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_FALSE(r.err.empty()) << args;
