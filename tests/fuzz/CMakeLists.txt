@@ -8,7 +8,7 @@
 #     Only the target's own file (and the headers it includes) is instrumented for coverage;
 #     for the libraries' coverage too, configure the whole build with Clang and
 #     CMAKE_CXX_FLAGS="-fsanitize=address,fuzzer-no-link" (not done here: it changes every binary).
-set(amcd_fuzz_targets case_toml study_toml measured_csv resume_rows)
+set(amcd_fuzz_targets case_toml study_toml measured_csv resume_rows command_line)
 
 foreach(target IN LISTS amcd_fuzz_targets)
   add_executable(fuzz_${target} ${target}_fuzz.cpp replay_main.cpp)
