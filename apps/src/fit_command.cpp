@@ -236,8 +236,9 @@ FitPlot fit_plot(const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitRe
       for (std::size_t i = intervals ? 1 : 0; i < d.time.size(); ++i) {
         const double x = intervals ? (d.rpm.empty() ? r.runs[k].model_rpm[i] : d.rpm[i]) : d.time[i];
         const double fitted = r.runs[k].fitted[c][i];
-        g += format_number(x) + " " + format_number(d.values[c][i]) + " " + format_number(fitted) + " " +
-             format_number(fitted - d.values[c][i]) + "\n";
+        // gnuplot's NaN (a point not drawn) where the model's run did not reach the row.
+        auto cell = [](double v) { return std::isfinite(v) ? format_number(v) : std::string("NaN"); };
+        g += cell(x) + " " + cell(d.values[c][i]) + " " + cell(fitted) + " " + cell(fitted - d.values[c][i]) + "\n";
       }
       g += "EOD\n";
     }

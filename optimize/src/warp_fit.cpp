@@ -154,6 +154,7 @@ struct RunModel {
 
 struct Prediction {
   bool ok = false;
+  std::size_t rows_reached = 0;  // rows the model's run reached (all of them when ok)
   std::vector<std::vector<double>> values;  // [column][row]
   std::vector<double> rpm;                  // per row
 };
@@ -190,6 +191,7 @@ class Collector : public SimulationObserver {
   }
   Prediction take(bool completed) {
     p_.ok = completed && next_ == p_.rpm.size();
+    p_.rows_reached = next_;
     return std::move(p_);
   }
 
@@ -543,7 +545,8 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
             if (current) s = o.noise_current.value_or(0.0);
             else s = o.noise.value_or(0.0);
             // relative noise, floored at 1e-3 of the column's RMS so near-zero values keep a sane weight
-            const double reference = relative_to_model ? result.runs[r].fitted[c][i] : d.values[c][i];
+            const double model = result.runs[r].fitted[c][i];  // NaN where the model's run did not reach
+            const double reference = relative_to_model && std::isfinite(model) ? model : d.values[c][i];
             if (o.noise_relative) s += *o.noise_relative * std::max(std::abs(reference), 1e-3 * column_scale);
             if (!(s > 0.0)) s = 1e-12 + 1e-6 * std::abs(d.values[c][i]);  // an exact column: weight it heavily
           } else {
@@ -661,6 +664,11 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
       fit.rpm_final = p.rpm.empty() ? 0.0 : p.rpm.back();
       fit.model_rpm = p.rpm;
       fit.fitted = p.values;
+      // Rows the model's run did not reach have no fitted value (NaN: an empty cell), not 0.
+      for (std::size_t i = p.rows_reached; i < fit.model_rpm.size(); ++i) {
+        fit.model_rpm[i] = std::numeric_limits<double>::quiet_NaN();
+        for (auto& column : fit.fitted) column[i] = std::numeric_limits<double>::quiet_NaN();
+      }
       std::vector<double> all;
       out[r].resize(d.columns.size());
       for (std::size_t c = 0; c < d.columns.size(); ++c) {
@@ -703,6 +711,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
       for (std::size_t i = 0; i < d.time.size(); ++i) {
         if (!std::isfinite(f.runs[r].sigma[c][i])) continue;
         const double e = result.runs[r].fitted[c][i] - d.values[c][i];
+        if (!std::isfinite(e)) continue;  // a row the model's run did not reach
         chi2 += std::pow(e / f.runs[r].sigma[c][i], 2);
         raw2 += e * e;
         ++n;
