@@ -13,7 +13,8 @@ add_library(amcd_cli
   src/sweep_command.cpp
   src/plot.cpp
   src/option_checks.cpp
-  src/command_line.cpp)
+  src/command_line.cpp
+  src/simulate_plot.cpp)
 target_include_directories(amcd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set_target_properties(amcd_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the Python module
 target_link_libraries(amcd_cli PUBLIC amcd_model amcd_linearize amcd_optimize CLI11::CLI11 tomlplusplus::tomlplusplus

@@ -32,14 +32,20 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return d[a.size()][b.size()];
 }
 
-/// The name of `names` closest to `given` by edit_distance (the first of equals).
+/// The name of `names` closest to `given` by edit_distance (the first of equals), or "" when even
+/// that one is not close: more than max(2, a third of the given name's letters) edits away, so
+/// "--kaaa" suggests "--kaa" but "--plot" suggests nothing rather than "--dt".
 std::string closest(const std::string& given, const std::vector<std::string>& names) {
   std::string best;
   std::size_t best_distance = std::string::npos;
   for (const std::string& name : names)
     if (const std::size_t d = edit_distance(given, name); d < best_distance) best = name, best_distance = d;
-  return best;
+  const std::size_t letters = given.size() - (given.rfind("--", 0) == 0 ? 2 : 0);
+  return best_distance <= std::max<std::size_t>(2, letters / 3) ? best : std::string();
 }
+
+/// "; did you mean 'NAME'?" for a close name, "" for none.
+std::string suggestion(const std::string& name) { return name.empty() ? "" : "; did you mean '" + name + "'?"; }
 
 /// The long option names ("--kaa") a subcommand takes, its aliases included.
 std::vector<std::string> long_options(const CLI::App& sub) {
@@ -65,8 +71,8 @@ std::string unknown_name_message(const CLI::App& app, int argc, const char* cons
   if (!sub) {
     std::string all;
     for (const std::string& name : subcommands) all += (all.empty() ? "" : ", ") + name;
-    return "amcd: unknown subcommand '" + command + "'; did you mean '" + closest(command, subcommands) +
-           "'? (subcommands: " + all + ")";
+    return "amcd: unknown subcommand '" + command + "'" + suggestion(closest(command, subcommands)) +
+           " (subcommands: " + all + ")";
   }
   const std::vector<std::string> names = long_options(*sub);
   for (int i = at + 1; i < argc; ++i) {
@@ -74,8 +80,8 @@ std::string unknown_name_message(const CLI::App& app, int argc, const char* cons
     if (token.size() < 3 || token.compare(0, 2, "--") != 0) continue;  // values, negative numbers, "--"
     const std::string name = token.substr(0, token.find('='));
     if (std::find(names.begin(), names.end(), name) != names.end()) continue;
-    return "amcd " + command + ": unknown option '" + name + "'; did you mean '" + closest(name, names) +
-           "'? (amcd " + command + " --help lists the options)";
+    return "amcd " + command + ": unknown option '" + name + "'" + suggestion(closest(name, names)) + " (amcd " +
+           command + " --help lists the options)";
   }
   return "";
 }

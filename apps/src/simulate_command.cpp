@@ -6,6 +6,8 @@
 
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/output_files.hpp"
+#include "amcd/apps/plot.hpp"
+#include "amcd/apps/simulate_plot.hpp"
 #include "amcd/model/simulator.hpp"
 
 namespace amcd::apps {
@@ -14,7 +16,7 @@ namespace {
 
 struct SimulateOptions {
   CaseOptions case_options;
-  std::string csv_file, history_file, report = "seed";
+  std::string csv_file, history_file, plot_file, report = "seed";
   long history_every = 1;
   CLI::Option* history_every_option = nullptr;
 };
@@ -135,8 +137,10 @@ int run_simulate(const SimulateOptions& o) {
   if (o.report != "seed" && o.report != "table" && o.report != "none")
     throw InputError("--report " + o.report + ": must be seed, table or none");
   // Outputs: never an input, never each other, never a directory; checked before anything is opened.
-  check_output_path({"--csv", o.csv_file}, {{"--config", o.case_options.config_file}, {"--history", o.history_file}});
-  check_output_path({"--history", o.history_file}, {{"--config", o.case_options.config_file}});
+  check_output_path({"--csv", o.csv_file},
+                    {{"--config", o.case_options.config_file}, {"--history", o.history_file}, {"--plot", o.plot_file}});
+  check_output_path({"--history", o.history_file}, {{"--config", o.case_options.config_file}, {"--plot", o.plot_file}});
+  check_output_path({"--plot", o.plot_file}, {{"--config", o.case_options.config_file}});
   std::unique_ptr<OutputFile> csv, history;
   if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
   if (!o.history_file.empty()) history = std::make_unique<OutputFile>(o.history_file, "--history");
@@ -175,6 +179,17 @@ int run_simulate(const SimulateOptions& o) {
                 seconds, seconds > 0 ? result.samples / seconds / 1e6 : 0.0);
   }
   std::fflush(stdout);
+  // The picture after the tables (a failed picture never loses them); a run that touched down
+  // is drawn as far as it went.
+  if (!o.plot_file.empty()) {
+    char title[200];
+    std::snprintf(title, sizeof title,
+                  "amcd simulate: station A gap and supply current per print interval (dt %g s, axial warp %g in)",
+                  c.run.time_step, c.plant.warp.axial_amplitude * kInchesPerFoot);
+    draw_picture([&](const std::string& file) {
+      return simulate_plot_script(result.rows, c.controller.supply_current_limit, title, file);
+    }, o.plot_file, "--plot");
+  }
   if (result.status != RunStatus::kCompleted) {
     const TouchdownEvent& t = result.touchdown;
     if (result.status == RunStatus::kTouchdown)
@@ -208,6 +223,9 @@ std::function<int()> add_simulate_command(CLI::App& app) {
       ->group("Output");
   options->history_every_option =
       sub->add_option("--history-every", options->history_every, "write every N-th sample to --history [default 1]")
+      ->group("Output");
+  sub->add_option("--plot", options->plot_file,
+                  "PNG of GPPP, GPRMS (in) and CRBAR, CRU (A) per print interval against RPM, with the supply limit CRLIM")
       ->group("Output");
   sub->add_option("--report", options->report, "stdout report: seed (the listing's printout), table, none [default seed]")
       ->group("Output");

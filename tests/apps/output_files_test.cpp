@@ -117,6 +117,7 @@ INSTANTIATE_TEST_SUITE_P(
         FullCase{"synth_data", std::string("synth-data ") + kShort + "--out OUT"},
         FullCase{"sweep_json", "sweep --study STUDY --no-plot --threads 1 --out CSV --json OUT"},
         // Pictures: gnuplot's own write is not checked by gnuplot (it exits 0 on a full device).
+        FullCase{"simulate_plot", std::string("simulate --report none ") + kShort + "--plot OUT"},
         FullCase{"linearize_plot", "linearize --rpm 300 --points 50 --plot OUT"},
         FullCase{"linearize_bode", "linearize --rpm 300 --points 50 --bode OUT"},
         FullCase{"linearize_nyquist", "linearize --rpm 300 --points 50 --nyquist OUT"},

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "amcd/apps/plot.hpp"
+#include "amcd/apps/simulate_plot.hpp"
 #include "test_support.hpp"
 
 namespace amcd {
@@ -164,6 +166,37 @@ TEST(CommandLine, MisspelledNamesAreAnsweredWithTheClosestValidOne) {
   EXPECT_EQ(bad_value.status, 2);
   EXPECT_NE(bad_value.err.find("--kaa"), std::string::npos) << bad_value.err;
   EXPECT_EQ(bad_value.err.find("did you mean"), std::string::npos) << bad_value.err;
+  // A name far from every option gets no suggestion (not "--dt" for "--xyzzy").
+  const auto far = run_amcd("simulate --xyzzy 1");
+  EXPECT_EQ(far.status, 2);
+  EXPECT_NE(far.err.find("unknown option '--xyzzy' (amcd simulate --help lists the options)"), std::string::npos) << far.err;
+  const auto far_command = run_amcd("optimise");
+  EXPECT_EQ(far_command.status, 2);
+  EXPECT_EQ(far_command.err.find("did you mean"), std::string::npos) << far_command.err;
+}
+
+// simulate --plot, like every other subcommand's: the spin-up's gap statistics and supply
+// current against RPM, named curves, drawn as far as a run that touched down went.
+TEST(SimulateCommand, PlotDrawsTheSpinUpWithNamedCurvesAlsoAfterATouchdown) {
+  const std::string png = temp_path("spinup.png");
+  const auto r = run_amcd("simulate --dt 0.001 --print-interval 2 --rpm-final 100 --report none --plot " + png);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // no gnuplot warnings
+  EXPECT_EQ(slurp(png).substr(0, 8), "\x89PNG\r\n\x1a\n");
+  std::vector<IntervalRow> rows(3);
+  rows[1].rpm = 10, rows[2].rpm = 20;
+  const std::string script = apps::simulate_plot_script(rows, 30.0, "title", "x.png");
+  EXPECT_EQ(apps::gnuplot_legend(script), (std::vector<std::string>{"GPPP, peak to peak", "GPRMS", "CRBAR, mean",
+                                                                    "CRU, largest", "CRLIM 30 A, the supply limit"}));
+  EXPECT_NE(script.find("set ylabel 'station A gap (in)'"), std::string::npos);
+  EXPECT_NE(script.find("set ylabel 'supply current (A)'"), std::string::npos);
+  EXPECT_NE(script.find("set xlabel 'spin rate RPM (rev/min)'"), std::string::npos);
+  std::remove(png.c_str());
+  const auto td = run_amcd("simulate --dt 0.001 --print-interval 1 --rpm-final 400 --axial-warp 0.05 --report none "
+                           "--plot " + png);
+  EXPECT_EQ(td.status, 3) << td.err;
+  EXPECT_EQ(slurp(png).substr(0, 8), "\x89PNG\r\n\x1a\n");
+  std::remove(png.c_str());
 }
 
 // Options that cannot apply are errors, never silently ignored.
