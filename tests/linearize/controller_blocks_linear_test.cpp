@@ -441,3 +441,44 @@ TEST(ControllerBlocksLinear, LoopsAndTransmissibilityUseTheControllersResponse) 
 
 }  // namespace
 }  // namespace amcd::linearize
+
+namespace amcd::linearize {
+namespace {
+
+// The single-station Routh bound (controller_blocks.hpp) is an estimate for the whole rim: on the
+// full six-degree-of-freedom model at rest, with the stiffnesses at the zero-power gap (0.0465 in,
+// not the listing's PD gap 0.025 in), the continuous loop turns at the bound (the tilt pair), the
+// sampled loop at dt = 0.5 ms near 0.81 of it, the simulator's own step near 0.89 of it, and the
+// nonlinear run at rest holds at 0.84 of it and touches down at 0.95 of it.
+TEST(ControllerBlocksLinear, ZeroPowerLimitsOfTheFullRimAtRest) {
+  const SimulationCase base = zero_power_case(0.012 / 12.0);
+  const LinearModels m = linearize(base, 0.0);
+  const BearingStiffness s = bearing_stiffness(base, m.point);
+  const double kg = s.axial[0].position_stiffness, ki = s.axial[0].current_gain;
+  EXPECT_NEAR(kg / 12.0, 532.0, 1.0);  // lb/in at the zero-power gap
+  EXPECT_NEAR(ki, 3.69, 0.01);         // lb/A
+  const double limit = blocks::zero_power_gain_limit(base.plant.rim.mass / 3.0, kg, ki, base.controller.axial_position_gain,
+                                                     base.controller.axial_rate_gain);
+  EXPECT_NEAR(limit * 12.0, 0.242, 0.001);  // in/(A*s)
+  auto unstable = [&](double fraction, ModelKind kind) {
+    const SimulationCase k = zero_power_case(fraction * limit);
+    return analyse(model_matrix(linearize(k, 0.0), kind), k).unstable;
+  };
+  EXPECT_FALSE(unstable(0.97, ModelKind::kContinuous));
+  EXPECT_TRUE(unstable(1.01, ModelKind::kContinuous));
+  EXPECT_FALSE(unstable(0.79, ModelKind::kSampled));
+  EXPECT_TRUE(unstable(0.83, ModelKind::kSampled));
+  EXPECT_FALSE(unstable(0.85, ModelKind::kSimulation));
+  EXPECT_TRUE(unstable(0.93, ModelKind::kSimulation));
+  auto at_rest = [&](double fraction) {
+    SimulationCase k = zero_power_case(fraction * limit);
+    k.plant.spin_torque = 0.0;
+    k.run.duration = 60.0;
+    return simulate(k).status;
+  };
+  EXPECT_EQ(at_rest(0.84), RunStatus::kCompleted);
+  EXPECT_EQ(at_rest(0.95), RunStatus::kTouchdown);
+}
+
+}  // namespace
+}  // namespace amcd::linearize

@@ -169,8 +169,11 @@ struct SynchronousParameters {
 /// is Hurwitz (Routh; the gain^2 terms of a2*a1 - a3*a0 cancel) iff  ki*kp > kg  (the PD loop
 /// alone is stable), gain < 1/kd, gain < ki*kd/(m*kp), and
 ///   0 < gain < kd*(ki*kp - kg)/(m*kp^2 - kg*kd^2)        (zero_power_gain_limit: the least of the three)
-/// The sampled loop's limit is lower (at dt = 0.5 ms the loop is already unstable at 0.85 times
-/// this analog limit, tests/linearize): keep well below it; `amcd linearize` checks the discrete loop.
+/// Take kg and ki at the zero-power gap (0.0465 in for the listing's magnets: 532 lb/in, 3.69 lb/A,
+/// a limit of 0.242 in/(A*s)), not at the PD's set point. It is one station's bound: on the full
+/// rim at rest the continuous loop turns at it (the tilt pair), but the sampled loop at dt = 0.5 ms
+/// turns near 0.81 of it and the simulator's AB2 step near 0.89 (tests/linearize,
+/// ZeroPowerLimitsOfTheFullRimAtRest): keep well below it; `amcd linearize` checks the discrete loop.
 /// With kg = 0 (no permanent-magnet bias) the constant term vanishes: the set point drifts and no
 /// zero-power gap exists, so a zero_power block needs bias_current > 0.
 /// The slow pole is s ~ -gain*kg*kp/(ki*kp - kg); keep it a decade below the PD loop's.
