@@ -14,7 +14,8 @@ add_library(amcd_cli
   src/plot.cpp
   src/option_checks.cpp
   src/command_line.cpp
-  src/simulate_plot.cpp)
+  src/simulate_plot.cpp
+  src/reference.cpp)
 target_include_directories(amcd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set_target_properties(amcd_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the Python module
 target_link_libraries(amcd_cli PUBLIC amcd_model amcd_linearize amcd_optimize CLI11::CLI11 tomlplusplus::tomlplusplus
@@ -23,6 +24,15 @@ target_link_libraries(amcd_cli PUBLIC amcd_model amcd_linearize amcd_optimize CL
 add_executable(amcd src/main.cpp)
 target_link_libraries(amcd PRIVATE amcd_cli)
 target_compile_definitions(amcd PRIVATE AMCD_VERSION="${PROJECT_VERSION}")  # `amcd --version`
+
+# The manual's generated reference pages (docs/reference/*.md): `cmake --build build --target
+# reference` rewrites them from the code's tables; the test docs.reference checks they are current.
+add_executable(amcd_reference src/reference_main.cpp)
+target_link_libraries(amcd_reference PRIVATE amcd_cli)
+add_custom_target(reference
+  COMMAND amcd_reference ${PROJECT_SOURCE_DIR}/docs/reference
+  DEPENDS amcd_reference
+  COMMENT "Writing docs/reference from the code's tables")
 
 # MPI is optional: with it `amcd sweep` splits its cases across ranks.
 find_package(MPI COMPONENTS CXX QUIET)
