@@ -86,7 +86,7 @@ int run_fit(const FitOptions& o) {
   opt::WarpFitOptions w;
   try {
     w = opt::make_fit_options(request);
-  } catch (const std::invalid_argument& e) {
+  } catch (const amcd::InputError& e) {
     throw InputError(with_flags(e.what(), {"fit", "harmonics", "noise", "noise_current", "noise_relative", "threads",
                                            "max_iterations"}));
   }

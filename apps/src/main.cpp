@@ -1,6 +1,7 @@
 // amcd: controller design workbench for the AMCD laboratory model.
-// Exit status: 0 done, 1 internal error (a bug), 2 bad input (options, files, no equilibrium, gains
-// the solvers cannot handle), 3 touchdown (rim hit a pole face) or a diverged run.
+// Exit status, decided here and only here: 0 done, 1 internal error (a bug), 2 bad input (every
+// amcd::InputError: options, files, no equilibrium, gains the solvers cannot handle; and CLI11's
+// parse errors), 3 touchdown (rim hit a pole face) or a diverged run (the command's own result).
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -14,9 +15,7 @@
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/command_line.hpp"
 #include "amcd/apps/option_checks.hpp"
-#include "amcd/linearize/linear_model.hpp"
-#include "amcd/model/equilibrium.hpp"
-#include "amcd/optimize/measured_data.hpp"
+#include "amcd/model/errors.hpp"
 
 #ifndef AMCD_VERSION
 #define AMCD_VERSION "unknown"
@@ -57,15 +56,7 @@ int main(int argc, char** argv) {
     };
     try {
       return commands.at(sub->get_name())();
-    } catch (const InputError& e) {
-      return fail(kExitBadInput, "", e.what());
-    } catch (const std::invalid_argument& e) {  // ParameterError and the libraries' range checks
-      return fail(kExitBadInput, "", e.what());
-    } catch (const amcd::EquilibriumError& e) {  // the case has no equilibrium: a property of the input
-      return fail(kExitBadInput, "", e.what());
-    } catch (const amcd::linearize::LinearizationError& e) {
-      return fail(kExitBadInput, "", e.what());
-    } catch (const amcd::optimize::DataError& e) {
+    } catch (const amcd::InputError& e) {  // every kind of bad input (amcd/model/errors.hpp)
       return fail(kExitBadInput, "", e.what());
     } catch (const std::exception& e) {
       return fail(kExitInternal, "internal error: ", e.what());

@@ -79,7 +79,7 @@ int run_tune(const TuneCommandOptions& o) {
   opt::TuneOptions t;
   try {
     t = opt::make_tune_options(base, request);
-  } catch (const std::invalid_argument& e) {
+  } catch (const amcd::InputError& e) {
     throw InputError(with_flags(e.what(), {"tune", "objective", "bounds", "algorithm", "max_evaluations", "max_time", "seed",
                                            "threads", "global_fraction", "z_margin", "linear_points", "iso_zone",
                                            "iso_ab", "iso_bc", "iso_cd", "target_damping", "target_frequency", "batch",
@@ -160,7 +160,7 @@ int run_tune(const TuneCommandOptions& o) {
   opt::TuneResult r;
   try {
     r = opt::tune(base, t, on_candidate);
-  } catch (const std::invalid_argument& e) {
+  } catch (const amcd::InputError& e) {
     throw InputError(with_flags(e.what(), {"objective"}));
   }
   if (csv) csv->commit();  // every candidate, into place (a failed write: exit 2)

@@ -1,5 +1,7 @@
 #include "amcd/linearize/campbell.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -256,7 +258,7 @@ bool IsValid(const CampbellOptions& o, std::string* why) {
 
 CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
                         const std::function<void(const CampbellPoint&)>& on_point) {
-  if (std::string why; !IsValid(o, &why)) throw std::invalid_argument(why);
+  if (std::string why; !IsValid(o, &why)) throw InputError(why);
   const auto start = std::chrono::steady_clock::now();
   CampbellResult result;
   result.options = o;
@@ -271,7 +273,7 @@ CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
     result.speed_range_min = o.speed_range_min.value_or(std::max(0.0, std::min(a, b)));
     result.speed_range_max = o.speed_range_max.value_or(std::max(0.0, std::max(a, b)));
     if (result.speed_range_max < result.speed_range_min)
-      throw std::invalid_argument("speed_range_max is below speed_range_min (one of them from the case's run)");
+      throw InputError("speed_range_max is below speed_range_min (one of them from the case's run)");
   }
   const std::size_t n = result.rpms.size();
   // Validate once on the calling thread so bad input is reported before any work.

@@ -1,5 +1,7 @@
 #include "amcd/linearize/frequency.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include <cmath>
 #include <functional>
 #include <stdexcept>
@@ -99,7 +101,7 @@ LoopModel block_loop_model(const LinearModels& m, ModelKind kind, int j) {
 }  // namespace
 
 LoopModel loop_model(const LinearModels& m, ModelKind kind, int j) {
-  if (j < 0 || j >= 6) throw std::invalid_argument("loop_model: loop " + std::to_string(j) + " is out of range 0..5");
+  if (j < 0 || j >= 6) throw InputError("loop_model: loop " + std::to_string(j) + " is out of range 0..5");
   if (m.controller_blocks) {
     LoopModel loop = block_loop_model(m, kind == ModelKind::kSimulation ? ModelKind::kSampled : kind, j);
     loop.prepare();

@@ -1,5 +1,7 @@
 #include "amcd/linearize/linear_model.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -508,8 +510,8 @@ OperatingPoint operating_point_with_blocks(const SimulationCase& c, OperatingPoi
 }  // namespace
 
 OperatingPoint operating_point(const SimulationCase& c_in, double rpm) {
-  if (std::string problem = validate_case(c_in); !problem.empty()) throw std::invalid_argument(problem);
-  if (!std::isfinite(rpm)) throw std::invalid_argument("rpm must be finite");
+  if (std::string problem = validate_case(c_in); !problem.empty()) throw InputError(problem);
+  if (!std::isfinite(rpm)) throw InputError("rpm must be finite");
   const SimulationCase c = unwarped(c_in);
   OperatingPoint p;
   p.rpm = rpm;
@@ -788,13 +790,13 @@ Eigen::VectorXd simulation_step(const SimulationCase& c_in, const Eigen::VectorX
   if (c.controller_blocks) {
     const blocks::DiscreteController bc = blocks::discretize(*c.controller_blocks, c.run.time_step);
     const int n = (c.run.integrator == Integrator::kAdamsBashforth2 ? 24 : 12) + controller_state_count(bc);
-    if (z.size() != n) throw std::invalid_argument("simulation_step: state size mismatch");
+    if (z.size() != n) throw InputError("simulation_step: state size mismatch");
     Eigen::VectorXd out(n);
     block_step(c, bc, previous_current, z.data(), out.data());
     return out;
   }
   const int n = step_size(c.run);
-  if (z.size() != n) throw std::invalid_argument("simulation_step: state size mismatch");
+  if (z.size() != n) throw InputError("simulation_step: state size mismatch");
   StateVector<double> x, f_prev;
   std::array<double, 6> e_prev;
   unpack(c.run, z.data(), x, f_prev, e_prev);

@@ -1,5 +1,7 @@
 #include "amcd/linearize/report.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -114,7 +116,7 @@ bool AnalysisOptions::IsValid(std::string* why) const {
 }
 
 LinearizationReport analyse(const SimulationCase& c, const AnalysisOptions& o) {
-  if (std::string why; !o.IsValid(&why)) throw std::invalid_argument(why);
+  if (std::string why; !o.IsValid(&why)) throw InputError(why);
   LinearizationReport r;
   r.options = o;
   r.models = linearize(c, o.rpm);

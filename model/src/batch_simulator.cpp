@@ -1,5 +1,7 @@
 #include "amcd/model/batch_simulator.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include <atomic>
 #include <memory>
 #include <stdexcept>
@@ -346,9 +348,9 @@ std::vector<BatchCaseResult> simulate_batch_threads(std::span<const SimulationCa
 std::vector<BatchCaseResult> simulate_batch(std::span<const SimulationCase> cases, const BatchOptions& options) {
   const int lanes = options.lanes == 0 ? natural_batch_lanes() : options.lanes;
   if (lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8 && lanes != 16)
-    throw std::invalid_argument("batch lanes = " + std::to_string(options.lanes) + ": must be 0, 1, 2, 4, 8 or 16");
+    throw InputError("batch lanes = " + std::to_string(options.lanes) + ": must be 0, 1, 2, 4, 8 or 16");
   if (options.threads < 0 || options.threads > 4096)
-    throw std::invalid_argument("batch threads = " + std::to_string(options.threads) + ": must be 0 (all cores) or 1..4096");
+    throw InputError("batch threads = " + std::to_string(options.threads) + ": must be 0 (all cores) or 1..4096");
   const int threads = options.threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
                                            : options.threads;
   if (threads > 1 && cases.size() > 1) return simulate_batch_threads(cases, options, lanes, threads);

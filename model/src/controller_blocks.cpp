@@ -1,5 +1,7 @@
 #include "amcd/model/controller_blocks.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -683,8 +685,8 @@ SisoStateSpace continuous_state_space(const BlockDescription& block, double spin
 
 SisoStateSpace series(const SisoStateSpace& g1, const SisoStateSpace& g2) {
   if (g1.e != 0.0 && g2.e != 0.0)
-    throw std::invalid_argument("series: two derivative (PD) terms in series make an improper controller");
-  if (g1.sample_period != g2.sample_period) throw std::invalid_argument("series: different sample periods");
+    throw InputError("series: two derivative (PD) terms in series make an improper controller");
+  if (g1.sample_period != g2.sample_period) throw InputError("series: different sample periods");
   const int n1 = g1.states, n2 = g2.states, n = n1 + n2;
   SisoStateSpace g = make(n, g1.sample_period);
   auto A1 = [&](int i, int j) { return g1.a[i * n1 + j]; };
@@ -717,7 +719,7 @@ SisoStateSpace series(const SisoStateSpace& g1, const SisoStateSpace& g2) {
 }
 
 SisoStateSpace parallel(const SisoStateSpace& g1, const SisoStateSpace& g2) {
-  if (g1.sample_period != g2.sample_period) throw std::invalid_argument("parallel: different sample periods");
+  if (g1.sample_period != g2.sample_period) throw InputError("parallel: different sample periods");
   const int n1 = g1.states, n2 = g2.states, n = n1 + n2;
   SisoStateSpace g = make(n, g1.sample_period);
   for (int i = 0; i < n1; ++i) {

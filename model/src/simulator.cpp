@@ -1,5 +1,7 @@
 #include "amcd/model/simulator.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -200,7 +202,7 @@ StateVector<double> initial_state(const SimulationCase& c, const std::array<doub
 namespace detail {
 
 RunStart start_run(const SimulationCase& c) {
-  if (std::string problem = validate_case(c); !problem.empty()) throw std::invalid_argument(problem);
+  if (std::string problem = validate_case(c); !problem.empty()) throw InputError(problem);
   const PlantParameters& plant = c.plant;
   const ControllerParameters& controller = c.controller;
   const RunParameters& run = c.run;

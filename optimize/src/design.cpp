@@ -1,5 +1,7 @@
 #include "amcd/optimize/design.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include "amcd/model/case_parameters.hpp"
 
 #include <algorithm>
@@ -54,14 +56,14 @@ namespace {
 /// given by --bounds.
 DesignVariable controller_variable(const std::string& raw, const std::string& name, const SimulationCase* base) {
   if (!base || !base->controller_blocks)
-    throw std::invalid_argument("tune: '" + raw +
+    throw InputError("tune: '" + raw +
                                 "' is a controller block parameter, but the case has no controller table "
                                 "([controller.axial] / [controller.radial] in its case file)");
   const std::optional<double> value = base->controller_blocks->get(name);
   if (!value) {
     std::string known;
     for (const std::string& n : base->controller_blocks->parameter_names()) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("tune: '" + raw + "' is not a field of the case's controller blocks (known: " + known + ")");
+    throw InputError("tune: '" + raw + "' is not a field of the case's controller blocks (known: " + known + ")");
   }
   DesignVariable v;
   v.name = name;
@@ -101,7 +103,7 @@ std::vector<DesignVariable> parse_design_variables(const std::string& list, cons
     std::string name = normalize(raw);
     if (name.empty()) continue;
     for (const auto& chosen : out)
-      if (chosen.name == name) throw std::invalid_argument("tune: '" + raw + "' is given twice");
+      if (chosen.name == name) throw InputError("tune: '" + raw + "' is given twice");
     if (is_controller_parameter(name)) {
       out.push_back(controller_variable(raw, name, base));
       continue;
@@ -109,17 +111,17 @@ std::vector<DesignVariable> parse_design_variables(const std::string& list, cons
     const auto& all = design_variables();
     const auto it = std::find_if(all.begin(), all.end(), [&](const DesignVariable& v) { return v.name == name; });
     if (it == all.end())
-      throw std::invalid_argument("tune: '" + raw + "' is not a design variable (known: " + known_names() + ")");
+      throw InputError("tune: '" + raw + "' is not a design variable (known: " + known_names() + ")");
     out.push_back(*it);
   }
-  if (out.empty()) throw std::invalid_argument("tune: give at least one design variable (known: " + known_names() + ")");
+  if (out.empty()) throw InputError("tune: give at least one design variable (known: " + known_names() + ")");
   bool common = false, station = false;
   for (const auto& v : out) {
     common = common || v.name == "set_point";
     station = station || v.name.rfind("set_point_", 0) == 0;
   }
   if (common && station)
-    throw std::invalid_argument("tune: set-point (all stations) and set-point-a/-b/-c exclude each other");
+    throw InputError("tune: set-point (all stations) and set-point-a/-b/-c exclude each other");
   return out;
 }
 
@@ -129,27 +131,27 @@ void apply_bounds(const std::string& spec, std::vector<DesignVariable>& variable
     const auto eq = raw.find('=');
     const auto colon = raw.find(':');
     if (eq == std::string::npos || colon == std::string::npos || colon < eq)
-      throw std::invalid_argument("bounds: '" + raw + "' must read NAME=LOWER:UPPER, e.g. kaa=3000:12000");
+      throw InputError("bounds: '" + raw + "' must read NAME=LOWER:UPPER, e.g. kaa=3000:12000");
     const std::string name = normalize(raw.substr(0, eq));
     double lower, upper;
     try {
       std::size_t used = 0;
       const std::string a = raw.substr(eq + 1, colon - eq - 1), b = raw.substr(colon + 1);
       lower = std::stod(a, &used);
-      if (used != a.size()) throw std::invalid_argument("trailing");
+      if (used != a.size()) throw InputError("trailing");
       upper = std::stod(b, &used);
-      if (used != b.size()) throw std::invalid_argument("trailing");
+      if (used != b.size()) throw InputError("trailing");
     } catch (const std::exception&) {
-      throw std::invalid_argument("bounds: '" + raw + "': LOWER and UPPER must be numbers");
+      throw InputError("bounds: '" + raw + "': LOWER and UPPER must be numbers");
     }
     auto it = std::find_if(variables.begin(), variables.end(), [&](const DesignVariable& v) { return v.name == name; });
-    if (it == variables.end()) throw std::invalid_argument("bounds: '" + name + "' is not among the tuned variables");
+    if (it == variables.end()) throw InputError("bounds: '" + name + "' is not among the tuned variables");
     if (!(std::isfinite(lower) && std::isfinite(upper) && lower < upper))
-      throw std::invalid_argument("bounds: " + name + ": need finite LOWER < UPPER");
+      throw InputError("bounds: " + name + ": need finite LOWER < UPPER");
     if (it->logarithmic && !(lower > 0.0))
-      throw std::invalid_argument("bounds: " + name + ": a gain's bounds must be > 0");
+      throw InputError("bounds: " + name + ": a gain's bounds must be > 0");
     if (!it->logarithmic && !is_controller_parameter(name) && !(std::abs(lower) < 0.14 && std::abs(upper) < 0.14))
-      throw std::invalid_argument("bounds: " + name + ": a set point must stay inside the nominal gap (|SP| < 0.14 in)");
+      throw InputError("bounds: " + name + ": a set point must stay inside the nominal gap (|SP| < 0.14 in)");
     it->lower = lower;
     it->upper = upper;
   }

@@ -1,5 +1,7 @@
 #include "amcd/optimize/fit_report.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include <optional>
 #include <stdexcept>
 
@@ -15,29 +17,29 @@ WarpFitOptions make_fit_options(const FitRequest& q) {
     else if (item == "radial") w.fit_radial = true;
     else if (item == "phase" || item == "phases") w.fit_phase = true;
     else if (item == "offsets" || item == "offset") w.fit_offsets = true;
-    else throw std::invalid_argument("fit: '" + item + "' is not known: give axial, radial, phase, offsets (comma-separated)");
+    else throw InputError("fit: '" + item + "' is not known: give axial, radial, phase, offsets (comma-separated)");
   }
   if (q.fit_phase) w.fit_phase = true;
   if (w.fit_phase && !w.fit_axial && !w.fit_radial)
-    throw std::invalid_argument("fit phase frees the phases of the fitted amplitudes: add axial or radial");
+    throw InputError("fit phase frees the phases of the fitted amplitudes: add axial or radial");
   for (int order : q.harmonics) {
     if (order < 1 || order > 8 || order == 2)
-      throw std::invalid_argument("harmonics: '" + std::to_string(order) +
+      throw InputError("harmonics: '" + std::to_string(order) +
                                   "' must be an order 1..8 other than 2 (2/rev is axial_warp)");
     w.harmonics.push_back(order);
   }
-  if (!w.fit_axial && !w.fit_radial && w.harmonics.empty()) throw std::invalid_argument("fit: nothing to fit");
+  if (!w.fit_axial && !w.fit_radial && w.harmonics.empty()) throw InputError("fit: nothing to fit");
   auto noise = [](double v, const char* name) {
     if (std::isnan(v)) return std::optional<double>{};
-    if (!(std::isfinite(v) && v > 0.0)) throw std::invalid_argument(std::string(name) + " must be finite and > 0");
+    if (!(std::isfinite(v) && v > 0.0)) throw InputError(std::string(name) + " must be finite and > 0");
     return std::optional<double>{v};
   };
   w.noise = noise(q.noise, "noise (in)");
   w.noise_current = noise(q.noise_current, "noise_current (A)");
   w.noise_relative = noise(q.noise_relative, "noise_relative");
   w.rpm_initial_given = q.rpm_initial_given;
-  if (q.threads < 0 || q.threads > 1024) throw std::invalid_argument("threads must be in 0..1024 (0: all cores)");
-  if (q.max_iterations < 1 || q.max_iterations > 10000) throw std::invalid_argument("max_iterations must be in 1..10000");
+  if (q.threads < 0 || q.threads > 1024) throw InputError("threads must be in 0..1024 (0: all cores)");
+  if (q.max_iterations < 1 || q.max_iterations > 10000) throw InputError("max_iterations must be in 1..10000");
   w.threads = q.threads;
   w.max_iterations = q.max_iterations;
   return w;

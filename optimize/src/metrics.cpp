@@ -1,5 +1,7 @@
 #include "amcd/optimize/metrics.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -18,7 +20,7 @@ double Metrics::value(const std::string& name) const {
   if (name == "saturation" || name == "saturation_pct") return saturation_pct;
   if (name == "crbar") return crbar;
   if (name == "cru") return cru;
-  throw std::invalid_argument("unknown metric " + name);
+  throw InputError("unknown metric " + name);
 }
 
 Metrics metrics_of(const SimulationResult& run) {
@@ -77,14 +79,14 @@ Objective parse_objective(const std::string& spec) {
         used = 0;
       }
       if (used == 0 || used != w.size() || !std::isfinite(weight) || weight < 0.0)
-        throw std::invalid_argument("objective: the weight in '" + item + "' must be a finite number >= 0");
+        throw InputError("objective: the weight in '" + item + "' must be a finite number >= 0");
     }
     if (name == "saturation_pct") name = "saturation";
     if (std::find(metric_names().begin(), metric_names().end(), name) == metric_names().end())
-      throw std::invalid_argument("objective: '" + name + "' is not a metric (known: " + known + ", or placement)");
+      throw InputError("objective: '" + name + "' is not a metric (known: " + known + ", or placement)");
     o.terms.emplace_back(name, weight);
   }
-  if (o.terms.empty()) throw std::invalid_argument("objective: give a metric (" + known + ") or placement");
+  if (o.terms.empty()) throw InputError("objective: give a metric (" + known + ") or placement");
   return o;
 }
 

@@ -1,5 +1,7 @@
 #include "amcd/optimize/minimizer.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -226,14 +228,14 @@ void parse_algorithm(const std::string& spec, MinimizerOptions& o) {
   auto is_local = [](const std::string& s) { return s == "none" || batched_local(s) || local_algorithms().count(s); };
   if (plus != std::string::npos) {
     if (!is_global(a) || !is_local(b) || (a == "none" && b == "none"))
-      throw std::invalid_argument("algorithm '" + spec + "' is not known (" + known_algorithms() + ")");
+      throw InputError("algorithm '" + spec + "' is not known (" + known_algorithms() + ")");
     o.global = a, o.local = b;
   } else if (a != "none" && is_global(a)) {
     o.global = a, o.local = "none";
   } else if (a != "none" && is_local(a)) {
     o.global = "none", o.local = a;
   } else {
-    throw std::invalid_argument("algorithm '" + spec + "' is not known (" + known_algorithms() + ")");
+    throw InputError("algorithm '" + spec + "' is not known (" + known_algorithms() + ")");
   }
 }
 
@@ -250,10 +252,10 @@ MinimizerResult minimize_box(int dimension, const std::function<double(const std
 
 MinimizerResult minimize_box(int dimension, const BatchObjective& f, const std::vector<double>& start_unit,
                              const MinimizerOptions& o, const std::function<void(const Evaluation&)>& on_evaluation) {
-  if (dimension < 1) throw std::invalid_argument("minimize_box: no variables");
-  if (o.max_evaluations < 1) throw std::invalid_argument("max_evaluations must be >= 1");
+  if (dimension < 1) throw InputError("minimize_box: no variables");
+  if (o.max_evaluations < 1) throw InputError("max_evaluations must be >= 1");
   const bool has_global = o.global != "none", has_local = o.local != "none";
-  if (!has_global && !has_local) throw std::invalid_argument("algorithm: no stage to run");
+  if (!has_global && !has_local) throw InputError("algorithm: no stage to run");
   int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::max(1, std::min(threads, o.max_evaluations));
   const int global_share = has_global ? static_cast<int>(std::floor(o.max_evaluations * (has_local ? o.global_fraction : 1.0) / threads)) : 0;

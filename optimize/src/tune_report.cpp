@@ -1,5 +1,7 @@
 #include "amcd/optimize/tune_report.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -18,16 +20,16 @@ TuneOptions make_tune_options(const SimulationCase& base, const TuneRequest& q) 
   if (!q.bounds.empty()) apply_bounds(q.bounds, t.variables);
   for (const DesignVariable& v : t.variables)
     if (!(std::isfinite(v.lower) && std::isfinite(v.upper)))
-      throw std::invalid_argument("tune: " + v.name + " is 0 in the case, which gives no scale for its bounds: give them, "
+      throw InputError("tune: " + v.name + " is 0 in the case, which gives no scale for its bounds: give them, "
                                   "--bounds " + v.name + "=LOWER:UPPER");
   t.placement = q.objective == "placement";
   if (!t.placement) t.objective = parse_objective(q.objective);
   parse_algorithm(q.algorithm, t.minimizer);
   if (t.placement) {
     if (!(std::isfinite(q.target_damping) && q.target_damping > 0.0 && q.target_damping < 1.5))
-      throw std::invalid_argument("objective placement needs target_damping Z with 0 < Z < 1.5");
+      throw InputError("objective placement needs target_damping Z with 0 < Z < 1.5");
     if (!(std::isfinite(q.target_frequency) && q.target_frequency > 0.0 && q.target_frequency < 0.25 / base.run.time_step))
-      throw std::invalid_argument("objective placement needs target_frequency HZ with 0 < HZ < 1/(4 dt)");
+      throw InputError("objective placement needs target_frequency HZ with 0 < HZ < 1/(4 dt)");
     // The NLopt search's settings mean nothing to the Ceres fit: refused rather than ignored.
     const TuneRequest defaults;
     const char* search_setting = q.algorithm != defaults.algorithm               ? "algorithm"
@@ -37,36 +39,36 @@ TuneOptions make_tune_options(const SimulationCase& base, const TuneRequest& q) 
                                  : q.global_fraction != defaults.global_fraction ? "global_fraction"
                                                                                  : nullptr;
     if (search_setting)
-      throw std::invalid_argument(std::string(search_setting) +
+      throw InputError(std::string(search_setting) +
                                   " applies to the NLopt search, not to objective placement (a Ceres least-squares fit)");
     t.targets = {q.target_damping, q.target_frequency};
     t.objective = parse_objective("gprms");  // reported alongside; placement itself is the least-squares fit
   }
   if (!t.placement && (std::isfinite(q.target_damping) || std::isfinite(q.target_frequency)))
-    throw std::invalid_argument("target_damping and target_frequency apply to objective placement only (objective is " +
+    throw InputError("target_damping and target_frequency apply to objective placement only (objective is " +
                                 q.objective + ")");
   if (q.max_evaluations < 1 || q.max_evaluations > 1000000)
-    throw std::invalid_argument("max_evaluations " + std::to_string(q.max_evaluations) + " is out of range: 1..1000000");
+    throw InputError("max_evaluations " + std::to_string(q.max_evaluations) + " is out of range: 1..1000000");
   if (!(std::isfinite(q.max_time) && q.max_time >= 0.0))
-    throw std::invalid_argument("max_time must be finite and >= 0 (0: no limit)");
-  if (q.threads < 0 || q.threads > 1024) throw std::invalid_argument("threads must be in 0..1024 (0: all cores)");
+    throw InputError("max_time must be finite and >= 0 (0: no limit)");
+  if (q.threads < 0 || q.threads > 1024) throw InputError("threads must be in 0..1024 (0: all cores)");
   if (!(q.global_fraction > 0.0 && q.global_fraction < 1.0))
-    throw std::invalid_argument("global_fraction must be in (0, 1)");
+    throw InputError("global_fraction must be in (0, 1)");
   if (!(std::isfinite(q.z_margin) && q.z_margin >= 0.0 && q.z_margin < 1.0))
-    throw std::invalid_argument("z_margin must be in [0, 1)");
-  if (q.linear_points < 1 || q.linear_points > 1000) throw std::invalid_argument("linear_points must be in 1..1000");
+    throw InputError("z_margin must be in [0, 1)");
+  if (q.linear_points < 1 || q.linear_points > 1000) throw InputError("linear_points must be in 1..1000");
   const std::string& z = q.iso_zone;
   if (z != "A" && z != "B" && z != "C" && z != "D" && z != "none")
-    throw std::invalid_argument("iso_zone must be A, B, C, D or none");
-  if (std::string why; !linearize::IsValid(q.zones, &why)) throw std::invalid_argument(why);
+    throw InputError("iso_zone must be A, B, C, D or none");
+  if (std::string why; !linearize::IsValid(q.zones, &why)) throw InputError(why);
   t.minimizer.max_evaluations = q.max_evaluations;
   t.early_stop = q.early_stop;
   if (!(q.batch == 0 || q.batch == 1 || q.batch == 2 || q.batch == 4 || q.batch == 8 || q.batch == 16))
-    throw std::invalid_argument("batch " + std::to_string(q.batch) + " is not a lane count: 0 (the CPU's natural width), 1, 2, 4, 8 or 16");
+    throw InputError("batch " + std::to_string(q.batch) + " is not a lane count: 0 (the CPU's natural width), 1, 2, 4, 8 or 16");
   t.batch = q.batch;
   if (q.search_trig == "polynomial") t.search_trigonometry = Trigonometry::kPolynomial;
   else if (q.search_trig == "library") t.search_trigonometry = Trigonometry::kLibrary;
-  else throw std::invalid_argument("search_trig '" + q.search_trig + "' is not known: polynomial or library");
+  else throw InputError("search_trig '" + q.search_trig + "' is not known: polynomial or library");
   t.minimizer.max_time = q.max_time;
   t.minimizer.seed = q.seed;
   t.minimizer.threads = q.threads;

@@ -1,5 +1,7 @@
 #include "amcd/optimize/tuner.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -438,7 +440,7 @@ std::vector<double> place_modes(const SimulationCase& base, const TuneOptions& o
   bool axial = false, radial = false;
   for (const auto& v : o.variables) {
     if (v.name.rfind("set_point", 0) == 0)
-      throw std::invalid_argument("objective placement tunes gains only (kaa, kar, kra, krr), not set points");
+      throw InputError("objective placement tunes gains only (kaa, kar, kra, krr), not set points");
     (v.axial ? axial : radial) = true;
   }
   std::vector<double> unit(n);

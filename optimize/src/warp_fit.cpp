@@ -1,5 +1,7 @@
 #include "amcd/optimize/warp_fit.hpp"
 
+#include "amcd/model/errors.hpp"
+
 #include "amcd/model/batch_simulator.hpp"
 
 #include "amcd/model/case_parameters.hpp"
@@ -840,7 +842,7 @@ bool IsValid(const SynthOptions& o, std::string* why) {
 }
 
 int write_synthetic_data(const SimulationCase& c, const SynthOptions& o, std::FILE* f) {
-  if (std::string why; !IsValid(o, &why)) throw std::invalid_argument(why);
+  if (std::string why; !IsValid(o, &why)) throw InputError(why);
   std::fprintf(f, "# amcd synth-data: simulated %s, axial warp %.9g in, radial warp %.9g in, phases %.9g/%.9g deg; "
                   "noise %g in + %g*|value|, currents %g A, seed %lu\n",
                o.kind == DataKind::kIntervals ? "per-interval table" : "time history", c.plant.warp.axial_amplitude * 12,

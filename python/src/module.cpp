@@ -452,13 +452,7 @@ PYBIND11_MODULE(_amcd, m) {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const apps::InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const EquilibriumError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const linearize::LinearizationError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const optimize::DataError& e) {
+    } catch (const amcd::InputError& e) {  // every kind of bad input (amcd/model/errors.hpp)
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const Interrupted& e) {
       PyErr_SetString(PyExc_KeyboardInterrupt, e.what());

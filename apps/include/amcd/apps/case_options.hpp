@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include "amcd/model/errors.hpp"
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,10 +17,11 @@
 
 namespace amcd::apps {
 
-/// Bad user input: exits with status 2 and this message.
-class InputError : public std::runtime_error {
+/// Bad user input found by the command line (an option combination, a file): amcd::InputError's
+/// kind for the doors; exits with status 2 and this message.
+class InputError : public amcd::InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using amcd::InputError::InputError;
 };
 
 inline constexpr int kExitOk = 0;

@@ -39,6 +39,7 @@
 #pragma once
 
 #include <array>
+#include "amcd/model/errors.hpp"
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -51,9 +52,9 @@
 
 namespace amcd::linearize {
 
-class LinearizationError : public std::runtime_error {
+class LinearizationError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 /// The controller's memory at rest at these gaps: previous errors equal to the present ones

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include "amcd/model/errors.hpp"
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -16,9 +17,9 @@
 namespace amcd {
 
 /// A bad parameter name or value; the message names the parameter and its valid range.
-class ParameterError : public std::invalid_argument {
+class ParameterError : public InputError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using InputError::InputError;
 };
 
 enum class ParameterRange {

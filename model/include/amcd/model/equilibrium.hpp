@@ -7,15 +7,17 @@
 #pragma once
 
 #include <stdexcept>
+#include "amcd/model/errors.hpp"
 #include <string>
 
 #include "amcd/model/parameters.hpp"
 
 namespace amcd {
 
-class EquilibriumError : public std::runtime_error {
+/// No equilibrium: the secant solve does not converge (the rim cannot be held): bad input.
+class EquilibriumError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 /// FCNY(Z) for one station's set point, lb (12 segments' force minus the weight).

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include "amcd/model/errors.hpp"
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,9 +15,9 @@
 namespace amcd::optimize {
 
 /// Bad data: the message names the file and line.
-class DataError : public std::runtime_error {
+class DataError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 enum class DataKind { kIntervals, kHistory };
