@@ -55,10 +55,17 @@ include(GoogleTest)
 # NO_PRETTY_VALUES keeps an instance without a name at its index, never its value's bytes.
 gtest_discover_tests(amcd_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
-# Every `amcd ...` command of the README's sh blocks, run as shown (tests/apps/readme_commands_test.sh).
+# Every `amcd ...` command of the sh blocks of README.md and every *.md under docs/, run as shown; every
+# relative link of them checked (tests/apps/readme_commands_test.sh; docs/ is found beside README.md).
 add_test(NAME apps.readme_commands
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/readme_commands_test.sh $<TARGET_FILE:amcd> ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(apps.readme_commands PROPERTIES TIMEOUT 900)
+
+# The manual's reference pages are the code's tables: regenerated into a temporary folder and
+# compared with docs/reference (after a change there: cmake --build build --target reference).
+add_test(NAME docs.reference
+  COMMAND bash -c "out=$(mktemp -d) && trap 'rm -rf \"$out\"' EXIT && \"$0\" \"$out\" && for f in case-keys.md columns.md options.md; do diff -u \"$1/$f\" \"$out/$f\" || { echo \"docs/reference/$f differs from the code's tables: cmake --build build --target reference\"; exit 1; }; done"
+    $<TARGET_FILE:amcd_reference> ${PROJECT_SOURCE_DIR}/docs/reference)
 
 # Fuzz targets for the parsers, replayed on their seed corpus (tests/fuzz/).
 add_subdirectory(fuzz)

@@ -71,8 +71,9 @@ std::string case_keys_page(const CLI::App& app) {
     s += "| `" + std::string(o.key) + "` | `" + option_name(o.key) + "` | " + o.value + " | " +
          cell(option ? option->get_description() : "") + " | " + o.fallback + " |\n";
   }
-  s += "| `controller` | (case files only) | tables | the controller blocks of each loop: see "
-       "[controller blocks](../guide/controller-blocks.md) | the listing's PD |\n";
+  s += "| `[controller.axial]`, `[controller.radial]` | none (case files; Python `Case.set_controller`) | tables of "
+       "blocks | the six station loops' controller blocks, in place of the listing's PD; see "
+       "[Controller tables (case files)](../guide/controller-blocks.md) [not in the listing] | the listing's PD |\n";
   return s;
 }
 

@@ -26,7 +26,7 @@ done
 "$amcd" simulate --config zero_power.toml --spin-torque 0 --duration 60 --csv "$out/zero_power_rest.csv" --report none
 cp "$out/zero_power_rest.csv" zero_power_rest.csv
 
-# Peaks over the run and over the band around the 2X critical speed (564 rpm, README Campbell):
+# Peaks over the run and over the band around the 2X critical speed (564 rpm, docs/guide/linearize.md):
 # 400..750 rpm. Columns of amcd's CSV: 2 RPM, 4 GPRMS, 7 GPPP, 8 CRBAR, 10 CRU.
 python3 - "$out" "${cases[@]}" <<'PY' > summary.csv
 import csv, sys

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Throughput of the many-run jobs (issue 12), in two pictures:
+# Throughput of the many-run jobs, in two pictures:
 #   lanes.png: steps x cases per second of one core on golden case g2 (2,040,001 samples per
 #     case) for the batch simulator at 1..16 lanes, with the library's and the polynomial sin/cos,
 #     against simulate() one case after another (Google Benchmark, medians of 5, CPU time);
 #   tune.png: the best feasible GPRMS against wall time (the candidates CSV's elapsed_s) of
 #     `amcd tune --tune kaa,kar --objective gprms --max-evaluations 200` on 2 threads, the batched default
 #     (halton+pattern, polynomial search) against direct-l+bobyqa one candidate at a time (the
-#     default before issue 12), with each run's wall time in the legend.
+#     default before the batched search), with each run's wall time in the legend.
 # Usage (from anywhere): bash experiments/throughput/run.sh   (about 2 minutes on 2 cores)
 # Writes, next to this script: lanes.csv, lanes.png, tune.csv (the runs' times and results),
 # tune.png, and out/ (the benchmark's JSON, the two tunes' candidate histories and reports).
@@ -87,7 +87,7 @@ set grid
 plot "lanes.csv" skip 1 using 1:3 with linespoints lw 2 pt 7 title "batch, polynomial sin/cos", \
      "" skip 1 using 1:2 with linespoints lw 2 pt 5 title "batch, library sin/cos (bit-identical to the listing)", \
      "" skip 1 using 1:4 with lines dt 2 lw 2 title "simulate() one case after another (library)", \
-     "" skip 1 using 1:(2.5*\$4) with lines dt 3 lw 1 lc rgb "gray40" title "issue 12 target: 2.5 x simulate()"
+     "" skip 1 using 1:(2.5*\$4) with lines dt 3 lw 1 lc rgb "gray40" title "target: 2.5 x simulate()"
 set output "tune.png"
 unset logscale x
 set datafile separator whitespace

@@ -36,7 +36,7 @@ tune_study() {
     local t0=$SECONDS rc=0
     echo "== tune $name: $*"
     # direct-l+bobyqa, one candidate at a time with the library's sin/cos: the default before
-    # issue 12, pinned so the study keeps the algorithm its README describes.
+    # the batched search was added, pinned so the study keeps the algorithm its README describes.
     "$amcd" tune "$@" --algorithm direct-l+bobyqa --search-trig library --seed 1 --json "$out/$name.json" --csv "$out/${name}_history.csv" \
         --intervals "$out/${name}_intervals.csv" --plot "$here/$name.png" \
         > "$out/$name.txt" 2> "$out/$name.log" || rc=$?

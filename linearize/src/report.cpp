@@ -155,7 +155,7 @@ json to_json(const LinearizationReport& r) {
                           {"refined_by_newton", p.refined},
                           {"current_limits_active", p.current_limits_active}};
   if (m.controller_blocks) {
-    // The case's controller blocks run in place of the listing's PD (issue 13): the models carry
+    // The case's controller blocks run in place of the listing's PD: the models carry
     // their states (see the models' state_names); Kp, Kd, control_gain_* are the listing's PD only.
     j["controller_blocks"] = true;
     j["operating_point"]["set_point_in"] = {p.set_point[0] * kIn, p.set_point[1] * kIn, p.set_point[2] * kIn};

@@ -304,7 +304,7 @@ const char* batch_instruction_set() {
 }
 
 int natural_batch_lanes() {
-  // Measured on g2 (README, "Throughput"): 4 lanes beat 8 and 16 with AVX-512 and with AVX2,
+  // Measured on g2 (docs/validation.md, "Performance"): 4 lanes beat 8 and 16 with AVX-512 and with AVX2,
   // as the lanes share the divider and the per-lane sin/cos calls, not the vector width.
   return 4;
 }

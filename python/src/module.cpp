@@ -496,7 +496,7 @@ case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.
           },
           py::arg("toml"),
           "Sets the controller blocks from TOML text with [controller.axial] / [controller.radial] tables, as in a "
-          "case file (README, 'Controller tables'); blocks that leave kp/kd out take the case's kaa, kar, kra, krr "
+          "case file (docs/guide/controller-blocks.md); blocks that leave kp/kd out take the case's kaa, kar, kra, krr "
           "as they are now. ValueError naming the line and key for a bad table.")
       .def("clear_controller", [](SimulationCase& c) { c.controller_blocks.reset(); },
            "Back to the listing's PD (no controller blocks).")

@@ -1,4 +1,4 @@
-// Hostile inputs (issue 14, the input side): FIFOs, directories and devices as input files,
+// Hostile inputs (the input side): FIFOs, directories and devices as input files,
 // deep TOML, huge and non-finite data, the work bound, grid overflow, errors that must exit 2,
 // and damaged rows of a resumed sweep. Every run has a timeout so a regression fails instead
 // of hanging.

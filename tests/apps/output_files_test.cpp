@@ -1,4 +1,4 @@
-// Output files (issue 14, the output side): a write error is a message naming the file and
+// Output files (the output side): a write error is a message naming the file and
 // exit 2, never exit 0; an existing output is left as it was when a run fails (bad input or a
 // failed write); an output that is an input is refused; a second sweep on one --out is refused;
 // the sweep's final sorted rewrite failing leaves the streamed rows. Full disks are a /dev/full

@@ -1,4 +1,4 @@
-// The linear models of a case with controller blocks (issue 13): the simulation step's Jacobian
+// The linear models of a case with controller blocks: the simulation step's Jacobian
 // against central differences of the step itself, the listing's PD as a table against no table,
 // the sampled model against the step, a notch's pole pair, and the zero-power loop's operating
 // point and its slow pole against the Routh limit.

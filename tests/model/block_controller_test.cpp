@@ -1,4 +1,4 @@
-// The controller blocks wired into the simulation (issue 13): the listing's PD as a block table
+// The controller blocks wired into the simulation: the listing's PD as a block table
 // gives the listing's numbers bit for bit; a PID's integral removes the set-point error; a
 // zero-power loop finds the permanent magnets' zero-power gap; the batch simulator runs a case
 // with blocks as simulate() does; block fields by name through the case-parameter table.

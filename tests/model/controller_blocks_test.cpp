@@ -1,4 +1,4 @@
-// Controller blocks (issue 13): each block against its closed form, its state-space form
+// Controller blocks: each block against its closed form, its state-space form
 // against its own step(), anti-windup, the pd block against the listing's arithmetic, Jet
 // derivatives against finite differences, the zero-power stability condition.
 #include "amcd/model/controller_blocks.hpp"
@@ -531,7 +531,7 @@ double largest_real_part(double m, double kg, double ki, double kp, double kd, d
 }
 
 TEST(ControllerBlocks, ZeroPowerStabilityConditionMatchesTheEigenvalues) {
-  // The listing's axial station (issue 13's figures): kg = 388 lb/in, ki = 2.93 lb/A, m = M/3.
+  // The listing's axial station (the listing's figures): kg = 388 lb/in, ki = 2.93 lb/A, m = M/3.
   const double m = 1.54 / 3.0, kg = 388.0 * 12.0, ki = 2.93, kp = 5965.0, kd = 20.2;
   const double limit = zero_power_gain_limit(m, kg, ki, kp, kd);
   EXPECT_NEAR(limit, kd * (ki * kp - kg) / (m * kp * kp - kg * kd * kd), 1e-15);  // the Routh condition binds here

@@ -1,8 +1,8 @@
-// The case file's controller tables (issue 13): `[controller.axial]` / `[controller.radial]`
+// The case file's controller tables: `[controller.axial]` / `[controller.radial]`
 // (every loop of the axis group) and `[controller.axial.A]` ... (one station's loop), each with
 // an ordered list of blocks `[[controller.axial.block]]` (type = "pd", "pid", "lead_lag",
-// "notch", "low_pass", "synchronous", "zero_power"). The schema is in the README's
-// "Controller tables (case files)". Values in file units (Hz, dB, deg, in, the listing's gains).
+// "notch", "low_pass", "synchronous", "zero_power"). The schema is in
+// docs/guide/controller-blocks.md. Values in file units (Hz, dB, deg, in, the listing's gains).
 #pragma once
 
 #include <optional>

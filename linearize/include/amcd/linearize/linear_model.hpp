@@ -17,7 +17,7 @@
 //   simulation: the Jacobian of one step of the simulator itself (AB2 or RK4, with
 //            substeps): state (x, e_prev) for RK4, (x, f_prev, e_prev) for AB2.
 //
-// A case with controller blocks (c.controller_blocks, issue 13): the three models carry the
+// A case with controller blocks (c.controller_blocks): the three models carry the
 // blocks' states in place of e_prev, loop by loop (0..5 = axial A, B, C, radial A, B, C): for each
 // loop its path blocks' states in path order, then its zero_power set point if it has one.
 // Names GROUP.STATION.BLOCK.xI and GROUP.STATION.BLOCK.sp ("axial.A.pd.x0", "axial.B.zero_power.sp").

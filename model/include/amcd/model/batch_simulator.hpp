@@ -61,8 +61,8 @@ bool batch_compatible(const SimulationCase& a, const SimulationCase& b);
 /// The instruction set the batch simulator runs with on this CPU: "avx512f", "avx2" or
 /// "baseline" (SSE2 on x86-64, the compiler's default elsewhere).
 const char* batch_instruction_set();
-/// The lanes a stream uses by default: 4, measured the fastest with AVX-512 and AVX2 (README,
-/// "Throughput").
+/// The lanes a stream uses by default: 4, measured the fastest with AVX-512 and AVX2 (docs/validation.md,
+/// "Performance").
 int natural_batch_lanes();
 
 }  // namespace amcd

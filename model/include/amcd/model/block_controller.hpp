@@ -1,4 +1,4 @@
-// One controller sample with the case's controller blocks (issue 13) in place of the listing's
+// One controller sample with the case's controller blocks in place of the listing's
 // PD: each of the six station loops runs its blocks (controller_blocks.hpp) on its error, then
 // the listing's driver and supply limits act as in controller_sample (block 3000), then each
 // axial zero_power block moves its station's set point with the current actually applied.

@@ -1,4 +1,4 @@
-// Controller blocks beyond the listing's PD (issue 13): discrete SISO blocks run at the
+// Controller blocks beyond the listing's PD: discrete SISO blocks run at the
 // controller's sample period dt, composed in series/parallel into one loop per station.
 //
 // Signals (the listing's units): a loop's input is the station's error e = gap - set point, ft
@@ -251,7 +251,7 @@ struct ControllerDescription {
 
   bool IsValid(const BlockCheckContext& context, std::string* why) const;
 
-  /// Design-variable names, in file units (see the README's "Controller tables"):
+  /// Design-variable names, in file units (see docs/guide/controller-blocks.md):
   ///   GROUP.BLOCK.FIELD (every loop of the group), GROUP.STATION.BLOCK.FIELD (one loop),
   /// (a pd/pid gain also by the listing's symbol: axial kaa = kp, kar = kd; radial kra, krr),
   /// GROUP = axial|radial, STATION = A|B|C, BLOCK = the block's name, FIELD per kind, e.g.
