@@ -36,6 +36,7 @@ endif()
 add_subdirectory(model)
 add_subdirectory(linearize)
 add_subdirectory(optimize)
+add_subdirectory(files)
 add_subdirectory(apps)
 # `cmake --install`: the libraries, headers, `amcd` and the find_package(amcd) config.
 include(cmake/amcdInstall.cmake)

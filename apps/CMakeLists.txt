@@ -1,8 +1,6 @@
 # Command-line support shared by the subcommands (case options, output files), and `amcd`.
 add_library(amcd_cli
   src/case_options.cpp
-  src/controller_table.cpp
-  src/input_files.cpp
   src/output_files.cpp
   src/simulate_command.cpp
   src/linearize_command.cpp
@@ -18,7 +16,7 @@ add_library(amcd_cli
   src/reference.cpp)
 target_include_directories(amcd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set_target_properties(amcd_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the Python module
-target_link_libraries(amcd_cli PUBLIC amcd_model amcd_linearize amcd_optimize CLI11::CLI11 tomlplusplus::tomlplusplus
+target_link_libraries(amcd_cli PUBLIC amcd_files amcd_model amcd_linearize amcd_optimize CLI11::CLI11 tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json)
 
 add_executable(amcd src/main.cpp)

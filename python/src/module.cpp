@@ -6,7 +6,7 @@
 //   campbell   amcd::linearize::campbell + to_json (the `amcd campbell --json` summary)
 //   tune       amcd::optimize::make_tune_options + tune + to_json (the `amcd tune --json` report)
 //   fit_warp   amcd::optimize::read_measured + make_fit_options + fit_warp + to_json (`fit-warp --json`)
-//   sweep      amcd::apps::read_study + optimize::run_study + summarize + to_json (`sweep`'s summary),
+//   sweep      amcd::files::read_study + optimize::run_study + summarize + to_json (`sweep`'s summary),
 //              plus the case table (study_columns/study_values) as numpy columns
 // Long calls release the GIL and stop on Ctrl-C (interruptible.hpp).
 #include <pybind11/numpy.h>
@@ -19,9 +19,9 @@
 #include <variant>
 #include <vector>
 
-#include "amcd/apps/case_options.hpp"
-#include "amcd/apps/controller_table.hpp"
-#include "amcd/apps/sweep_command.hpp"
+#include "amcd/files/case_file.hpp"
+#include "amcd/files/controller_table.hpp"
+#include "amcd/files/study_file.hpp"
 #include "amcd/linearize/campbell.hpp"
 #include "amcd/linearize/linear_model.hpp"
 #include "amcd/linearize/report.hpp"
@@ -148,7 +148,7 @@ void set_values(SimulationCase& c, const py::kwargs& values) {
 
 SimulationCase make_case(const py::object& config, const py::kwargs& values) {
   SimulationCase c;
-  if (!config.is_none()) apps::apply_case_file(py::str(config), c);
+  if (!config.is_none()) files::apply_case_file(py::str(config), c);
   set_values(c, values);
   return c;
 }
@@ -406,7 +406,7 @@ py::object fit_warp_case(const SimulationCase& c, const std::vector<std::string>
 }
 
 py::object sweep_study(const std::string& path, int threads) {
-  const apps::Study study = apps::read_study(path);
+  const files::Study study = files::read_study(path);
   optimize::StudyRunOptions run;
   run.threads = threads;
   const optimize::StudyResult result = run_interruptible([&] { return optimize::run_study(study.spec, run); });
@@ -490,7 +490,7 @@ case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.
       .def(
           "set_controller",
           [](SimulationCase& c, const std::string& text) {
-            std::optional<blocks::ControllerDescription> d = apps::read_controller_text(text, "controller", c);
+            std::optional<blocks::ControllerDescription> d = files::read_controller_text(text, "controller", c);
             if (!d) throw py::value_error("controller: the text has no [controller.axial] or [controller.radial] table");
             c.controller_blocks = std::move(d);
           },

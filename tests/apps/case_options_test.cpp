@@ -1,4 +1,5 @@
 #include "amcd/apps/case_options.hpp"
+#include "amcd/files/case_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -61,7 +62,7 @@ void expect_error(const std::string& text, const std::string& fragment) {
   try {
     parse({"--config", path});
     ADD_FAILURE() << "no error for: " << text;
-  } catch (const InputError& e) {
+  } catch (const amcd::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
   }
 }
@@ -92,7 +93,7 @@ TEST(CaseOptions, UnreadableCaseFileIsReported) {
   try {
     parse({"--config", "/nonexistent/case.toml"});
     ADD_FAILURE();
-  } catch (const InputError& e) {
+  } catch (const amcd::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/case.toml"), std::string::npos) << e.what();
   }
 }
@@ -107,7 +108,7 @@ TEST(CaseOptions, WarpHarmonicsFromACaseFileKeepEveryDigit) {
   const std::string path = testing::temp_path("harmonics.toml");
   std::ofstream(path) << "warp_harmonics = [[3, 0.0012345678901, 12.345678901]]\n";
   SimulationCase c;
-  apply_case_file(path, c);
+  files::apply_case_file(path, c);
   ASSERT_EQ(c.plant.warp.harmonic_count, 1);
   EXPECT_EQ(c.plant.warp.harmonics[0].order, 3);
   EXPECT_EQ(c.plant.warp.harmonics[0].amplitude, 0.0012345678901 / kInchesPerFoot);
@@ -137,12 +138,12 @@ TEST(CaseOptions, EveryCaseOptionHasTheCaseFileKeyItsNameGives) {
     else line << key << " = " << get_case_parameter(defaults, key);  // a numeric parameter: its default
     const std::string path = write_file("rule.toml", line.str() + "\n");
     SimulationCase c;
-    EXPECT_NO_THROW(apply_case_file(path, c)) << line.str();
+    EXPECT_NO_THROW(files::apply_case_file(path, c)) << line.str();
     ++checked;
   }
   EXPECT_EQ(checked, static_cast<int>(case_parameters().size()) + 5);  // the table, integrator, trig, substeps, fix_radial, harmonics
   SimulationCase c;
-  apply_case_file(write_file("singular.toml", "warp_harmonic = [[3, 0.001, 10]]\n"), c);
+  files::apply_case_file(write_file("singular.toml", "warp_harmonic = [[3, 0.001, 10]]\n"), c);
   EXPECT_EQ(c.plant.warp.harmonic_count, 1);
   EXPECT_EQ(c.plant.warp.harmonics[0].order, 3);
 }

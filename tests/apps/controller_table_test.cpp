@@ -1,6 +1,6 @@
 // The case file's controller tables: the schema read into a ControllerDescription, and bad
 // tables refused with the file, line and key.
-#include "amcd/apps/controller_table.hpp"
+#include "amcd/files/controller_table.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,14 +15,14 @@ using blocks::BlockKind;
 
 std::optional<blocks::ControllerDescription> read(const std::string& text, const SimulationCase& c = {}) {
   const toml::table t = toml::parse(std::string_view(text), std::string_view("case.toml"));
-  return read_controller_table(t, "case.toml", c);
+  return files::read_controller_table(t, "case.toml", c);
 }
 
 // The message of the InputError the text raises ("" if none).
 std::string error_of(const std::string& text, const SimulationCase& c = {}) {
   try {
     read(text, c);
-  } catch (const InputError& e) {
+  } catch (const amcd::InputError& e) {
     return e.what();
   }
   return "";
@@ -124,7 +124,7 @@ kd = 14.0
 TEST(ControllerTable, ReadsTheFile) {
   const std::string path = testing::temp_path("controller_table.toml");
   std::ofstream(path) << "[controller.axial]\n[[controller.axial.block]]\ntype = \"pid\"\nki = 100.0\n";
-  const auto d = read_controller_file(path, SimulationCase{});
+  const auto d = files::read_controller_file(path, SimulationCase{});
   ASSERT_TRUE(d.has_value());
   EXPECT_EQ(d->loops[2].blocks[0].pid.ki, 100.0);
   EXPECT_EQ(d->loops[3].blocks[0].kind, BlockKind::kPd);  // radial untouched: the listing's PD

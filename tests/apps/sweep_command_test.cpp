@@ -198,7 +198,7 @@ linear_rpm_step = 15
 )");
   const auto r = run_amcd("sweep --study " + study + " --out " + out + " --threads 2 --no-plot");
   ASSERT_EQ(r.status, 0) << r.err;
-  const apps::Study spec = apps::read_study(study);
+  const files::Study spec = files::read_study(study);
   EXPECT_EQ(spec.path, study);
   const optimize::StudyResult run = optimize::run_study(spec.spec);
   ASSERT_EQ(run.cases.size(), 8u);
@@ -282,7 +282,7 @@ TEST(SweepCommand, GridHeatMapsAreFilledCellsWithNamedAxesAndNoGnuplotWarnings) 
   EXPECT_EQ(r.err, "");  // no progress (--quiet) and no gnuplot warning
   EXPECT_EQ(slurp(png).substr(0, 8), "\x89PNG\r\n\x1a\n");
 
-  const apps::Study s = apps::read_study(study);
+  const files::Study s = files::read_study(study);
   const optimize::StudyResult result = optimize::run_study(s.spec);
   const optimize::StudySummary summary = optimize::summarize(s.spec, result.cases);
   const apps::SweepPlot plot = apps::sweep_plot(s, png, result.cases, summary);
@@ -318,7 +318,7 @@ TEST(SweepCommand, MonteCarloHistogramsHaveAxisLabelsAndTheLimitsInTheLegend) {
   EXPECT_EQ(slurp(png).substr(0, 8), "\x89PNG\r\n\x1a\n");
   EXPECT_TRUE(nlohmann::json::parse(slurp(out + ".json")).contains("yield"));  // --json: the summary
 
-  const apps::Study s = apps::read_study(study);
+  const files::Study s = files::read_study(study);
   const optimize::StudyResult result = optimize::run_study(s.spec);
   const optimize::StudySummary summary = optimize::summarize(s.spec, result.cases);
   const apps::SweepPlot plot = apps::sweep_plot(s, png, result.cases, summary);

@@ -188,7 +188,7 @@ TEST(ResumeRows, EveryStatusTheLibraryWritesIsKept) {
   const std::string study = temp_path("statuses.toml");
   write(study, "[case]\ndt = 0.001\nprint_interval = 2\nrpm_final = 30\n[grid]\nkra = [30000, 1.7976931348623157e308]\n"
                "[metrics]\nlinear = true\nlinear_rpm_step = 15\n");
-  const apps::Study s = apps::read_study(study);
+  const files::Study s = files::read_study(study);
   const optimize::StudyResult run = optimize::run_study(s.spec);
   ASSERT_EQ(run.cases.size(), 2u);
   EXPECT_EQ(run.cases[1].status, optimize::CaseStatus::kLinearFailed);
@@ -283,7 +283,7 @@ TEST(Summaries, TiesAreSaidAsTiesAndConstantsDrawnAsConstants) {
   EXPECT_EQ(j["best"]["gppp"]["all_tie"], true);
 
   // Values that differ by rounding only (1e-12 relative): constant panels, not magnified noise.
-  const apps::Study s = apps::read_study(study);
+  const files::Study s = files::read_study(study);
   const optimize::StudyResult run = optimize::run_study(s.spec);
   std::vector<optimize::CaseResult> rows = run.cases;
   rows[1].metrics->gppp *= 1 + 1e-12;
@@ -296,7 +296,7 @@ TEST(Summaries, TiesAreSaidAsTiesAndConstantsDrawnAsConstants) {
   // A Monte Carlo of one value: one bar, the axis +-5 % of it (not +-1e-11), constant in the title.
   write(study, "[case]\ndt = 0.001\nprint_interval = 2\nrpm_final = 30\n[monte_carlo]\ncount = 6\n"
                "kaa = { normal = [6000, 1e-9] }\n");
-  const apps::Study m = apps::read_study(study);
+  const files::Study m = files::read_study(study);
   const optimize::StudyResult mc = optimize::run_study(m.spec);
   const apps::SweepPlot histograms = apps::sweep_plot(m, out + ".png", mc.cases, optimize::summarize(m.spec, mc.cases));
   bool constant_saturation = false;
@@ -321,7 +321,7 @@ TEST(Summaries, BlockFieldAxesCarryTheirUnits) {
   }
   nested += "\n[grid]\n\"axial.notch.frequency\" = [70, 80]\n\"axial.notch.width\" = [10, 12]\n";
   write(study, nested);
-  const apps::Study s = apps::read_study(study);
+  const files::Study s = files::read_study(study);
   std::vector<optimize::CaseResult> rows;
   const apps::SweepPlot plot = apps::sweep_plot(s, out + ".png", rows, optimize::summarize(s.spec, rows));
   EXPECT_TRUE(has(plot.script, "set xlabel 'axial.notch.frequency (Hz)'")) << plot.script;

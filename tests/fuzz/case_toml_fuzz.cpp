@@ -1,12 +1,12 @@
 // Fuzz target: a TOML case file (--config), through apply_case_file: the regular-file read,
 // the nesting-depth check, toml++'s parser and apply_case_table's keys and values; then
-// validate_case on whatever was accepted. Expected: InputError, ParameterError (an
-// std::invalid_argument). Anything else escapes and fails the run.
+// validate_case on whatever was accepted. Expected: FileError, ParameterError (both
+// amcd::InputError). Anything else escapes and fails the run.
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 
-#include "amcd/apps/case_options.hpp"
+#include "amcd/files/case_file.hpp"
 #include "amcd/model/simulator.hpp"
 #include "fuzz_support.hpp"
 
@@ -14,10 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string& path = amcd::fuzz::write_input(data, size, ".toml");
   amcd::SimulationCase c;
   try {
-    amcd::apps::apply_case_file(path, c);
-  } catch (const amcd::apps::InputError&) {
-    return 0;
-  } catch (const std::invalid_argument&) {  // ParameterError
+    amcd::files::apply_case_file(path, c);
+  } catch (const amcd::InputError&) {  // FileError, ParameterError
     return 0;
   }
   (void)amcd::validate_case(c);

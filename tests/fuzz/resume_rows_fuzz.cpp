@@ -48,7 +48,7 @@ const std::vector<amcd::optimize::StudySpec>& studies() {
       const std::string text = std::string(kCase) + std::string(varied);
       const std::string& path =
           amcd::fuzz::write_input(reinterpret_cast<const std::uint8_t*>(text.data()), text.size(), ".toml");
-      v.push_back(amcd::apps::read_study(path).spec);
+      v.push_back(amcd::files::read_study(path).spec);
     }
     return v;
   }();

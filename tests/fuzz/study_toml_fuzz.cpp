@@ -12,10 +12,10 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string& path = amcd::fuzz::write_input(data, size, ".toml");
-  amcd::apps::Study study;
+  amcd::files::Study study;
   try {
-    study = amcd::apps::read_study(path);
-  } catch (const amcd::apps::InputError&) {
+    study = amcd::files::read_study(path);
+  } catch (const amcd::files::FileError&) {
     return 0;
   } catch (const std::invalid_argument&) {  // ParameterError
     return 0;

@@ -66,11 +66,6 @@ void add_case_options(CLI::App& app, CaseOptions& options, CaseOptionSet set = C
 /// `validate` false: leave the check to the caller (fit-warp takes the spin schedule from the data).
 SimulationCase build_case(const CaseOptions& options, bool validate = true);
 
-/// Applies a TOML table of case keys (as in a case file or a study's [case]) to `c`.
-/// `source` names the file in messages ("FILE:LINE: key ...").
-void apply_case_table(const toml::table& table, const std::string& source, SimulationCase& c);
 
-/// Reads and applies a TOML case file. Throws InputError naming the file and line.
-void apply_case_file(const std::string& path, SimulationCase& c);
 
 }  // namespace amcd::apps

@@ -10,19 +10,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "amcd/files/study_file.hpp"
 #include "amcd/optimize/study.hpp"
 
 namespace amcd::apps {
-
-/// A study file: the spec it describes, where it came from and where it asks its output to go.
-struct Study {
-  std::string path;           // the study file
-  optimize::StudySpec spec;
-  std::string out;            // from the file's out = "FILE.csv", if given
-};
-
-/// Reads a study file; throws InputError naming the file, line and key.
-Study read_study(const std::string& path);
 
 /// The check --resume makes of each kept row of an existing output (one line, no newline):
 /// "" for a row this study writes, read into *r; otherwise why it is not kept, with
@@ -46,7 +37,7 @@ std::string default_plot_file(const optimize::StudySpec& spec, const std::string
 /// The picture of a finished study: heat maps of each metric over the first two grid parameters
 /// (filled cells on the grid nodes, failed cases marked), each metric against a single grid
 /// parameter, or histograms of each metric (Monte Carlo) with the pass/fail limits and the yield.
-SweepPlot sweep_plot(const Study& study, const std::string& file, const std::vector<optimize::CaseResult>& rows,
+SweepPlot sweep_plot(const files::Study& study, const std::string& file, const std::vector<optimize::CaseResult>& rows,
                      const optimize::StudySummary& summary);
 
 std::function<int()> add_sweep_command(CLI::App& app);

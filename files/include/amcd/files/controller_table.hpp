@@ -10,11 +10,11 @@
 
 #include <toml++/toml.h>
 
-#include "amcd/apps/case_options.hpp"  // InputError
+#include "amcd/files/file_error.hpp"
 #include "amcd/model/controller_blocks.hpp"
 #include "amcd/model/parameters.hpp"
 
-namespace amcd::apps {
+namespace amcd::files {
 
 /// The controller described by the `controller` table of a parsed case file, or nullopt when the
 /// file has none (the listing's PD then runs as before). `c` is the case the file builds (its dt,
@@ -35,4 +35,4 @@ std::optional<blocks::ControllerDescription> read_controller_text(const std::str
 /// Reads a case file (parse_toml_input) and its controller table.
 std::optional<blocks::ControllerDescription> read_controller_file(const std::string& path, const SimulationCase& c);
 
-}  // namespace amcd::apps
+}  // namespace amcd::files

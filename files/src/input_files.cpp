@@ -1,4 +1,4 @@
-#include "amcd/apps/input_files.hpp"
+#include "amcd/files/input_files.hpp"
 
 #include <sstream>
 #include <utility>
@@ -6,7 +6,7 @@
 
 #include "amcd/model/input_file.hpp"
 
-namespace amcd::apps {
+namespace amcd::files {
 
 namespace {
 
@@ -15,7 +15,7 @@ std::optional<std::string> read_file(const std::string& path, const std::string&
   InputFileRead r = read_regular_file(path, max_bytes);
   if (r.text) return std::move(r.text);
   if (r.missing && missing_ok) return std::nullopt;
-  throw InputError(what + " " + path + ": " + r.error);
+  throw FileError(what + " " + path + ": " + r.error);
 }
 
 }  // namespace
@@ -36,7 +36,7 @@ void check_toml_depth(std::string_view text, const std::string& path, int max_de
   int dots = 0;
   long line = 1;
   auto refuse = [&]() {
-    throw InputError(path + ":" + std::to_string(line) + ": nested more than " + std::to_string(max_depth) +
+    throw FileError(path + ":" + std::to_string(line) + ": nested more than " + std::to_string(max_depth) +
                      " levels deep (tables, arrays, inline tables, dotted keys): refused");
   };
   const std::size_t n = text.size();
@@ -104,7 +104,7 @@ toml::table parse_toml_text(const std::string& text, const std::string& source) 
   } catch (const toml::parse_error& e) {
     std::ostringstream msg;
     msg << source << ":" << e.source().begin.line << ": malformed TOML: " << e.description();
-    throw InputError(msg.str());
+    throw FileError(msg.str());
   }
 }
 
@@ -112,4 +112,4 @@ toml::table parse_toml_input(const std::string& path, const std::string& what) {
   return parse_toml_text(read_input_file(path, what, kMaxTomlFileBytes), path);
 }
 
-}  // namespace amcd::apps
+}  // namespace amcd::files

@@ -1,12 +1,12 @@
-#include "amcd/apps/controller_table.hpp"
+#include "amcd/files/controller_table.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "amcd/apps/input_files.hpp"
+#include "amcd/files/input_files.hpp"
 
-namespace amcd::apps {
+namespace amcd::files {
 
 namespace {
 
@@ -59,22 +59,22 @@ struct Reader {
   void set_number(BlockDescription& b, const std::string& key, const toml::node& node, const std::string& at) const {
     const blocks::BlockField* f = find_field(b.kind, key);
     if (!f)
-      throw InputError(where(source, node, at) + ": unknown key for a " + blocks::block_kind_name(b.kind) +
+      throw FileError(where(source, node, at) + ": unknown key for a " + blocks::block_kind_name(b.kind) +
                        " block (known keys: " + known_fields(b.kind) + ")");
     const std::optional<double> v = number_of(node);
-    if (!v) throw InputError(where(source, node, at) + ": must be a number, " + f->unit);
+    if (!v) throw FileError(where(source, node, at) + ": must be a number, " + f->unit);
     f->set(b, *v);
   }
 
   /// One block table of a block list; `group` 0 axial, 1 radial.
   BlockDescription block(const toml::table& t, const std::string& at, int group) const {
     const toml::node* type = t.get("type");
-    if (!type) throw InputError(where(source, t, at) + ": a block needs type = one of " + known_blocks());
+    if (!type) throw FileError(where(source, t, at) + ": a block needs type = one of " + known_blocks());
     const auto* type_name = type->as_string();
-    if (!type_name) throw InputError(where(source, *type, at + ".type") + ": must be a string, one of " + known_blocks());
+    if (!type_name) throw FileError(where(source, *type, at + ".type") + ": must be a string, one of " + known_blocks());
     const std::optional<BlockKind> kind = blocks::block_kind_from_name(type_name->get());
     if (!kind)
-      throw InputError(where(source, *type, at + ".type") + ": unknown block '" + type_name->get() +
+      throw FileError(where(source, *type, at + ".type") + ": unknown block '" + type_name->get() +
                        "' (known blocks: " + known_blocks() + ")");
     BlockDescription b;
     b.kind = *kind;
@@ -92,14 +92,14 @@ struct Reader {
       const auto* s = n->as_string();
       const std::string v = s ? s->get() : "";
       if (b.kind != BlockKind::kSynchronous)
-        throw InputError(where(source, *n, at + ".target") + ": only a synchronous block has a target");
+        throw FileError(where(source, *n, at + ".target") + ": only a synchronous block has a target");
       if (v == "gap_error") {
         b.synchronous.target = blocks::SynchronousTarget::kGapError;
       } else if (v == "current") {
         b.synchronous.target = blocks::SynchronousTarget::kCurrent;
         b.synchronous.max_amplitude = 0.01 / kInchesPerFoot;  // 0.01 in
       } else {
-        throw InputError(where(source, *n, at + ".target") + ": must be \"gap_error\" or \"current\"");
+        throw FileError(where(source, *n, at + ".target") + ": must be \"gap_error\" or \"current\"");
       }
     }
     bool has_frequency = false, has_harmonic = false;
@@ -110,11 +110,11 @@ struct Reader {
       if (key == "name") {
         const auto* s = node.as_string();
         if (!s || s->get().empty() || s->get().find('.') != std::string::npos)
-          throw InputError(where(source, node, key_at) + ": must be a nonempty string without '.'");
+          throw FileError(where(source, node, key_at) + ": must be a nonempty string without '.'");
         b.name = s->get();
       } else if (key == "parallel") {
         const auto* v = node.as_boolean();
-        if (!v) throw InputError(where(source, node, key_at) + ": must be a boolean (true or false)");
+        if (!v) throw FileError(where(source, node, key_at) + ": must be a boolean (true or false)");
         b.parallel = v->get();
       } else if (key == "anti_windup" && b.kind == BlockKind::kPid) {
         const auto* s = node.as_string();
@@ -124,10 +124,10 @@ struct Reader {
         else if (v == "back_calculation")
           b.pid.anti_windup = blocks::AntiWindup::kBackCalculation;
         else
-          throw InputError(where(source, node, key_at) + ": must be \"clamping\" or \"back_calculation\"");
+          throw FileError(where(source, node, key_at) + ": must be \"clamping\" or \"back_calculation\"");
       } else if (key == "order" && b.kind == BlockKind::kLowPass) {
         const auto* i = node.as_integer();
-        if (!i || (i->get() != 1 && i->get() != 2)) throw InputError(where(source, node, key_at) + ": must be 1 or 2");
+        if (!i || (i->get() != 1 && i->get() != 2)) throw FileError(where(source, node, key_at) + ": must be 1 or 2");
         b.low_pass.order = static_cast<int>(i->get());
       } else {
         set_number(b, key, node, key_at);
@@ -137,17 +137,17 @@ struct Reader {
     }
     if (b.kind == BlockKind::kNotch) {
       if (has_frequency && has_harmonic)
-        throw InputError(where(source, t, at) + ": a notch takes frequency (fixed, Hz) or harmonic (n x rev), not both");
+        throw FileError(where(source, t, at) + ": a notch takes frequency (fixed, Hz) or harmonic (n x rev), not both");
       if (has_harmonic) b.notch.centre = blocks::NotchCentre::kSpinHarmonic;
     }
     if (b.kind == BlockKind::kSynchronous && !t.get("gain"))
-      throw InputError(where(source, t, at) + ": a synchronous block needs its adaptation gain (gain = ..., "
+      throw FileError(where(source, t, at) + ": a synchronous block needs its adaptation gain (gain = ..., "
                        "A/(ft*s) for target \"gap_error\", 1/s for \"current\")");
     if (b.kind == BlockKind::kZeroPower) {
       if (group != 0)
-        throw InputError(where(source, *type, at + ".type") + ": zero_power belongs to an axial loop (radial loops have no set point)");
+        throw FileError(where(source, *type, at + ".type") + ": zero_power belongs to an axial loop (radial loops have no set point)");
       if (!(c.plant.bearing.bias_current > 0.0))
-        throw InputError(where(source, *type, at + ".type") +
+        throw FileError(where(source, *type, at + ".type") +
                          ": zero_power needs the permanent magnets' bias (bias_current = " +
                          (std::ostringstream() << c.plant.bearing.bias_current).str() +
                          " A): without it no gap carries the rim at zero current");
@@ -159,7 +159,7 @@ struct Reader {
           std::ostringstream m;
           m << ": " << v * kInchesPerFoot << " in must lie inside the nominal gap, -" << limit * kInchesPerFoot << " to "
             << limit * kInchesPerFoot << " in";
-          throw InputError(where(source, n ? *n : t, at + "." + field) + m.str());
+          throw FileError(where(source, n ? *n : t, at + "." + field) + m.str());
         }
       }
     }
@@ -182,18 +182,18 @@ struct Reader {
         key = at + "." + field;
       }
     }
-    throw InputError(where(source, *at_node, key) + ": " + why);
+    throw FileError(where(source, *at_node, key) + ": " + why);
   }
 
   std::vector<BlockDescription> block_list(const toml::node& node, const std::string& at, int group) const {
     const auto* list = node.as_array();
     if (!list || list->empty())
-      throw InputError(where(source, node, at) + ": must be a nonempty array of block tables ([[" + at + "]])");
+      throw FileError(where(source, node, at) + ": must be a nonempty array of block tables ([[" + at + "]])");
     std::vector<BlockDescription> out;
     for (std::size_t i = 0; i < list->size(); ++i) {
       const std::string item_at = at + "[" + std::to_string(i + 1) + "]";
       const auto* t = (*list)[i].as_table();
-      if (!t) throw InputError(where(source, (*list)[i], item_at) + ": must be a table (type = ..., ...)");
+      if (!t) throw FileError(where(source, (*list)[i], item_at) + ": must be a table (type = ..., ...)");
       out.push_back(block(*t, item_at, group));
     }
     // Unnamed blocks of one kind: the second is KIND2, the third KIND3 (the by-name prefix).
@@ -206,7 +206,7 @@ struct Reader {
     }
     if (out.front().parallel) {
       const auto* t = (*list)[0].as_table();
-      throw InputError(where(source, t->get("parallel") ? *t->get("parallel") : (*list)[0], at + "[1].parallel") +
+      throw FileError(where(source, t->get("parallel") ? *t->get("parallel") : (*list)[0], at + "[1].parallel") +
                        ": the first block has no block before it to run in parallel with");
     }
     return out;
@@ -214,7 +214,7 @@ struct Reader {
 
   void check_loop(const LoopDescription& loop, const toml::node& node, const std::string& at) const {
     std::string why;
-    if (!loop.IsValid(check, &why)) throw InputError(where(source, node, at) + ": " + why);
+    if (!loop.IsValid(check, &why)) throw FileError(where(source, node, at) + ": " + why);
   }
 };
 
@@ -227,9 +227,9 @@ std::optional<ControllerDescription> read_controller_table(const toml::table& ca
   const toml::node* root = case_table.get("controller");
   if (!root) return std::nullopt;
   const toml::table* controller = root->as_table();
-  if (!controller) throw InputError(where(source, *root, "controller") + ": must be a table ([controller.axial], [controller.radial])");
+  if (!controller) throw FileError(where(source, *root, "controller") + ": must be a table ([controller.axial], [controller.radial])");
   Reader r{source, c, {c.run.time_step, std::max(std::abs(c.run.rpm_initial), std::abs(c.run.rpm_final)) / 60.0}};
-  if (!(c.run.time_step > 0.0)) throw InputError(source + ": controller tables need dt > 0");
+  if (!(c.run.time_step > 0.0)) throw FileError(source + ": controller tables need dt > 0");
   ControllerDescription out = ControllerDescription::listing(c.controller.axial_position_gain, c.controller.axial_rate_gain,
                                                              c.controller.radial_position_gain, c.controller.radial_rate_gain);
   for (auto&& [key_view, node] : *controller) {
@@ -241,9 +241,9 @@ std::optional<ControllerDescription> read_controller_table(const toml::table& ca
     else if (key == "radial")
       group = 1;
     else
-      throw InputError(where(source, node, at) + ": unknown key (known keys: axial, radial)");
+      throw FileError(where(source, node, at) + ": unknown key (known keys: axial, radial)");
     const toml::table* t = node.as_table();
-    if (!t) throw InputError(where(source, node, at) + ": must be a table");
+    if (!t) throw FileError(where(source, node, at) + ": must be a table");
     // The group's block list, for every loop of the group.
     std::vector<BlockDescription> group_blocks = out.loops[group * 3].blocks;
     if (const toml::node* list = t->get("block")) group_blocks = r.block_list(*list, at + ".block", group);
@@ -256,9 +256,9 @@ std::optional<ControllerDescription> read_controller_table(const toml::table& ca
       for (int st = 0; st < 3; ++st)
         if (sub_key == kStations[st]) station = st;
       if (station < 0)
-        throw InputError(where(source, sub, sub_at) + ": unknown key (known keys: block, A, B, C)");
+        throw FileError(where(source, sub, sub_at) + ": unknown key (known keys: block, A, B, C)");
       const toml::table* loop_table = sub.as_table();
-      if (!loop_table) throw InputError(where(source, sub, sub_at) + ": must be a table (one station's loop)");
+      if (!loop_table) throw FileError(where(source, sub, sub_at) + ": must be a table (one station's loop)");
       LoopDescription& loop = out.loops[group * 3 + station];
       if (const toml::node* list = loop_table->get("block")) loop.blocks = r.block_list(*list, sub_at + ".block", group);
       // BLOCK = { FIELD = value } overrides one field of the group's block for this station.
@@ -271,11 +271,11 @@ std::optional<ControllerDescription> read_controller_table(const toml::table& ca
         if (found == loop.blocks.end()) {
           std::string names;
           for (const BlockDescription& b : loop.blocks) names += (names.empty() ? "" : ", ") + b.display_name();
-          throw InputError(where(source, fields, name_at) + ": no block of that name in this loop (blocks: " + names +
+          throw FileError(where(source, fields, name_at) + ": no block of that name in this loop (blocks: " + names +
                            "; a new list is [[" + sub_at + ".block]])");
         }
         const toml::table* ft = fields.as_table();
-        if (!ft) throw InputError(where(source, fields, name_at) + ": must be a table of the block's fields");
+        if (!ft) throw FileError(where(source, fields, name_at) + ": must be a table of the block's fields");
         for (auto&& [field_view, value] : *ft) r.set_number(*found, std::string(field_view.str()), value, name_at + "." + std::string(field_view.str()));
         r.validate(*found, *ft, name_at);
       }
@@ -284,7 +284,7 @@ std::optional<ControllerDescription> read_controller_table(const toml::table& ca
     for (int st = 0; st < 3; ++st) r.check_loop(out.loops[group * 3 + st], node, at);
   }
   std::string why;
-  if (!out.IsValid(r.check, &why)) throw InputError(where(source, *root, "controller") + ": " + why);
+  if (!out.IsValid(r.check, &why)) throw FileError(where(source, *root, "controller") + ": " + why);
   return out;
 }
 
@@ -293,7 +293,7 @@ std::optional<ControllerDescription> read_controller_text(const std::string& tex
   const toml::table table = parse_toml_text(text, source);
   for (auto&& [key, node] : table)
     if (key.str() != "controller")
-      throw InputError(where(source, node, std::string(key.str())) +
+      throw FileError(where(source, node, std::string(key.str())) +
                        ": only [controller.axial] / [controller.radial] tables belong here (set case keys on the case)");
   return read_controller_table(table, source, c);
 }
@@ -303,4 +303,4 @@ std::optional<ControllerDescription> read_controller_file(const std::string& pat
   return read_controller_table(table, path, c);
 }
 
-}  // namespace amcd::apps
+}  // namespace amcd::files

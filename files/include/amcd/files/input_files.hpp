@@ -12,9 +12,9 @@
 
 #include <toml++/toml.h>
 
-#include "amcd/apps/case_options.hpp"
+#include "amcd/files/file_error.hpp"
 
-namespace amcd::apps {
+namespace amcd::files {
 
 inline constexpr std::size_t kMaxTomlFileBytes = std::size_t{16} << 20;  // case and study files: 16 MiB
 inline constexpr int kMaxTomlDepth = 64;  // tables, arrays, inline tables and dotted-key parts, nested
@@ -40,4 +40,4 @@ toml::table parse_toml_input(const std::string& path, const std::string& what);
 /// in messages, "SOURCE:LINE: malformed TOML: ..."). Throws InputError.
 toml::table parse_toml_text(const std::string& text, const std::string& source);
 
-}  // namespace amcd::apps
+}  // namespace amcd::files
