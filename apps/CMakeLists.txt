@@ -5,10 +5,14 @@ add_library(amcd_cli
   src/simulate_command.cpp
   src/linearize_command.cpp
   src/campbell_command.cpp
+  src/campbell_plot.cpp
   src/linearize_outputs.cpp
   src/tune_command.cpp
+  src/tune_plot.cpp
   src/fit_command.cpp
+  src/fit_plot.cpp
   src/sweep_command.cpp
+  src/sweep_plot.cpp
   src/plot.cpp
   src/option_checks.cpp
   src/command_line.cpp

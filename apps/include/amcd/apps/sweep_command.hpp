@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "amcd/apps/sweep_plot.hpp"
 #include "amcd/files/study_file.hpp"
 #include "amcd/optimize/study.hpp"
 
@@ -21,24 +22,6 @@ namespace amcd::apps {
 /// target (tests/fuzz/resume_rows_fuzz.cpp).
 std::string check_kept_row(const optimize::StudySpec& s, const std::string& line, optimize::CaseResult* r,
                            bool* out_of_range);
-
-/// A sweep's picture: the gnuplot script that draws it, and what it shows (for the tests).
-struct SweepPlot {
-  std::string file;                 // the PNG
-  std::string script;               // gnuplot input (the data inline)
-  std::vector<std::string> panels;  // panel titles, in order
-  std::vector<std::string> legend;  // legend entries, in order
-};
-
-/// The PNG a sweep draws when --plot is not given: OUT without .csv, + "_heatmaps.png" (a grid
-/// of two or more parameters), "_metrics.png" (one parameter) or "_histograms.png" (Monte Carlo).
-std::string default_plot_file(const optimize::StudySpec& spec, const std::string& out);
-
-/// The picture of a finished study: heat maps of each metric over the first two grid parameters
-/// (filled cells on the grid nodes, failed cases marked), each metric against a single grid
-/// parameter, or histograms of each metric (Monte Carlo) with the pass/fail limits and the yield.
-SweepPlot sweep_plot(const files::Study& study, const std::string& file, const std::vector<optimize::CaseResult>& rows,
-                     const optimize::StudySummary& summary);
 
 std::function<int()> add_sweep_command(CLI::App& app);
 

@@ -7,12 +7,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "amcd/apps/tune_plot.hpp"
+
 namespace amcd::apps {
 
 std::function<int()> add_tune_command(CLI::App& app);
-
-/// The gnuplot script of `tune --plot`: baseline and tuned GPPP (top) and GPRMS (bottom)
-/// against rpm, read from the --intervals table.
-std::string tune_plot_script(const std::string& intervals_file, const std::string& plot_file, const std::string& method);
 
 }  // namespace amcd::apps

@@ -1,0 +1,349 @@
+#include "amcd/apps/sweep_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "amcd/apps/output_files.hpp"
+#include "amcd/apps/plot.hpp"
+#include "amcd/model/case_parameters.hpp"
+
+namespace amcd::apps {
+
+namespace {
+
+using optimize::CaseResult;
+using optimize::CaseStatus;
+using optimize::StudySpec;
+
+// Labels of the study's metric columns for pictures: what each is, with its unit.
+std::string metric_label(const std::string& column) {
+  static const std::map<std::string, std::string> labels = {
+      {"gprms", "GPRMS, largest (in)"},
+      {"gppp", "GPPP, largest (in)"},
+      {"saturation_pct", "driver saturation CNG + CPS, mean (%)"},
+      {"crbar", "CRBAR, mean supply current (A)"},
+      {"cru", "CRU, largest supply current (A)"},
+      {"sensitivity_peak", "peak sensitivity |S|, largest of six loops"},
+      {"first_unstable_continuous", "first unstable rpm, continuous (rev/min)"},
+      {"first_unstable_sampled", "first unstable rpm, sampled (rev/min)"},
+      {"first_unstable_simulation", "first unstable rpm, simulation (rev/min)"},
+  };
+  const auto it = labels.find(column);
+  return it != labels.end() ? it->second : column;
+}
+
+// A study parameter with its unit, "kaa (A/ft)", "axial.notch.frequency (Hz)".
+std::string parameter_label(const StudySpec& s, const std::string& key) {
+  std::string unit;
+  if (is_controller_parameter(key) && s.base.controller_blocks) unit = s.base.controller_blocks->unit(key).value_or("");
+  else if (const CaseParameter* p = find_case_parameter(key); p && p->unit) unit = p->unit;
+  if (unit == "1") unit = "dimensionless";
+  return unit.empty() ? key : key + " (" + unit + ")";
+}
+
+// A number as a short tick label or legend figure.
+std::string short_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+// Text for a single-quoted gnuplot string (enhanced text off where it is used).
+std::string gp_text(const std::string& text) { return gnuplot_quote(text); }
+
+// The metric columns a picture shows: gprms .. cru, and the sensitivity peak with [metrics] linear.
+std::vector<std::pair<std::string, std::size_t>> shown_metrics(const StudySpec& s) {
+  const std::vector<std::string> columns = optimize::study_columns(s);
+  std::vector<std::pair<std::string, std::size_t>> out;
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const std::string& c = columns[k];
+    if (c == "gprms" || c == "gppp" || c == "saturation_pct" || c == "crbar" || c == "cru" || c == "sensitivity_peak")
+      out.emplace_back(c, k);
+  }
+  return out;
+}
+
+double value_of(const StudySpec& s, const CaseResult& r, std::size_t column) {
+  const auto values = optimize::study_values(s, r);
+  if (column >= values.size()) return NAN;
+  const double* v = std::get_if<double>(&values[column]);
+  return v ? *v : NAN;
+}
+
+// "i v" tick list for gnuplot: at most about `most` labels, every k-th value.
+std::string tick_list(const std::vector<double>& values, std::size_t most) {
+  const std::size_t every = std::max<std::size_t>(1, (values.size() + most - 1) / most);
+  std::string t;
+  for (std::size_t i = 0; i < values.size(); i += every)
+    t += (t.empty() ? "" : ", ") + std::string("\"") + short_number(values[i]) + "\" " + std::to_string(i);
+  return "(" + t + ")";
+}
+
+// A gnuplot range "[lo:hi]" around the finite values of `v`, widened around their middle when
+// they are equal but for rounding (optimize::equal_at_rounding: drawn as the constant they
+// are, not as noise magnified to fill the axis); "" when no value is finite.
+std::string range_of(const std::vector<double>& v) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double x : v)
+    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  if (!(lo <= hi)) return "";
+  if (optimize::equal_at_rounding(lo, hi)) {
+    const double middle = 0.5 * (lo + hi);
+    const double pad = middle != 0.0 ? std::abs(middle) * 0.05 : 1.0;
+    lo = middle - pad, hi = middle + pad;
+  }
+  return "[" + format_number(lo) + ":" + format_number(hi) + "]";
+}
+
+// The finite values' smallest and largest (NaN, NaN if none).
+std::pair<double, double> extent_of(const std::vector<double>& v) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double x : v)
+    if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+  if (!(lo <= hi)) return {NAN, NAN};
+  return {lo, hi};
+}
+
+// A tick format with the significant digits that tell lo and hi apart (at least 3, at most
+// 10): '%.3g' for 1..5, '%.6g' for 5.3801..5.3812.
+std::string tick_format(double lo, double hi) {
+  int digits = 3;
+  const double scale = std::max(std::abs(lo), std::abs(hi));
+  if (hi > lo && scale > 0.0) digits = std::clamp(static_cast<int>(std::ceil(std::log10(scale / (hi - lo)))) + 2, 3, 10);
+  return "'%." + std::to_string(digits) + "g'";
+}
+
+}  // namespace
+
+std::string default_plot_file(const optimize::StudySpec& s, const std::string& out) {
+  const std::string stem = out.size() > 4 && out.substr(out.size() - 4) == ".csv" ? out.substr(0, out.size() - 4) : out;
+  if (s.monte_carlo) return stem + "_histograms.png";
+  return stem + (s.grid.size() >= 2 ? "_heatmaps.png" : "_metrics.png");
+}
+
+SweepPlot sweep_plot(const files::Study& study, const std::string& file, const std::vector<optimize::CaseResult>& rows,
+                     const optimize::StudySummary& summary) {
+  const StudySpec& s = study.spec;
+  SweepPlot plot;
+  plot.file = file;
+  const auto metrics = shown_metrics(s);
+  std::string& g = plot.script;
+  g = "set terminal pngcairo size 1500,950 font ',10'\nset output " + gp_text(file) +
+      "\nset encoding utf8\nset termoption noenhanced\n";
+  auto panel = [&](const std::string& title) {
+    plot.panels.push_back(title);
+    g += "set title " + gp_text(title) + "\n";
+  };
+  auto legend = [&](const std::string& title) {
+    plot.legend.push_back(title);
+    return gp_text(title);
+  };
+  const std::string kind = s.monte_carlo ? "Monte Carlo" : "grid";
+  const std::string heading = "amcd sweep: " + study.path + " (" + kind + ", " + std::to_string(summary.cases) + " cases)";
+
+  if (!s.monte_carlo && s.grid.size() >= 2) {
+    // Heat maps: one filled cell per grid node of the first two parameters (cells of equal size,
+    // centred on the nodes, ticks at the nodes' values); further parameters at their first value.
+    const auto& ax = s.grid[0];
+    const auto& ay = s.grid[1];
+    const std::size_t nx = ax.values.size(), ny = ay.values.size();
+    std::string fixed;
+    for (std::size_t a = 2; a < s.grid.size(); ++a)
+      fixed += (fixed.empty() ? "" : ", ") + s.grid[a].name + " = " + short_number(s.grid[a].values.front());
+    std::vector<const CaseResult*> cell(nx * ny, nullptr);
+    for (const CaseResult& r : rows) {
+      bool first_of_rest = true;
+      for (std::size_t a = 2; a < s.grid.size(); ++a) first_of_rest = first_of_rest && r.parameters[a] == s.grid[a].values.front();
+      if (!first_of_rest) continue;
+      const auto i = std::find(ax.values.begin(), ax.values.end(), r.parameters[0]) - ax.values.begin();
+      const auto j = std::find(ay.values.begin(), ay.values.end(), r.parameters[1]) - ay.values.begin();
+      if (i < static_cast<long>(nx) && j < static_cast<long>(ny)) cell[j * nx + i] = &r;
+    }
+    bool any_failed = false;
+    std::string failed = "$failed << EOD\n";
+    for (std::size_t j = 0; j < ny; ++j)
+      for (std::size_t i = 0; i < nx; ++i) {
+        const CaseResult* r = cell[j * nx + i];
+        const std::optional<bool> touchdown = r ? r->touchdown() : std::nullopt;
+        if (r && (r->status != CaseStatus::kOk || touchdown.value_or(false))) {
+          failed += std::to_string(i) + " " + std::to_string(j) + "\n";
+          any_failed = true;
+        }
+      }
+    failed += "EOD\n";
+    if (any_failed) g += failed;
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      g += "$m" + std::to_string(m) + " << EOD\n";
+      for (std::size_t j = 0; j < ny; ++j) {
+        for (std::size_t i = 0; i < nx; ++i) {
+          const CaseResult* r = cell[j * nx + i];
+          const double v = r ? value_of(s, *r, metrics[m].second) : NAN;
+          g += std::to_string(i) + " " + std::to_string(j) + " " + (std::isfinite(v) ? format_number(v) : "NaN") + "\n";
+        }
+        g += "\n";
+      }
+      g += "EOD\n";
+    }
+    g += "set multiplot layout 2,3 title " + gp_text(heading + (fixed.empty() ? "" : "; " + fixed)) +
+         " margins 0.05,0.93,0.07,0.91 spacing 0.13,0.13\n";
+    g += "set xlabel " + gp_text(parameter_label(s, ax.name)) + "\nset ylabel " + gp_text(parameter_label(s, ay.name)) + "\n";
+    g += "set xrange [-0.5:" + std::to_string(nx - 0.5) + "]\nset yrange [-0.5:" + std::to_string(ny - 0.5) + "]\n";
+    g += "set xtics " + tick_list(ax.values, 8) + "\nset ytics " + tick_list(ay.values, 10) + "\n";
+    g += "set tics out nomirror\nset palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n";
+    g += "unset grid\n";
+    g += any_failed ? "set key at screen 0.99, screen 0.02 bottom right opaque box\n" : "unset key\n";
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      std::vector<double> values;
+      for (const CaseResult* r : cell) values.push_back(r ? value_of(s, *r, metrics[m].second) : NAN);
+      panel(metric_label(metrics[m].first));
+      const std::string range = range_of(values);
+      if (range.empty()) {  // no case has a value: say so rather than draw an empty map
+        g += "set label 1 'no case has a value' at graph 0.5, graph 0.5 center\nplot [0:1] [0:1] NaN notitle\nunset label 1\n";
+        continue;
+      }
+      const auto [lo, hi] = extent_of(values);
+      const bool equal = optimize::equal_at_rounding(lo, hi);  // one colour: the value is written on the map
+      if (equal)
+        g += "set label 2 " + gp_text("every case: " + short_number(0.5 * (lo + hi)) + " (constant)") +
+             " at graph 0.5, graph 0.5 center front\n";
+      g += "set format cb " + (equal ? std::string("'%.3g'") : tick_format(lo, hi)) + "\n";
+      g += "set cbrange " + range + "\nplot $m" + std::to_string(m) + " using 1:2:3 with image notitle";
+      if (any_failed)
+        g += ", $failed using 1:2 with points pt 2 ps 2.5 lw 2 lc rgb 'red' title " +
+             (m == 0 ? legend("touchdown or failed case") : std::string("''"));
+      g += equal ? "\nunset label 2\n" : "\n";
+    }
+    g += "unset multiplot\n";
+    return plot;
+  }
+
+  if (!s.monte_carlo) {
+    // One parameter: each metric against it.
+    const auto& ax = s.grid[0];
+    g += "set multiplot layout 2,3 title " + gp_text(heading) + " margins 0.07,0.98,0.08,0.91 spacing 0.09,0.13\nset grid\nset xlabel " + gp_text(parameter_label(s, ax.name)) +
+         "\n";
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      std::vector<double> values;
+      g += "$m" + std::to_string(m) + " << EOD\n";
+      for (const CaseResult& r : rows) {
+        const double v = value_of(s, r, metrics[m].second);
+        values.push_back(v);
+        g += format_number(r.parameters[0]) + " " + (std::isfinite(v) ? format_number(v) : "NaN") + "\n";
+      }
+      g += "EOD\n";
+      g += "set ylabel " + gp_text(metric_label(metrics[m].first)) + "\n";
+      const std::string range = range_of(values);
+      const auto [lo, hi] = extent_of(values);
+      const bool equal = !range.empty() && optimize::equal_at_rounding(lo, hi);
+      panel(metric_label(metrics[m].first) +
+            (equal ? ": every case " + short_number(0.5 * (lo + hi)) + " (constant)" : std::string()));
+      if (range.empty()) {
+        g += "set label 1 'no case has a value' at graph 0.5, graph 0.5 center\nplot [0:1] [0:1] NaN notitle\nunset label 1\n";
+        continue;
+      }
+      g += "set format y " + (equal ? std::string("'%.3g'") : tick_format(lo, hi)) + "\n";
+      g += "set xrange " + range_of(ax.values) + "\nset yrange " + range + "\nset offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n";
+      g += "plot $m" + std::to_string(m) + " using 1:2 with linespoints pt 7 notitle\n";
+    }
+    g += "unset multiplot\n";
+    return plot;
+  }
+
+  // Monte Carlo: a histogram of each metric over the cases that have it (30 bins from the
+  // smallest to the largest value), with the pass/fail limit where the yield has one
+  // (saturation: none allowed) or the run has one (CRU against the supply limit CRLIM).
+  g += "set multiplot layout 2,3 title " + gp_text(heading) + " margins 0.05,0.98,0.1,0.91 spacing 0.07,0.16\nset grid ytics\nset style fill solid 0.6 border -1\n";
+  g += "set ylabel 'cases'\nset format x '%.3g'\nset key top right opaque box\nset xtics rotate by 30 right\n";
+  const double crlim = get_case_parameter(s.base, "crlim");
+  bool crlim_varied = false;
+  for (const auto& d : s.distributions) crlim_varied = crlim_varied || d.name == "crlim";
+  for (std::size_t m = 0; m < metrics.size(); ++m) {
+    const std::string& name = metrics[m].first;
+    std::vector<double> v;
+    for (const CaseResult& r : rows)
+      if (const double x = value_of(s, r, metrics[m].second); std::isfinite(x)) v.push_back(x);
+    g += "set xlabel " + gp_text(metric_label(name)) + "\n";
+    if (v.empty()) {
+      panel(metric_label(name));
+      g += "set label 1 'no case has a value' at graph 0.5, graph 0.5 center\nplot [0:1] [0:1] NaN notitle\nunset label 1\n";
+      continue;
+    }
+    const auto [lo_it, hi_it] = std::minmax_element(v.begin(), v.end());
+    double lo = *lo_it, hi = *hi_it;
+    // Equal but for rounding: one bar at the value on an axis of +-5 % of it (+-1 for 0),
+    // and said so in the title, not rounding noise spread over 30 bins.
+    const bool constant = optimize::equal_at_rounding(lo, hi);
+    const double middle = 0.5 * (lo + hi);
+    if (constant) {
+      const double pad = middle != 0.0 ? std::abs(middle) * 0.05 : 1.0;
+      lo = middle - pad, hi = middle + pad;
+      panel(metric_label(name) + ": every case " + short_number(middle) + " (constant)");
+    } else {
+      panel(metric_label(name));
+    }
+    std::optional<double> limit;
+    std::string limit_title;
+    if (name == "saturation_pct") {
+      limit = 0.0;
+      char b[160];
+      std::snprintf(b, sizeof b, "pass: 0 %% (%.1f%% of cases)", 100 * summary.yield.no_saturation);
+      limit_title = b;
+    } else if (name == "cru") {
+      limit = crlim;
+      long below = 0;
+      for (double x : v) below += x < crlim;
+      char b[160];
+      std::snprintf(b, sizeof b, "CRLIM %s A%s: %.1f%% of cases below", short_number(crlim).c_str(),
+                    crlim_varied ? " (base case)" : "", 100.0 * below / static_cast<double>(v.size()));
+      limit_title = b;
+    }
+    if (limit) lo = std::min(lo, *limit), hi = std::max(hi, *limit);
+    const int bins = 30;
+    const double width = (hi - lo) / bins;
+    std::vector<long> count(bins, 0);
+    for (double x : v) count[std::min(bins - 1, static_cast<int>(((constant ? middle : x) - lo) / width))]++;
+    const long top = *std::max_element(count.begin(), count.end());
+    g += "$h" + std::to_string(m) + " << EOD\n";
+    for (int b = 0; b < bins; ++b) g += format_number(lo + (b + 0.5) * width) + " " + std::to_string(count[b]) + "\n";
+    g += "EOD\n";
+    const long ceiling = top + std::max(2L, (top * 2 + 2) / 3);  // room above the tallest bar for the key
+    if (limit)
+      g += "$l" + std::to_string(m) + " << EOD\n" + format_number(*limit) + " 0\n" + format_number(*limit) + " " +
+           std::to_string(ceiling) + "\nEOD\n";
+    g += "set format x " + (constant ? std::string("'%.3g'") : tick_format(lo, hi)) + "\n";
+    g += "set xrange [" + format_number(lo - width) + ":" + format_number(hi + width) + "]\nset yrange [0:" + std::to_string(ceiling) + "]\nset boxwidth " + format_number(width * 0.9) + " absolute\n";
+    g += "plot $h" + std::to_string(m) + " using 1:2 with boxes lc rgb '#3b6fb6' title " +
+         legend(std::to_string(v.size()) + " cases");
+    if (limit) {
+      g += ", $l" + std::to_string(m) + " using 1:2 with lines lw 2 dt 2 lc rgb 'red' title " + legend(limit_title);
+    }
+    g += "\n";
+  }
+  // The yield (what passes), as bars: the summary's fractions.
+  std::vector<std::pair<std::string, double>> yield = {{"no touchdown", summary.yield.no_touchdown},
+                                                       {"no saturation", summary.yield.no_saturation}};
+  if (summary.yield.stable) yield.emplace_back("stable (sampled)", *summary.yield.stable);
+  yield.emplace_back("all", summary.yield.all);
+  if (metrics.size() < 6) {
+    g += "$yield << EOD\n";
+    for (std::size_t k = 0; k < yield.size(); ++k)
+      g += std::to_string(k) + " " + format_number(100 * yield[k].second) + " \"" + yield[k].first + "\"\n";
+    g += "EOD\n";
+    panel("yield: cases that pass (%)");
+    g += "set xlabel ''\nset ylabel 'cases that pass (%)'\nset xrange [-0.6:" + std::to_string(yield.size() - 0.4) +
+         "]\nset yrange [0:105]\nset xtics norotate center\nset boxwidth 0.6 relative\nunset key\n"
+         "plot $yield using 1:2:xtic(3) with boxes lc rgb '#5ec962' notitle, $yield using 1:2:(sprintf('%.1f', $2)) "
+         "with labels offset 0,0.8 notitle\n";
+  }
+  g += "unset multiplot\n";
+  return plot;
+}
+
+}  // namespace amcd::apps
