@@ -1,6 +1,0 @@
-t_interval_given_axial_warp = "100 fits, 95% within 2{/Symbol s}, mean z -0.01, sd z 0.95"
-t_interval_estimated_axial_warp = "100 fits, 93% within 2{/Symbol s}, mean z 0.02, sd z 1.06"
-t_history_given_axial_warp = "100 fits, 93% within 2{/Symbol s}, mean z -0.00, sd z 1.08"
-t_history_given_radial_warp = "100 fits, 95% within 2{/Symbol s}, mean z 0.26, sd z 0.98"
-t_history_estimated_axial_warp = "100 fits, 91% within 2{/Symbol s}, mean z -0.00, sd z 1.09"
-t_history_estimated_radial_warp = "100 fits, 95% within 2{/Symbol s}, mean z 0.26, sd z 0.99"
