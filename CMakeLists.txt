@@ -46,6 +46,26 @@ if(AMCD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# The C++ API reference (Doxygen, docs/Doxyfile.in): the public headers of the three libraries.
+# `cmake --build build --target api_docs` writes build/docs/api/index.html; the test docs.api
+# fails if Doxygen warns (an undocumented declaration, a malformed comment) and prints the log.
+# Without doxygen neither the target nor the test exists.
+find_package(Doxygen)
+if(DOXYGEN_FOUND)
+  set(AMCD_DOXYFILE ${PROJECT_BINARY_DIR}/docs/Doxyfile)
+  set(AMCD_DOXYGEN_LOG ${PROJECT_BINARY_DIR}/docs/api-warnings.log)
+  configure_file(docs/Doxyfile.in ${AMCD_DOXYFILE} @ONLY)
+  add_custom_target(api_docs
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/docs/api
+    COMMAND ${DOXYGEN_EXECUTABLE} ${AMCD_DOXYFILE}
+    COMMENT "Doxygen: the C++ API reference into ${PROJECT_BINARY_DIR}/docs/api"
+    VERBATIM)
+  if(AMCD_BUILD_TESTS)
+    add_test(NAME docs.api
+      COMMAND bash -c "rm -f \"$2\" && out=$(\"$0\" \"$1\" 2>&1) || { echo \"$out\"; exit 1; }; [ -z \"$out\" ] || { echo \"doxygen: $out\"; exit 1; }; if [ -s \"$2\" ]; then echo \"doxygen warnings ($2):\"; cat \"$2\"; exit 1; fi"
+        ${DOXYGEN_EXECUTABLE} ${AMCD_DOXYFILE} ${AMCD_DOXYGEN_LOG})
+  endif()
+endif()
 # The Python module `amcd` (python/); skipped with a message without pybind11 or a Python with numpy.
 option(AMCD_BUILD_PYTHON "Build the Python module amcd (pybind11 and a Python interpreter with numpy)" ON)
 if(AMCD_BUILD_PYTHON)

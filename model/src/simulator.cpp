@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "amcd/model/case_parameters.hpp"
 #include "amcd/model/interrupt.hpp"
 #include "amcd/model/step.hpp"
 #include "quad_precision.hpp"
@@ -37,42 +38,29 @@ std::string TouchdownEvent::describe() const {
 }
 
 std::string validate_case(const SimulationCase& c) {
-  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  auto nonnegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   const RunParameters& r = c.run;
   const PlantParameters& p = c.plant;
   const ControllerParameters& k = c.controller;
-  if (!positive(r.time_step)) return range_message("dt (s)", r.time_step, "finite and > 0");
-  if (!positive(r.print_interval))
-    return range_message("print-interval (s)", r.print_interval, "finite and > 0");
+  const BearingParameters& b = p.bearing;
+  // Each numeric parameter against its range in the parameter table (the ranges every door
+  // enforces when it sets a value); then the checks that relate two fields or are not numbers.
+  for (const CaseParameter& parameter : case_parameters()) {
+    const double value = parameter.get(c);
+    if (!in_range(parameter.range, value)) {
+      std::string name = parameter.key;
+      std::replace(name.begin(), name.end(), '_', '-');
+      return name + " = " + describe_value(value) + " is out of range: must be " + range_text(parameter.range) + " (" +
+             parameter.description + ")";
+    }
+  }
   if (r.print_interval < r.time_step)
     return range_message("print-interval (s)", r.print_interval, ">= dt");
-  if (!std::isfinite(r.rpm_initial)) return range_message("rpm-initial", r.rpm_initial, "finite");
-  if (!std::isfinite(r.rpm_final)) return range_message("rpm-final", r.rpm_final, "finite");
-  if (!nonnegative(r.duration)) return range_message("duration (s)", r.duration, "finite and >= 0");
   if (r.substeps < 1 || r.substeps > 10000)
     return range_message("substeps", r.substeps, "an integer in 1..10000");
-  if (!positive(p.rim.mass)) return range_message("mass (slug)", p.rim.mass, "finite and > 0");
-  if (!nonnegative(p.rim.gravity)) return range_message("gravity (ft/s^2)", p.rim.gravity, "finite and >= 0");
-  if (!positive(p.rim.inertia_transverse))
-    return range_message("inertia-transverse (slug ft^2)", p.rim.inertia_transverse, "finite and > 0");
-  if (!positive(p.rim.inertia_polar))
-    return range_message("inertia-polar (slug ft^2)", p.rim.inertia_polar, "finite and > 0");
-  if (!positive(p.rim.radius)) return range_message("rim-radius (in)", p.rim.radius * 12, "finite and > 0");
-  const BearingParameters& b = p.bearing;
-  if (!positive(b.axial_force_constant)) return range_message("k1 (lb ft^2/A^2)", b.axial_force_constant, "finite and > 0");
-  if (!nonnegative(b.bias_current)) return range_message("bias-current (A)", b.bias_current, "finite and >= 0");
-  if (!positive(b.nominal_gap)) return range_message("nominal-gap (in)", b.nominal_gap * 12, "finite and > 0");
-  if (!nonnegative(b.radial_current_gain)) return range_message("krb (lb/A)", b.radial_current_gain, "finite and >= 0");
-  if (!std::isfinite(b.radial_stiffness)) return range_message("krm (lb/ft)", b.radial_stiffness, "finite");
-  if (!nonnegative(k.axial_position_gain)) return range_message("kaa (A/ft)", k.axial_position_gain, "finite and >= 0");
-  if (!nonnegative(k.axial_rate_gain)) return range_message("kar (A*s/ft)", k.axial_rate_gain, "finite and >= 0");
-  if (!nonnegative(k.radial_position_gain)) return range_message("kra (A/ft)", k.radial_position_gain, "finite and >= 0");
-  if (!nonnegative(k.radial_rate_gain)) return range_message("krr (A*s/ft)", k.radial_rate_gain, "finite and >= 0");
   const char* sp_names[3] = {"set-point-a (in)", "set-point-b (in)", "set-point-c (in)"};
   for (int st = 0; st < 3; ++st) {
     const double sp = k.set_point[st];
-    if (!std::isfinite(sp) || !(std::abs(sp) < b.nominal_gap)) {
+    if (!(std::abs(sp) < b.nominal_gap)) {
       std::ostringstream range;
       range << "inside the nominal gap, -" << b.nominal_gap * 12 << " < set point < " << b.nominal_gap * 12 << " in";
       return range_message(sp_names[st], sp * 12, range.str().c_str());
@@ -81,19 +69,12 @@ std::string validate_case(const SimulationCase& c) {
   const char* step_names[3] = {"set-point-step-a (in)", "set-point-step-b (in)", "set-point-step-c (in)"};
   for (int st = 0; st < 3; ++st) {
     const double stepped = k.set_point[st] + r.set_point_step[st];
-    if (!std::isfinite(r.set_point_step[st]) || !(std::abs(stepped) < b.nominal_gap)) {
+    if (!(std::abs(stepped) < b.nominal_gap)) {
       std::ostringstream range;
       range << "such that the stepped set point stays inside the nominal gap +-" << b.nominal_gap * 12 << " in";
       return range_message(step_names[st], r.set_point_step[st] * 12, range.str().c_str());
     }
   }
-  if (!positive(k.positive_current_limit)) return range_message("pilim (A)", k.positive_current_limit, "finite and > 0");
-  if (!std::isfinite(k.negative_current_limit) || !(k.negative_current_limit < 0.0))
-    return range_message("nilim (A)", k.negative_current_limit, "finite and < 0");
-  if (!positive(k.supply_current_limit)) return range_message("crlim (A)", k.supply_current_limit, "finite and > 0");
-  if (!std::isfinite(p.warp.axial_amplitude)) return range_message("axial-warp (in)", p.warp.axial_amplitude * 12, "finite");
-  if (!std::isfinite(p.warp.radial_amplitude)) return range_message("radial-warp (in)", p.warp.radial_amplitude * 12, "finite");
-  if (!std::isfinite(p.warp.axial_phase)) return range_message("axial-warp-phase (deg)", p.warp.axial_phase, "finite");
   if (p.warp.harmonic_count < 0 || p.warp.harmonic_count > WarpParameters::kMaxHarmonics)
     return range_message("number of extra warp harmonics", p.warp.harmonic_count, "0..4");
   for (int h = 0; h < p.warp.harmonic_count; ++h) {
@@ -102,9 +83,7 @@ std::string validate_case(const SimulationCase& c) {
     if (!std::isfinite(w.amplitude)) return range_message("warp harmonic amplitude (in)", w.amplitude * 12, "finite");
     if (!std::isfinite(w.phase)) return range_message("warp harmonic phase (rad)", w.phase, "finite");
   }
-  if (!std::isfinite(p.warp.radial_phase)) return range_message("radial-warp-phase (deg)", p.warp.radial_phase, "finite");
-  if (!std::isfinite(p.spin_torque)) return range_message("spin-torque (lb ft)", p.spin_torque, "finite");
-  if (!positive(r.touchdown_gap) || r.touchdown_gap > b.nominal_gap) {
+  if (r.touchdown_gap > b.nominal_gap) {
     std::ostringstream range;
     range << "in (0, nominal gap " << b.nominal_gap * 12 << "] in";
     return range_message("touchdown-gap (in)", r.touchdown_gap * 12, range.str().c_str());

@@ -1,29 +1,31 @@
-// Eigenvalues versus spin rate (a Campbell diagram) for the three models, with mode
-// tracking, the first unstable rpm of each model, the warp transmissibility, and the
-// critical speeds of the excitation orders n x rev.
-//
-// Tracking and names: successive sweep points are matched by a minimum-cost assignment on
-// eigenvalue distance and eigenvector correlation (MAC), so each tracked mode (`id`) is a
-// continuous line. A line is then named once, by the character (analyse()'s label) it has
-// at most of its points, and keeps that name at every point: where two modes veer and
-// exchange character (the AB2 integrator's parasitic mode and the tilt nutation at dt 2 ms)
-// the line keeps its name and `character` says what it is at that point. Whirl likewise:
-// the sign of the line's mean whirl ratio (forward with the spin, backward against it).
-//
-// Critical speeds, two kinds (they differ widely when the damping is high):
-//  - crossing: a mode line's damped natural frequency meets an excitation line
-//      f_mode(rpm) = order * rpm / 60                                             [Hz]
-//    (the Campbell diagram's definition; every complex mode of each model but the memory
-//    modes and the overdamped ones, damping ratio >= 0.99);
-//  - peak_response: the rpm where the linear warp response |gap| / warp amplitude peaks
-//    (the transmissibility; continuous and sampled models, each gap, orders 2 axial and
-//    3 radial), with the half-power points N1 < Nc < N2 where the response is peak / sqrt 2
-//    and the amplification factor of API 684 (API Recommended Practice 684, Tutorial on
-//    the rotordynamics: lateral critical speeds, unbalance response, stability, train
-//    torsionals and rotor balancing), AF = Nc / (N2 - N1).
-// Separation margin of a critical speed Nc to the machine's operating speed range
-// [Nmin, Nmax] (API 684's definition): (Nmin - Nc) / Nmin * 100 below it,
-// (Nc - Nmax) / Nmax * 100 above it, 0 inside it (then `in_speed_range`).
+/// \file
+/// Eigenvalues versus spin rate (a Campbell diagram) for the three models, with mode
+/// tracking, the first unstable rpm of each model, the warp transmissibility, and the
+/// critical speeds of the excitation orders n x rev.
+///
+/// Tracking and names: successive sweep points are matched by a minimum-cost assignment on
+/// eigenvalue distance and eigenvector correlation (MAC), so each tracked mode (`id`) is a
+/// continuous line. A line is then named once, by the character (analyse()'s label) it has
+/// at most of its points, and keeps that name at every point: where two modes veer and
+/// exchange character (the AB2 integrator's parasitic mode and the tilt nutation at dt 2 ms)
+/// the line keeps its name and `character` says what it is at that point. Whirl likewise:
+/// the sign of the line's mean whirl ratio (forward with the spin, backward against it).
+///
+/// Critical speeds, two kinds (they differ widely when the damping is high):
+///  - crossing: a mode line's damped natural frequency meets an excitation line
+///    f_mode(rpm) = order * rpm / 60 [Hz]
+///    (the Campbell diagram's definition; every complex mode of each model but the memory
+///    modes and the overdamped ones, damping ratio >= 0.99);
+///  - peak_response: the rpm where the linear warp response |gap| / warp amplitude peaks
+///    (the transmissibility; continuous and sampled models, each gap, orders 2 axial and
+///    3 radial), with the half-power points N1 < Nc < N2 where the response is peak / sqrt 2
+///    and the amplification factor of API 684 (API Recommended Practice 684, Tutorial on
+///    the rotordynamics: lateral critical speeds, unbalance response, stability, train
+///    torsionals and rotor balancing), AF = Nc / (N2 - N1).
+///
+/// Separation margin of a critical speed Nc to the machine's operating speed range
+/// [Nmin, Nmax] (API 684's definition): (Nmin - Nc) / Nmin * 100 below it,
+/// (Nc - Nmax) / Nmax * 100 above it, 0 inside it (then `in_speed_range`).
 #pragma once
 
 #include <array>
@@ -37,16 +39,22 @@
 
 namespace amcd::linearize {
 
+/// What a Campbell sweep covers and computes.
 struct CampbellOptions {
+  /// The sweep's rpm grid: rpm_min, rpm_min + rpm_step, ... up to rpm_max, rev/min.
+  ///@{
   double rpm_min = 0.0, rpm_max = 3000.0, rpm_step = 5.0;
-  int threads = 0;           // 0: all hardware threads
-  bool refine = true;        // bisect each model's boundary between sweep points
-  bool transmissibility = true;
-  bool keep_points = true;   // false: points go only to the callback (long sweeps stay small)
-  bool critical_speeds = true;  // crossings (and, with transmissibility, peak responses)
+  ///@}
+  int threads = 0;           ///< 0: all hardware threads
+  bool refine = true;        ///< bisect each model's boundary between sweep points
+  bool transmissibility = true;  ///< the warp transmissibility at every point
+  bool keep_points = true;   ///< false: points go only to the callback (long sweeps stay small)
+  bool critical_speeds = true;  ///< crossings (and, with transmissibility, peak responses)
   /// The machine's operating speed range for the separation margins, rev/min; unset: the
   /// case's run, rpm_initial .. rpm_final (either order).
+  ///@{
   std::optional<double> speed_range_min, speed_range_max;
+  ///@}
   /// Work bound: a sweep whose estimated memory (campbell_work) exceeds it is refused, MB.
   double max_memory_mb = 4096.0;
 };
@@ -56,79 +64,94 @@ struct CampbellOptions {
 /// `/usr/bin/time -f %M amcd campbell` over 1,000 and 4,000 points), and time on one core
 /// (about 0.4 ms a point, the same runs).
 struct CampbellWork {
-  double points = 0.0;
-  double memory_mb = 0.0;
-  double seconds_one_core = 0.0;
+  double points = 0.0;            ///< sweep points
+  double memory_mb = 0.0;         ///< estimated memory, MB
+  double seconds_one_core = 0.0;  ///< estimated time on one core, s
 };
+/// The work the sweep `options` asks for, estimated from its points.
 CampbellWork campbell_work(const CampbellOptions& options);
-inline constexpr double kCampbellBytesPerPoint = 10.0e3;
-inline constexpr double kCampbellSecondsPerPoint = 0.4e-3;
+inline constexpr double kCampbellBytesPerPoint = 10.0e3;    ///< estimated memory per sweep point, bytes
+inline constexpr double kCampbellSecondsPerPoint = 0.4e-3;  ///< estimated time per sweep point on one core, s
 
 /// An excitation line n x rev: frequency order * rpm / 60 Hz.
 struct ExcitationOrder {
-  int order = 1;
-  std::string source;  // "once per revolution", "axial warp (WAL)", "radial warp (WRL)", "axial warp harmonic"
-  bool peak_response = false;  // a warp input of the linear models (2 axial, 3 radial): peak responses computed
+  int order = 1;  ///< n, per revolution
+  std::string source;  ///< "once per revolution", "axial warp (WAL)", "radial warp (WRL)", "axial warp harmonic"
+  bool peak_response = false;  ///< a warp input of the linear models (2 axial, 3 radial): peak responses computed
 };
 /// 1X, 2X (axial warp), 3X (radial warp), then the orders of the case's extra warp harmonics
 /// not among them, in increasing order.
 std::vector<ExcitationOrder> excitation_orders(const SimulationCase& c);
 
-enum class CriticalSpeedKind { kCrossing, kPeakResponse };
-const char* critical_speed_kind_name(CriticalSpeedKind kind);  // "crossing", "peak_response"
+/// The two kinds of critical speed (see the top of this file).
+enum class CriticalSpeedKind {
+  kCrossing,     ///< a mode line meets an excitation line
+  kPeakResponse  ///< the warp response peaks
+};
+/// "crossing", "peak_response".
+const char* critical_speed_kind_name(CriticalSpeedKind kind);
 
+/// One critical speed of a model: a crossing or a peak response, with its separation margin.
 struct CriticalSpeed {
-  CriticalSpeedKind kind = CriticalSpeedKind::kCrossing;
-  ModelKind model = ModelKind::kContinuous;
-  double rpm = 0.0;
-  int order = 1;
+  CriticalSpeedKind kind = CriticalSpeedKind::kCrossing;  ///< crossing or peak response
+  ModelKind model = ModelKind::kContinuous;  ///< the model it was found in
+  double rpm = 0.0;  ///< the critical speed Nc, rev/min
+  int order = 1;     ///< the excitation order n x rev
   // Crossings:
-  int mode_id = -1;           // the tracked mode (CSV column `mode`)
-  std::string mode;           // its name
-  Whirl whirl = Whirl::kNone;
-  double frequency_hz = 0.0;  // order * rpm / 60
-  double damping = 0.0;       // damping ratio of the mode there
+  int mode_id = -1;           ///< crossings: the tracked mode (CSV column `mode`)
+  std::string mode;           ///< crossings: its name
+  Whirl whirl = Whirl::kNone; ///< crossings: its whirl
+  double frequency_hz = 0.0;  ///< crossings: order * rpm / 60, Hz
+  double damping = 0.0;       ///< crossings: damping ratio of the mode there
   // Peak responses:
-  std::string gap;            // "GAA", "GAB", "GAC" (2X axial), "GRA", "GRB", "GRC" (3X radial)
-  double peak_response = 0.0; // |gap| / warp amplitude at the peak
-  std::optional<double> half_power_low_rpm, half_power_high_rpm;  // N1, N2 (within the sweep)
-  std::optional<double> amplification_factor;                     // Nc / (N2 - N1)
+  std::string gap;            ///< peak responses: "GAA", "GAB", "GAC" (2X axial), "GRA", "GRB", "GRC" (3X radial)
+  double peak_response = 0.0; ///< peak responses: |gap| / warp amplitude at the peak
+  /// Peak responses: the half-power points N1, N2 (within the sweep), rev/min.
+  ///@{
+  std::optional<double> half_power_low_rpm, half_power_high_rpm;
+  ///@}
+  std::optional<double> amplification_factor;                     ///< peak responses: Nc / (N2 - N1)
   // Both:
-  bool in_speed_range = false;
-  double separation_margin_percent = 0.0;
+  bool in_speed_range = false;             ///< Nc lies in the operating speed range
+  double separation_margin_percent = 0.0;  ///< to the operating speed range, percent (0 inside it)
 };
 
 /// A tracked mode: one line of the diagram.
 struct TrackedMode {
-  int id = -1;
-  std::string name;
-  Whirl whirl = Whirl::kNone;
+  int id = -1;       ///< the tracked identity (Mode::id)
+  std::string name;  ///< the label it has at most of its points
+  Whirl whirl = Whirl::kNone;  ///< the sign of its mean whirl ratio
 };
 
+/// One point of the sweep: the three models' modes at one rpm.
 struct CampbellPoint {
-  double rpm = 0.0;
-  std::array<ModalAnalysis, 3> models;  // continuous, sampled, simulation; labels are the tracks' names
-  std::array<std::vector<std::string>, 3> character;  // per mode: analyse()'s label at this point
-  Transmissibility transmissibility;
+  double rpm = 0.0;  ///< spin speed, rev/min
+  std::array<ModalAnalysis, 3> models;  ///< continuous, sampled, simulation; labels are the tracks' names
+  std::array<std::vector<std::string>, 3> character;  ///< per mode: analyse()'s label at this point
+  Transmissibility transmissibility;  ///< the warp transmissibility (when options.transmissibility)
 };
 
+/// A Campbell sweep's results; every per-model array in kAllModels order.
 struct CampbellResult {
-  CampbellOptions options;      // as run
-  double time_step = 0.0;       // controller period dt, s
-  Integrator integrator = Integrator::kAdamsBashforth2;
-  int substeps = 1;
-  bool controller_blocks = false;  // the case's controller blocks, not the listing's PD
-  double seconds = 0.0;         // wall time of the sweep
-  std::vector<double> rpms;
-  std::vector<CampbellPoint> points;  // without eigenvectors (keep_points)
-  std::array<std::optional<double>, 3> first_unstable_rpm;  // first sweep rpm with an unstable mode
-  std::array<std::optional<double>, 3> boundary_rpm;        // refined crossing (stable -> unstable)
-  std::array<std::string, 3> first_unstable_mode;           // name of the mode that crossed
-  std::array<double, 3> first_unstable_frequency_hz{};
-  std::array<std::vector<TrackedMode>, 3> tracks;           // by id, per model
-  std::vector<ExcitationOrder> excitation_orders;
-  double speed_range_min = 0.0, speed_range_max = 0.0;      // rev/min, for the separation margins
-  std::vector<CriticalSpeed> critical_speeds;               // crossings by model, then rpm; then peak responses
+  CampbellOptions options;      ///< as run
+  double time_step = 0.0;       ///< controller period dt, s
+  Integrator integrator = Integrator::kAdamsBashforth2;  ///< the case's integrator
+  int substeps = 1;             ///< the case's plant steps per controller sample
+  bool controller_blocks = false;  ///< the case's controller blocks, not the listing's PD
+  double seconds = 0.0;         ///< wall time of the sweep, s
+  std::vector<double> rpms;     ///< the sweep's rpm grid, rev/min
+  std::vector<CampbellPoint> points;  ///< without eigenvectors (keep_points)
+  std::array<std::optional<double>, 3> first_unstable_rpm;  ///< first sweep rpm with an unstable mode
+  std::array<std::optional<double>, 3> boundary_rpm;        ///< refined crossing (stable -> unstable), rev/min
+  std::array<std::string, 3> first_unstable_mode;           ///< name of the mode that crossed
+  std::array<double, 3> first_unstable_frequency_hz{};      ///< its frequency there, Hz
+  std::array<std::vector<TrackedMode>, 3> tracks;           ///< by id, per model
+  std::vector<ExcitationOrder> excitation_orders;           ///< the excitation lines (excitation_orders())
+  /// The operating speed range of the separation margins, rev/min.
+  ///@{
+  double speed_range_min = 0.0, speed_range_max = 0.0;
+  ///@}
+  std::vector<CriticalSpeed> critical_speeds;               ///< crossings by model, then rpm; then peak responses
   /// The simulation and the sampled loop disagree on the first unstable rpm: the integrator's doing.
   bool integration_artifact() const { return first_unstable_rpm[1] != first_unstable_rpm[2]; }
 };
@@ -149,7 +172,8 @@ std::vector<double> rpm_grid(const CampbellOptions& o);
 CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
                         const std::function<void(const CampbellPoint&)>& on_point = {});
 
-/// The rpm in (stable_rpm, unstable_rpm] at which `kind` loses stability, by bisection.
+/// The rpm in (stable_rpm, unstable_rpm] at which `kind` loses stability, by bisection to
+/// `tolerance_rpm` (rev/min).
 double refine_boundary(const SimulationCase& c, ModelKind kind, double stable_rpm, double unstable_rpm,
                        double tolerance_rpm = 1e-4);
 

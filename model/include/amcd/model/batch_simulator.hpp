@@ -1,12 +1,13 @@
-// Many cases at once: the listing's simulation for a batch of cases, advanced in lock-step in
-// one thread, one case per lane of a SIMD pack (pack.hpp) running the one controller step
-// (step.hpp). Each case's rows, status, touchdown and sample count equal its simulate()'s,
-// bit for bit. A lane whose run ends (its end, touchdown, divergence, or an early stop asked
-// by keep_running) takes the next case at once, so the lanes stay busy to the last cases.
-//
-// Cases run in one stream when they share the step size, print interval, integrator and
-// substeps (and the warp harmonics' count and orders, the radial resolution and whether the
-// bearings act); other cases go to their own streams, transparently.
+/// \file
+/// Many cases at once: the listing's simulation for a batch of cases, advanced in lock-step in
+/// one thread, one case per lane of a SIMD pack (pack.hpp) running the one controller step
+/// (step.hpp). Each case's rows, status, touchdown and sample count equal its simulate()'s,
+/// bit for bit. A lane whose run ends (its end, touchdown, divergence, or an early stop asked
+/// by keep_running) takes the next case at once, so the lanes stay busy to the last cases.
+///
+/// Cases run in one stream when they share the step size, print interval, integrator and
+/// substeps (and the warp harmonics' count and orders, the radial resolution and whether the
+/// bearings act); other cases go to their own streams, transparently.
 #pragma once
 
 #include <cstddef>
@@ -21,6 +22,7 @@ namespace amcd {
 
 struct BatchCaseResult;
 
+/// How simulate_batch runs: lanes, threads, and its two callbacks.
 struct BatchOptions {
   /// Lanes per stream: 1, 2, 4, 8 or 16; 0 picks natural_batch_lanes() for this CPU, or the
   /// fewest lanes that hold a stream of fewer cases at once.
@@ -44,9 +46,9 @@ struct BatchOptions {
 /// One case's outcome: its result, or the exception simulate() would have thrown for it
 /// (std::invalid_argument for an invalid case, EquilibriumError without an equilibrium).
 struct BatchCaseResult {
-  SimulationResult result;
-  std::exception_ptr error;  // set: result is empty
-  bool stopped = false;      // keep_running ended the run early
+  SimulationResult result;   ///< as simulate() returns it (empty when error is set)
+  std::exception_ptr error;  ///< set: result is empty
+  bool stopped = false;      ///< keep_running ended the run early
 };
 
 /// Runs every case; the results in the order given. Throws amcd::Interrupted if a stop was

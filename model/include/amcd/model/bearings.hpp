@@ -1,12 +1,16 @@
-// Magnetic bearing forces and their resolution into rim axes (listing block 4000).
-//
-// Axial segment (TM-80099 eq. 42, as the listing codes it), gap g [ft], current I [A]:
-//   F = K1*[((IBIAS + I)/(XBARO - g))^2 - ((IBIAS - I)/(XBARO + g))^2]      [lb]
-// positive along +g (the upper pole face pulls the rim up as the gap grows).
-// Radial station (eq. 43): FR = KRB*IR + KRM*GR                            [lb]
-// Resolution: T1, T2 (lb ft) about X, Y from the twelve segment forces;
-//   F3 = FA + FB + FC; F2 = (FRA - FRB) cos30;
-//   F1 = (FRA - FRB) sin30 - FRC  (listing)  or  (FRA + FRB) sin30 - FRC  (consistent).
+/// \file
+/// Magnetic bearing forces and their resolution into rim axes (listing block 4000).
+///
+/// Axial segment (TM-80099 eq. 42, as the listing codes it), gap g [ft], current I [A]:
+///
+///     F = K1*[((IBIAS + I)/(XBARO - g))^2 - ((IBIAS - I)/(XBARO + g))^2]      [lb]
+///
+/// positive along +g (the upper pole face pulls the rim up as the gap grows).
+/// Radial station (eq. 43): FR = KRB*IR + KRM*GR                            [lb]
+///
+/// Resolution: T1, T2 (lb ft) about X, Y from the twelve segment forces;
+///  - F3 = FA + FB + FC; F2 = (FRA - FRB) cos30;
+///  - F1 = (FRA - FRB) sin30 - FRC  (listing)  or  (FRA + FRB) sin30 - FRC  (consistent).
 #pragma once
 
 #include "amcd/model/gaps.hpp"
@@ -16,13 +20,20 @@ namespace amcd {
 /// Bearing loads on the rim.
 template <class T>
 struct BearingLoads {
-  T torque_x, torque_y;           // T1, T2, lb ft
-  T force_x, force_y, force_z;    // F1, F2, F3, lb
-  std::array<T, kSegments> segment_force;  // FA1..FA4, FB1..FB4, FC1..FC4, lb
-  std::array<T, kStations> radial_force;                                    // FRA, FRB, FRC, lb
+  /// T1, T2: torques about X and Y, lb ft.
+  ///@{
+  T torque_x, torque_y;
+  ///@}
+  /// F1, F2, F3: forces along X, Y and Z (axial, up; the weight not included), lb.
+  ///@{
+  T force_x, force_y, force_z;
+  ///@}
+  std::array<T, kSegments> segment_force;  ///< FA1..FA4, FB1..FB4, FC1..FC4, lb
+  std::array<T, kStations> radial_force;                                    ///< FRA, FRB, FRC, lb
 };
 
-/// One axial actuator: opposed electromagnets around the rim (eq. 42).
+/// One axial actuator's force (lb) at `gap` (ft) with coil current `current` (A): opposed
+/// electromagnets around the rim (TM-80099 equation 42).
 template <class T, class C, class S>
 AMCD_PHYSICS T axial_segment_force(const BasicBearingParameters<S>& b, const T& gap, const C& current) {
   const T upper = (b.bias_current + current) / (b.nominal_gap - gap);  // TEMP1
@@ -30,6 +41,10 @@ AMCD_PHYSICS T axial_segment_force(const BasicBearingParameters<S>& b, const T& 
   return b.axial_force_constant * (upper * upper - lower * lower);
 }
 
+/// The bearing loads at the gaps (ft) with the six coil currents (A). They are the twelve axial
+/// segment forces (each station's current on its four segments), the three radial forces, and
+/// their resolution into T1, T2, F1, F2, F3 by the plant's radial resolution; torques and forces
+/// zero when the bearings are disabled.
 template <class T, class Current, class S>
 AMCD_PHYSICS BearingLoads<T> bearing_loads(const BasicPlantParameters<S>& plant, const Gaps<T>& gaps,
                               const CurrentVector<Current>& current) {

@@ -1,12 +1,14 @@
-// One controller sample with the case's controller blocks in place of the listing's
-// PD: each of the six station loops runs its blocks (controller_blocks.hpp) on its error, then
-// the listing's driver and supply limits act as in controller_sample (block 3000), then each
-// axial zero_power block moves its station's set point with the current actually applied.
-//   axial loop   e = GA - SP   (SP: the zero_power block's set point, or SPA/SPB/SPC)   [ft]
-//   radial loop  e = GR                                                                 [ft]
-//   command      I = loop(e), measured spin OMG3 = H3/INA3 and TH3 for scheduled blocks  [A]
-// A PID's anti-windup range is the driver's [NILIM, PILIM] (axial) narrowed by the supply's
-// headroom CRLIM - sum |I| of the other five commands of the previous sample.
+/// \file
+/// One controller sample with the case's controller blocks in place of the listing's
+/// PD: each of the six station loops runs its blocks (controller_blocks.hpp) on its error, then
+/// the listing's driver and supply limits act as in controller_sample (block 3000), then each
+/// axial zero_power block moves its station's set point with the current actually applied.
+///  - axial loop   e = GA - SP   (SP: the zero_power block's set point, or SPA/SPB/SPC)   [ft]
+///  - radial loop  e = GR                                                                 [ft]
+///  - command      I = loop(e), measured spin OMG3 = H3/INA3 and TH3 for scheduled blocks  [A]
+///
+/// A PID's anti-windup range is the driver's [NILIM, PILIM] (axial) narrowed by the supply's
+/// headroom CRLIM - sum |I| of the other five commands of the previous sample.
 #pragma once
 
 #include <algorithm>
@@ -23,11 +25,12 @@ namespace amcd {
 /// (for the supply headroom).
 template <class T>
 struct BlockControllerMemory {
-  blocks::ControllerBlockState<T> loops{};
-  CurrentVector<T> previous_current{};  // IAA..IRC of the previous sample, after limits, A
+  blocks::ControllerBlockState<T> loops{};  ///< the six loops' block states and set points
+  CurrentVector<T> previous_current{};  ///< IAA..IRC of the previous sample, after limits, A
 };
 
-/// The set point a loop's error is measured from (ft): its zero_power block's, or the case's.
+/// The set point a loop's error is measured from (ft): its zero_power block's, or the case's
+/// set point of `station` (0..2).
 template <class T, class S>
 AMCD_PHYSICS T loop_set_point(const blocks::DiscreteLoop& loop, const blocks::LoopState<T>& s,
                               const BasicControllerParameters<S>& c, int station) {
@@ -35,7 +38,8 @@ AMCD_PHYSICS T loop_set_point(const blocks::DiscreteLoop& loop, const blocks::Lo
   return T(c.set_point[station]);
 }
 
-/// One sample of the block controller; updates `memory`.
+/// One sample of the block controller at the gaps (ft), the measured spin rate OMG3 (rad/s) and
+/// the rim angle TH3 (rad): the six currents after the limits (A); updates `memory`.
 template <class T, class S>
 AMCD_PHYSICS BasicControllerOutput<T> block_controller_sample(const BasicControllerParameters<S>& c,
                                                               const blocks::DiscreteController& controller,

@@ -1,8 +1,9 @@
-// The case's parameters by name: one table (key, description with the listing's symbol and
-// unit, valid range, get, set) that serves the command line (--key-with-dashes), case files
-// (key_with_underscores), design variables, studies, the warp fit and the Python module.
-// Values are in file units: inches for lengths, degrees for phases, the listing's units
-// otherwise (A/ft, A*s/ft, slug, lb, s).
+/// \file
+/// The case's parameters by name: one table (key, description with the listing's symbol and
+/// unit, valid range, get, set) that serves the command line (--key-with-dashes), case files
+/// (key_with_underscores), design variables, studies, the warp fit and the Python module.
+/// Values are in file units: inches for lengths, degrees for phases, the listing's units
+/// otherwise (A/ft, A*s/ft, slug, lb, s).
 #pragma once
 
 #include <functional>
@@ -22,20 +23,23 @@ class ParameterError : public InputError {
   using InputError::InputError;
 };
 
+/// The values a numeric case parameter accepts.
 enum class ParameterRange {
-  kFinite,       // any finite value
-  kPositive,     // > 0
-  kNonNegative,  // >= 0
-  kNegative,     // < 0
+  kFinite,       ///< any finite value
+  kPositive,     ///< > 0
+  kNonNegative,  ///< >= 0
+  kNegative,     ///< < 0
 };
 
+/// One numeric case parameter: its key, what it is, its unit and range, and how to read and
+/// write it in a case (file units).
 struct CaseParameter {
-  const char* key;          // case-file key; the option is "--" + key with '_' -> '-'
-  const char* description;  // with the listing's symbol and the unit
-  const char* unit;         // "in", "A/ft", "s", ...
-  ParameterRange range;
-  std::function<double(const SimulationCase&)> get;  // file units
-  std::function<void(SimulationCase&, double)> set;  // file units, unchecked
+  const char* key;          ///< case-file key; the option is "--" + key with '_' -> '-'
+  const char* description;  ///< with the listing's symbol and the unit
+  const char* unit;         ///< "in", "A/ft", "s", ...
+  ParameterRange range;     ///< the values it accepts
+  std::function<double(const SimulationCase&)> get;  ///< its value in a case, file units
+  std::function<void(SimulationCase&, double)> set;  ///< sets it in a case, file units, unchecked
 };
 
 /// The numeric parameters, in the order the help lists them.
@@ -47,8 +51,10 @@ const CaseParameter* find_case_parameter(std::string_view key);
 /// Every key a case accepts: the numeric ones, then integrator, substeps, fix_radial, warp_harmonics.
 std::vector<std::string> case_keys();
 
-/// "a finite number > 0" etc.
+/// The range in words: "a finite number", "a finite number > 0", "a finite number >= 0",
+/// "a finite number < 0".
 const char* range_text(ParameterRange range);
+/// True if `value` is finite and within `range`.
 bool in_range(ParameterRange range, double value);
 
 /// True for a controller block's field by name (a key with a dot: "axial.notch.frequency",
@@ -71,6 +77,7 @@ void set_substeps(SimulationCase& c, double substeps, const std::string& where =
 /// The warp's sin and cos: "library" (the listing's numbers) or "polynomial" (trig.hpp,
 /// vectorized in a batch, within 1 ulp); ParameterError otherwise.
 void set_trigonometry(SimulationCase& c, std::string_view name, const std::string& where = "trig");
+/// The trigonometry's case-file name: "library" or "polynomial".
 const char* trigonometry_name(Trigonometry trigonometry);
 /// Appends an extra axial warp harmonic: order 1..8, amplitude in inches, phase in degrees.
 void add_warp_harmonic(SimulationCase& c, double order, double amplitude_in, double phase_deg,

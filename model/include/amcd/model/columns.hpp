@@ -1,8 +1,9 @@
-// The columns of the simulator's two tables, by name: the print-interval statistics
-// (IntervalRow) and the per-sample time history (SampleRecord). One table of names, units
-// and row -> values mapping, shared by the CSV writer (`amcd simulate --csv/--history`) and
-// the Python module, so a column cannot mean one thing in a file and another in numpy.
-// Values are in report units: s, rev/min, in, A, percent, rad; NP is a sample count.
+/// \file
+/// The columns of the simulator's two tables, by name: the print-interval statistics
+/// (IntervalRow) and the per-sample time history (SampleRecord). One table of names, units
+/// and row -> values mapping, shared by the CSV writer (`amcd simulate --csv/--history`) and
+/// the Python module, so a column cannot mean one thing in a file and another in numpy.
+/// Values are in report units: s, rev/min, in, A, percent, rad; NP is a sample count.
 #pragma once
 
 #include <array>
@@ -14,17 +15,19 @@
 
 namespace amcd {
 
+/// One column of a simulator table.
 struct Column {
-  const char* name;         // the CSV header name, the listing's symbol ("GPPP")
-  const char* unit;         // "s", "rev/min", "in", "A", "percent", "rad", "" for a count
-  const char* description;  // what it is
-  bool count = false;       // a whole number (printed as an integer), else a real number
+  const char* name;         ///< the CSV header name, the listing's symbol ("GPPP")
+  const char* unit;         ///< "s", "rev/min", "in", "A", "percent", "rad", "" for a count
+  const char* description;  ///< what it is
+  bool count = false;       ///< a whole number (printed as an integer), else a real number
 };
 
-inline constexpr std::size_t kIntervalColumnCount = 16;
-inline constexpr std::size_t kHistoryColumnCount = 18;
+inline constexpr std::size_t kIntervalColumnCount = 16;  ///< columns of the interval table (IntervalRow)
+inline constexpr std::size_t kHistoryColumnCount = 18;   ///< columns of the time history (SampleRecord)
 
-/// TIME, RPM, GPBAR, GPRMS, GPL, GPU, GPPP, CRBAR, CRL, CRU, CNG, CPS, RBL, RBU, RBBAR, NP.
+/// The interval table's kIntervalColumnCount columns: TIME, RPM, GPBAR, GPRMS, GPL, GPU, GPPP,
+/// CRBAR, CRL, CRU, CNG, CPS, RBL, RBU, RBBAR, NP.
 inline const std::vector<Column>& interval_columns() {
   static const std::vector<Column> columns = {
       {"TIME", "s", "time at the end of the print interval"},
@@ -53,7 +56,8 @@ inline std::array<double, kIntervalColumnCount> interval_values(const IntervalRo
           r.crl,  r.cru, r.cng,   r.cps,   r.rbl,   r.rbu,   r.rbbar, static_cast<double>(r.samples)};
 }
 
-/// TIME, RPM, GAA, GAB, GAC, GRA, GRB, GRC, IAA, IAB, IAC, IRA, IRB, IRC, CR, X3, TH1, TH2.
+/// The time history's kHistoryColumnCount columns: TIME, RPM, GAA, GAB, GAC, GRA, GRB, GRC,
+/// IAA, IAB, IAC, IRA, IRB, IRC, CR, X3, TH1, TH2.
 inline const std::vector<Column>& history_columns() {
   static const std::vector<Column> columns = {
       {"TIME", "s", "time of the sample"},

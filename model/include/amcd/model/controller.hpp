@@ -1,10 +1,12 @@
-// Discrete PD controller with power-driver and power-supply limits (listing block 3000).
-//   axial error   e = G - SP (station centre gap minus set point), ft
-//   axial command I = -KAA*e - KAR*(e - e_prev)/DELT                        [A]
-//   radial        I = -KRA*GR - KRR*(GR - GR_prev)/DELT                      [A]
-// Power driver: each axial command clipped to [NILIM, PILIM]; station A's hits are
-// counted (CNG at NILIM, CPS at PILIM). Power supply: CR = sum |I| over all six; if
-// CR >= CRLIM every command is scaled by CRLIM/CR and CR = CRLIM.
+/// \file
+/// Discrete PD controller with power-driver and power-supply limits (listing block 3000).
+///  - axial error   e = G - SP (station centre gap minus set point), ft
+///  - axial command I = -KAA*e - KAR*(e - e_prev)/DELT                        [A]
+///  - radial        I = -KRA*GR - KRR*(GR - GR_prev)/DELT                      [A]
+///
+/// Power driver: each axial command clipped to [NILIM, PILIM]; station A's hits are
+/// counted (CNG at NILIM, CPS at PILIM). Power supply: CR = sum |I| over all six; if
+/// CR >= CRLIM every command is scaled by CRLIM/CR and CR = CRLIM.
 #pragma once
 
 #include <cmath>
@@ -18,23 +20,28 @@ namespace amcd {
 /// Templated on the scalar so the linearization can differentiate one sample.
 template <class T>
 struct BasicControllerMemory {
-  std::array<T, 6> previous_error{};  // GAACP, GABCP, GACCP (axial gap - set point), GRAP, GRBP, GRCP
+  std::array<T, 6> previous_error{};  ///< GAACP, GABCP, GACCP (axial gap - set point), GRAP, GRBP, GRCP, ft
 };
+/// The controller's memory of one case.
 using ControllerMemory = BasicControllerMemory<double>;
 
+/// What one controller sample commands: the six currents after the limits, the supply current
+/// and station A's driver-limit flags (for CNG, CPS).
 template <class T>
 struct BasicControllerOutput {
-  CurrentVector<T> current{};  // IAA, IAB, IAC, IRA, IRB, IRC after limits, A
-  T supply_current = T(0.0);   // CR, A
-  mask_t<T> station_a_negative_limit = false;  // IAA hit NILIM (counted in CNG); per lane for a Pack
-  mask_t<T> station_a_positive_limit = false;  // IAA hit PILIM (counted in CPS)
+  CurrentVector<T> current{};  ///< IAA, IAB, IAC, IRA, IRB, IRC after limits, A
+  T supply_current = T(0.0);   ///< CR, A
+  mask_t<T> station_a_negative_limit = false;  ///< IAA hit NILIM (counted in CNG); per lane for a Pack
+  mask_t<T> station_a_positive_limit = false;  ///< IAA hit PILIM (counted in CPS)
 };
+/// The controller's output for one case.
 using ControllerOutput = BasicControllerOutput<double>;
 
 template <class T, class S>
 AMCD_PHYSICS void apply_current_limits(const BasicControllerParameters<S>& c, BasicControllerOutput<T>& out);
 
-/// One controller sample; updates `memory` to this sample's errors.
+/// One controller sample at the gaps (ft), sample period DELT = `sample_period` (s): the PD law
+/// above, then apply_current_limits; updates `memory` to this sample's errors.
 template <class T, class S>
 AMCD_PHYSICS BasicControllerOutput<T> controller_sample(const BasicControllerParameters<S>& c, double sample_period,
                                                    const Gaps<T>& gaps, BasicControllerMemory<T>& memory) {

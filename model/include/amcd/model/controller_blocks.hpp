@@ -1,30 +1,31 @@
-// Controller blocks beyond the listing's PD: discrete SISO blocks run at the
-// controller's sample period dt, composed in series/parallel into one loop per station.
-//
-// Signals (the listing's units): a loop's input is the station's error e = gap - set point, ft
-// (radial: the radial gap, ft); its output is the coil-current command, A. Filters pass their
-// input's unit through (gain 1 at DC unless stated).
-//
-//   pd          u = -kp*e - kd*(e - e_prev)/dt                      (the listing, bit for bit)
-//   pid         pd + x_i, x_i += -ki*dt*e (backward Euler), anti-windup at [u_min, u_max]
-//   lead_lag    C(s) = gain*(1 + s/wz)/(1 + s/wp)                    Tustin, prewarped at sqrt(wz*wp)
-//   low_pass    C(s) = wc/(s + wc)  or  wc^2/(s^2 + 2*zeta*wc*s + wc^2)  prewarped at wc
-//   notch       C(s) = (s^2 + 2*zz*w0*s + w0^2)/(s^2 + 2*zp*w0*s + w0^2), zp = width/(2*f0),
-//               zz = zp*10^(-depth/20); prewarped at w0; w0 fixed or n*spin (scheduled)
-//   synchronous n x rev adaptive feedforward (LMS on the regressor cos(n*TH3), sin(n*TH3),
-//               Herzog et al. 1996 generalized notch); see SynchronousParameters
-//   zero_power  outer loop: set point += gain*dt*i (the station's coil current), clamped to a range
-//
-// Tustin with prewarping at w: s = K*(z - 1)/(z + 1), K = w/tan(w*dt/2); the discrete response
-// at frequency f equals the prototype's at f_a = K*tan(pi*f*dt)/(2*pi) (exactly at f = w/2pi).
-//
-// Every block is templated on the scalar T (double, ceres::Jet, a SIMD pack). Branches go through
-// select/clamp below: a SIMD pack supplies its own select(mask, a, b) found by argument-dependent
-// lookup, so one source serves all three.
-// Each block's state is a BlockState<T> (two numbers; the meaning is stated per block) and each
-// block has a state-space form in those very state coordinates (discrete_state_space), and the
-// state-space of its continuous prototype (continuous_state_space), so the linearization can
-// include the controller's states.
+/// \file
+/// Controller blocks beyond the listing's PD: discrete SISO blocks run at the
+/// controller's sample period dt, composed in series/parallel into one loop per station.
+///
+/// Signals (the listing's units): a loop's input is the station's error e = gap - set point, ft
+/// (radial: the radial gap, ft); its output is the coil-current command, A. Filters pass their
+/// input's unit through (gain 1 at DC unless stated).
+///
+///     pd          u = -kp*e - kd*(e - e_prev)/dt                      (the listing, bit for bit)
+///     pid         pd + x_i, x_i += -ki*dt*e (backward Euler), anti-windup at [u_min, u_max]
+///     lead_lag    C(s) = gain*(1 + s/wz)/(1 + s/wp)                    Tustin, prewarped at sqrt(wz*wp)
+///     low_pass    C(s) = wc/(s + wc)  or  wc^2/(s^2 + 2*zeta*wc*s + wc^2)  prewarped at wc
+///     notch       C(s) = (s^2 + 2*zz*w0*s + w0^2)/(s^2 + 2*zp*w0*s + w0^2), zp = width/(2*f0),
+///                 zz = zp*10^(-depth/20); prewarped at w0; w0 fixed or n*spin (scheduled)
+///     synchronous n x rev adaptive feedforward (LMS on the regressor cos(n*TH3), sin(n*TH3),
+///                 Herzog et al. 1996 generalized notch); see SynchronousParameters
+///     zero_power  outer loop: set point += gain*dt*i (the station's coil current), clamped to a range
+///
+/// Tustin with prewarping at w: s = K*(z - 1)/(z + 1), K = w/tan(w*dt/2); the discrete response
+/// at frequency f equals the prototype's at f_a = K*tan(pi*f*dt)/(2*pi) (exactly at f = w/2pi).
+///
+/// Every block is templated on the scalar T (double, ceres::Jet, a SIMD pack). Branches go through
+/// select/clamp below: a SIMD pack supplies its own select(mask, a, b) found by argument-dependent
+/// lookup, so one source serves all three.
+/// Each block's state is a `BlockState<T>` (two numbers; the meaning is stated per block) and each
+/// block has a state-space form in those very state coordinates (discrete_state_space), and the
+/// state-space of its continuous prototype (continuous_state_space), so the linearization can
+/// include the controller's states.
 #pragma once
 
 #include <array>
@@ -37,9 +38,12 @@
 
 #include "amcd/model/state.hpp"  // AMCD_PHYSICS
 
+/// The controller blocks: pd, pid, lead_lag, low_pass, notch, synchronous, zero_power. It holds
+/// their parameters, validation, discretization at the sample period, one-sample steps templated on
+/// the scalar, and their discrete and continuous state-space forms.
 namespace amcd::blocks {
 
-inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kPi = 3.14159265358979323846;  ///< pi, as a literal
 
 // ---------------------------------------------------------------------------------------------
 // Scalar helpers: the only branches the blocks take.
@@ -57,6 +61,7 @@ AMCD_PHYSICS T clamp(const T& x, const T& lo, const T& hi) {
   return select(x < lo, lo, select(hi < x, hi, x));
 }
 
+/// The larger of a and b (b when a < b, else a).
 template <class T>
 AMCD_PHYSICS T max_of(const T& a, const T& b) {
   return select(a < b, b, a);
@@ -68,62 +73,65 @@ AMCD_PHYSICS T max_of(const T& a, const T& b) {
 
 /// The listing's discrete PD: u = -kp*e - kd*(e - e_prev)/dt.
 struct PdParameters {
-  double kp = 5.965e3;  // position gain (KAA/KRA), A/ft
-  double kd = 2.02e1;   // rate gain (KAR/KRR), A*s/ft
+  double kp = 5.965e3;  ///< position gain (KAA/KRA), A/ft
+  double kd = 2.02e1;   ///< rate gain (KAR/KRR), A*s/ft
 };
 
+/// How a PID keeps its integral from winding up at the output limits.
 enum class AntiWindup {
-  kClamping,         // conditional integration: the integral holds while the output is at a limit
-                     // and the error would drive it further out
-  kBackCalculation,  // x_i += dt/tracking_time*(u_sat - u): the integral tracks the limited output
+  kClamping,         ///< conditional integration: the integral holds while the output is at a limit
+                     ///< and the error would drive it further out
+  kBackCalculation,  ///< x_i += dt/tracking_time*(u_sat - u): the integral tracks the limited output
 };
 
 /// PD plus an integral: u = -kp*e - kd*(e - e_prev)/dt + x_i,  x_i <- x_i - ki*dt*e.
 /// The output is limited to the range the caller passes (driver limits PILIM/NILIM, narrowed by
 /// the supply's headroom); the integral does not wind up beyond it.
 struct PidParameters {
-  double kp = 5.965e3;           // A/ft
-  double ki = 0.0;               // integral gain, A/(ft*s)
-  double kd = 2.02e1;            // A*s/ft
-  AntiWindup anti_windup = AntiWindup::kClamping;
-  double tracking_time = 0.01;   // back-calculation time constant T_t, s (> 0)
+  double kp = 5.965e3;           ///< position gain, A/ft
+  double ki = 0.0;               ///< integral gain, A/(ft*s)
+  double kd = 2.02e1;            ///< rate gain, A*s/ft
+  AntiWindup anti_windup = AntiWindup::kClamping;  ///< clamping or back-calculation
+  double tracking_time = 0.01;   ///< back-calculation time constant T_t, s (> 0)
 };
 
 /// C(s) = gain*(1 + s/(2*pi*zero))/(1 + s/(2*pi*pole)); lead when zero < pole.
 struct LeadLagParameters {
-  double zero = 10.0;   // zero frequency, Hz (nonzero; negative: right-half-plane zero)
-  double pole = 100.0;  // pole frequency, Hz (> 0, else unstable)
-  double gain = 1.0;    // DC gain, output per input
+  double zero = 10.0;   ///< zero frequency, Hz (nonzero; negative: right-half-plane zero)
+  double pole = 100.0;  ///< pole frequency, Hz (> 0, else unstable)
+  double gain = 1.0;    ///< DC gain, output per input
 };
 
+/// Where a notch's centre sits.
 enum class NotchCentre {
-  kFixed,         // centre = frequency, Hz
-  kSpinHarmonic,  // centre = harmonic * spin rate (the measured speed input), scheduled every sample
+  kFixed,         ///< centre = frequency, Hz
+  kSpinHarmonic,  ///< centre = harmonic * spin rate (the measured speed input), scheduled every sample
 };
 
 /// Notch of the given depth at the centre and -3 dB width (of its pole pair).
 struct NotchParameters {
-  NotchCentre centre = NotchCentre::kFixed;
-  double frequency = 50.0;      // fixed centre f0, Hz (0 < f0 < Nyquist)
-  double harmonic = 2.0;        // n of an n x rev centre, per revolution (> 0)
-  double min_frequency = 1.0;   // an n x rev centre is held at or above this, Hz (> 0)
-  double width = 5.0;           // bandwidth of the pole pair, Hz (> 0): zp = width/(2*f0)
-  double depth = 40.0;          // attenuation at the centre, dB (> 0; inf: a full notch)
+  NotchCentre centre = NotchCentre::kFixed;  ///< fixed, or n x rev (scheduled with the spin)
+  double frequency = 50.0;      ///< fixed centre f0, Hz (0 < f0 < Nyquist)
+  double harmonic = 2.0;        ///< n of an n x rev centre, per revolution (> 0)
+  double min_frequency = 1.0;   ///< an n x rev centre is held at or above this, Hz (> 0)
+  double width = 5.0;           ///< bandwidth of the pole pair, Hz (> 0): zp = width/(2*f0)
+  double depth = 40.0;          ///< attenuation at the centre, dB (> 0; inf: a full notch)
 };
 
 /// Low pass of order 1 or 2 at the corner frequency, unit DC gain.
 struct LowPassParameters {
-  double frequency = 200.0;  // corner, Hz (0 < f < Nyquist)
-  int order = 2;             // 1 or 2
-  double damping = 0.7071067811865476;  // zeta of order 2 (> 0)
+  double frequency = 200.0;  ///< corner, Hz (0 < f < Nyquist)
+  int order = 2;             ///< 1 or 2
+  double damping = 0.7071067811865476;  ///< zeta of order 2 (> 0)
 };
 
+/// What a synchronous block nulls.
 enum class SynchronousTarget {
-  kGapError,  // adaptive feedforward: adds y = w . phi to the command (A) and adapts w to null the
-              // n x rev part of the error e (the rim follows the warp; costs n x rev current)
-  kCurrent,   // generalized notch on the sensor path: y = e - w . phi feeds the controller, w
-              // adapts to null the n x rev part of y, so the command carries no n x rev current
-              // (the rim spins about its own axis; the gap keeps the warp's n x rev)
+  kGapError,  ///< adaptive feedforward: adds y = w . phi to the command (A) and adapts w to null the
+              ///< n x rev part of the error e (the rim follows the warp; costs n x rev current)
+  kCurrent,   ///< generalized notch on the sensor path: y = e - w . phi feeds the controller, w
+              ///< adapts to null the n x rev part of y, so the command carries no n x rev current
+              ///< (the rim spins about its own axis; the gap keeps the warp's n x rev)
 };
 
 /// n x rev compensation with the regressor phi = (cos(n*TH3), sin(n*TH3)) and weights w = (w_c, w_s):
@@ -138,14 +146,14 @@ enum class SynchronousTarget {
 /// the PD loop below its crossover G ~ -1/kp, so phase = 0 converges), i.e. choose
 /// phase = 180 deg - arg G(j n Omega); the time constant of convergence is about 2/(gain*|G|).
 struct SynchronousParameters {
-  SynchronousTarget target = SynchronousTarget::kGapError;
-  double harmonic = 2.0;          // n per revolution (2 axial warp, 3 radial warp), a whole number > 0
-  double gain = 1.0e4;            // adaptation gain mu: A/(ft*s) for kGapError, 1/s for kCurrent (>= 0)
-  double phase = 0.0;             // adaptation phase advance at 0 Hz, rad
-  double phase_slope = 0.0;       // phase schedule: phase + phase_slope*f_n, rad/Hz (f_n = n x rev, Hz)
-  double min_frequency = 2.0;     // the weights adapt only while f_n >= this, Hz (>= 0): below it the
-                                  // regressor is nearly constant and would integrate the loop's DC error
-  double max_amplitude = 5.0;     // bound on each weight: A (kGapError) or ft (kCurrent), > 0
+  SynchronousTarget target = SynchronousTarget::kGapError;  ///< feedforward (gap error) or notch (current)
+  double harmonic = 2.0;          ///< n per revolution (2 axial warp, 3 radial warp), a whole number > 0
+  double gain = 1.0e4;            ///< adaptation gain mu: A/(ft*s) for kGapError, 1/s for kCurrent (>= 0)
+  double phase = 0.0;             ///< adaptation phase advance at 0 Hz, rad
+  double phase_slope = 0.0;       ///< phase schedule: phase + phase_slope*f_n, rad/Hz (f_n = n x rev, Hz)
+  double min_frequency = 2.0;     ///< the weights adapt only while f_n >= this, Hz (>= 0): below it the
+                                  ///< regressor is nearly constant and would integrate the loop's DC error
+  double max_amplitude = 5.0;     ///< bound on each weight: A (kGapError) or ft (kCurrent), > 0
   /// The phase advance at this spin rate (rad/s), rad.
   double phase_at(double spin_rate) const {
     return phase + phase_slope * harmonic * std::abs(spin_rate) / (2.0 * 3.14159265358979323846);
@@ -178,9 +186,9 @@ struct SynchronousParameters {
 /// zero-power gap exists, so a zero_power block needs bias_current > 0.
 /// The slow pole is s ~ -gain*kg*kp/(ki*kp - kg); keep it a decade below the PD loop's.
 struct ZeroPowerParameters {
-  double gain = 1.0e-3;                 // ft/(A*s), > 0
-  double set_point_min = 0.0;           // ft
-  double set_point_max = 0.1 / 12.0;    // ft (inside +-nominal gap)
+  double gain = 1.0e-3;                 ///< ft/(A*s), > 0
+  double set_point_min = 0.0;           ///< lower bound of the set point, ft
+  double set_point_max = 0.1 / 12.0;    ///< upper bound of the set point, ft (inside +-nominal gap)
 };
 
 /// The largest stable zero_power gain (ft/(A*s)) of the analog condition above; 0 when the PD loop
@@ -191,36 +199,49 @@ double zero_power_gain_limit(double mass, double magnet_stiffness, double curren
 // Block descriptions, validation
 // ---------------------------------------------------------------------------------------------
 
-enum class BlockKind { kPd, kPid, kLeadLag, kNotch, kLowPass, kSynchronous, kZeroPower };
+/// The kinds of block, named in case files "pd", "pid", "lead_lag", "notch", "low_pass",
+/// "synchronous", "zero_power" (PdParameters .. ZeroPowerParameters).
+enum class BlockKind {
+  kPd,           ///< "pd": the listing's discrete PD (PdParameters)
+  kPid,          ///< "pid": PD plus an integral with anti-windup (PidParameters)
+  kLeadLag,      ///< "lead_lag": first-order lead or lag (LeadLagParameters)
+  kNotch,        ///< "notch": fixed or n x rev notch (NotchParameters)
+  kLowPass,      ///< "low_pass": first- or second-order low pass (LowPassParameters)
+  kSynchronous,  ///< "synchronous": n x rev adaptive compensation (SynchronousParameters)
+  kZeroPower     ///< "zero_power": the outer set-point loop (ZeroPowerParameters)
+};
 
 /// "pd", "pid", "lead_lag", "notch", "low_pass", "synchronous", "zero_power".
 const char* block_kind_name(BlockKind kind);
+/// The kind named so (block_kind_name's words), or nullopt.
 std::optional<BlockKind> block_kind_from_name(const std::string& name);
 
 /// One block of a loop: its kind, its parameters (only the kind's own struct is used) and how it
 /// joins the loop.
 struct BlockDescription {
-  BlockKind kind = BlockKind::kPd;
-  std::string name;       // by-name prefix ("notch", "notch2"); empty: the kind's name
-  bool parallel = false;  // summed with the previous block (same input) instead of following it
-  PdParameters pd;
-  PidParameters pid;
-  LeadLagParameters lead_lag;
-  NotchParameters notch;
-  LowPassParameters low_pass;
-  SynchronousParameters synchronous;
-  ZeroPowerParameters zero_power;
-  // A pd/pid gain left out of the table follows the case's KAA/KAR (axial) or KRA/KRR (radial),
-  // whatever sets them later (an option, a grid, a tuning); setting the field by name fixes it.
+  BlockKind kind = BlockKind::kPd;  ///< which block; only its own parameters below are used
+  std::string name;       ///< by-name prefix ("notch", "notch2"); empty: the kind's name
+  bool parallel = false;  ///< summed with the previous block (same input) instead of following it
+  PdParameters pd;                    ///< kind kPd
+  PidParameters pid;                  ///< kind kPid
+  LeadLagParameters lead_lag;         ///< kind kLeadLag
+  NotchParameters notch;              ///< kind kNotch
+  LowPassParameters low_pass;         ///< kind kLowPass
+  SynchronousParameters synchronous;  ///< kind kSynchronous
+  ZeroPowerParameters zero_power;     ///< kind kZeroPower
+  /// A pd/pid gain left out of the table follows the case's KAA/KAR (axial) or KRA/KRR (radial),
+  /// whatever sets them later (an option, a grid, a tuning); setting the field by name fixes it.
+  /// kp_from_case: kp follows KAA/KRA.
   bool kp_from_case = false;
-  bool kd_from_case = false;
+  bool kd_from_case = false;  ///< kd follows KAR/KRR (as kp_from_case)
+  /// The block's name in messages and by-name fields: `name`, or the kind's name when empty.
   std::string display_name() const { return name.empty() ? block_kind_name(kind) : name; }
 };
 
 /// What validation needs to know of the run.
 struct BlockCheckContext {
-  double sample_period = 0.0005;  // dt, s
-  double max_spin_rate = 0.0;     // the fastest spin of the run, rev/s (n x rev centres must stay below Nyquist)
+  double sample_period = 0.0005;  ///< dt, s
+  double max_spin_rate = 0.0;     ///< the fastest spin of the run, rev/s (n x rev centres must stay below Nyquist)
 };
 
 /// Checks one block: ranges, a notch or corner above Nyquist, a discrete pole outside the unit
@@ -231,16 +252,18 @@ bool IsValid(const BlockDescription& block, const BlockCheckContext& context, st
 /// is the loop's outer set-point loop, not on that path (at most one, axial loops only). The path
 /// needs a pd or pid block (the gain from ft to A); names must differ within a loop.
 struct LoopDescription {
-  std::vector<BlockDescription> blocks;
+  std::vector<BlockDescription> blocks;  ///< in signal order, zero_power anywhere
+  /// Checks every block (blocks::IsValid) and the loop: distinct names, a pd or pid block, at
+  /// most kMaxBlocksPerLoop path blocks and one zero_power; false with `why` otherwise.
   bool IsValid(const BlockCheckContext& context, std::string* why) const;
 };
 
-inline constexpr int kMaxBlocksPerLoop = 8;
-inline constexpr int kLoops = 6;  // axial A, B, C, radial A, B, C (CurrentIndex order)
+inline constexpr int kMaxBlocksPerLoop = 8;  ///< most blocks on a loop's path (zero_power not counted)
+inline constexpr int kLoops = 6;  ///< loops: axial A, B, C, radial A, B, C (CurrentIndex order)
 
 /// The six station loops, in CurrentIndex order (IAA, IAB, IAC, IRA, IRB, IRC).
 struct ControllerDescription {
-  std::array<LoopDescription, kLoops> loops;
+  std::array<LoopDescription, kLoops> loops;  ///< axial A, B, C, radial A, B, C
 
   /// The listing's PD on every loop (axial kp, kd; radial kp, kd), its gains following the case's.
   static ControllerDescription listing(double axial_kp, double axial_kd, double radial_kp, double radial_kd);
@@ -249,12 +272,14 @@ struct ControllerDescription {
   /// KAA, KAR (axial loops) and KRA, KRR (radial loops), A/ft and A*s/ft.
   void follow_case_gains(double axial_kp, double axial_kd, double radial_kp, double radial_kd);
 
+  /// Checks every loop (LoopDescription::IsValid; `why` prefixed with "axial.A." etc.) and that
+  /// no radial loop has a zero_power block.
   bool IsValid(const BlockCheckContext& context, std::string* why) const;
 
   /// Design-variable names, in file units (see docs/guide/controller-blocks.md):
   ///   GROUP.BLOCK.FIELD (every loop of the group), GROUP.STATION.BLOCK.FIELD (one loop),
   /// (a pd/pid gain also by the listing's symbol: axial kaa = kp, kar = kd; radial kra, krr),
-  /// GROUP = axial|radial, STATION = A|B|C, BLOCK = the block's name, FIELD per kind, e.g.
+  /// GROUP = axial|radial, STATION = A|B|C, BLOCK = the block's name, FIELD per kind, such as
   /// "axial.notch.frequency", "radial.pid.ki", "axial.B.zero_power.gain".
   std::vector<std::string> parameter_names() const;
   /// The value (of loop A of the group for a group name); nullopt for an unknown name.
@@ -269,10 +294,10 @@ struct ControllerDescription {
 /// A field of a block reachable by name, in file units (inches for set points and lengths,
 /// degrees for phases, the listing's units otherwise).
 struct BlockField {
-  const char* name;  // "kp", "frequency", ...
-  const char* unit;  // "A/ft", "Hz", ...
-  double (*get)(const BlockDescription&);
-  void (*set)(BlockDescription&, double);
+  const char* name;  ///< "kp", "frequency", ...
+  const char* unit;  ///< "A/ft", "Hz", ...
+  double (*get)(const BlockDescription&);  ///< the field's value in a block, file units
+  void (*set)(BlockDescription&, double);  ///< sets the field in a block, file units (unchecked)
 };
 /// The by-name fields of a kind (integer fields such as low_pass.order excluded).
 const std::vector<BlockField>& block_fields(BlockKind kind);
@@ -285,17 +310,17 @@ const std::vector<BlockField>& block_fields(BlockKind kind);
 ///   H(z) = (b0 + b1 z^-1 + b2 z^-2)/(1 + a1 z^-1 + a2 z^-2)   (order 1: b2 = a2 = 0)
 /// run in direct form II transposed.
 struct DiscreteBlock {
-  BlockKind kind = BlockKind::kPd;
-  bool parallel = false;
-  double sample_period = 0.0005;  // dt, s
-  int order = 0;                  // filter states (1 or 2)
-  std::array<double, 3> b{};      // numerator in z^-1
-  std::array<double, 2> a{};      // denominator in z^-1 (a0 = 1)
-  PdParameters pd;
-  PidParameters pid;
-  NotchParameters notch;          // a scheduled notch recomputes b, a every sample
-  SynchronousParameters synchronous;
-  ZeroPowerParameters zero_power;
+  BlockKind kind = BlockKind::kPd;  ///< which block
+  bool parallel = false;          ///< summed with the previous block (same input)
+  double sample_period = 0.0005;  ///< dt, s
+  int order = 0;                  ///< filter states (1 or 2)
+  std::array<double, 3> b{};      ///< numerator b0, b1, b2 in z^-1
+  std::array<double, 2> a{};      ///< denominator a1, a2 in z^-1 (a0 = 1)
+  PdParameters pd;                ///< kind kPd
+  PidParameters pid;              ///< kind kPid
+  NotchParameters notch;          ///< a scheduled notch recomputes b, a every sample
+  SynchronousParameters synchronous;  ///< kind kSynchronous
+  ZeroPowerParameters zero_power;     ///< kind kZeroPower
 };
 
 /// A block's memory. x[0], x[1] per kind:
@@ -303,16 +328,16 @@ struct DiscreteBlock {
 ///   synchronous: w_c, w_s;  zero_power: the set point (ft), unused.
 template <class T>
 struct BlockState {
-  std::array<T, 2> x{};
+  std::array<T, 2> x{};  ///< x[0], x[1]: the kind's states (above)
 };
 
 /// The signals a block may need beside its input.
 template <class T>
 struct BlockInputs {
-  T spin_rate = T(0.0);    // OMG3, measured spin rate, rad/s
-  T rim_angle = T(0.0);    // TH3, rad
-  T command_min = T(-std::numeric_limits<double>::infinity());  // A: NILIM, or the supply's headroom
-  T command_max = T(std::numeric_limits<double>::infinity());   // A: PILIM, or the supply's headroom
+  T spin_rate = T(0.0);    ///< OMG3, measured spin rate, rad/s
+  T rim_angle = T(0.0);    ///< TH3, rad
+  T command_min = T(-std::numeric_limits<double>::infinity());  ///< A: NILIM, or the supply's headroom
+  T command_max = T(std::numeric_limits<double>::infinity());   ///< A: PILIM, or the supply's headroom
 };
 
 /// Tustin with prewarping at `prewarp` (rad/s) of (n0 s^2 + n1 s + n2)/(m0 s^2 + m1 s + m2)
@@ -335,7 +360,8 @@ AMCD_PHYSICS void tustin(int order, const T (&num)[3], const T (&den)[3], const 
   }
 }
 
-/// The notch's prototype coefficients at centre w0 (rad/s).
+/// The notch's prototype coefficients at centre w0 (rad/s): num and den of
+/// (s^2 + 2*zz*w0*s + w0^2)/(s^2 + 2*zp*w0*s + w0^2), highest power first.
 template <class T>
 AMCD_PHYSICS void notch_prototype(const NotchParameters& p, const T& w0, T (&num)[3], T (&den)[3]) {
   const double pole_damping_times_f0 = 0.5 * p.width;  // zp*f0 = width/2, Hz
@@ -357,7 +383,8 @@ AMCD_PHYSICS T notch_centre(const NotchParameters& p, const T& spin_rate) {
 /// Prepares a block for the sample period dt (no validation: call IsValid first).
 DiscreteBlock discretize(const BlockDescription& block, double sample_period);
 
-/// Direct form II transposed, one sample.
+/// Direct form II transposed, one sample: the output for input u of the filter with numerator
+/// b (b0, b1, b2) and denominator a (a1, a2) of `order` 1 or 2; updates the state s.
 template <class T, class C>
 AMCD_PHYSICS T df2t_step(int order, const std::array<C, 3>& b, const std::array<C, 2>& a, BlockState<T>& s,
                          const T& u) {
@@ -469,17 +496,19 @@ AMCD_PHYSICS T block_step(const DiscreteBlock& d, BlockState<T>& s, const T& u, 
 // A loop: blocks in series, parallel groups summed
 // ---------------------------------------------------------------------------------------------
 
+/// A loop ready to run at dt: its path blocks and its zero_power block, if any.
 struct DiscreteLoop {
-  std::array<DiscreteBlock, kMaxBlocksPerLoop> path{};  // error -> command, in order
-  int path_length = 0;
-  bool has_zero_power = false;
-  DiscreteBlock zero_power;
+  std::array<DiscreteBlock, kMaxBlocksPerLoop> path{};  ///< error -> command, in order
+  int path_length = 0;           ///< blocks in use on the path
+  bool has_zero_power = false;   ///< the loop has a zero_power block
+  DiscreteBlock zero_power;      ///< its zero_power block (when has_zero_power)
 };
 
+/// A loop's memory: its path blocks' states and its zero_power set point.
 template <class T>
 struct LoopState {
-  std::array<BlockState<T>, kMaxBlocksPerLoop> block{};  // path blocks' states
-  BlockState<T> zero_power{};                            // x[0]: the set point in effect, ft
+  std::array<BlockState<T>, kMaxBlocksPerLoop> block{};  ///< path blocks' states
+  BlockState<T> zero_power{};                            ///< x[0]: the set point in effect, ft
 };
 
 /// Prepares a described loop for dt (no validation: call IsValid first).
@@ -524,7 +553,7 @@ AMCD_PHYSICS T loop_step(const DiscreteLoop& loop, LoopState<T>& s, const T& err
 
 /// The six loops ready to run at dt (CurrentIndex order).
 struct DiscreteController {
-  std::array<DiscreteLoop, kLoops> loops{};
+  std::array<DiscreteLoop, kLoops> loops{};  ///< axial A, B, C, radial A, B, C
 };
 /// Prepares a described controller for dt (no validation: call IsValid first).
 DiscreteController discretize(const ControllerDescription& controller, double sample_period);
@@ -532,7 +561,7 @@ DiscreteController discretize(const ControllerDescription& controller, double sa
 /// The six loops' memories.
 template <class T>
 struct ControllerBlockState {
-  std::array<LoopState<T>, kLoops> loops{};
+  std::array<LoopState<T>, kLoops> loops{};  ///< axial A, B, C, radial A, B, C
 };
 
 /// The loop's DC gain from the error (ft) to the command (A) as it starts: the PD/PID
@@ -607,13 +636,13 @@ void start_at_rest(const DiscreteLoop& loop, LoopState<T>& s, const T& error, co
 /// E is the ideal derivative of the continuous PD/PID prototypes (the analog loop takes it from
 /// the plant's rate). Matrices row-major.
 struct SisoStateSpace {
-  int states = 0;
-  std::vector<double> a;  // states x states
-  std::vector<double> b;  // states
-  std::vector<double> c;  // states
-  double d = 0.0;
-  double e = 0.0;         // output per input rate (continuous only)
-  double sample_period = 0.0;  // s; 0 for continuous
+  int states = 0;         ///< n, the states
+  std::vector<double> a;  ///< A, n x n, row-major
+  std::vector<double> b;  ///< B, n
+  std::vector<double> c;  ///< C, n
+  double d = 0.0;         ///< D, output per input
+  double e = 0.0;         ///< E, output per input rate (continuous only)
+  double sample_period = 0.0;  ///< s; 0 for continuous
 };
 
 /// The discrete block at dt in its step's own state coordinates (BlockState x[0..order-1]),

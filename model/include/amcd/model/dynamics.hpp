@@ -1,14 +1,17 @@
-// Rigid rim dynamics by the momentum method (listing block 5000), in the
-// non-spinning frame of the axisymmetric rim (cross terms the listing drops are absent):
-//   OMGi = Hi/INAi;  XiDT = Pi/M
-//   H1DT = T1 - OMG2*H3;  H2DT = T2 + OMG1*H3;  H3DT = T3 - OMG1*H2 + OMG2*H1
-//   P1DT = F1;  P2DT = F2;  P3DT = F3 - WEIGHT
+/// \file
+/// Rigid rim dynamics by the momentum method (listing block 5000), in the
+/// non-spinning frame of the axisymmetric rim (cross terms the listing drops are absent):
+///  - OMGi = Hi/INAi;  XiDT = Pi/M
+///  - H1DT = T1 - OMG2*H3;  H2DT = T2 + OMG1*H3;  H3DT = T3 - OMG1*H2 + OMG2*H1
+///  - P1DT = F1;  P2DT = F2;  P3DT = F3 - WEIGHT
 #pragma once
 
 #include "amcd/model/bearings.hpp"
 
 namespace amcd {
 
+/// The state's derivative (H1DT..H3DT, P1DT..P3DT, OMG1..OMG3, X1DT..X3DT; listing units) at
+/// state x under the bearing loads and the plant's spin torque T3, by the equations above.
 template <class T, class S>
 AMCD_PHYSICS StateVector<T> momentum_derivatives(const BasicPlantParameters<S>& plant, const StateVector<T>& x,
                                     const BearingLoads<T>& loads) {
@@ -28,7 +31,8 @@ AMCD_PHYSICS StateVector<T> momentum_derivatives(const BasicPlantParameters<S>& 
   return d;
 }
 
-/// The plant's derivative with the currents held: gaps -> forces -> momentum derivatives.
+/// The plant's derivative at state x with the six coil currents (A) held: gaps -> forces ->
+/// momentum derivatives.
 template <class T, class C, class S>
 AMCD_PHYSICS StateVector<T> plant_derivatives(const BasicPlantParameters<S>& plant, const StateVector<T>& x,
                                  const CurrentVector<C>& current) {

@@ -1,4 +1,5 @@
-// The one base class of bad input.
+/// \file
+/// The one base class of bad input, amcd::InputError.
 #pragma once
 
 #include <stdexcept>

@@ -1,13 +1,18 @@
-// Bearing geometry of the AMCD laboratory model (seed listing, blocks 2000 and 4000).
-//
-// Three stations A, B, C, 120 deg apart; at each, four axial segments at -14.5, -6,
-// +6, +14.5 deg of arc about the station centre, where the gap sensor sits. The
-// listing writes every point's gap as
-//     gap = RM*(TH1*a + TH2*b) + X3 + warp,
-// with (a, b) the direction cosines below, and its 2/rev axial warp at a point as
-//     WAL*(sin(2 TH3)*cos(w) + cos(2 TH3)*sin(w)),
-// with w twice the point's angle from station A (deg). Point order within a
-// station: segment 1, segment 2, centre (sensor), segment 3, segment 4.
+/// \file
+/// Bearing geometry of the AMCD laboratory model (seed listing, blocks 2000 and 4000).
+///
+/// Three stations A, B, C, 120 deg apart; at each, four axial segments at -14.5, -6,
+/// +6, +14.5 deg of arc about the station centre, where the gap sensor sits. The
+/// listing writes every point's gap as
+///
+///     gap = RM*(TH1*a + TH2*b) + X3 + warp,
+///
+/// with (a, b) the direction cosines below, and its 2/rev axial warp at a point as
+///
+///     WAL*(sin(2 TH3)*cos(w) + cos(2 TH3)*sin(w)),
+///
+/// with w twice the point's angle from station A (deg). Point order within a
+/// station: segment 1, segment 2, centre (sensor), segment 3, segment 4.
 #pragma once
 
 #include <array>
@@ -15,13 +20,13 @@
 
 namespace amcd {
 
-inline constexpr int kStations = 3;           // A, B, C
-inline constexpr int kSegmentsPerStation = 4;  // 1..4
-inline constexpr int kPointsPerStation = 5;    // 4 segments + the centre sensor
-inline constexpr int kCentrePoint = 2;         // index of the sensor in a station's points
+inline constexpr int kStations = 3;           ///< bearing stations: A, B, C
+inline constexpr int kSegmentsPerStation = 4;  ///< axial segments per station: 1..4
+inline constexpr int kPointsPerStation = 5;    ///< axial points per station: 4 segments + the centre sensor
+inline constexpr int kCentrePoint = 2;         ///< index of the sensor in a station's points
 
-inline constexpr int kSegments = kStations * kSegmentsPerStation;  // 12: A1..A4, B1..B4, C1..C4
-inline constexpr int kMaxWarpOrder = 8;  // highest order of an extra axial warp harmonic
+inline constexpr int kSegments = kStations * kSegmentsPerStation;  ///< 12 axial segments: A1..A4, B1..B4, C1..C4
+inline constexpr int kMaxWarpOrder = 8;  ///< highest order of an extra axial warp harmonic
 
 /// Index of segment s (0..3) among a station's five points.
 constexpr int segment_point(int segment) { return segment < 2 ? segment : segment + 1; }
@@ -29,26 +34,44 @@ constexpr int segment_point(int segment) { return segment < 2 ? segment : segmen
 /// Gap direction cosines and warp phase of one set of axial points (flat, for vector loops).
 template <int N>
 struct AxialPoints {
-  std::array<double, N> tilt_a{}, tilt_b{};      // gap = RM*(TH1*a + TH2*b) + X3 + warp
-  std::array<double, N> warp_cos{}, warp_sin{};  // cos(w*RAD), sin(w*RAD)
-  // Extra harmonics (not in the listing): cos and sin of n*theta for orders n = 0..8, where
-  // theta is the point's angle from station A's centre (w/2, C's w taken past 360).
+  /// Direction cosines a (of TH1) and b (of TH2) per point: gap = RM*(TH1*a + TH2*b) + X3 + warp.
+  ///@{
+  std::array<double, N> tilt_a{}, tilt_b{};
+  ///@}
+  /// The 2/rev warp's phase per point: cos(w*RAD), sin(w*RAD).
+  ///@{
+  std::array<double, N> warp_cos{}, warp_sin{};
+  ///@}
+  /// Extra harmonics (not in the listing): cos and sin of n*theta for orders n = 0..8
+  /// ([order][point]), where theta is the point's angle from station A's centre (w/2, C's w
+  /// taken past 360).
+  ///@{
   std::array<std::array<double, N>, kMaxWarpOrder + 1> order_cos{}, order_sin{};
+  ///@}
 };
 
 /// Trigonometric constants, computed as the listing does: PI = 4*atan(1),
 /// RAD = PI/180, and each constant as COS(angle*RAD) at run time.
 struct Geometry {
-  double pi;
-  double rad;
+  double pi;   ///< PI = 4*atan(1)
+  double rad;  ///< RAD = PI/180, rad per deg
+  /// sin and cos of 30 deg (the radial resolution).
+  ///@{
   double sin30, cos30;
-  // Torque resolution constants (block 4000).
+  ///@}
+  /// Torque resolution constants (block 4000): cos of 6, 14.5, 15.5, 24, 36 and 44.5 deg.
+  ///@{
   double cos6, cos14p5, cos15p5, cos24, cos36, cos44p5;
+  ///@}
+  /// Torque resolution constants (block 4000): sin of 6, 14.5, 15.5, 24, 36 and 44.5 deg.
+  ///@{
   double sin6, sin14p5, sin15p5, sin24, sin36, sin44p5;
-  double sqrt3;
-  AxialPoints<kSegments> segments;  // the twelve actuators, station-major
-  AxialPoints<kStations> centres;   // the three sensors GAA, GAB, GAC
+  ///@}
+  double sqrt3;  ///< sqrt(3)
+  AxialPoints<kSegments> segments;  ///< the twelve actuators, station-major
+  AxialPoints<kStations> centres;   ///< the three sensors GAA, GAB, GAC
 
+  /// Computes every constant and both point tables (at run time, as the listing does).
   Geometry() {
     pi = 4.0 * std::atan(1.0);
     rad = pi / 180.0;

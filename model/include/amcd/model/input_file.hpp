@@ -1,7 +1,8 @@
-// Reading an input file safely, for every door (case and study TOML, measured data, resumed
-// sweep rows): regular files only (a FIFO, a directory or a device is refused at once, never
-// read or waited on) and a size limit. A process utility beside interrupt.hpp; the physics
-// does not use it.
+/// \file
+/// Reading an input file safely, for every door (case and study TOML, measured data, resumed
+/// sweep rows): regular files only (a FIFO, a directory or a device is refused at once, never
+/// read or waited on) and a size limit. A process utility beside interrupt.hpp; the physics
+/// does not use it.
 #pragma once
 
 #include <cstddef>

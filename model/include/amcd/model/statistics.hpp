@@ -1,9 +1,11 @@
-// Print-interval statistics (listing block 6000), sampled once per controller sample.
-//   station A centre gap GAA: sum, sum of squares, min, max
-//   supply current CR: sum, min, max;  RB = (GAA+GAB+GAC)/3: sum, min, max
-//   GPRMS = sqrt((sum GAA^2 - NP*GPBAR^2)/(NP-1))  (the listing's one-pass form)
-//   GPPP  = |GPU - GPL|;  CNG, CPS in percent of the interval's samples.
-// After each print the extremes restart from the interval's means, as the listing does.
+/// \file
+/// Print-interval statistics (listing block 6000), sampled once per controller sample.
+///  - station A centre gap GAA: sum, sum of squares, min, max
+///  - supply current CR: sum, min, max;  RB = (GAA+GAB+GAC)/3: sum, min, max
+///  - GPRMS = sqrt((sum GAA^2 - NP*GPBAR^2)/(NP-1))  (the listing's one-pass form)
+///  - GPPP  = |GPU - GPL|;  CNG, CPS in percent of the interval's samples.
+///
+/// After each print the extremes restart from the interval's means, as the listing does.
 #pragma once
 
 #include <cmath>
@@ -14,22 +16,22 @@ namespace amcd {
 
 /// One printed row, in the report's units: s, rev/min, inches, amperes, percent.
 struct IntervalRow {
-  double time = 0.0;   // TIME, s
-  double rpm = 0.0;    // RPM, rev/min
-  double gpbar = 0.0;  // GPBAR, in
-  double gprms = 0.0;  // GPRMS, in
-  double gpl = 0.0;    // GPL, in
-  double gpu = 0.0;    // GPU, in
-  double gppp = 0.0;   // GPPP, in
-  double crbar = 0.0;  // CRBAR, A
-  double crl = 0.0;    // CRL, A
-  double cru = 0.0;    // CRU, A
-  double cng = 0.0;    // CNG, percent
-  double cps = 0.0;    // CPS, percent
-  double rbl = 0.0;    // RBL, in
-  double rbu = 0.0;    // RBU, in
-  double rbbar = 0.0;  // RBBAR, in (printed by the listing's data block, not its report)
-  long samples = 0;    // NP
+  double time = 0.0;   ///< TIME, s: the time of the print
+  double rpm = 0.0;    ///< RPM, rev/min
+  double gpbar = 0.0;  ///< GPBAR, in: mean of station A's centre gap GAA
+  double gprms = 0.0;  ///< GPRMS, in: RMS of GAA about its mean
+  double gpl = 0.0;    ///< GPL, in: smallest GAA
+  double gpu = 0.0;    ///< GPU, in: largest GAA
+  double gppp = 0.0;   ///< GPPP, in: |GPU - GPL|
+  double crbar = 0.0;  ///< CRBAR, A: mean supply current CR
+  double crl = 0.0;    ///< CRL, A: smallest CR
+  double cru = 0.0;    ///< CRU, A: largest CR
+  double cng = 0.0;    ///< CNG, percent of the samples with IAA at NILIM
+  double cps = 0.0;    ///< CPS, percent of the samples with IAA at PILIM
+  double rbl = 0.0;    ///< RBL, in: smallest RB = (GAA + GAB + GAC)/3
+  double rbu = 0.0;    ///< RBU, in: largest RB
+  double rbbar = 0.0;  ///< RBBAR, in: mean RB (printed by the listing's data block, not its report)
+  long samples = 0;    ///< NP: controller samples in the interval
 };
 
 /// The listing's accumulators, in feet and amperes. T: double for a run, Pack<N> for a batch
@@ -47,6 +49,8 @@ class BasicIntervalStatistics {
     samples_ = 0;
   }
 
+  /// Adds one controller sample: station A's centre gap GAA (ft), the supply current CR (A),
+  /// the centre gaps GAB and GAC (ft), and whether station A's driver was at NILIM or PILIM.
   void collect(const T& gap_a, const T& supply_current, const T& gap_b, const T& gap_c,
                const mask_t<T>& negative_hit, const mask_t<T>& positive_hit) {
     assign_where(negative_hit, negative_hits_, T(negative_hits_ + 1.0));
@@ -90,7 +94,8 @@ class BasicIntervalStatistics {
     negative_hits_.set(lane, s.negative_hits_), positive_hits_.set(lane, s.positive_hits_);
   }
 
-  /// The row the listing prints now, then the restart it makes (GPL = GPU = GPBAR, ...).
+  /// The row the listing prints now (report units: in, A, percent), at TIME `time` (s) and
+  /// `rpm` (rev/min), then the restart it makes (GPL = GPU = GPBAR, ...).
   IntervalRow print_and_restart(double time, double rpm) {
     IntervalRow r;
     r.time = time;
@@ -129,6 +134,7 @@ class BasicIntervalStatistics {
   T negative_hits_ = 0.0, positive_hits_ = 0.0;                             // CNG, CPS counts
   long samples_ = 0;                                                         // NP
 };
+/// The statistics of one run.
 using IntervalStatistics = BasicIntervalStatistics<double>;
 
 }  // namespace amcd

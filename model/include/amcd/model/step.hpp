@@ -1,10 +1,11 @@
-// One controller sample of the listing's loop, written once (blocks 2000-7000):
-//   gaps (warp at TH3) -> PD controller with driver and supply limits -> bearing forces
-//   -> momentum derivatives -> [the caller's data collection] -> integration over DELT with
-//   the currents held (AB2, or RK4; `substeps` plant steps) -> TH3 wrapped past 360 deg.
-// simulate() loops over it in double; the linearization differentiates it with ceres::Jet
-// (the simulation-step model), so the linear step model is the simulator's own step.
-// Units: the listing's (ft, slug, lb, A, rad, s).
+/// \file
+/// One controller sample of the listing's loop, written once (blocks 2000-7000):
+/// gaps (warp at TH3) -> PD controller with driver and supply limits -> bearing forces
+/// -> momentum derivatives -> [the caller's data collection] -> integration over DELT with
+/// the currents held (AB2, or RK4; `substeps` plant steps) -> TH3 wrapped past 360 deg.
+/// simulate() loops over it in double; the linearization differentiates it with ceres::Jet
+/// (the simulation-step model), so the linear step model is the simulator's own step.
+/// Units: the listing's (ft, slug, lb, A, rad, s).
 #pragma once
 
 #include <type_traits>
@@ -23,39 +24,42 @@ namespace amcd {
 /// controller's previous-sample errors.
 template <class T>
 struct StepState {
-  StateVector<T> state{};                // H1..H3, P1..P3, TH1..TH3, X1..X3
-  StateVector<T> previous_derivative{};  // f_{n-1} of AB2 (unused by RK4)
-  BasicControllerMemory<T> memory{};     // GAACP.., GRAP..
-  BlockControllerMemory<T> block_memory{};  // the controller blocks' states (a case with blocks)
+  StateVector<T> state{};                ///< H1..H3, P1..P3, TH1..TH3, X1..X3 (listing units)
+  StateVector<T> previous_derivative{};  ///< f_{n-1} of AB2 (unused by RK4)
+  BasicControllerMemory<T> memory{};     ///< the listing's PD: previous errors GAACP.., GRAP.., ft
+  BlockControllerMemory<T> block_memory{};  ///< the controller blocks' states (a case with blocks)
 };
 
 /// What the sample computed before integrating (for statistics, histories, prints).
 template <class T>
 struct SampleOutputs {
-  Gaps<T> gaps;
-  BasicControllerOutput<T> command;
-  BearingLoads<T> loads;
-  StateVector<T> derivative;  // f_n at the sample, currents held
+  Gaps<T> gaps;                      ///< the gaps at the sample (block 2000), ft
+  BasicControllerOutput<T> command;  ///< the currents after the limits (block 3000), A
+  BearingLoads<T> loads;             ///< bearing forces and torques (block 4000), lb, lb ft
+  StateVector<T> derivative;  ///< f_n at the sample, currents held
 };
 
+/// How controller_step ended.
 enum class StepOutcome {
-  kAdvanced,      // the state moved on by one sample
-  kGapsRejected,  // the gap check refused a gap (touchdown or non-finite); state as far as it got
+  kAdvanced,      ///< the state moved on by one sample
+  kGapsRejected,  ///< the gap check refused a gap (touchdown or non-finite); state as far as it got
 };
 
 /// Accepts every gap: for the linearization, which works at the operating point.
 struct AcceptAllGaps {
+  /// True, whatever the state and gaps.
   template <class T>
   bool operator()(const StateVector<T>&, const Gaps<T>&) const { return true; }
 };
 
 /// Observes nothing.
 struct IgnoreSample {
+  /// Does nothing with the sample's outputs.
   template <class T>
   void operator()(const SampleOutputs<T>&) const {}
 };
 
-/// The block controller's sample, out of line: the listing's PD path of controller_step stays as
+/// The block controller's sample (block_controller_sample), out of line: the listing's PD path of controller_step stays as
 /// small as it was (the blocks' code inlined into the hot loop slowed the PD run, measured).
 template <class T, class S>
 [[gnu::noinline]] BasicControllerOutput<T> block_command(const BasicControllerParameters<S>& controller,
@@ -65,7 +69,7 @@ template <class T, class S>
   return block_controller_sample(controller, block_controller, gaps, spin_rate, rim_angle, memory);
 }
 
-/// One controller sample. `gaps_ok(state, gaps)` is asked at the sample and at every plant
+/// One controller sample: advances `s` by DELT = run.time_step. `gaps_ok(state, gaps)` is asked at the sample and at every plant
 /// evaluation inside the integration (AB2 substeps, RK4 stages); on false the step stops there.
 /// `observe(outputs)` runs after the sample's derivative, before the integration.
 /// `controller` carries the set points in effect (a run's set-point step already added).
@@ -73,6 +77,7 @@ template <class T, class S>
 /// listing's PD; double and Jet only, not a batch's Pack).
 /// S: the parameters' scalar (double; a Pack like T for a batch, one case per lane, where
 /// `gaps_ok` returns false only once no lane is left).
+/// Returns kGapsRejected as soon as `gaps_ok` refuses, else kAdvanced.
 template <class T, class GapCheck = AcceptAllGaps, class Observe = IgnoreSample, class S>
 AMCD_PHYSICS StepOutcome controller_step(const BasicPlantParameters<S>& plant, const BasicControllerParameters<S>& controller,
                                          const RunParameters& run, StepState<T>& s, GapCheck&& gaps_ok = {},

@@ -1,17 +1,19 @@
-// sin and cos from + - * alone, for double and for a Pack of lanes (pack.hpp), so a batch's
-// lanes compute them in vector registers and every lane gets the bits a double run gets.
-//
-// The algorithm is fdlibm's (Sun Microsystems, 1993: e_rem_pio2.c's medium-size reduction,
-// k_sin.c and k_cos.c's kernels; the constants below are fdlibm's):
-//   n = nearest integer to x*2/pi, y = x - n*pi/2 in [-pi/4, pi/4] as y0 + y1 (pi/2 split in
-//   33 + 33 + 53 bits, so n*PIO2_1 and n*PIO2_2 are exact for |n| < 2^20),
-//   sin(y) = y + y^3 (S1 + y^2 S2 + ... + y^10 S6) with the tail y1's correction,
-//   cos(y) = 1 - y^2/2 + y^4 (C1 + ... + y^10 C6),
-//   then the quadrant n mod 4 picks (sin, cos) = (s, c), (c, -s), (-s, -c) or (-c, s).
-// Error: under 1 ulp of the result on |x| <= kPolynomialTrigMaxArgument (tests: against
-// long double sinl/cosl); glibc's sin/cos (under 1 ulp too) differ from it in the last bit for
-// some arguments, so a run with these differs from a library run by rounding only. Beyond
-// that range, lanes fall back to the library call.
+/// \file
+/// sin and cos from + - * alone, for double and for a Pack of lanes (pack.hpp), so a batch's
+/// lanes compute them in vector registers and every lane gets the bits a double run gets.
+///
+/// The algorithm is fdlibm's (Sun Microsystems, 1993: e_rem_pio2.c's medium-size reduction,
+/// k_sin.c and k_cos.c's kernels; the constants below are fdlibm's):
+///  - n = nearest integer to x*2/pi, y = x - n*pi/2 in [-pi/4, pi/4] as y0 + y1 (pi/2 split in
+///    33 + 33 + 53 bits, so n*PIO2_1 and n*PIO2_2 are exact for |n| < 2^20),
+///  - sin(y) = y + y^3 (S1 + y^2 S2 + ... + y^10 S6) with the tail y1's correction,
+///  - cos(y) = 1 - y^2/2 + y^4 (C1 + ... + y^10 C6),
+///  - then the quadrant n mod 4 picks (sin, cos) = (s, c), (c, -s), (-s, -c) or (-c, s).
+///
+/// Error: under 1 ulp of the result on |x| <= kPolynomialTrigMaxArgument (tests: against
+/// long double sinl/cosl); glibc's sin/cos (under 1 ulp too) differ from it in the last bit for
+/// some arguments, so a run with these differs from a library run by rounding only. Beyond
+/// that range, lanes fall back to the library call.
 #pragma once
 
 #include <cmath>
@@ -23,18 +25,25 @@ namespace amcd {
 /// Largest |x| (rad) for the polynomial reduction: |n| < 2^19 keeps n*PIO2_1, n*PIO2_2 exact.
 inline constexpr double kPolynomialTrigMaxArgument = 524288.0 * 1.5707963267948966;
 
+/// The polynomial sin and cos's constants (fdlibm's) and rounding helper.
 namespace trig_detail {
-inline constexpr double kTwoOverPi = 6.36619772367581382433e-01;  // invpio2
-inline constexpr double kPio2Part1 = 1.57079632673412561417e+00;   // pio2_1, first 33 bits of pi/2
-inline constexpr double kPio2Part2 = 6.07710050630396597660e-11;   // pio2_2, next 33 bits
-inline constexpr double kPio2Part2Tail = 2.02226624879595063154e-21;  // pio2_2t, pi/2 - pio2_1 - pio2_2
-inline constexpr double kRoundMagic = 6755399441055744.0;          // 1.5*2^52: x + M - M rounds to an integer
+inline constexpr double kTwoOverPi = 6.36619772367581382433e-01;  ///< invpio2, 2/pi
+inline constexpr double kPio2Part1 = 1.57079632673412561417e+00;   ///< pio2_1, first 33 bits of pi/2
+inline constexpr double kPio2Part2 = 6.07710050630396597660e-11;   ///< pio2_2, next 33 bits
+inline constexpr double kPio2Part2Tail = 2.02226624879595063154e-21;  ///< pio2_2t, pi/2 - pio2_1 - pio2_2
+inline constexpr double kRoundMagic = 6755399441055744.0;          ///< 1.5*2^52: x + M - M rounds to an integer
+/// S1..S6: k_sin.c's coefficients of sin(y) = y + y^3 (S1 + y^2 S2 + ... + y^10 S6).
+///@{
 inline constexpr double kS1 = -1.66666666666666324348e-01, kS2 = 8.33333333332248946124e-03,
                         kS3 = -1.98412698298579493134e-04, kS4 = 2.75573137070700676789e-06,
                         kS5 = -2.50507602534068634195e-08, kS6 = 1.58969099521155010221e-10;
+///@}
+/// C1..C6: k_cos.c's coefficients of cos(y) = 1 - y^2/2 + y^4 (C1 + ... + y^10 C6).
+///@{
 inline constexpr double kC1 = 4.16666666666666019037e-02, kC2 = -1.38888888888741095749e-03,
                         kC3 = 2.48015872894767294178e-05, kC4 = -2.75573143513906633035e-07,
                         kC5 = 2.08757232129817482790e-09, kC6 = -1.13596475577881948265e-11;
+///@}
 
 /// Nearest integer (ties to even) for |x| < 2^51, as a double: (x + M) - M.
 template <class T>

@@ -1,8 +1,9 @@
-// Rim warp (listing block 2000): axial 2/rev sinusoid at the 15 axial points,
-// radial 3/rev sinusoid at the station centres (in phase at all three); beyond the
-// listing, up to four extra axial harmonics of any order 1..8.
-//   axial:  WA(point) = WAL*(sin(2 TH3 + phase)*cos(w) + cos(2 TH3 + phase)*sin(w))   [ft]
-//   radial: WR        = WRL*sin(3 TH3 + phase)                                        [ft]
+/// \file
+/// Rim warp (listing block 2000): axial 2/rev sinusoid at the 15 axial points,
+/// radial 3/rev sinusoid at the station centres (in phase at all three); beyond the
+/// listing, up to four extra axial harmonics of any order 1..8.
+///  - axial:  WA(point) = WAL*(sin(2 TH3 + phase)*cos(w) + cos(2 TH3 + phase)*sin(w))   [ft]
+///  - radial: WR        = WRL*sin(3 TH3 + phase)                                        [ft]
 #pragma once
 
 #include <cmath>
@@ -19,10 +20,15 @@ namespace amcd {
 /// The 2/rev harmonic's sin and cos at spin angle TH3, and the 3/rev radial warp.
 template <class T>
 struct WarpPhase {
-  T sin2, cos2;  // sin(2 TH3 + phase), cos(2 TH3 + phase)
-  T radial;      // WR, ft
-  // Extra harmonics h < harmonic_count: sin and cos of (order*TH3 + phase).
+  /// sin(2 TH3 + phase), cos(2 TH3 + phase).
+  ///@{
+  T sin2, cos2;
+  ///@}
+  T radial;      ///< WR, ft
+  /// Extra harmonics h < harmonic_count: sin and cos of (order*TH3 + phase).
+  ///@{
   std::array<T, WarpParameters::kMaxHarmonics> extra_sin{}, extra_cos{};
+  ///@}
 };
 
 /// sin and cos of x as the warp's trigonometry asks; ceres::Jet (the linearization) always
@@ -35,6 +41,8 @@ AMCD_PHYSICS void warp_sin_cos(Trigonometry trigonometry, const T& x, T& sine, T
   sin_cos(x, sine, cosine);
 }
 
+/// The warp's harmonics at spin angle `spin_angle` (TH3, rad): the 2/rev sin and cos, the
+/// radial warp WR (ft) and the extra harmonics' sin and cos.
 /// (S: the parameters' scalar, double or a Pack like T.)
 template <class T, class S>
 AMCD_PHYSICS WarpPhase<T> warp_phase(const BasicWarpParameters<S>& warp, const T& spin_angle) {

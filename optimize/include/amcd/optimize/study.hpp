@@ -1,9 +1,10 @@
-// Studies of full nonlinear runs: a grid (every combination of listed values) or a Monte
-// Carlo sample (count cases drawn from per-parameter distributions) around a base case.
-// Each case is simulated (optionally also linearized over its rpm range); the results are
-// typed (a status, the metrics, the linear results) and a summary gives counts, yields,
-// best cases and percentiles. Parameter values are in file units (inches for lengths,
-// degrees for phases, the listing's units otherwise); rpm in rev/min.
+/// \file
+/// Studies of full nonlinear runs: a grid (every combination of listed values) or a Monte
+/// Carlo sample (count cases drawn from per-parameter distributions) around a base case.
+/// Each case is simulated (optionally also linearized over its rpm range); the results are
+/// typed (a status, the metrics, the linear results) and a summary gives counts, yields,
+/// best cases and percentiles. Parameter values are in file units (inches for lengths,
+/// degrees for phases, the listing's units otherwise); rpm in rev/min.
 #pragma once
 
 #include <array>
@@ -23,30 +24,43 @@
 
 namespace amcd::optimize {
 
-enum class DistributionKind { kNormal, kUniform };
+/// A Monte Carlo parameter's distribution.
+enum class DistributionKind {
+  kNormal,  ///< mean and standard deviation
+  kUniform  ///< between low and high
+};
 
+/// A study: its base case, its grid or Monte Carlo sample, and whether linear results are wanted.
 struct StudySpec {
-  SimulationCase base;       // every case starts from it
-  bool monte_carlo = false;  // false: grid
+  SimulationCase base;       ///< every case starts from it
+  bool monte_carlo = false;  ///< false: grid
 
+  /// One axis of a grid: a parameter and its values.
   struct GridAxis {
-    std::string name;            // case key (underscores), e.g. "kaa"
-    std::vector<double> values;  // file units
+    std::string name;            ///< case key (underscores), e.g. "kaa"
+    std::vector<double> values;  ///< file units
   };
-  std::vector<GridAxis> grid;  // case index runs row-major over the axes, the first slowest
+  std::vector<GridAxis> grid;  ///< case index runs row-major over the axes, the first slowest
 
+  /// One Monte Carlo parameter and its distribution.
   struct Distribution {
-    std::string name;  // case key (underscores)
-    DistributionKind kind = DistributionKind::kNormal;
-    double mean = 0.0, standard_deviation = 0.0;  // kNormal, file units
-    double low = 0.0, high = 0.0;                 // kUniform, file units
+    std::string name;  ///< case key (underscores)
+    DistributionKind kind = DistributionKind::kNormal;  ///< normal or uniform
+    /// kNormal: mean and standard deviation, file units.
+    ///@{
+    double mean = 0.0, standard_deviation = 0.0;
+    ///@}
+    /// kUniform: the range's ends, file units.
+    ///@{
+    double low = 0.0, high = 0.0;
+    ///@}
   };
-  std::vector<Distribution> distributions;  // Monte Carlo, in this order per case
-  long count = 0;                           // Monte Carlo cases
-  unsigned long long seed = 1;              // Monte Carlo: case i draws from a generator seeded by (seed, i)
+  std::vector<Distribution> distributions;  ///< Monte Carlo, in this order per case
+  long count = 0;                           ///< Monte Carlo cases
+  unsigned long long seed = 1;              ///< Monte Carlo: case i draws from a generator seeded by (seed, i)
 
-  bool linear = false;            // also the first unstable rpm per linear model and the sensitivity peak
-  double linear_rpm_step = 50.0;  // rev/min between the linear sweep's points
+  bool linear = false;            ///< also the first unstable rpm per linear model and the sensitivity peak
+  double linear_rpm_step = 50.0;  ///< rev/min between the linear sweep's points
 
   /// Number of cases: the product of the axis sizes (saturated at the largest long if that
   /// overflows; IsValid refuses more than 1e8), or count.
@@ -61,14 +75,15 @@ struct StudySpec {
   bool IsValid(std::string* why) const;
 };
 
+/// How a study case ended.
 enum class CaseStatus {
-  kOk,             // simulated to the end
-  kInvalid,        // the parameters make no valid case (out of range, or the run refused it)
-  kTouchdown,      // the rim hit a pole face
-  kDiverged,       // the run became non-finite
-  kNoEquilibrium,  // no equilibrium gap for these parameters: the rim cannot be held
-  kLinearFailed,   // simulated to the end, but the linear check could not be made over the whole rpm range
-                   // (no equilibrium at some rpm, or the sweep refused): its cells are empty, never "stable"
+  kOk,             ///< simulated to the end
+  kInvalid,        ///< the parameters make no valid case (out of range, or the run refused it)
+  kTouchdown,      ///< the rim hit a pole face
+  kDiverged,       ///< the run became non-finite
+  kNoEquilibrium,  ///< no equilibrium gap for these parameters: the rim cannot be held
+  kLinearFailed,   ///< simulated to the end, but the linear check could not be made over the whole rpm range
+                   ///< (no equilibrium at some rpm, or the sweep refused): its cells are empty, never "stable"
 };
 /// "ok", "invalid", "touchdown", "diverged", "no_equilibrium", "linear_failed" (the CSV's status words).
 const char* to_string(CaseStatus status);
@@ -78,19 +93,20 @@ std::optional<CaseStatus> case_status_from_string(std::string_view word);
 /// Linear results over the case's rpm range (rpm_initial..rpm_final, or rpm_initial alone
 /// for a constant-speed run). Absent values: stable throughout, or not computed.
 struct CaseLinearResults {
-  // First sweep rpm with an unstable mode, rev/min: continuous, sampled (the hardware's
-  // loop), simulation (the simulation's own integration).
+  /// First sweep rpm with an unstable mode, rev/min: continuous, sampled (the hardware's
+  /// loop), simulation (the simulation's own integration).
   std::array<std::optional<double>, 3> first_unstable_rpm;
-  std::optional<double> sensitivity_peak;  // largest |S| of the sampled loops at the range's ends and middle
+  std::optional<double> sensitivity_peak;  ///< largest |S| of the sampled loops at the range's ends and middle
 };
 
+/// One study case's result.
 struct CaseResult {
-  long index = 0;
-  std::vector<double> parameters;  // file units, in parameter_names() order
-  CaseStatus status = CaseStatus::kOk;
-  std::optional<Metrics> metrics;           // when simulated (ok, touchdown, diverged)
-  std::optional<CaseLinearResults> linear;  // when the spec asks for linear results
-  std::string linear_failure;               // kLinearFailed: why the linear check could not be made
+  long index = 0;                  ///< the case's index, 0..cases()-1
+  std::vector<double> parameters;  ///< file units, in parameter_names() order
+  CaseStatus status = CaseStatus::kOk;      ///< how it ended
+  std::optional<Metrics> metrics;           ///< when simulated (ok, touchdown, diverged)
+  std::optional<CaseLinearResults> linear;  ///< when the spec asks for linear results
+  std::string linear_failure;               ///< kLinearFailed: why the linear check could not be made
   /// The touchdown column: the run's touchdown flag, true for no equilibrium, absent for
   /// an invalid case.
   std::optional<bool> touchdown() const;
@@ -101,10 +117,11 @@ struct CaseResult {
 /// outside 0..cases()-1.
 CaseResult run_study_case(const StudySpec& spec, long index);
 
+/// How run_study runs a study.
 struct StudyRunOptions {
-  int threads = 0;                        // worker threads; 0: all hardware threads
-  std::optional<std::vector<long>> cases;  // the case indices to run, handed out in this order; absent: all
-  bool keep_results = true;               // false: only the callback sees each case (very large studies)
+  int threads = 0;                        ///< worker threads; 0: all hardware threads
+  std::optional<std::vector<long>> cases;  ///< the case indices to run, handed out in this order; absent: all
+  bool keep_results = true;               ///< false: only the callback sees each case (very large studies)
   /// Cases simulated in lock-step per thread (the batch simulator's lanes): 0 the CPU's
   /// natural width (natural_batch_lanes()), 1 one at a time with simulate(), or 2, 4, 8, 16.
   /// The results are the same, bit for bit, whatever the batch.
@@ -122,20 +139,22 @@ struct StudyRunOptions {
 /// `/usr/bin/time -f %M amcd sweep` on 20,000 and 60,000 one-parameter Monte Carlo cases) plus,
 /// per thread, the linear sweep's 10 KB a point (linearize::campbell_work).
 struct StudyWork {
-  double cases = 0.0;
-  double linear_points = 0.0;  // of the widest case; 0 without [metrics] linear
-  double memory_mb = 0.0;
+  double cases = 0.0;          ///< the study's cases
+  double linear_points = 0.0;  ///< of the widest case; 0 without [metrics] linear
+  double memory_mb = 0.0;      ///< estimated memory, MB
 };
+/// The work `spec` asks for on `threads` worker threads, estimated as above.
 StudyWork study_work(const StudySpec& spec, int threads);
 /// "" if study_work(spec, threads) fits max_memory_mb, else why not, with the figures (names
 /// max_memory_mb and linear_rpm_step).
 std::string check_study_work(const StudySpec& spec, int threads, double max_memory_mb);
 
+/// What run_study returns.
 struct StudyResult {
-  std::vector<CaseResult> cases;  // sorted by index (empty unless keep_results)
-  long computed = 0;              // cases run
-  int threads = 1;                // worker threads used
-  double seconds = 0.0;           // wall time
+  std::vector<CaseResult> cases;  ///< sorted by index (empty unless keep_results)
+  long computed = 0;              ///< cases run
+  int threads = 1;                ///< worker threads used
+  double seconds = 0.0;           ///< wall time, s
 };
 
 /// Runs the cases on worker threads. `on_case` (may be empty) is called on the calling
@@ -164,44 +183,63 @@ std::vector<std::string> study_columns(const StudySpec& spec);
 /// empty; touchdown 1 or 0), the status as its word.
 std::vector<std::variant<double, std::string>> study_values(const StudySpec& spec, const CaseResult& result);
 
+/// A study's summary: counts, yields, spreads and best cases.
 struct StudySummary {
-  std::string study;  // what the study is called (its file's path); set by the caller, "" otherwise
+  std::string study;  ///< what the study is called (its file's path); set by the caller, "" otherwise
+  /// The spec's kind (Monte Carlo, else grid) and whether it has linear results.
+  ///@{
   bool monte_carlo = false, linear = false;
-  std::vector<std::string> parameter_names;
-  long cases = 0;
-  long failed_cases = 0;                  // status other than ok
-  long linear_failed = 0;                 // status linear_failed: stability unknown, counted as not stable
+  ///@}
+  std::vector<std::string> parameter_names;  ///< the varied parameters
+  long cases = 0;                         ///< cases summarized
+  long failed_cases = 0;                  ///< status other than ok
+  long linear_failed = 0;                 ///< status linear_failed: stability unknown, counted as not stable
   /// The reasons of the linear_failed cases (the first 100 by case), case -> reason.
   std::map<long, std::string> linear_failures;
-  std::map<CaseStatus, long> status_counts;
-  long touchdown = 0;                     // touchdown flag set, or no equilibrium
-  long saturated = 0;                     // saturation_pct > 0
-  long unstable = 0;                      // sampled loop unstable somewhere in the range, or unknown (linear)
-  long simulation_unstable = 0;           // the simulation's own integration unstable, or unknown (linear)
-  long good = 0;                          // ok, no touchdown, no saturation, stable
+  std::map<CaseStatus, long> status_counts;  ///< cases per status
+  long touchdown = 0;                     ///< touchdown flag set, or no equilibrium
+  long saturated = 0;                     ///< saturation_pct > 0
+  long unstable = 0;                      ///< sampled loop unstable somewhere in the range, or unknown (linear)
+  long simulation_unstable = 0;           ///< the simulation's own integration unstable, or unknown (linear)
+  long good = 0;                          ///< ok, no touchdown, no saturation, stable
 
-  struct Yield {  // fractions of the cases, 0..1
+  /// Yields: fractions of the cases, 0..1.
+  struct Yield {
+    /// Without touchdown; without saturation.
+    ///@{
     double no_touchdown = 0.0, no_saturation = 0.0;
-    std::optional<double> stable, simulation_stable;  // when linear
-    double all = 0.0;
+    ///@}
+    /// Sampled loop stable; simulation stable (when linear).
+    ///@{
+    std::optional<double> stable, simulation_stable;
+    ///@}
+    double all = 0.0;  ///< good cases (ok, no touchdown, no saturation, stable)
   };
-  Yield yield;
+  Yield yield;  ///< the yields
 
-  struct Spread {  // of one metric column over the cases that have a value
-    long count = 0;
+  /// The spread of one metric column over the cases that have a value.
+  struct Spread {
+    long count = 0;  ///< cases with a value
+    /// Smallest and largest value.
+    ///@{
     double minimum = 0.0, maximum = 0.0;
-    double p05 = 0.0, p50 = 0.0, p95 = 0.0;  // linear interpolation between order statistics
+    ///@}
+    /// 5th, 50th and 95th percentiles: linear interpolation between order statistics.
+    ///@{
+    double p05 = 0.0, p50 = 0.0, p95 = 0.0;
+    ///@}
   };
-  std::map<std::string, Spread> spread;  // by column name (touchdown excluded)
+  std::map<std::string, Spread> spread;  ///< by column name (touchdown excluded)
 
-  struct Best {  // the smallest value among the ok cases without touchdown
-    long index = 0;  // the first case with it
-    double value = 0.0;
-    std::vector<double> parameters;  // in parameter_names order
-    long tied = 1;       // cases with this value (equal_at_rounding), this one included
-    long candidates = 0; // the ok cases without touchdown that have a value: tied == candidates means all tie
+  /// The best case of one column: the smallest value among the ok cases without touchdown.
+  struct Best {
+    long index = 0;  ///< the first case with it
+    double value = 0.0;  ///< the smallest value
+    std::vector<double> parameters;  ///< in parameter_names order
+    long tied = 1;       ///< cases with this value (equal_at_rounding), this one included
+    long candidates = 0; ///< the ok cases without touchdown that have a value: tied == candidates means all tie
   };
-  std::map<std::string, Best> best;  // by column name (touchdown excluded)
+  std::map<std::string, Best> best;  ///< by column name (touchdown excluded)
 };
 
 /// Whether two results are the same number but for rounding: |a - b| <= 1e-9 max(|a|, |b|)

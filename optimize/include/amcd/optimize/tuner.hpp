@@ -1,9 +1,10 @@
-// Tuning PD gains and set points: every candidate is checked first against the cheap linear
-// constraints (sampled closed loop stable over the run's rpm range with a margin on max |z|,
-// station-loop sensitivity peaks within an ISO 14839-3 zone), then run in the full nonlinear
-// simulation, whose metrics alone score it. A candidate the simulation rejects (touchdown,
-// non-finite state, no equilibrium) is infeasible, never a crash. Infeasible candidates score
-// above every feasible one (kInfeasibleScore plus the size of the violation).
+/// \file
+/// Tuning PD gains and set points: every candidate is checked first against the cheap linear
+/// constraints (sampled closed loop stable over the run's rpm range with a margin on max |z|,
+/// station-loop sensitivity peaks within an ISO 14839-3 zone), then run in the full nonlinear
+/// simulation, whose metrics alone score it. A candidate the simulation rejects (touchdown,
+/// non-finite state, no equilibrium) is infeasible, never a crash. Infeasible candidates score
+/// above every feasible one (kInfeasibleScore plus the size of the violation).
 #pragma once
 
 #include <chrono>
@@ -19,30 +20,35 @@
 
 namespace amcd::optimize {
 
+/// The score of an infeasible candidate starts here (plus the size of its violation), above
+/// every feasible score.
 inline constexpr double kInfeasibleScore = 1e6;
 
+/// What a feasible candidate must satisfy.
 struct TuneConstraints {
-  bool no_saturation = false;     // saturation_pct == 0 (no driver at its limit, ever)
-  bool cru_below_crlim = true;    // CRU < CRLIM: the supply limit never binds
-  double z_margin = 0.0;          // sampled loop: max |z| <= 1 - z_margin at every linear rpm point
-  char iso_zone = 'A';            // sensitivity peaks of the tuned loops within this zone; 0: off
-  linearize::IsoZoneLimits zone_limits;
-  int linear_points = 5;          // rpm points from rpm-initial to rpm-final for the linear checks
-  int frequency_points = 300;     // frequency grid of the sensitivity check
+  bool no_saturation = false;     ///< saturation_pct == 0 (no driver at its limit, ever)
+  bool cru_below_crlim = true;    ///< CRU < CRLIM: the supply limit never binds
+  double z_margin = 0.0;          ///< sampled loop: max |z| <= 1 - z_margin at every linear rpm point
+  char iso_zone = 'A';            ///< sensitivity peaks of the tuned loops within this zone; 0: off
+  linearize::IsoZoneLimits zone_limits;  ///< the zones' limits
+  int linear_points = 5;          ///< rpm points from rpm-initial to rpm-final for the linear checks
+  int frequency_points = 300;     ///< frequency grid of the sensitivity check
 };
 
+/// The mode placement's targets (TuneOptions::placement).
 struct PlacementTargets {
-  double damping = 0.0;       // target damping ratio of the tuned loops' modes
-  double frequency_hz = 0.0;  // target natural frequency |s|/2pi, Hz
+  double damping = 0.0;       ///< target damping ratio of the tuned loops' modes
+  double frequency_hz = 0.0;  ///< target natural frequency |s|/2pi, Hz
 };
 
+/// A tuning: what is tuned, how it is scored and constrained, and how the search runs.
 struct TuneOptions {
-  std::vector<DesignVariable> variables;
-  Objective objective;
-  bool placement = false;
-  PlacementTargets targets;
-  TuneConstraints constraints;
-  MinimizerOptions minimizer;
+  std::vector<DesignVariable> variables;  ///< the tuned variables, with their bounds
+  Objective objective;                    ///< what the nonlinear run's metrics are scored by
+  bool placement = false;                 ///< place_modes on the targets instead of a search
+  PlacementTargets targets;               ///< placement's targets
+  TuneConstraints constraints;            ///< what a feasible candidate satisfies
+  MinimizerOptions minimizer;             ///< the search's algorithms and budget
   /// Early stop of beaten candidates: when the objective can only grow as a run goes on (a
   /// non-negative sum of gprms, gppp, cru: maxima over the print intervals), a candidate's run
   /// stops once its running value exceeds the best feasible score its thread has found; it is
@@ -61,23 +67,24 @@ struct TuneOptions {
   Trigonometry search_trigonometry = Trigonometry::kPolynomial;
 };
 
+/// One evaluated candidate: its values, the linear checks, the nonlinear run and its score.
 struct Candidate {
-  std::vector<double> values;       // per tuned variable, report units (A/ft, A s/ft, in)
-  SimulationCase c;                 // the case it was run with
-  bool linear_ok = false;           // passed the linear checks
-  double max_abs_z = 0.0;           // sampled loop, worst over the linear rpm points
-  double worst_peak = 0.0;          // largest sensitivity peak of the tuned loops
-  std::string worst_loop;
-  bool simulated = false;
-  std::vector<IntervalRow> rows;    // the nonlinear run's per-interval table (when simulated)
-  Metrics metrics;
-  bool feasible = false;
-  std::string reason;               // why infeasible ("" when feasible)
-  double objective = 0.0;           // the objective's value (feasible or not, when simulated)
-  double score = 0.0;               // what the optimizer minimizes
-  double seconds = 0.0;
-  bool stopped_early = false;       // beaten: the run stopped once its objective exceeded the best
-  long samples_saved = 0;           // controller samples the early stop did not take (an estimate)
+  std::vector<double> values;       ///< per tuned variable, report units (A/ft, A s/ft, in)
+  SimulationCase c;                 ///< the case it was run with
+  bool linear_ok = false;           ///< passed the linear checks
+  double max_abs_z = 0.0;           ///< sampled loop, worst over the linear rpm points
+  double worst_peak = 0.0;          ///< largest sensitivity peak of the tuned loops
+  std::string worst_loop;           ///< the loop with it ("axial A" .. "radial C")
+  bool simulated = false;           ///< the nonlinear run was made (the linear checks passed)
+  std::vector<IntervalRow> rows;    ///< the nonlinear run's per-interval table (when simulated)
+  Metrics metrics;                  ///< the run's metrics (when simulated)
+  bool feasible = false;            ///< passed every check and constraint
+  std::string reason;               ///< why infeasible ("" when feasible)
+  double objective = 0.0;           ///< the objective's value (feasible or not, when simulated)
+  double score = 0.0;               ///< what the optimizer minimizes
+  double seconds = 0.0;             ///< wall time of the evaluation, s
+  bool stopped_early = false;       ///< beaten: the run stopped once its objective exceeded the best
+  long samples_saved = 0;           ///< controller samples the early stop did not take (an estimate)
 };
 
 /// Linear checks, then the nonlinear run. Never throws for a bad candidate.
@@ -103,37 +110,50 @@ std::vector<Candidate> evaluate_candidates(
 /// cru (maxima over the print intervals) with weights >= 0.
 bool monotone_objective(const Objective& objective);
 
+/// How near a bound a tuned value counts as on it, a fraction of the unit box (VariableOnBound).
+inline constexpr double kOnBoundTolerance = 1e-3;  // fraction of the unit box
 /// A tuned variable whose final value lies on a bound of its search range: within
 /// kOnBoundTolerance of it in the optimizer's unit box (the log scale for gains). The optimum
 /// may lie beyond it: widen the bound (--bounds) or accept the limit.
-inline constexpr double kOnBoundTolerance = 1e-3;  // fraction of the unit box
 struct VariableOnBound {
-  std::string name;    // as in tuned_variables (kaa, kar, set_point_a, ...)
-  std::string bound;   // "lower" or "upper"
-  double value = 0.0;  // the tuned value, report units (A/ft, A s/ft, in)
-  double limit = 0.0;  // the bound it sits on, same units
+  std::string name;    ///< as in tuned_variables (kaa, kar, set_point_a, ...)
+  std::string bound;   ///< "lower" or "upper"
+  double value = 0.0;  ///< the tuned value, report units (A/ft, A s/ft, in)
+  double limit = 0.0;  ///< the bound it sits on, same units
 };
 
 /// The tuned variables of `values` (one per variable, report units) that lie on a bound.
 std::vector<VariableOnBound> variables_on_bound(const std::vector<DesignVariable>& variables,
                                                 const std::vector<double>& values);
 
+/// A tuning's outcome.
 struct TuneResult {
-  Candidate baseline, tuned;        // tuned: the best candidate, re-simulated from scratch
-  std::vector<VariableOnBound> on_bound;  // tuned variables that ended on a bound (empty: none)
+  /// The case's own values (baseline) and the best candidate, re-simulated from scratch (tuned;
+  /// the baseline when nothing better was found).
+  ///@{
+  Candidate baseline, tuned;
+  ///@}
+  std::vector<VariableOnBound> on_bound;  ///< tuned variables that ended on a bound (empty: none)
+  /// Objective evaluations (all threads), nonlinear runs made, and candidates the linear checks
+  /// rejected before a run.
+  ///@{
   int evaluations = 0, nonlinear_runs = 0, linear_rejections = 0;
-  double seconds = 0.0;
-  bool stopped_by_time = false;
-  int threads = 1;
-  int batch_lanes = 1;              // the batched stages' lanes per thread
-  std::string method;               // "direct-l+bobyqa", "ceres placement", ...
-  int stopped_early = 0;            // candidates whose run the early stop ended (beaten)
-  long samples_saved = 0;           // controller samples those runs did not take (an estimate)
+  ///@}
+  double seconds = 0.0;             ///< wall time, s
+  bool stopped_by_time = false;     ///< max_time ended the search
+  int threads = 1;                  ///< threads used
+  int batch_lanes = 1;              ///< the batched stages' lanes per thread
+  std::string method;               ///< "direct-l+bobyqa", "ceres placement", ...
+  int stopped_early = 0;            ///< candidates whose run the early stop ended (beaten)
+  long samples_saved = 0;           ///< controller samples those runs did not take (an estimate)
 };
 
 /// on_candidate(candidate, thread, stage, evaluations so far) is called under a lock.
 using CandidateCallback = std::function<void(const Candidate&, int, const char*, int)>;
 
+/// Tunes `options.variables` of `base`: evaluates the baseline, then searches (or places the
+/// modes), then re-simulates the best candidate; never reports one worse than the baseline.
+/// `on_candidate` sees every search candidate as it becomes final.
 TuneResult tune(const SimulationCase& base, const TuneOptions& options, const CandidateCallback& on_candidate = {});
 
 /// Ceres least squares: the tuned gains that put the sampled closed loop's modes of the tuned
