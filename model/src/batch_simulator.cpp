@@ -345,12 +345,19 @@ std::vector<BatchCaseResult> simulate_batch_threads(std::span<const SimulationCa
 }
 }  // namespace
 
+bool BatchOptions::IsValid(std::string* why) const {
+  std::string problem;
+  if (lanes != 0 && lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8 && lanes != 16)
+    problem = "batch lanes = " + std::to_string(lanes) + ": must be 0, 1, 2, 4, 8 or 16";
+  else if (threads < 0 || threads > 4096)
+    problem = "batch threads = " + std::to_string(threads) + ": must be 0 (all cores) or 1..4096";
+  if (why && !problem.empty()) *why = problem;
+  return problem.empty();
+}
+
 std::vector<BatchCaseResult> simulate_batch(std::span<const SimulationCase> cases, const BatchOptions& options) {
+  if (std::string why; !options.IsValid(&why)) throw InputError(why);
   const int lanes = options.lanes == 0 ? natural_batch_lanes() : options.lanes;
-  if (lanes != 1 && lanes != 2 && lanes != 4 && lanes != 8 && lanes != 16)
-    throw InputError("batch lanes = " + std::to_string(options.lanes) + ": must be 0, 1, 2, 4, 8 or 16");
-  if (options.threads < 0 || options.threads > 4096)
-    throw InputError("batch threads = " + std::to_string(options.threads) + ": must be 0 (all cores) or 1..4096");
   const int threads = options.threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
                                            : options.threads;
   if (threads > 1 && cases.size() > 1) return simulate_batch_threads(cases, options, lanes, threads);

@@ -20,28 +20,16 @@ WarpFitOptions make_fit_options(const FitRequest& q) {
     else throw InputError("fit: '" + item + "' is not known: give axial, radial, phase, offsets (comma-separated)");
   }
   if (q.fit_phase) w.fit_phase = true;
-  if (w.fit_phase && !w.fit_axial && !w.fit_radial)
-    throw InputError("fit phase frees the phases of the fitted amplitudes: add axial or radial");
-  for (int order : q.harmonics) {
-    if (order < 1 || order > 8 || order == 2)
-      throw InputError("harmonics: '" + std::to_string(order) +
-                                  "' must be an order 1..8 other than 2 (2/rev is axial_warp)");
-    w.harmonics.push_back(order);
-  }
-  if (!w.fit_axial && !w.fit_radial && w.harmonics.empty()) throw InputError("fit: nothing to fit");
-  auto noise = [](double v, const char* name) {
-    if (std::isnan(v)) return std::optional<double>{};
-    if (!(std::isfinite(v) && v > 0.0)) throw InputError(std::string(name) + " must be finite and > 0");
-    return std::optional<double>{v};
-  };
-  w.noise = noise(q.noise, "noise (in)");
-  w.noise_current = noise(q.noise_current, "noise_current (A)");
-  w.noise_relative = noise(q.noise_relative, "noise_relative");
+  w.harmonics = q.harmonics;
+  // NaN: not given (the noise is then estimated); any other value is the option's (IsValid checks it).
+  auto given = [](double v) { return std::isnan(v) ? std::optional<double>{} : std::optional<double>{v}; };
+  w.noise = given(q.noise);
+  w.noise_current = given(q.noise_current);
+  w.noise_relative = given(q.noise_relative);
   w.rpm_initial_given = q.rpm_initial_given;
-  if (q.threads < 0 || q.threads > 1024) throw InputError("threads must be in 0..1024 (0: all cores)");
-  if (q.max_iterations < 1 || q.max_iterations > 10000) throw InputError("max_iterations must be in 1..10000");
   w.threads = q.threads;
   w.max_iterations = q.max_iterations;
+  if (std::string why; !w.IsValid(&why)) throw InputError(why);  // the options' ranges, checked once
   return w;
 }
 

@@ -250,12 +250,26 @@ MinimizerResult minimize_box(int dimension, const std::function<double(const std
   return minimize_box(dimension, batch, start_unit, o, on_evaluation);
 }
 
+bool MinimizerOptions::IsValid(std::string* why) const {
+  std::string problem;
+  const bool both = global != "none" && local != "none";
+  if (global == "none" && local == "none") problem = "algorithm: no stage to run";
+  else if (max_evaluations < 1 || max_evaluations > 1000000)
+    problem = "max_evaluations " + std::to_string(max_evaluations) + " is out of range: 1..1000000";
+  else if (!(std::isfinite(max_time) && max_time >= 0.0)) problem = "max_time must be finite and >= 0 (0: no limit)";
+  else if (threads < 0 || threads > 1024) problem = "threads must be in 0..1024 (0: all cores)";
+  else if (both && !(global_fraction > 0.0 && global_fraction < 1.0)) problem = "global_fraction must be in (0, 1)";
+  else if (!(std::isfinite(local_initial_step) && local_initial_step > 0.0)) problem = "local_initial_step must be finite and > 0";
+  else if (lanes < 1) problem = "lanes must be >= 1";
+  if (why && !problem.empty()) *why = problem;
+  return problem.empty();
+}
+
 MinimizerResult minimize_box(int dimension, const BatchObjective& f, const std::vector<double>& start_unit,
                              const MinimizerOptions& o, const std::function<void(const Evaluation&)>& on_evaluation) {
   if (dimension < 1) throw InputError("minimize_box: no variables");
-  if (o.max_evaluations < 1) throw InputError("max_evaluations must be >= 1");
+  if (std::string why; !o.IsValid(&why)) throw InputError(why);
   const bool has_global = o.global != "none", has_local = o.local != "none";
-  if (!has_global && !has_local) throw InputError("algorithm: no stage to run");
   int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::max(1, std::min(threads, o.max_evaluations));
   const int global_share = has_global ? static_cast<int>(std::floor(o.max_evaluations * (has_local ? o.global_fraction : 1.0) / threads)) : 0;

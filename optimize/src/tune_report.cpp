@@ -47,24 +47,11 @@ TuneOptions make_tune_options(const SimulationCase& base, const TuneRequest& q) 
   if (!t.placement && (std::isfinite(q.target_damping) || std::isfinite(q.target_frequency)))
     throw InputError("target_damping and target_frequency apply to objective placement only (objective is " +
                                 q.objective + ")");
-  if (q.max_evaluations < 1 || q.max_evaluations > 1000000)
-    throw InputError("max_evaluations " + std::to_string(q.max_evaluations) + " is out of range: 1..1000000");
-  if (!(std::isfinite(q.max_time) && q.max_time >= 0.0))
-    throw InputError("max_time must be finite and >= 0 (0: no limit)");
-  if (q.threads < 0 || q.threads > 1024) throw InputError("threads must be in 0..1024 (0: all cores)");
-  if (!(q.global_fraction > 0.0 && q.global_fraction < 1.0))
-    throw InputError("global_fraction must be in (0, 1)");
-  if (!(std::isfinite(q.z_margin) && q.z_margin >= 0.0 && q.z_margin < 1.0))
-    throw InputError("z_margin must be in [0, 1)");
-  if (q.linear_points < 1 || q.linear_points > 1000) throw InputError("linear_points must be in 1..1000");
   const std::string& z = q.iso_zone;
   if (z != "A" && z != "B" && z != "C" && z != "D" && z != "none")
     throw InputError("iso_zone must be A, B, C, D or none");
-  if (std::string why; !linearize::IsValid(q.zones, &why)) throw InputError(why);
   t.minimizer.max_evaluations = q.max_evaluations;
   t.early_stop = q.early_stop;
-  if (!(q.batch == 0 || q.batch == 1 || q.batch == 2 || q.batch == 4 || q.batch == 8 || q.batch == 16))
-    throw InputError("batch " + std::to_string(q.batch) + " is not a lane count: 0 (the CPU's natural width), 1, 2, 4, 8 or 16");
   t.batch = q.batch;
   if (q.search_trig == "polynomial") t.search_trigonometry = Trigonometry::kPolynomial;
   else if (q.search_trig == "library") t.search_trigonometry = Trigonometry::kLibrary;
@@ -79,6 +66,8 @@ TuneOptions make_tune_options(const SimulationCase& base, const TuneRequest& q) 
   t.constraints.iso_zone = z == "none" || z == "D" ? 0 : z[0];
   t.constraints.zone_limits = q.zones;
   t.constraints.linear_points = q.linear_points;
+  // The options' own ranges (TuneOptions::IsValid, MinimizerOptions::IsValid), checked once.
+  if (std::string why; !t.IsValid(&why)) throw InputError(why);
   return t;
 }
 

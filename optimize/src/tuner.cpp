@@ -1,5 +1,6 @@
 #include "amcd/optimize/tuner.hpp"
 
+#include "amcd/linearize/report.hpp"
 #include "amcd/model/errors.hpp"
 
 #include <algorithm>
@@ -279,7 +280,37 @@ std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const Tun
   return out;
 }
 
+bool TuneOptions::IsValid(std::string* why) const {
+  std::string problem;
+  const TuneConstraints& k = constraints;
+  if (variables.empty()) problem = "tune: no variables to tune";
+  for (const DesignVariable& v : variables)
+    if (problem.empty() && !(std::isfinite(v.lower) && std::isfinite(v.upper) && v.lower < v.upper))
+      problem = "tune: " + v.name + " needs finite bounds lower < upper";
+  if (!problem.empty()) {
+  } else if (!placement && !minimizer.IsValid(&problem)) {
+  } else if (placement && !(std::isfinite(targets.damping) && targets.damping > 0.0 && targets.damping < 1.5)) {
+    problem = "objective placement needs target_damping Z with 0 < Z < 1.5";
+  } else if (placement && !(std::isfinite(targets.frequency_hz) && targets.frequency_hz > 0.0)) {
+    problem = "objective placement needs target_frequency HZ > 0";
+  } else if (!(std::isfinite(k.z_margin) && k.z_margin >= 0.0 && k.z_margin < 1.0)) {
+    problem = "z_margin must be in [0, 1)";
+  } else if (k.linear_points < 1 || k.linear_points > 1000) {
+    problem = "linear_points must be in 1..1000";
+  } else if (k.frequency_points < 10 || k.frequency_points > 100000) {
+    problem = "frequency_points must be in 10..100000";
+  } else if (k.iso_zone != 0 && k.iso_zone != 'A' && k.iso_zone != 'B' && k.iso_zone != 'C') {
+    problem = "iso_zone must be A, B, C, D or none";
+  } else if (!linearize::IsValid(k.zone_limits, &problem)) {
+  } else if (!(batch == 0 || batch == 1 || batch == 2 || batch == 4 || batch == 8 || batch == 16)) {
+    problem = "batch " + std::to_string(batch) + " is not a lane count: 0 (the CPU's natural width), 1, 2, 4, 8 or 16";
+  }
+  if (why && !problem.empty()) *why = problem;
+  return problem.empty();
+}
+
 TuneResult tune(const SimulationCase& base, const TuneOptions& o, const CandidateCallback& on_candidate) {
+  if (std::string why; !o.IsValid(&why)) throw InputError(why);
   const auto start = std::chrono::steady_clock::now();
   TuneResult r;
   const int n = static_cast<int>(o.variables.size());

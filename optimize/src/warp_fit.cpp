@@ -481,22 +481,43 @@ void starting_guess(FitContext& f, std::vector<double>& theta) {
 
 }  // namespace
 
+bool WarpFitOptions::IsValid(std::string* why) const {
+  std::string problem;
+  auto noise_ok = [](const std::optional<double>& v) { return !v || (std::isfinite(*v) && *v > 0.0); };
+  if (fit_phase && !fit_axial && !fit_radial) problem = "fit phase frees the phases of the fitted amplitudes: add axial or radial";
+  else if (!fit_axial && !fit_radial && harmonics.empty()) problem = "fit: nothing to fit";
+  else if (harmonics.size() > static_cast<std::size_t>(WarpParameters::kMaxHarmonics))
+    problem = "harmonics: at most 4 extra harmonics";
+  for (int order : harmonics)
+    if (problem.empty() && (order < 1 || order > kMaxWarpOrder || order == 2))
+      problem = "harmonics: '" + std::to_string(order) + "' must be an order 1..8 other than 2 (2/rev is axial_warp)";
+  if (!problem.empty()) {
+  } else if (!noise_ok(noise)) {
+    problem = "noise (in) must be finite and > 0";
+  } else if (!noise_ok(noise_current)) {
+    problem = "noise_current (A) must be finite and > 0";
+  } else if (!noise_ok(noise_relative)) {
+    problem = "noise_relative must be finite and > 0";
+  } else if (threads < 0 || threads > 1024) {
+    problem = "threads must be in 0..1024 (0: all cores)";
+  } else if (max_iterations < 1 || max_iterations > 10000) {
+    problem = "max_iterations must be in 1..10000";
+  }
+  if (why && !problem.empty()) *why = problem;
+  return problem.empty();
+}
+
 WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<MeasuredRun>& data, const WarpFitOptions& o) {
+  if (std::string why; !o.IsValid(&why)) throw InputError(why);
   if (data.empty()) throw DataError("give at least one data file");
   FitContext f;
   f.base = base_in;
   f.specs = parameter_specs(o);
   if (f.specs.empty()) throw DataError("fit: nothing to fit");
-  // Extra harmonics join the case's warp.
+  // Extra harmonics join the case's warp (their orders checked by IsValid).
   if (!o.harmonics.empty()) {
-    if (o.harmonics.size() > static_cast<std::size_t>(WarpParameters::kMaxHarmonics))
-      throw DataError("harmonics: at most 4 extra harmonics");
     f.base.plant.warp.harmonic_count = static_cast<int>(o.harmonics.size());
-    for (std::size_t h = 0; h < o.harmonics.size(); ++h) {
-      if (o.harmonics[h] < 1 || o.harmonics[h] > kMaxWarpOrder || o.harmonics[h] == 2)
-        throw DataError("harmonics: orders are 1..8 other than 2 (the listing's 2/rev is axial_warp)");
-      f.base.plant.warp.harmonics[h] = {o.harmonics[h], 0.0, 0.0};
-    }
+    for (std::size_t h = 0; h < o.harmonics.size(); ++h) f.base.plant.warp.harmonics[h] = {o.harmonics[h], 0.0, 0.0};
   }
   f.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   for (const MeasuredRun& d : data) {

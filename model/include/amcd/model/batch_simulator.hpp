@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <exception>
 #include <functional>
+#include <string>
 #include <span>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct BatchOptions {
   /// before its lane takes the next case: keep_running may use what it learns (an early
   /// stop's bound from the cases finished so far).
   std::function<void(std::size_t index, const BatchCaseResult& result)> on_case_done;
+  /// True if the options can be run; else false and *why (if given) names the field and its
+  /// valid range (lanes 0, 1, 2, 4, 8 or 16; threads 0..4096).
+  bool IsValid(std::string* why) const;
 };
 
 /// One case's outcome: its result, or the exception simulate() would have thrown for it

@@ -35,6 +35,10 @@ struct MinimizerOptions {
   int threads = 0;                  ///< 0: all hardware threads
   double global_fraction = 0.6;     ///< share of the budget for the global stage
   double local_initial_step = 0.05; ///< in unit-box coordinates
+  /// True if the options can be run; else false and *why (if given) names the field and its
+  /// valid range: not both stages none; max_evaluations 1..1e6; max_time finite >= 0; threads
+  /// 0..1024; global_fraction in (0, 1) when both stages run; local_initial_step > 0; lanes >= 1.
+  bool IsValid(std::string* why) const;
 };
 
 /// Parses "direct-l+bobyqa", "crs2", "bobyqa", "none+sbplx" into options.global/local.

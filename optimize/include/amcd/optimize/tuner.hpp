@@ -65,6 +65,12 @@ struct TuneOptions {
   /// rounding of the library's). The baseline and the tuned candidate are always re-run with
   /// the case's own, and those are the numbers reported.
   Trigonometry search_trigonometry = Trigonometry::kPolynomial;
+  /// True if tune() can run these options; else false and *why (if given) names the field and
+  /// its valid range: at least one variable, each with finite bounds lower < upper; the search
+  /// (minimizer.IsValid) or, for placement, targets with 0 < damping < 1.5 and frequency_hz > 0;
+  /// z_margin in [0, 1); linear_points 1..1000; frequency_points 10..100000; iso_zone 0 or
+  /// 'A'..'C' with valid zone_limits; batch 0, 1, 2, 4, 8 or 16.
+  bool IsValid(std::string* why) const;
 };
 
 /// One evaluated candidate: its values, the linear checks, the nonlinear run and its score.

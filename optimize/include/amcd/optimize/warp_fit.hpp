@@ -38,6 +38,10 @@ struct WarpFitOptions {
   bool rpm_initial_given = false;         ///< the case's rpm-initial, not the data's first RPM
   int threads = 0;                        ///< 0: all cores
   int max_iterations = 50;                ///< Ceres iterations at most
+  /// True if fit_warp() can run these options; else false and *why (if given) names the field:
+  /// something to fit; fit_phase with axial or radial; at most 4 harmonics, each an order 1..8
+  /// other than 2; each noise given finite and > 0; threads 0..1024; max_iterations 1..10000.
+  bool IsValid(std::string* why) const;
 };
 
 /// One fitted parameter: its start, its estimate and standard deviation.
