@@ -16,8 +16,8 @@
 
 namespace amcd::files {
 
-inline constexpr std::size_t kMaxTomlFileBytes = std::size_t{16} << 20;  // case and study files: 16 MiB
-inline constexpr int kMaxTomlDepth = 64;  // tables, arrays, inline tables and dotted-key parts, nested
+inline constexpr std::size_t kMaxTomlFileBytes = std::size_t{16} << 20;  ///< case and study files: 16 MiB at most
+inline constexpr int kMaxTomlDepth = 64;  ///< tables, arrays, inline tables and dotted-key parts, nested
 
 /// The whole content of the regular file `path`, at most `max_bytes` long. `what` names the
 /// option in messages ("--config"). Throws InputError: "WHAT PATH: no such file", "... is a

@@ -9,10 +9,11 @@
 
 namespace amcd::files {
 
+/// A study file read: the spec it describes, where it came from, where it asks its output to go.
 struct Study {
-  std::string path;           // the study file
-  optimize::StudySpec spec;
-  std::string out;            // from the file's out = "FILE.csv", if given
+  std::string path;           ///< the study file
+  optimize::StudySpec spec;   ///< the cases it describes and how they are run
+  std::string out;            ///< from the file's out = "FILE.csv", if given ("" otherwise)
 };
 
 /// Reads a study file; throws FileError naming the file, line and key.
