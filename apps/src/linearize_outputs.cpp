@@ -173,8 +173,28 @@ void write_frequency_response_csv(std::FILE* f, const lin::LinearizationReport& 
   }
 }
 
+/// The Bode picture's note on where each loop's phase starts: arg L(0) is -180 deg where
+/// L(0) < 0, the station's loop alone holding a direction that is statically unstable (the
+/// magnets' negative stiffness): every axial station (opening one frees a tilt), and radial C
+/// with the listing's force resolution (F1 = (FRA - FRB) sin30 - FRC has no X1 from A and B);
+/// 0 deg where L(0) > 0, the other loops already holding it.
+std::string phase_start_note(const lin::LinearizationReport& r) {
+  std::string negative, positive;
+  for (const lin::LoopResponse& l : loops_of(r, 0)) {
+    if (l.loop_response.empty()) continue;
+    std::string& list = l.loop_response.front().real() < 0.0 ? negative : positive;
+    list += (list.empty() ? "" : ", ") + l.loop;
+  }
+  std::string note = "phase at 0 Hz:";
+  if (!negative.empty())
+    note += " -180 deg where L(0) < 0 (" + negative + "): that loop alone holds a direction the magnets' negative "
+            "stiffness makes statically unstable;";
+  if (!positive.empty()) note += " 0 deg where L(0) > 0 (" + positive + "): the other loops hold it too";
+  return note;
+}
+
 std::string bode_plot_script(const lin::LinearizationReport& r, const std::string& png) {
-  std::string s = header(r, png, 1500, 950);
+  std::string s = header(r, png, 1500, 980);
   s += "set multiplot layout 2,2 title " +
        gnuplot_quote("AMCD station loops, Bode diagram of the loop gain L (each loop broken at its current, the others "
                      "closed): " + plot_title_conditions(r)) +
@@ -193,7 +213,8 @@ std::string bode_plot_script(const lin::LinearizationReport& r, const std::strin
     s += "plot " + loop_curves(r, model, [](int k) { return "1:" + column(2 + 5 * k); }) +
          ", 0 with lines lc rgb 'black' dt 2 lw 1 title '0 dB'\n";
   }
-  s += "unset key\n";
+  s += "unset key\nset label 10 " + gnuplot_quote(phase_start_note(r)) + " at screen 0.01, screen 0.012 left font ',9'\n";
+  s += "set bmargin 4.5\n";
   for (int model = 0; model < 2; ++model) {
     s += "set title " + gnuplot_quote(std::string("phase, ") + kModelTitles[model] + " (legend above)") +
          "\nset ylabel 'phase of L (deg)'\nset ytics 90\nset yrange [*:*]\n";

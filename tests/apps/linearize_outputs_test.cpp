@@ -125,5 +125,33 @@ TEST(LinearizeMatlab, TheScriptBuildsEveryNamedModelWithTheSampleTime) {
   EXPECT_EQ(*p, ']');
 }
 
+// The sign of L(0) (where the Bode phase starts: -180 deg below zero, 0 deg above) follows the
+// statics: every axial loop, opened, frees a tilt no other loop holds (L(0) < 0); of the radial
+// loops only C with the listing's force resolution (F1 = (FRA - FRB) sin30 - FRC) is held by no
+// other; with the consistent resolution every radial loop is held by the others. The picture's
+// note names them so.
+TEST(LinearizeOutputs, BodePhaseStartsWhereTheStaticLoopSaysItDoes) {
+  auto starts = [](bool fix_radial) {
+    SimulationCase c;
+    if (fix_radial) c.plant.radial_resolution = RadialResolution::kConsistent;
+    std::map<std::string, double> l0;
+    for (const auto& l : lin::loop_responses(lin::linearize(c, 500.0), lin::ModelKind::kContinuous, 40))
+      l0[l.loop] = l.loop_response.front().real();
+    return l0;
+  };
+  const auto listing = starts(false), consistent = starts(true);
+  for (const char* axial : {"axial A", "axial B", "axial C"}) {
+    EXPECT_LT(listing.at(axial), 0.0) << axial;
+    EXPECT_LT(consistent.at(axial), 0.0) << axial;
+  }
+  EXPECT_GT(listing.at("radial A"), 0.0);
+  EXPECT_GT(listing.at("radial B"), 0.0);
+  EXPECT_LT(listing.at("radial C"), 0.0);
+  for (const char* radial : {"radial A", "radial B", "radial C"}) EXPECT_GT(consistent.at(radial), 0.0) << radial;
+  const std::string script = bode_plot_script(report(), "b.png");
+  EXPECT_NE(script.find("-180 deg where L(0) < 0 (axial A, axial B, axial C, radial C)"), std::string::npos) << script;
+  EXPECT_NE(script.find("0 deg where L(0) > 0 (radial A, radial B)"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace amcd::apps
