@@ -91,4 +91,10 @@ if(AMCD_BUILD_TESTS)
   else()
     message(STATUS "amcd Python module: ${Python_EXECUTABLE} has no pytest; python.pytest not registered (install python3-pytest)")
   endif()
+  # The Python reference page is the module's docstrings (scripts/python_reference.py rewrites it).
+  add_test(NAME docs.python_reference
+           COMMAND "${Python_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/scripts/python_reference.py" --check
+                   "${PROJECT_SOURCE_DIR}/docs/python-reference.md")
+  set_tests_properties(docs.python_reference PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()

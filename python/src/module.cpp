@@ -551,20 +551,66 @@ case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.
       });
 
   m.def("simulate", &simulate_case, py::arg("case"), py::arg("history_every") = 0, R"doc(
-Runs the nonlinear simulation (as `amcd simulate`). history_every = N > 0 also keeps every N-th
-sample (the first included) in result.history. Releases the GIL; Ctrl-C stops it.)doc");
+Runs the nonlinear simulation (as `amcd simulate`). Releases the GIL; Ctrl-C stops it.
+
+Parameters
+----------
+case : amcd.Case
+    The case (file units: inches, degrees, the listing's units otherwise).
+history_every : int, >= 0
+    N > 0 also keeps every N-th controller sample (the first included) in result.history;
+    0 keeps none.
+
+Returns
+-------
+amcd.SimulationResult
+    result.intervals: dict of the --csv columns (amcd.interval_columns()), each a 1-D float64
+    array of shape (n_intervals,) in report units (s, rev/min, in, A, percent; NP a count);
+    result.history: dict of the --history columns, each of shape (n_kept_samples,).
+    A touchdown or divergence is result.status, not an exception; ValueError for a case that
+    cannot run (its key and range named).)doc");
   m.def("simulate_batch", &simulate_batch_cases, py::arg("cases"), py::arg("batch") = 0, py::arg("threads") = 0, R"doc(
-Runs many cases on the batch simulator: `batch` lanes in lock-step per thread (0: the CPU's
-natural width), on `threads` threads (0: all cores). A list of results, one per case, in order,
-each equal to amcd.simulate(case)'s bit for bit (no history). A case simulate() would refuse
-raises ValueError naming its index. With trig="polynomial" cases the warp's sin/cos run in the
-vector lanes (faster). Releases the GIL; Ctrl-C stops it.)doc");
+Runs many cases on the batch simulator. Releases the GIL; Ctrl-C stops it.
+
+Parameters
+----------
+cases : list of amcd.Case, length n
+batch : int, 0, 1, 2, 4, 8 or 16
+    Lanes in lock-step per thread; 0 the CPU's natural width.
+threads : int, >= 0
+    Threads; 0 all cores.
+
+Returns
+-------
+list of amcd.SimulationResult, length n
+    In the order of `cases`, each equal to amcd.simulate(case)'s bit for bit (no history).
+    A case simulate() would refuse raises ValueError naming its index. With trig="polynomial"
+    the warp's sin/cos run in the vector lanes (faster).)doc");
 
   const linearize::IsoZoneLimits zones;
   m.def("linearize", &linearize_case, py::arg("case"), py::arg("rpm") = 0.0, py::arg("points") = 1200,
         py::arg("iso_ab") = zones.ab, py::arg("iso_bc") = zones.bc, py::arg("iso_cd") = zones.cd, R"doc(
-The linearization at `rpm` (rev/min): a dict with the keys of `amcd linearize --json`, matrices
-as 2-D numpy arrays (e.g. lin["continuous"]["A"]).)doc");
+The linearization at one spin rate, as `amcd linearize --json`.
+
+Parameters
+----------
+case : amcd.Case
+rpm : float
+    Spin rate of the operating point, rev/min.
+points : int, 10..100000
+    Frequencies of the loop responses, log-spaced from 0.01 Hz to the Nyquist frequency 1/(2 dt).
+iso_ab, iso_bc, iso_cd : float
+    ISO 14839-3 zone limits of the peak sensitivity |S| (ratios, not dB).
+
+Returns
+-------
+dict
+    The keys of `amcd linearize --json`. Matrices are 2-D float64 arrays in the listing's units
+    (ft, rad, A, s; names and units beside them, e.g. lin["continuous"]["state_names"]). With
+    the listing's PD: lin["continuous"]: A (12, 12), B (12, 6), C (6, 12), D (6, 6), E (12, 3),
+    F (6, 3), Kp and Kd (6, 6); lin["sampled"]: A = Phi (18, 18), B (18, 6), C (6, 18), Ad
+    (12, 12), Bd (12, 6); lin["simulation"]: A = Phi (30, 30), B (30, 6), C (6, 30) (more
+    states with controller blocks). lin["sensitivity"]: the loops' peaks, zones and margins.)doc");
 
   const linearize::CampbellOptions campbell_defaults;
   m.def("campbell", &campbell_case, py::arg("case"), py::arg("rpm_min") = campbell_defaults.rpm_min,
@@ -572,10 +618,30 @@ as 2-D numpy arrays (e.g. lin["continuous"]["A"]).)doc");
         py::arg("threads") = campbell_defaults.threads, py::arg("refine") = campbell_defaults.refine,
         py::arg("transmissibility") = campbell_defaults.transmissibility,
         py::arg("max_memory_mb") = campbell_defaults.max_memory_mb, R"doc(
-Eigenvalues versus spin rate: a dict with the keys of `amcd campbell --json` (the first unstable
-rpm and the refined stability boundary of each model). A sweep estimated to need more than
-max_memory_mb (about 10 KB a point) raises ValueError before it starts. Releases the GIL; Ctrl-C
-stops it.)doc");
+Eigenvalues versus spin rate (a Campbell sweep), as `amcd campbell --json`. Releases the GIL;
+Ctrl-C stops it.
+
+Parameters
+----------
+case : amcd.Case
+rpm_min, rpm_max, rpm_step : float
+    The sweep, rev/min: (rpm_max - rpm_min) / rpm_step + 1 points.
+threads : int, >= 0
+    Threads; 0 all cores.
+refine : bool
+    Bisect each model's stability boundary between sweep points.
+transmissibility : bool
+    Also the warp transmissibility (and its peak responses).
+max_memory_mb : float, > 0
+    Work bound: a sweep estimated to need more (about 10 KB a point) raises ValueError before
+    it starts.
+
+Returns
+-------
+dict
+    The keys of `amcd campbell --json`: first_unstable_rpm and stability_boundary_rpm per model
+    (rev/min, None when stable), first_unstable_mode, critical_speeds (a list of dicts: rpm,
+    order, mode, whirl, frequency_hz, separation margin, ...), modes, and the sweep's settings.)doc");
 
   const optimize::TuneRequest tune_defaults;
   m.def("tune", &tune_case, py::arg("case"), py::arg("tune"), py::arg("objective") = tune_defaults.objective,
@@ -591,10 +657,29 @@ stops it.)doc");
         py::arg("target_damping") = tune_defaults.target_damping,
         py::arg("target_frequency") = tune_defaults.target_frequency, py::arg("batch") = tune_defaults.batch,
         py::arg("search_trig") = tune_defaults.search_trig, py::arg("early_stop") = tune_defaults.early_stop, R"doc(
-Tunes the design variables `tune` (kaa, kar, kra, krr, set_point, set_point_a/_b/_c) as `amcd tune`
-does, every candidate run in the nonlinear simulation: a dict with the keys of `amcd tune --json`.
-bounds: {"kaa": (3000, 12000)} or "kaa=3000:12000". batch, search_trig and early_stop are the
-CLI's --batch, --search-trig and --no-early-stop. Releases the GIL; Ctrl-C stops it.)doc");
+Tunes gains and set points as `amcd tune` does, every candidate run in the nonlinear simulation.
+Releases the GIL; Ctrl-C stops it. Every argument is the option of the same name of
+`amcd tune` (docs/reference/options.md), with its unit and range.
+
+Parameters
+----------
+case : amcd.Case
+tune : list of str
+    The design variables: kaa (A/ft), kar (A*s/ft), kra, krr, set_point, set_point_a/_b/_c
+    (in), or a controller block's field by name (axial.notch.frequency).
+objective : str
+    gprms, gppp, saturation, crbar, cru, a weighted sum "gprms=1,cru=0.001", or placement.
+bounds : dict or str, optional
+    {"kaa": (3000, 12000)} or "kaa=3000:12000", in the variables' units.
+batch, search_trig, early_stop
+    The CLI's --batch, --search-trig and --no-early-stop.
+
+Returns
+-------
+dict
+    The keys of `amcd tune --json`: tuned and baseline (the variables' values), metrics
+    {baseline, tuned} (gprms, gppp in in; saturation_pct in %; crbar, cru in A; touchdown),
+    objective_value, evaluations and the search's settings.)doc");
 
   const optimize::FitRequest fit_defaults;
   m.def("fit_warp", &fit_warp_case, py::arg("case"), py::arg("data"), py::arg("fit") = fit_defaults.fit,
@@ -603,12 +688,48 @@ CLI's --batch, --search-trig and --no-early-stop. Releases the GIL; Ctrl-C stops
         py::arg("noise_current") = fit_defaults.noise_current, py::arg("noise_relative") = fit_defaults.noise_relative,
         py::arg("rpm_initial_given") = fit_defaults.rpm_initial_given, py::arg("threads") = fit_defaults.threads,
         py::arg("max_iterations") = fit_defaults.max_iterations, R"doc(
-Fits the rim warp to measured data files (simulate's --csv or --history format) as `amcd fit-warp`:
-a dict with the keys of `amcd fit-warp --json`. columns: only these measured columns (default all).
-rpm_initial_given: start from the case's rpm_initial instead of the data's first RPM.)doc");
+Fits the rim warp to measured data files as `amcd fit-warp` does.
+
+Parameters
+----------
+case : amcd.Case
+data : list of str
+    Measured files in simulate's --csv or --history format (one run each).
+fit : list of str
+    axial, radial, phase, offsets.
+columns : list of str
+    Only these measured columns (default all).
+harmonics : list of int
+    Extra axial warp orders to fit, 1..8 except 2.
+noise, noise_current, noise_relative : float
+    Measurement noise: of the gap columns (in), of CRBAR (A), as a fraction of each value;
+    NaN: estimated from the residuals.
+rpm_initial_given : bool
+    Start from the case's rpm_initial instead of the data's first RPM.
+threads, max_iterations : int
+
+Returns
+-------
+dict
+    The keys of `amcd fit-warp --json`: the estimates (axial_warp in in, its _stddev, phases in
+    deg, ...), residual_rms (normalized by the noise), the covariance note and the runs.)doc");
 
   m.def("sweep", &sweep_study, py::arg("study"), py::arg("threads") = 0, R"doc(
-Runs a study file (grid or Monte Carlo, as `amcd sweep --study`): the summary dict `amcd sweep`
-writes, plus "rows" (the case table: column name -> numpy array, status as a list of words),
-"threads" and "seconds". Releases the GIL; Ctrl-C stops it.)doc");
+Runs a study file (grid or Monte Carlo), as `amcd sweep --study`. Releases the GIL; Ctrl-C
+stops it.
+
+Parameters
+----------
+study : str
+    The study file (docs/guide/studies.md).
+threads : int, >= 0
+    Threads; 0 all cores.
+
+Returns
+-------
+dict
+    The summary `amcd sweep` writes (cases, failed_cases, status_counts, yield or best, ...),
+    plus "rows": the case table, each column a 1-D array of shape (n_cases,) (the parameters in
+    file units, the metrics as in the CSV, NaN where the CSV cell is empty) and "status" a list
+    of n_cases words; "threads" and "seconds" (wall time, s).)doc");
 }
