@@ -64,17 +64,15 @@ void check_key(const std::string& key, const std::string& at, const SimulationCa
 
 }  // namespace
 
-Study read_study(const std::string& path) {
-  // A regular file of at most 16 MiB, nested at most 64 levels (checked before parsing).
-  const toml::table file = parse_toml_input(path, "--study");
-  Study study;
-  study.path = path;
-  optimize::StudySpec& s = study.spec;
+namespace {
+
+// The file's top level: [case] applied to the base case, out read, the sections' types checked.
+void read_sections(const toml::table& file, const std::string& path, Study& study) {
   for (const auto& [key, node] : in_file_order(file)) {
     if (key == "case") {
       const auto* t = node->as_table();
       if (!t) throw FileError(where(path, *node, "[case]") + ": must be a table");
-      apply_case_table(*t, path, s.base);
+      apply_case_table(*t, path, study.spec.base);
     } else if (key == "grid" || key == "monte_carlo" || key == "metrics") {
       if (!node->as_table()) throw FileError(where(path, *node, key) + ": must be a table");
     } else if (key == "out") {
@@ -86,113 +84,141 @@ Study read_study(const std::string& path) {
       throw FileError(where(path, *node, key) + ": unknown section (known: [case], [grid], [monte_carlo], [metrics], out)");
     }
   }
+}
+
+// One [grid] axis: a list of values or { from, to, step }, each value a valid case.
+optimize::StudySpec::GridAxis read_axis(const std::string& key, const toml::node& node, const std::string& at,
+                                        const SimulationCase& base) {
+  check_key(key, at, base);
+  optimize::StudySpec::GridAxis g{key, {}};
+  if (const auto* list = node.as_array()) {
+    for (const auto& item : *list) {
+      const auto v = number_of(item);
+      if (!v || !std::isfinite(*v)) throw FileError(at + ": every value must be a finite number");
+      g.values.push_back(*v);
+    }
+  } else if (const auto* range = node.as_table()) {
+    auto get = [&](const char* name) -> double {
+      const toml::node* n = (*range)[name].node();
+      const auto v = n ? number_of(*n) : std::nullopt;
+      if (!v || !std::isfinite(*v)) throw FileError(at + ": a range needs finite numbers from, to, step");
+      return *v;
+    };
+    const double a = get("from"), b = get("to"), step = get("step");
+    if (!(step > 0.0)) throw FileError(at + ": step must be > 0");
+    if (b < a) throw FileError(at + ": empty range (to < from)");
+    const double count = std::floor((b - a) / step + 1e-9) + 1;  // checked before it becomes an integer
+    if (!(count <= 1000000)) throw FileError(at + ": more than a million values");
+    const long n = static_cast<long>(count);
+    for (long i = 0; i < n; ++i) g.values.push_back(a + i * step);
+  } else {
+    throw FileError(at + ": must be a list of values or { from = A, to = B, step = S }");
+  }
+  if (g.values.empty()) throw FileError(at + ": empty list of values");
+  for (double v : g.values) {  // each value must make a valid case
+    SimulationCase probe = base;
+    set_case_parameter(probe, key, v, at);
+  }
+  return g;
+}
+
+void read_grid(const toml::table& grid, const std::string& path, optimize::StudySpec& s) {
+  for (const auto& [key, node] : in_file_order(grid))
+    s.grid.push_back(read_axis(key, *node, where(path, *node, "[grid] " + key), s.base));
+  if (s.grid.empty()) throw FileError(path + ": [grid] varies nothing");
+  if (s.cases() > 100000000L) {
+    double product = 1.0;
+    for (const auto& axis : s.grid) product *= static_cast<double>(axis.values.size());
+    char figure[32];
+    std::snprintf(figure, sizeof figure, "%.6g", product);
+    throw FileError(path + ": the grid has " + figure + " cases, more than the limit of 1e8");
+  }
+}
+
+// One [monte_carlo] distribution: { normal = [mean, sd] } or { uniform = [low, high] }.
+optimize::StudySpec::Distribution read_distribution(const std::string& key, const toml::node& node,
+                                                    const std::string& at, const SimulationCase& base) {
+  check_key(key, at, base);
+  const auto* t = node.as_table();
+  if (!t || t->size() != 1) throw FileError(at + ": must be { normal = [mean, sd] } or { uniform = [low, high] }");
+  const auto entry = t->begin();  // the iterator owns the key/value proxy: keep it alive
+  const std::string kind(entry->first.str());
+  const auto* pair = entry->second.as_array();
+  if ((kind != "normal" && kind != "uniform") || !pair || pair->size() != 2)
+    throw FileError(at + ": must be { normal = [mean, sd] } or { uniform = [low, high] }");
+  const auto a = number_of((*pair)[0]), b = number_of((*pair)[1]);
+  if (!a || !b || !std::isfinite(*a) || !std::isfinite(*b)) throw FileError(at + ": the two numbers must be finite");
+  optimize::StudySpec::Distribution d;
+  d.name = key;
+  if (kind == "normal") {
+    if (!(*b >= 0.0)) throw FileError(at + ": the standard deviation must be >= 0");
+    d.kind = optimize::DistributionKind::kNormal;
+    d.mean = *a;
+    d.standard_deviation = *b;
+  } else {
+    if (!(*b > *a)) throw FileError(at + ": uniform needs low < high");
+    d.kind = optimize::DistributionKind::kUniform;
+    d.low = *a;
+    d.high = *b;
+  }
+  return d;
+}
+
+void read_monte_carlo(const toml::table& mc, const std::string& path, optimize::StudySpec& s) {
+  s.monte_carlo = true;
+  bool have_count = false;
+  for (const auto& [key, node] : in_file_order(mc)) {
+    const std::string at = where(path, *node, "[monte_carlo] " + key);
+    if (key == "count") {
+      const auto* i = node->as_integer();
+      if (!i || i->get() < 1 || i->get() > 100000000) throw FileError(at + ": must be a whole number in 1..1e8");
+      s.count = static_cast<long>(i->get());
+      have_count = true;
+    } else if (key == "seed") {
+      const auto* i = node->as_integer();
+      if (!i || i->get() < 0) throw FileError(at + ": must be a whole number >= 0");
+      s.seed = static_cast<unsigned long long>(i->get());
+    } else {
+      s.distributions.push_back(read_distribution(key, *node, at, s.base));
+    }
+  }
+  if (!have_count) throw FileError(path + ": [monte_carlo] needs count = N (N >= 1)");
+  if (s.distributions.empty()) throw FileError(path + ": [monte_carlo] varies nothing");
+}
+
+void read_metrics(const toml::table& metrics, const std::string& path, optimize::StudySpec& s) {
+  for (const auto& [key, node] : in_file_order(metrics)) {
+    const std::string at = where(path, *node, "[metrics] " + key);
+    if (key == "linear") {
+      const auto* b = node->as_boolean();
+      if (!b) throw FileError(at + ": must be true or false");
+      s.linear = b->get();
+    } else if (key == "linear_rpm_step") {
+      const auto v = number_of(*node);
+      if (!v || !(*v > 0.0) || !std::isfinite(*v)) throw FileError(at + ": must be a number > 0");
+      s.linear_rpm_step = *v;
+    } else {
+      throw FileError(at + ": unknown key (known: linear, linear_rpm_step)");
+    }
+  }
+}
+
+}  // namespace
+
+Study read_study(const std::string& path) {
+  // A regular file of at most 16 MiB, nested at most 64 levels (checked before parsing).
+  const toml::table file = parse_toml_input(path, "--study");
+  Study study;
+  study.path = path;
+  read_sections(file, path, study);
+  optimize::StudySpec& s = study.spec;
   const toml::table* grid = file["grid"].as_table();
   const toml::table* mc = file["monte_carlo"].as_table();
   if (grid && mc) throw FileError(path + ": give either [grid] or [monte_carlo], not both");
   if (!grid && !mc) throw FileError(path + ": no [grid] or [monte_carlo] table: nothing is varied");
-  if (grid) {
-    for (const auto& [key, node] : in_file_order(*grid)) {
-      const std::string at = where(path, *node, "[grid] " + key);
-      check_key(key, at, s.base);
-      optimize::StudySpec::GridAxis g{key, {}};
-      if (const auto* list = node->as_array()) {
-        for (const auto& item : *list) {
-          const auto v = number_of(item);
-          if (!v || !std::isfinite(*v)) throw FileError(at + ": every value must be a finite number");
-          g.values.push_back(*v);
-        }
-      } else if (const auto* range = node->as_table()) {
-        auto get = [&](const char* name) -> double {
-          const toml::node* n = (*range)[name].node();
-          const auto v = n ? number_of(*n) : std::nullopt;
-          if (!v || !std::isfinite(*v)) throw FileError(at + ": a range needs finite numbers from, to, step");
-          return *v;
-        };
-        const double a = get("from"), b = get("to"), step = get("step");
-        if (!(step > 0.0)) throw FileError(at + ": step must be > 0");
-        if (b < a) throw FileError(at + ": empty range (to < from)");
-        const double count = std::floor((b - a) / step + 1e-9) + 1;  // checked before it becomes an integer
-        if (!(count <= 1000000)) throw FileError(at + ": more than a million values");
-        const long n = static_cast<long>(count);
-        for (long i = 0; i < n; ++i) g.values.push_back(a + i * step);
-      } else {
-        throw FileError(at + ": must be a list of values or { from = A, to = B, step = S }");
-      }
-      if (g.values.empty()) throw FileError(at + ": empty list of values");
-      for (double v : g.values) {  // each value must make a valid case
-        SimulationCase probe = s.base;
-        set_case_parameter(probe, key, v, at);
-      }
-      s.grid.push_back(std::move(g));
-    }
-    if (s.grid.empty()) throw FileError(path + ": [grid] varies nothing");
-    if (s.cases() > 100000000L) {
-      double product = 1.0;
-      for (const auto& axis : s.grid) product *= static_cast<double>(axis.values.size());
-      char figure[32];
-      std::snprintf(figure, sizeof figure, "%.6g", product);
-      throw FileError(path + ": the grid has " + figure + " cases, more than the limit of 1e8");
-    }
-  } else {
-    s.monte_carlo = true;
-    bool have_count = false;
-    for (const auto& [key, node] : in_file_order(*mc)) {
-      const std::string at = where(path, *node, "[monte_carlo] " + key);
-      if (key == "count") {
-        const auto* i = node->as_integer();
-        if (!i || i->get() < 1 || i->get() > 100000000) throw FileError(at + ": must be a whole number in 1..1e8");
-        s.count = static_cast<long>(i->get());
-        have_count = true;
-      } else if (key == "seed") {
-        const auto* i = node->as_integer();
-        if (!i || i->get() < 0) throw FileError(at + ": must be a whole number >= 0");
-        s.seed = static_cast<unsigned long long>(i->get());
-      } else {
-        check_key(key, at, s.base);
-        const auto* t = node->as_table();
-        if (!t || t->size() != 1) throw FileError(at + ": must be { normal = [mean, sd] } or { uniform = [low, high] }");
-        const auto entry = t->begin();  // the iterator owns the key/value proxy: keep it alive
-        const std::string kind(entry->first.str());
-        const auto* pair = entry->second.as_array();
-        if ((kind != "normal" && kind != "uniform") || !pair || pair->size() != 2)
-          throw FileError(at + ": must be { normal = [mean, sd] } or { uniform = [low, high] }");
-        const auto a = number_of((*pair)[0]), b = number_of((*pair)[1]);
-        if (!a || !b || !std::isfinite(*a) || !std::isfinite(*b)) throw FileError(at + ": the two numbers must be finite");
-        optimize::StudySpec::Distribution d;
-        d.name = key;
-        if (kind == "normal") {
-          if (!(*b >= 0.0)) throw FileError(at + ": the standard deviation must be >= 0");
-          d.kind = optimize::DistributionKind::kNormal;
-          d.mean = *a;
-          d.standard_deviation = *b;
-        } else {
-          if (!(*b > *a)) throw FileError(at + ": uniform needs low < high");
-          d.kind = optimize::DistributionKind::kUniform;
-          d.low = *a;
-          d.high = *b;
-        }
-        s.distributions.push_back(d);
-      }
-    }
-    if (!have_count) throw FileError(path + ": [monte_carlo] needs count = N (N >= 1)");
-    if (s.distributions.empty()) throw FileError(path + ": [monte_carlo] varies nothing");
-  }
-  if (const toml::table* m = file["metrics"].as_table()) {
-    for (const auto& [key, node] : in_file_order(*m)) {
-      const std::string at = where(path, *node, "[metrics] " + key);
-      if (key == "linear") {
-        const auto* b = node->as_boolean();
-        if (!b) throw FileError(at + ": must be true or false");
-        s.linear = b->get();
-      } else if (key == "linear_rpm_step") {
-        const auto v = number_of(*node);
-        if (!v || !(*v > 0.0) || !std::isfinite(*v)) throw FileError(at + ": must be a number > 0");
-        s.linear_rpm_step = *v;
-      } else {
-        throw FileError(at + ": unknown key (known: linear, linear_rpm_step)");
-      }
-    }
-  }
+  if (grid) read_grid(*grid, path, s);
+  else read_monte_carlo(*mc, path, s);
+  if (const toml::table* m = file["metrics"].as_table()) read_metrics(*m, path, s);
   if (std::string problem = validate_case(s.base); !problem.empty()) throw FileError(path + ": [case]: " + problem);
   if (std::string why; !s.IsValid(&why)) throw FileError(path + ": " + why);
   return study;
