@@ -37,13 +37,11 @@ std::string TouchdownEvent::describe() const {
   return buffer;
 }
 
-std::string validate_case(const SimulationCase& c) {
-  const RunParameters& r = c.run;
-  const PlantParameters& p = c.plant;
-  const ControllerParameters& k = c.controller;
-  const BearingParameters& b = p.bearing;
-  // Each numeric parameter against its range in the parameter table (the ranges every door
-  // enforces when it sets a value); then the checks that relate two fields or are not numbers.
+namespace {
+
+// Each numeric parameter against its range in the parameter table (the ranges every door
+// enforces when it sets a value).
+std::string check_table_ranges(const SimulationCase& c) {
   for (const CaseParameter& parameter : case_parameters()) {
     const double value = parameter.get(c);
     if (!in_range(parameter.range, value)) {
@@ -53,23 +51,30 @@ std::string validate_case(const SimulationCase& c) {
              parameter.description + ")";
     }
   }
-  if (r.print_interval < r.time_step)
-    return range_message("print-interval (s)", r.print_interval, ">= dt");
-  if (r.substeps < 1 || r.substeps > 10000)
-    return range_message("substeps", r.substeps, "an integer in 1..10000");
+  return "";
+}
+
+// The fields that relate to others: print interval and dt, the set points (and their steps)
+// inside the nominal gap, the touchdown gap, the extra warp harmonics, a final rpm the spin
+// torque reaches.
+std::string check_related_fields(const SimulationCase& c) {
+  const RunParameters& r = c.run;
+  const PlantParameters& p = c.plant;
+  const ControllerParameters& k = c.controller;
+  const BearingParameters& b = p.bearing;
+  if (r.print_interval < r.time_step) return range_message("print-interval (s)", r.print_interval, ">= dt");
+  if (r.substeps < 1 || r.substeps > 10000) return range_message("substeps", r.substeps, "an integer in 1..10000");
   const char* sp_names[3] = {"set-point-a (in)", "set-point-b (in)", "set-point-c (in)"};
-  for (int st = 0; st < 3; ++st) {
-    const double sp = k.set_point[st];
-    if (!(std::abs(sp) < b.nominal_gap)) {
-      std::ostringstream range;
-      range << "inside the nominal gap, -" << b.nominal_gap * 12 << " < set point < " << b.nominal_gap * 12 << " in";
-      return range_message(sp_names[st], sp * 12, range.str().c_str());
-    }
-  }
   const char* step_names[3] = {"set-point-step-a (in)", "set-point-step-b (in)", "set-point-step-c (in)"};
   for (int st = 0; st < 3; ++st) {
-    const double stepped = k.set_point[st] + r.set_point_step[st];
-    if (!(std::abs(stepped) < b.nominal_gap)) {
+    if (!(std::abs(k.set_point[st]) < b.nominal_gap)) {
+      std::ostringstream range;
+      range << "inside the nominal gap, -" << b.nominal_gap * 12 << " < set point < " << b.nominal_gap * 12 << " in";
+      return range_message(sp_names[st], k.set_point[st] * 12, range.str().c_str());
+    }
+  }
+  for (int st = 0; st < 3; ++st) {
+    if (!(std::abs(k.set_point[st] + r.set_point_step[st]) < b.nominal_gap)) {
       std::ostringstream range;
       range << "such that the stepped set point stays inside the nominal gap +-" << b.nominal_gap * 12 << " in";
       return range_message(step_names[st], r.set_point_step[st] * 12, range.str().c_str());
@@ -88,60 +93,74 @@ std::string validate_case(const SimulationCase& c) {
     range << "in (0, nominal gap " << b.nominal_gap * 12 << "] in";
     return range_message("touchdown-gap (in)", r.touchdown_gap * 12, range.str().c_str());
   }
-  if (r.duration == 0.0) {
-    const bool up = r.rpm_final > r.rpm_initial;
-    if (up && !(p.spin_torque > 0.0))
-      return "rpm-final " + std::to_string(r.rpm_final) + " > rpm-initial " +
-             std::to_string(r.rpm_initial) +
-             " is never reached with spin-torque <= 0: give a positive spin torque or --duration S";
-  }
-  if (c.controller_blocks) {
-    blocks::BlockCheckContext context;
-    context.sample_period = r.time_step;
-    context.max_spin_rate = std::max(std::abs(r.rpm_initial), std::abs(r.rpm_final)) / 60.0;
-    std::string why;
-    const blocks::ControllerDescription running = running_controller_blocks(c);  // the gains that follow the case
-    if (!running.IsValid(context, &why)) return "controller." + why;
-    for (int st = 0; st < kStations; ++st)
-      for (const blocks::BlockDescription& block : running.loops[st].blocks)
-        if (block.kind == blocks::BlockKind::kZeroPower && !(b.bias_current > 0.0))
-          return std::string("controller.axial.") + "ABC"[st] +
-                 ".zero_power: needs the permanent magnets' bias (bias-current > 0 A; it is " +
-                 std::to_string(b.bias_current) + " A): without it there is no zero-power gap";
-  }
-  // The work bound, before the run starts: the simulated time (duration, or the spin-up's
-  // (rpm_final - rpm_initial)*(2pi/60)*INA3/T3), rounded up to a print, over dt.
+  if (r.duration == 0.0 && r.rpm_final > r.rpm_initial && !(p.spin_torque > 0.0))
+    return "rpm-final " + std::to_string(r.rpm_final) + " > rpm-initial " + std::to_string(r.rpm_initial) +
+           " is never reached with spin-torque <= 0: give a positive spin torque or --duration S";
+  return "";
+}
+
+// The controller blocks, with the gains that follow the case, at its dt and fastest spin.
+std::string check_controller_blocks(const SimulationCase& c) {
+  if (!c.controller_blocks) return "";
+  const RunParameters& r = c.run;
+  blocks::BlockCheckContext context;
+  context.sample_period = r.time_step;
+  context.max_spin_rate = std::max(std::abs(r.rpm_initial), std::abs(r.rpm_final)) / 60.0;
+  std::string why;
+  const blocks::ControllerDescription running = running_controller_blocks(c);
+  if (!running.IsValid(context, &why)) return "controller." + why;
+  const double bias = c.plant.bearing.bias_current;
+  for (int st = 0; st < kStations; ++st)
+    for (const blocks::BlockDescription& block : running.loops[st].blocks)
+      if (block.kind == blocks::BlockKind::kZeroPower && !(bias > 0.0))
+        return std::string("controller.axial.") + "ABC"[st] +
+               ".zero_power: needs the permanent magnets' bias (bias-current > 0 A; it is " + std::to_string(bias) +
+               " A): without it there is no zero-power gap";
+  return "";
+}
+
+// The work bound, before the run starts: the simulated time (duration, or the spin-up's
+// (rpm_final - rpm_initial)*(2pi/60)*INA3/T3), rounded up to a print, over dt.
+std::string check_work_bound(const SimulationCase& c) {
+  const RunParameters& r = c.run;
+  const PlantParameters& p = c.plant;
   if (!std::isfinite(r.max_samples) || !(r.max_samples >= 1.0))
     return range_message("max-samples", r.max_samples, "finite and >= 1");
-  {
-    double run_time = r.duration;
-    if (r.duration == 0.0) {
-      const double spin_change = std::abs(r.rpm_final - r.rpm_initial) * 2.0 * 3.14159265358979323846 / 60.0;
-      const bool up = r.rpm_final > r.rpm_initial && p.spin_torque > 0.0;
-      const bool down = r.rpm_final < r.rpm_initial && p.spin_torque < 0.0;
-      run_time = up || down ? spin_change * p.rim.inertia_polar / std::abs(p.spin_torque) : 0.0;
-    }
-    const double prints = std::ceil(run_time / r.print_interval);  // after the one at TIME = 0
-    const double samples = prints * r.print_interval / r.time_step + 1.0;
-    if (!(samples <= r.max_samples)) {
-      char buffer[400];
-      std::snprintf(buffer, sizeof buffer,
-                    "max-samples: the run would take about %.3g controller samples (%.6g s simulated at dt = %.6g s, "
-                    "printed every %.6g s), more than the limit of %.6g: shorten the run or raise --max-samples "
-                    "(max_samples in a case file)",
-                    samples, prints * r.print_interval, r.time_step, r.print_interval, r.max_samples);
-      return buffer;
-    }
-    constexpr double kMaxPrintRows = 1e7;
-    if (!(prints + 1.0 <= kMaxPrintRows)) {
-      char buffer[300];
-      std::snprintf(buffer, sizeof buffer,
-                    "print-interval (s) = %.6g: the run would print about %.3g rows (%.6g s simulated), more than the "
-                    "limit of %.3g: give a longer print interval",
-                    r.print_interval, prints + 1.0, run_time, kMaxPrintRows);
-      return buffer;
-    }
+  double run_time = r.duration;
+  if (r.duration == 0.0) {
+    const double spin_change = std::abs(r.rpm_final - r.rpm_initial) * 2.0 * 3.14159265358979323846 / 60.0;
+    const bool up = r.rpm_final > r.rpm_initial && p.spin_torque > 0.0;
+    const bool down = r.rpm_final < r.rpm_initial && p.spin_torque < 0.0;
+    run_time = up || down ? spin_change * p.rim.inertia_polar / std::abs(p.spin_torque) : 0.0;
   }
+  const double prints = std::ceil(run_time / r.print_interval);  // after the one at TIME = 0
+  const double samples = prints * r.print_interval / r.time_step + 1.0;
+  if (!(samples <= r.max_samples)) {
+    char buffer[400];
+    std::snprintf(buffer, sizeof buffer,
+                  "max-samples: the run would take about %.3g controller samples (%.6g s simulated at dt = %.6g s, "
+                  "printed every %.6g s), more than the limit of %.6g: shorten the run or raise --max-samples "
+                  "(max_samples in a case file)",
+                  samples, prints * r.print_interval, r.time_step, r.print_interval, r.max_samples);
+    return buffer;
+  }
+  constexpr double kMaxPrintRows = 1e7;
+  if (!(prints + 1.0 <= kMaxPrintRows)) {
+    char buffer[300];
+    std::snprintf(buffer, sizeof buffer,
+                  "print-interval (s) = %.6g: the run would print about %.3g rows (%.6g s simulated), more than the "
+                  "limit of %.3g: give a longer print interval",
+                  r.print_interval, prints + 1.0, run_time, kMaxPrintRows);
+    return buffer;
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string validate_case(const SimulationCase& c) {
+  for (auto check : {check_table_ranges, check_related_fields, check_controller_blocks, check_work_bound})
+    if (std::string problem = check(c); !problem.empty()) return problem;
   return "";
 }
 
