@@ -132,22 +132,15 @@ LinearizationReport analyse(const SimulationCase& c, const AnalysisOptions& o) {
   return r;
 }
 
-json to_json(const LinearizationReport& r) {
+namespace {
+
+// j["operating_point"]: gaps, state, currents, residuals (and the controller blocks' state).
+void add_operating_point(const LinearizationReport& r, json& j) {
   const LinearModels& m = r.models;
   const OperatingPoint& p = m.point;
-  const BearingStiffness& k = r.stiffness;
-  const auto& modes = r.modes;
-  json j;
-  j["rpm"] = r.options.rpm;
-  j["spin_rate_rad_s"] = p.spin_rate;
-  j["dt_s"] = m.dt;
-  j["integrator"] = integrator_name(m.integrator);
-  j["substeps"] = m.substeps;
-  j["units"] = "matrices in the listing's units: ft, slug, lb, A, rad, s (each model's state_units, input_units, "
-               "output_units); reported gaps and stiffnesses in inches (keys ending _in)";
   json state;
   for (int i = 0; i < 12; ++i) state[plant_state_names()[i]] = p.state[i];
-  j["operating_point"] = {{"equilibrium_gap_in", {p.equilibrium_gap[0] * kIn, p.equilibrium_gap[1] * kIn, p.equilibrium_gap[2] * kIn}},
+  j["operating_point"] = json{{"equilibrium_gap_in", {p.equilibrium_gap[0] * kIn, p.equilibrium_gap[1] * kIn, p.equilibrium_gap[2] * kIn}},
                           {"state", state},
                           {"currents_a", std::vector<double>(p.current.begin(), p.current.end())},
                           {"max_force_residual_lb", p.max_force_residual},
@@ -166,6 +159,10 @@ json to_json(const LinearizationReport& r) {
       rest[names[12 + i]] = p.controller_state[i];
     j["operating_point"]["controller_state"] = rest;
   }
+}
+
+// The bearing stiffnesses: per segment, per axial station, radial, and the rigid-body matrices.
+json stiffness_json(const BearingStiffness& k) {
   json segments = json::array();
   for (int i = 0; i < 12; ++i)
     segments.push_back({{"segment", std::string(1, 'A' + i / 4) + std::to_string(i % 4 + 1)},
@@ -180,7 +177,7 @@ json to_json(const LinearizationReport& r) {
                         {"current_gain_lb_per_a", k.axial[st].current_gain},
                         {"closed_loop_stiffness_lb_per_in", k.axial[st].closed_loop_stiffness / kIn},
                         {"closed_loop_damping_lb_s_per_in", k.axial[st].closed_loop_damping / kIn}});
-  j["stiffness"] = {{"segments", segments},
+  return {{"segments", segments},
                     {"axial_stations", stations},
                     {"radial", {{"krm_lb_per_in", k.radial[0].position_stiffness / kIn},
                                 {"krb_lb_per_a", k.radial[0].current_gain},
@@ -190,6 +187,12 @@ json to_json(const LinearizationReport& r) {
                     {"translational_closed_lb_per_ft", matrix_json(k.translational_closed)},
                     {"tilt_open_lb_ft_per_rad", matrix_json(k.tilt_open)},
                     {"tilt_closed_lb_ft_per_rad", matrix_json(k.tilt_closed)}};
+}
+
+// j["continuous"], j["sampled"], j["simulation"]: the three models' matrices with their names,
+// units and sign conventions.
+void add_models(const LinearizationReport& r, json& j) {
+  const LinearModels& m = r.models;
   const bool all_states = r.options.keep_neutral_states;
   const StateSpaceModel plant_c = plant_model(m, ModelKind::kContinuous, all_states);
   const StateSpaceModel plant_s = plant_model(m, ModelKind::kSampled, all_states);
@@ -263,6 +266,25 @@ json to_json(const LinearizationReport& r) {
                       "AB2's previous derivatives *DT_prev, the previous-sample errors *_prev); v (A) is a current "
                       "added to the command as the sampled model's"}};
   j["matrices_include_neutral_states"] = all_states;
+}
+
+}  // namespace
+
+json to_json(const LinearizationReport& r) {
+  const LinearModels& m = r.models;
+  const OperatingPoint& p = m.point;
+  const auto& modes = r.modes;
+  json j;
+  j["rpm"] = r.options.rpm;
+  j["spin_rate_rad_s"] = p.spin_rate;
+  j["dt_s"] = m.dt;
+  j["integrator"] = integrator_name(m.integrator);
+  j["substeps"] = m.substeps;
+  j["units"] = "matrices in the listing's units: ft, slug, lb, A, rad, s (each model's state_units, input_units, "
+               "output_units); reported gaps and stiffnesses in inches (keys ending _in)";
+  add_operating_point(r, j);
+  j["stiffness"] = stiffness_json(r.stiffness);
+  add_models(r, j);
   j["loop_models"] = {{"continuous", loop_models_json(m, ModelKind::kContinuous)},
                       {"sampled", loop_models_json(m, ModelKind::kSampled)},
                       {"sign_convention",
