@@ -309,17 +309,17 @@ bool TuneOptions::IsValid(std::string* why) const {
   return problem.empty();
 }
 
-TuneResult tune(const SimulationCase& base, const TuneOptions& o, const CandidateCallback& on_candidate) {
-  if (std::string why; !o.IsValid(&why)) throw InputError(why);
-  const auto start = std::chrono::steady_clock::now();
-  TuneResult r;
+namespace {
+
+// The search: the minimizer over the variables' unit box, from the baseline's values; each batch
+// of points evaluated (linear checks, then the nonlinear runs in lock-step with the early stop),
+// every candidate reported as soon as it is final. Fills r's search figures; returns the best
+// values found (report units).
+std::vector<double> search(const SimulationCase& base, const TuneOptions& o, const CandidateCallback& on_candidate,
+                           TuneResult& r) {
   const int n = static_cast<int>(o.variables.size());
-  std::vector<double> baseline_values, start_unit;
-  for (const auto& v : o.variables) {
-    baseline_values.push_back(get_variable(base, v.name));
-    start_unit.push_back(to_unit(v, baseline_values.back()));
-  }
-  r.baseline = evaluate_candidate(base, o, baseline_values);
+  std::vector<double> start_unit;
+  for (const auto& v : o.variables) start_unit.push_back(to_unit(v, get_variable(base, v.name)));
   // --max-time: the batched evaluations end their runs at it (NLopt's stages stop between
   // candidates, checking the same clock).
   std::optional<std::chrono::steady_clock::time_point> deadline;
@@ -333,69 +333,83 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
   std::mutex lock;
   std::atomic<int> nonlinear{0}, rejected{0}, count{0};
   std::vector<double> best_values;
+  // Candidates keep their results so the callback can see them; the minimizer sees the score.
+  // Each thread's best feasible score so far: the early stop's bound (per thread, so a
+  // thread's sequence of candidates, and the result, do not depend on the other threads' timing).
+  // The bound starts at the baseline's score when the baseline is feasible: a candidate
+  // beaten by it is never reported (see below), so its run need not go on.
+  const double first_bound = r.baseline.feasible ? r.baseline.score : std::numeric_limits<double>::infinity();
+  std::map<int, double> best_feasible;
+  std::atomic<int> stopped_early{0};
+  std::atomic<long> samples_saved{0};
+  auto f = [&](const std::vector<std::vector<double>>& units, int thread, const char* stage) {
+    std::vector<std::vector<double>> values(units.size(), std::vector<double>(n));
+    for (std::size_t p = 0; p < units.size(); ++p)
+      for (int i = 0; i < n; ++i) values[p][i] = from_unit(o.variables[i], units[p][i]);
+    double bound = first_bound;
+    {
+      std::lock_guard<std::mutex> guard(lock);
+      if (auto it = best_feasible.find(thread); it != best_feasible.end()) bound = it->second;
+    }
+    // Each candidate is reported as soon as it is final (a batch's while the others run on).
+    auto report = [&](std::size_t, const Candidate& k) {
+      if (k.stopped_early) ++stopped_early, samples_saved += k.samples_saved;
+      (k.simulated ? nonlinear : rejected)++;
+      const int done = ++count;
+      if (on_candidate) {
+        std::lock_guard<std::mutex> guard(lock);
+        on_candidate(k, thread, stage, done);
+      }
+    };
+    // One point (NLopt's stages): simulate(), the fastest for one case; several: the batch.
+    std::vector<Candidate> candidates;
+    if (values.size() == 1) {
+      candidates.push_back(evaluate_candidate(search_base, o, values[0], bound));
+      if (candidates[0].feasible) bound = std::min(bound, candidates[0].score);
+      report(0, candidates[0]);
+    } else {
+      candidates = evaluate_candidates(search_base, o, values, &bound, report, deadline);
+    }
+    {
+      std::lock_guard<std::mutex> guard(lock);
+      best_feasible[thread] = bound;
+    }
+    std::vector<double> scores;
+    for (const Candidate& k : candidates) scores.push_back(k.score);
+    return scores;
+  };
+  const MinimizerOptions& minimizer = o.minimizer;
+  const MinimizerResult m = minimize_box(n, BatchObjective(f), start_unit, minimizer);
+  for (int i = 0; i < n; ++i) best_values.push_back(from_unit(o.variables[i], m.best_unit[i]));
+  r.evaluations = m.evaluations;
+  r.stopped_by_time = m.stopped_by_time;
+  r.threads = m.threads;
+  r.batch_lanes = o.batch > 0 ? o.batch : natural_batch_lanes();
+  r.method = o.minimizer.global + "+" + o.minimizer.local;
+  r.stopped_early = stopped_early;
+  r.samples_saved = samples_saved;
+  r.nonlinear_runs = nonlinear;
+  r.linear_rejections = rejected;
+  return best_values;
+}
+
+}  // namespace
+
+TuneResult tune(const SimulationCase& base, const TuneOptions& o, const CandidateCallback& on_candidate) {
+  if (std::string why; !o.IsValid(&why)) throw InputError(why);
+  const auto start = std::chrono::steady_clock::now();
+  TuneResult r;
+  std::vector<double> baseline_values;
+  for (const auto& v : o.variables) baseline_values.push_back(get_variable(base, v.name));
+  r.baseline = evaluate_candidate(base, o, baseline_values);
+  std::vector<double> best_values;
   if (o.placement) {
     best_values = place_modes(base, o);
     r.method = "ceres placement";
     r.evaluations = 1;
   } else {
-    // Candidates keep their results so the callback can see them; the minimizer sees the score.
-    // Each thread's best feasible score so far: the early stop's bound (per thread, so a
-    // thread's sequence of candidates, and the result, do not depend on the other threads' timing).
-    // The bound starts at the baseline's score when the baseline is feasible: a candidate
-    // beaten by it is never reported (see below), so its run need not go on.
-    const double first_bound = r.baseline.feasible ? r.baseline.score : std::numeric_limits<double>::infinity();
-    std::map<int, double> best_feasible;
-    std::atomic<int> stopped_early{0};
-    std::atomic<long> samples_saved{0};
-    auto f = [&](const std::vector<std::vector<double>>& units, int thread, const char* stage) {
-      std::vector<std::vector<double>> values(units.size(), std::vector<double>(n));
-      for (std::size_t p = 0; p < units.size(); ++p)
-        for (int i = 0; i < n; ++i) values[p][i] = from_unit(o.variables[i], units[p][i]);
-      double bound = first_bound;
-      {
-        std::lock_guard<std::mutex> guard(lock);
-        if (auto it = best_feasible.find(thread); it != best_feasible.end()) bound = it->second;
-      }
-      // Each candidate is reported as soon as it is final (a batch's while the others run on).
-      auto report = [&](std::size_t, const Candidate& k) {
-        if (k.stopped_early) ++stopped_early, samples_saved += k.samples_saved;
-        (k.simulated ? nonlinear : rejected)++;
-        const int done = ++count;
-        if (on_candidate) {
-          std::lock_guard<std::mutex> guard(lock);
-          on_candidate(k, thread, stage, done);
-        }
-      };
-      // One point (NLopt's stages): simulate(), the fastest for one case; several: the batch.
-      std::vector<Candidate> candidates;
-      if (values.size() == 1) {
-        candidates.push_back(evaluate_candidate(search_base, o, values[0], bound));
-        if (candidates[0].feasible) bound = std::min(bound, candidates[0].score);
-        report(0, candidates[0]);
-      } else {
-        candidates = evaluate_candidates(search_base, o, values, &bound, report, deadline);
-      }
-      {
-        std::lock_guard<std::mutex> guard(lock);
-        best_feasible[thread] = bound;
-      }
-      std::vector<double> scores;
-      for (const Candidate& k : candidates) scores.push_back(k.score);
-      return scores;
-    };
-    const MinimizerOptions& minimizer = o.minimizer;
-    const MinimizerResult m = minimize_box(n, BatchObjective(f), start_unit, minimizer);
-    for (int i = 0; i < n; ++i) best_values.push_back(from_unit(o.variables[i], m.best_unit[i]));
-    r.evaluations = m.evaluations;
-    r.stopped_by_time = m.stopped_by_time;
-    r.threads = m.threads;
-    r.batch_lanes = o.batch > 0 ? o.batch : natural_batch_lanes();
-    r.method = o.minimizer.global + "+" + o.minimizer.local;
-    r.stopped_early = stopped_early;
-    r.samples_saved = samples_saved;
+    best_values = search(base, o, on_candidate, r);
   }
-  r.nonlinear_runs = nonlinear;
-  r.linear_rejections = rejected;
   // The final candidate, re-simulated from scratch: its metrics are the ones reported.
   r.tuned = evaluate_candidate(base, o, best_values);
   // Never report something worse than where we started.
