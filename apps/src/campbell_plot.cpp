@@ -12,16 +12,6 @@ namespace amcd::apps {
 
 namespace lin = amcd::linearize;
 
-namespace {
-
-std::string number_text(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
-}  // namespace
-
 std::string campbell_script(const lin::CampbellResult& r, const std::array<std::map<int, std::vector<PlotSample>>, 3>& lines,
                             const std::array<std::vector<PlotSample>, 3>& real_poles, bool show_real_poles,
                             const std::string& png) {
@@ -36,17 +26,17 @@ std::string campbell_script(const lin::CampbellResult& r, const std::array<std::
       double last = -1e300;
       for (const PlotSample& p : samples) {
         if (last > -1e300 && p.rpm - last > 1.5 * r.options.rpm_step) s += "\n";
-        s += number_text(p.rpm) + " " + number_text(p.frequency_hz) + " " + number_text(p.damping) + "\n";
+        s += plot_number(p.rpm) + " " + plot_number(p.frequency_hz) + " " + plot_number(p.damping) + "\n";
         last = p.rpm;
       }
       s += "EOD\n";
     }
     s += "$real" + std::to_string(k) + " << EOD\n";
-    for (const PlotSample& p : real_poles[k]) s += number_text(p.rpm) + " " + number_text(p.frequency_hz) + " " + number_text(p.damping) + "\n";
+    for (const PlotSample& p : real_poles[k]) s += plot_number(p.rpm) + " " + plot_number(p.frequency_hz) + " " + plot_number(p.damping) + "\n";
     s += "EOD\n$cross" + std::to_string(k) + " << EOD\n";
     for (const lin::CriticalSpeed& c : r.critical_speeds)
       if (c.kind == lin::CriticalSpeedKind::kCrossing && c.model == lin::kAllModels[k])
-        s += number_text(c.rpm) + " " + number_text(c.frequency_hz) + " " + number_text(c.damping) + "\n";
+        s += plot_number(c.rpm) + " " + plot_number(c.frequency_hz) + " " + plot_number(c.damping) + "\n";
     s += "EOD\n";
   }
   double f_max = 0.0, d_min = 0.0, d_max = 0.0;
@@ -61,7 +51,7 @@ std::string campbell_script(const lin::CampbellResult& r, const std::array<std::
   const double damping_low = d_min - 0.05 * std::max(0.2, d_max - d_min);
   const double damping_high = d_max + 0.05 * std::max(0.2, d_max - d_min);
   s += "set multiplot layout 2,3 title '" + std::string(title) + "'\nset grid\nset key outside below center horizontal maxcols 2 font ',9' samplen 3\n"
-       "set xlabel 'spin rate (rpm)'\nset xrange [" + number_text(x_min) + ":" + number_text(x_max) + "]\n";
+       "set xlabel 'spin rate (rpm)'\nset xrange [" + plot_number(x_min) + ":" + plot_number(x_max) + "]\n";
   const char* forward[] = {"#d62728", "#ff7f0e", "#e377c2", "#8c1a1a"};
   const char* backward[] = {"#1f77b4", "#17becf", "#393b79", "#6baed6"};
   const char* none[] = {"#2ca02c", "#8c564b", "#bcbd22", "#7f7f7f"};
@@ -79,32 +69,32 @@ std::string campbell_script(const lin::CampbellResult& r, const std::array<std::
       s += "set title '" + std::string(model_title[k]) + "'\n";
       std::vector<std::string> parts;
       if (panel == 0) {
-        s += "set ylabel 'damped natural frequency |Im s|/2 pi (Hz)'\nset yrange [0:" + number_text(y_max) + "]\n";
+        s += "set ylabel 'damped natural frequency |Im s|/2 pi (Hz)'\nset yrange [0:" + plot_number(y_max) + "]\n";
         // Excitation lines n x rev, labelled where they leave the panel.
         for (const lin::ExcitationOrder& e : r.excitation_orders) {
           const double x_end = std::min(x_max, y_max * 60.0 / e.order);
           char label[256];
           std::snprintf(label, sizeof label, "set label '%dX' at %s,%s left offset 0.3,0 textcolor rgb '#555555'\n", e.order,
-                        number_text(0.97 * x_end).c_str(), number_text(0.97 * x_end * e.order / 60.0).c_str());
+                        plot_number(0.97 * x_end).c_str(), plot_number(0.97 * x_end * e.order / 60.0).c_str());
           s += label;
           parts.push_back("x*" + std::to_string(e.order) + "/60.0 with lines dt 2 lw 1.2 lc rgb '#777777' title '" +
                           std::to_string(e.order) + "X (" + e.source + ")'");
         }
       } else {
-        s += "set ylabel 'damping ratio -Re s/|s| (unstable below 0)'\nset yrange [" + number_text(damping_low) + ":" +
-             number_text(damping_high) + "]\n"
-             "set object 1 rect from graph 0, first " + number_text(damping_low) + " to graph 1, first 0 fc rgb '#ffdddd' fs solid 1.0 noborder behind\n"
+        s += "set ylabel 'damping ratio -Re s/|s| (unstable below 0)'\nset yrange [" + plot_number(damping_low) + ":" +
+             plot_number(damping_high) + "]\n"
+             "set object 1 rect from graph 0, first " + plot_number(damping_low) + " to graph 1, first 0 fc rgb '#ffdddd' fs solid 1.0 noborder behind\n"
              "set arrow from graph 0, first 0 to graph 1, first 0 nohead lc rgb '#aa0000' lw 1\n";
       }
       // Peak responses: vertical lines (station A's gaps labelled).
       for (const lin::CriticalSpeed& c : r.critical_speeds) {
         if (c.kind != lin::CriticalSpeedKind::kPeakResponse || c.model != kind) continue;
-        s += "set arrow from " + number_text(c.rpm) + ", graph 0 to " + number_text(c.rpm) +
+        s += "set arrow from " + plot_number(c.rpm) + ", graph 0 to " + plot_number(c.rpm) +
              ", graph 1 nohead dt 3 lw 1 lc rgb '" + (c.order == 2 ? std::string("#9467bd") : std::string("#bc80bd")) + "'\n";
         if (panel == 0 && (c.gap == "GAA" || c.gap == "GRA")) {
           char label[256];
           std::snprintf(label, sizeof label, "set label '%dX peak %s %.0f rpm' at %s, graph %s rotate by 90 right offset -0.4,0 textcolor rgb '#6a3d9a'\n",
-                        c.order, c.gap.c_str(), c.rpm, number_text(c.rpm).c_str(), c.order == 2 ? "0.98" : "0.6");
+                        c.order, c.gap.c_str(), c.rpm, plot_number(c.rpm).c_str(), c.order == 2 ? "0.98" : "0.6");
           s += label;
         }
       }

@@ -35,8 +35,8 @@ FitPlot fit_plot(const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitRe
         const double x = intervals ? (d.rpm.empty() ? r.runs[k].model_rpm[i] : d.rpm[i]) : d.time[i];
         const double fitted = r.runs[k].fitted[c][i];
         // gnuplot's NaN (a point not drawn) where the model's run did not reach the row.
-        auto cell = [](double v) { return std::isfinite(v) ? format_number(v) : std::string("NaN"); };
-        g += cell(x) + " " + cell(d.values[c][i]) + " " + cell(fitted) + " " + cell(fitted - d.values[c][i]) + "\n";
+        g += plot_data(x) + " " + plot_data(d.values[c][i]) + " " + plot_data(fitted) + " " +
+             plot_data(fitted - d.values[c][i]) + "\n";
       }
       g += "EOD\n";
     }

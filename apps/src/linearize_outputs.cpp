@@ -37,12 +37,6 @@ std::string number(double v) {
   return b;
 }
 
-std::string short_number(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
-
 /// Phase in degrees made continuous along the grid (steps of 360 removed), as MATLAB's bode draws it.
 std::vector<double> unwrapped(const std::vector<double>& phase_deg) {
   std::vector<double> out(phase_deg.size());
@@ -128,7 +122,7 @@ std::string column(int c) { return "(column(" + std::to_string(c) + "))"; }
 }  // namespace
 
 std::string plot_title_conditions(const lin::LinearizationReport& r) {
-  std::string s = short_number(r.options.rpm) + " rpm, dt " + short_number(r.models.dt * 1e3) + " ms";
+  std::string s = plot_number(r.options.rpm) + " rpm, dt " + plot_number(r.models.dt * 1e3) + " ms";
   if (r.models.integrator != Integrator::kAdamsBashforth2 || r.models.substeps != 1)
     s += std::string(", ") + integrator_name(r.models.integrator) + " x" + std::to_string(r.models.substeps);
   return s;
@@ -329,7 +323,7 @@ std::string matlab_script(const lin::LinearizationReport& r) {
   for (std::size_t i = 0; i < pc.state_names.size(); ++i)
     units += (i ? ", " : "") + pc.state_names[i] + " " + pc.state_units[i];
   std::string s =
-      "% AMCD linear models at " + plot_title_conditions(r) + " (amcd linearize --rpm " + short_number(r.options.rpm) +
+      "% AMCD linear models at " + plot_title_conditions(r) + " (amcd linearize --rpm " + plot_number(r.options.rpm) +
       "; integrator " + integrator_name(m.integrator) + " x" + std::to_string(m.substeps) +
       ").\n"
       "% Runs in MATLAB (Control System Toolbox) and GNU Octave (pkg load control).\n"

@@ -17,9 +17,9 @@
 
 namespace amcd::apps {
 
-namespace {
-
 std::string os_error(int error) { return std::strerror(error ? error : EIO); }
+
+namespace {
 
 /// The process's original standard output, once an output named "-" has moved the printed
 /// report to standard error (so that `--json - | jq` reads the document alone); -1 before.

@@ -1,6 +1,7 @@
 #include "amcd/apps/plot.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -18,6 +19,14 @@
 extern char** environ;
 
 namespace amcd::apps {
+
+std::string plot_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+std::string plot_data(double v) { return std::isfinite(v) ? format_number(v) : std::string("NaN"); }
 
 std::string gnuplot_quote(const std::string& path) {
   std::string out = "'";
@@ -52,8 +61,6 @@ std::vector<std::string> gnuplot_legend(const std::string& script) {
 }
 
 namespace {
-
-std::string os_error_text(int error) { return std::strerror(error ? error : EIO); }
 
 /// A private temporary folder (mkdtemp under TMPDIR or /tmp), removed with what is in it.
 class TemporaryFolder {
@@ -100,10 +107,10 @@ std::string run_gnuplot_file(const std::string& script_file) {
   const int spawned = ::posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, envp.data());
   posix_spawn_file_actions_destroy(&actions);
   if (spawned == ENOENT) return "gnuplot is not installed (Debian package gnuplot-nox)";
-  if (spawned != 0) return "cannot start gnuplot (" + os_error_text(spawned) + ")";
+  if (spawned != 0) return "cannot start gnuplot (" + os_error(spawned) + ")";
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return "cannot wait for gnuplot (" + os_error_text(errno) + ")";
+    if (errno != EINTR) return "cannot wait for gnuplot (" + os_error(errno) + ")";
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
   if (WIFEXITED(status) && WEXITSTATUS(status) == 127) return "gnuplot is not installed (Debian package gnuplot-nox)";
   if (WIFSIGNALED(status)) return "gnuplot was killed by signal " + std::to_string(WTERMSIG(status));
@@ -137,7 +144,7 @@ void draw_picture(const std::function<std::string(const std::string& file)>& scr
   TemporaryFolder folder;
   if (folder.path().empty())
     throw OutputError(option + " " + path + ": cannot make a temporary folder for gnuplot (" +
-                      os_error_text(folder.error()) + ")");
+                      os_error(folder.error()) + ")");
   const std::string picture = folder.path() + "/picture.png", script_file = folder.path() + "/picture.gp";
   {
     std::FILE* f = std::fopen(script_file.c_str(), "w");
@@ -146,13 +153,13 @@ void draw_picture(const std::function<std::string(const std::string& file)>& scr
     const int error = errno;
     if (!f || std::fclose(f) != 0 || !written)
       throw OutputError(option + " " + path + ": cannot write gnuplot's script in " + folder.path() + " (" +
-                        os_error_text(error) + ")");
+                        os_error(error) + ")");
   }
   if (const std::string failure = run_gnuplot_file(script_file); !failure.empty())
     throw OutputError(option + " " + path + ": " + failure + "; the picture is not written (the tables are)");
   int error = 0;
   const std::optional<std::string> bytes = read_whole(picture, &error);
-  if (!bytes) throw OutputError(option + " " + path + ": gnuplot wrote no picture (" + os_error_text(error) + ")");
+  if (!bytes) throw OutputError(option + " " + path + ": gnuplot wrote no picture (" + os_error(error) + ")");
   if (bytes->empty()) throw OutputError(option + " " + path + ": gnuplot wrote an empty picture");
   out.write(*bytes);
   out.commit();

@@ -9,22 +9,14 @@
 
 namespace amcd::apps {
 
-namespace {
-std::string short_figure(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-}  // namespace
 
 std::string simulate_plot_script(const std::vector<IntervalRow>& rows, double supply_limit, const std::string& title,
                                  const std::string& file) {
-  auto cell = [](double v) { return std::isfinite(v) ? format_number(v) : std::string("NaN"); };
   std::string g = "set terminal pngcairo size 1000,800 font ',10'\nset output " + gnuplot_quote(file) +
                   "\nset termoption noenhanced\n$rows << EOD\n";
   for (std::size_t i = rows.size() > 1 ? 1 : 0; i < rows.size(); ++i) {
     const IntervalRow& r = rows[i];
-    g += cell(r.rpm) + " " + cell(r.gppp) + " " + cell(r.gprms) + " " + cell(r.crbar) + " " + cell(r.cru) + "\n";
+    g += plot_data(r.rpm) + " " + plot_data(r.gppp) + " " + plot_data(r.gprms) + " " + plot_data(r.crbar) + " " + plot_data(r.cru) + "\n";
   }
   g += "EOD\n$limit << EOD\n";
   double lo = INFINITY, hi = -INFINITY;
@@ -42,7 +34,7 @@ std::string simulate_plot_script(const std::vector<IntervalRow>& rows, double su
   g += "plot $rows using 1:4 with lines lw 2 lc rgb '#238b45' title 'CRBAR, mean', "
        "$rows using 1:5 with lines lw 1 lc rgb '#6a3d9a' title 'CRU, largest', "
        "$limit using 1:2 with lines lw 2 dt 2 lc rgb 'red' title " +
-       gnuplot_quote("CRLIM " + short_figure(supply_limit) + " A, the supply limit") + "\nunset multiplot\n";
+       gnuplot_quote("CRLIM " + plot_number(supply_limit) + " A, the supply limit") + "\nunset multiplot\n";
   return g;
 }
 

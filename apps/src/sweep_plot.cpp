@@ -48,12 +48,6 @@ std::string parameter_label(const StudySpec& s, const std::string& key) {
   return unit.empty() ? key : key + " (" + unit + ")";
 }
 
-// A number as a short tick label or legend figure.
-std::string short_number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 
 // Text for a single-quoted gnuplot string (enhanced text off where it is used).
 std::string gp_text(const std::string& text) { return gnuplot_quote(text); }
@@ -82,7 +76,7 @@ std::string tick_list(const std::vector<double>& values, std::size_t most) {
   const std::size_t every = std::max<std::size_t>(1, (values.size() + most - 1) / most);
   std::string t;
   for (std::size_t i = 0; i < values.size(); i += every)
-    t += (t.empty() ? "" : ", ") + std::string("\"") + short_number(values[i]) + "\" " + std::to_string(i);
+    t += (t.empty() ? "" : ", ") + std::string("\"") + plot_number(values[i]) + "\" " + std::to_string(i);
   return "(" + t + ")";
 }
 
@@ -156,7 +150,7 @@ SweepPlot sweep_plot(const files::Study& study, const std::string& file, const s
     const std::size_t nx = ax.values.size(), ny = ay.values.size();
     std::string fixed;
     for (std::size_t a = 2; a < s.grid.size(); ++a)
-      fixed += (fixed.empty() ? "" : ", ") + s.grid[a].name + " = " + short_number(s.grid[a].values.front());
+      fixed += (fixed.empty() ? "" : ", ") + s.grid[a].name + " = " + plot_number(s.grid[a].values.front());
     std::vector<const CaseResult*> cell(nx * ny, nullptr);
     for (const CaseResult& r : rows) {
       bool first_of_rest = true;
@@ -185,7 +179,7 @@ SweepPlot sweep_plot(const files::Study& study, const std::string& file, const s
         for (std::size_t i = 0; i < nx; ++i) {
           const CaseResult* r = cell[j * nx + i];
           const double v = r ? value_of(s, *r, metrics[m].second) : NAN;
-          g += std::to_string(i) + " " + std::to_string(j) + " " + (std::isfinite(v) ? format_number(v) : "NaN") + "\n";
+          g += std::to_string(i) + " " + std::to_string(j) + " " + plot_data(v) + "\n";
         }
         g += "\n";
       }
@@ -211,7 +205,7 @@ SweepPlot sweep_plot(const files::Study& study, const std::string& file, const s
       const auto [lo, hi] = extent_of(values);
       const bool equal = optimize::equal_at_rounding(lo, hi);  // one colour: the value is written on the map
       if (equal)
-        g += "set label 2 " + gp_text("every case: " + short_number(0.5 * (lo + hi)) + " (constant)") +
+        g += "set label 2 " + gp_text("every case: " + plot_number(0.5 * (lo + hi)) + " (constant)") +
              " at graph 0.5, graph 0.5 center front\n";
       g += "set format cb " + (equal ? std::string("'%.3g'") : tick_format(lo, hi)) + "\n";
       g += "set cbrange " + range + "\nplot $m" + std::to_string(m) + " using 1:2:3 with image notitle";
@@ -235,7 +229,7 @@ SweepPlot sweep_plot(const files::Study& study, const std::string& file, const s
       for (const CaseResult& r : rows) {
         const double v = value_of(s, r, metrics[m].second);
         values.push_back(v);
-        g += format_number(r.parameters[0]) + " " + (std::isfinite(v) ? format_number(v) : "NaN") + "\n";
+        g += format_number(r.parameters[0]) + " " + plot_data(v) + "\n";
       }
       g += "EOD\n";
       g += "set ylabel " + gp_text(metric_label(metrics[m].first)) + "\n";
@@ -243,7 +237,7 @@ SweepPlot sweep_plot(const files::Study& study, const std::string& file, const s
       const auto [lo, hi] = extent_of(values);
       const bool equal = !range.empty() && optimize::equal_at_rounding(lo, hi);
       panel(metric_label(metrics[m].first) +
-            (equal ? ": every case " + short_number(0.5 * (lo + hi)) + " (constant)" : std::string()));
+            (equal ? ": every case " + plot_number(0.5 * (lo + hi)) + " (constant)" : std::string()));
       if (range.empty()) {
         g += "set label 1 'no case has a value' at graph 0.5, graph 0.5 center\nplot [0:1] [0:1] NaN notitle\nunset label 1\n";
         continue;
@@ -284,7 +278,7 @@ SweepPlot sweep_plot(const files::Study& study, const std::string& file, const s
     if (constant) {
       const double pad = middle != 0.0 ? std::abs(middle) * 0.05 : 1.0;
       lo = middle - pad, hi = middle + pad;
-      panel(metric_label(name) + ": every case " + short_number(middle) + " (constant)");
+      panel(metric_label(name) + ": every case " + plot_number(middle) + " (constant)");
     } else {
       panel(metric_label(name));
     }
@@ -300,7 +294,7 @@ SweepPlot sweep_plot(const files::Study& study, const std::string& file, const s
       long below = 0;
       for (double x : v) below += x < crlim;
       char b[160];
-      std::snprintf(b, sizeof b, "CRLIM %s A%s: %.1f%% of cases below", short_number(crlim).c_str(),
+      std::snprintf(b, sizeof b, "CRLIM %s A%s: %.1f%% of cases below", plot_number(crlim).c_str(),
                     crlim_varied ? " (base case)" : "", 100.0 * below / static_cast<double>(v.size()));
       limit_title = b;
     }

@@ -22,6 +22,9 @@
 
 namespace amcd::apps {
 
+/// The OS's text for errno `error` (EIO's for 0).
+std::string os_error(int error);
+
 /// The output name that means standard output.
 inline constexpr const char* kStandardOutput = "-";
 bool is_standard_output(const std::string& path);

@@ -18,6 +18,12 @@ namespace amcd::apps {
 void draw_picture(const std::function<std::string(const std::string& file)>& script_for, const std::string& path,
                   const std::string& option);
 
+/// A number for a picture's labels, ticks and legends: "%.6g".
+std::string plot_number(double v);
+/// A number for a gnuplot data block: format_number's digits, or gnuplot's "NaN" (a point not
+/// drawn) where the value is not finite.
+std::string plot_data(double v);
+
 /// A path quoted for a gnuplot string literal.
 std::string gnuplot_quote(const std::string& path);
 
