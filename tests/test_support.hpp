@@ -128,6 +128,31 @@ inline std::string slurp(const std::string& path) {
   return s.str();
 }
 
+/// Writes `text` to `path` (a test's input file).
+inline void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+/// Whether `text` holds `part`.
+inline bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+/// The lines of `text`, without their newlines (a last line without one included).
+inline std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t end = text.find('\n', pos);
+    out.push_back(text.substr(pos, end - pos));
+    pos = end == std::string::npos ? text.size() : end + 1;
+  }
+  return out;
+}
+
+/// `lines` joined, each ended by a newline.
+inline std::string join_lines(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines) s += l + "\n";
+  return s;
+}
+
 /// Runs `amcd ARGS`, capturing stdout and stderr; status is the exit code.
 inline CommandResult run_amcd(const std::string& args) {
   static int counter = 0;

@@ -228,22 +228,8 @@ TEST(ExitStatus, BadInputsExitTwoNotOne) {
   std::remove(csv.c_str());
 }
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    const std::size_t end = text.find('\n', pos);
-    out.push_back(text.substr(pos, end - pos));
-    pos = end == std::string::npos ? text.size() : end + 1;
-  }
-  return out;
-}
-
-std::string join(const std::vector<std::string>& lines) {
-  std::string s;
-  for (const auto& l : lines) s += l + "\n";
-  return s;
-}
+using testing::join_lines;
+using testing::lines_of;
 
 TEST(Resume, DamagedRowsAreReportedAndRecomputed) {
   const std::string study = temp_path("damaged.toml"), clean = temp_path("damaged_clean.csv"),
@@ -256,7 +242,7 @@ TEST(Resume, DamagedRowsAreReportedAndRecomputed) {
   auto with_row = [&](std::size_t k, const std::string& row) {
     std::vector<std::string> l = rows;
     l[k] = row;
-    return join(l);
+    return join_lines(l);
   };
   // Row 2 (case 1) damaged in several ways; the file's line 3.
   const std::vector<std::string> c = testing::split(rows[2]);

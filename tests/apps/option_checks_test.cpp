@@ -15,18 +15,7 @@ namespace {
 using testing::run_amcd;
 using testing::temp_path;
 
-/// Lines of a message (a trailing newline ends the last one).
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t end = text.find('\n', start);
-    lines.push_back(text.substr(start, end == std::string::npos ? std::string::npos : end - start));
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return lines;
-}
+using testing::lines_of;
 
 struct Refused {
   std::string args, option;

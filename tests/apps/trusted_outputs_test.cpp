@@ -28,25 +28,9 @@ using testing::run_amcd;
 using testing::slurp;
 using testing::temp_path;
 
-void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const std::size_t end = text.find('\n', start);
-    lines.push_back(text.substr(start, end - start));
-    start = end + 1;
-  }
-  return lines;
-}
-
-std::string join(const std::vector<std::string>& lines) {
-  std::string s;
-  for (const auto& l : lines) s += l + "\n";
-  return s;
-}
+using testing::has;
+using testing::lines_of;
+void write(const std::string& path, const std::string& text) { testing::write_file(path, text); }
 
 const char* kStudy = R"([case]
 dt = 0.001
@@ -116,7 +100,7 @@ TEST(ResumeRows, WellFormedButAlteredRowsAreRecomputed) {
     change(c);
     std::vector<std::string> l = rows;
     l[2] = row_of(c);
-    return join(l);
+    return testing::join_lines(l);
   };
   const struct {
     std::string name, text, expect;
