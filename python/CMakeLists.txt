@@ -63,7 +63,9 @@ target_link_libraries(_amcd PRIVATE amcd_files amcd_linearize amcd_optimize amcd
 target_compile_definitions(_amcd PRIVATE AMCD_VERSION="${PROJECT_VERSION}")
 # build/python is the package root: build/python/amcd/{__init__.py,_amcd*.so}.
 set_target_properties(_amcd PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/amcd")
-configure_file(amcd/__init__.py "${CMAKE_CURRENT_BINARY_DIR}/amcd/__init__.py" COPYONLY)
+foreach(source IN ITEMS __init__.py _requests.py)
+  configure_file(amcd/${source} "${CMAKE_CURRENT_BINARY_DIR}/amcd/${source}" COPYONLY)
+endforeach()
 
 # Installed into the prefix's Python path: lib/python3/dist-packages on Debian-style
 # interpreters, lib/pythonX.Y/site-packages otherwise.
@@ -74,7 +76,7 @@ else()
 endif()
 set(AMCD_PYTHON_INSTALL_DIR "${_amcd_python_dir}" CACHE STRING "Where the amcd Python package goes, relative to the prefix")
 install(TARGETS _amcd LIBRARY DESTINATION "${AMCD_PYTHON_INSTALL_DIR}/amcd" COMPONENT python)
-install(FILES amcd/__init__.py DESTINATION "${AMCD_PYTHON_INSTALL_DIR}/amcd" COMPONENT python)
+install(FILES amcd/__init__.py amcd/_requests.py DESTINATION "${AMCD_PYTHON_INSTALL_DIR}/amcd" COMPONENT python)
 
 # pytest, run by ctest with the same interpreter, the module from this build and the amcd
 # executable it is compared with.

@@ -10,6 +10,7 @@
 
 #include "amcd/apps/case_options.hpp"
 #include "amcd/apps/output_files.hpp"
+#include "amcd/apps/request_options.hpp"
 #include "amcd/apps/plot.hpp"
 #include "amcd/model/case_parameters.hpp"
 #include "amcd/optimize/fit_report.hpp"
@@ -22,18 +23,6 @@ using nlohmann::json;
 
 namespace {
 
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    item.erase(0, item.find_first_not_of(' '));
-    item.erase(item.find_last_not_of(' ') + 1);
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 bool option_given(const CaseOptions& o, const std::string& name) {
   for (CLI::Option* opt : o.options)
     if (opt && opt->check_name(name) && opt->count() > 0) return true;  // (get_name() is "" for a hidden option)
@@ -43,10 +32,9 @@ bool option_given(const CaseOptions& o, const std::string& name) {
 struct FitOptions {
   CaseOptions case_options;
   std::vector<std::string> data;
-  std::string fit = "axial", harmonics, columns, json_file, csv_file, plot_file;
-  double noise = NAN, noise_current = NAN, noise_relative = NAN;
-  int threads = 0, max_iterations = 50;
-  bool fit_phase = false;
+  opt::FitRequest request;  // its fields are the Fit options
+  RequestOptions<opt::FitRequest> request_options;
+  std::string columns, json_file, csv_file, plot_file;
 };
 
 // Case options fit-warp cannot honour: each run's schedule is the data's. Not listed in its help.
@@ -63,32 +51,14 @@ int run_fit(const FitOptions& o) {
     if (option_given(o.case_options, option))
       std::fprintf(stderr, "amcd fit-warp: note: %s is not used: %s\n", option, why);
   const SimulationCase base = build_case(o.case_options, false);  // fit_warp takes the schedule from the data
-  opt::FitRequest request;
-  request.fit = split_list(o.fit);
-  for (const std::string& h : split_list(o.harmonics)) {
-    std::size_t used = 0;
-    int order = 0;
-    try {
-      order = std::stoi(h, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != h.size()) throw InputError("--harmonics: '" + h + "' must be an order 1..8 other than 2 (2/rev is axial_warp)");
-    request.harmonics.push_back(order);
-  }
-  request.fit_phase = o.fit_phase;
-  request.noise = o.noise;
-  request.noise_current = o.noise_current;
-  request.noise_relative = o.noise_relative;
+  o.request_options.finish();
+  opt::FitRequest request = o.request;
   request.rpm_initial_given = option_given(o.case_options, "--rpm-initial");
-  request.threads = o.threads;
-  request.max_iterations = o.max_iterations;
   opt::WarpFitOptions w;
   try {
     w = opt::make_fit_options(request);
   } catch (const amcd::InputError& e) {
-    throw InputError(with_flags(e.what(), {"fit", "harmonics", "noise", "noise_current", "noise_relative", "threads",
-                                           "max_iterations"}));
+    throw InputError(with_flags(e.what(), o.request_options.keywords()));
   }
   // Option combinations and output paths first: nothing is opened (or emptied) before they pass.
   if (!o.plot_file.empty() && o.csv_file.empty()) throw InputError("--plot needs --csv FILE (the plot reads that table)");
@@ -106,7 +76,7 @@ int run_fit(const FitOptions& o) {
   std::vector<opt::MeasuredRun> runs;
   opt::WarpFitResult r;
   try {
-    for (const std::string& path : o.data) runs.push_back(opt::read_measured(path, split_list(o.columns)));
+    for (const std::string& path : o.data) runs.push_back(opt::read_measured(path, opt::split_list(o.columns)));
     r = opt::fit_warp(base, runs, w);
   } catch (const opt::DataError& e) {
     throw InputError(with_flags(e.what(), {"dt", "spin_torque", "rpm_initial", "harmonics"}));
@@ -146,7 +116,7 @@ int run_fit(const FitOptions& o) {
                                    : "the start the fit derives from the data");
 
   if (js) {
-    js->write(opt::to_json(r).dump(2) + "\n");
+    js->write(opt::to_json(r, request).dump(2) + "\n");
     js->commit();
   }
   if (csv) {
@@ -227,17 +197,8 @@ std::function<int()> add_fit_warp_command(CLI::App& app) {
                   "CRBAR) or a time history (TIME, GAA..GRC, optional RPM)")
       ->required()
       ->group("Fit");
-  sub->add_option("--fit", o->fit, "free parameters: axial, radial, phase (of the free amplitudes), offsets (per sensor, histories) [default axial]")
-      ->group("Fit");
-  sub->add_flag("--fit-phase", o->fit_phase, "also fit the phases of the fitted amplitudes (the same as adding phase to --fit)")
-      ->group("Fit");
-  sub->add_option("--harmonics", o->harmonics, "extra axial warp harmonics to fit, orders 1..8 except 2, e.g. 1,3")->group("Fit");
+  o->request_options.add(*sub, o->request);
   sub->add_option("--columns", o->columns, "fit only these columns, e.g. GPPP,GPRMS")->group("Fit");
-  sub->add_option("--noise", o->noise, "measurement noise (standard deviation) of the gap columns, in [default: estimated]")->group("Fit");
-  sub->add_option("--noise-current", o->noise_current, "noise of CRBAR, A")->group("Fit");
-  sub->add_option("--noise-relative", o->noise_relative, "noise as a fraction of each value (e.g. 0.02; taken of the fitted model's values in a second pass)")->group("Fit");
-  sub->add_option("--threads", o->threads, "threads for the perturbed simulations [default 0: all cores]")->group("Fit");
-  sub->add_option("--max-iterations", o->max_iterations, "Ceres iterations [default 50]")->group("Fit");
   sub->add_option("--json", o->json_file, "write the estimates: axial_warp, axial_warp_stddev (in), ..., residual_rms, evaluations")->group("Output");
   sub->add_option("--csv", o->csv_file, "write the data against the fitted model: file,kind,line,TIME,RPM,column,measured,fitted,residual")->group("Output");
   sub->add_option("--plot", o->plot_file, "PNG of data and fit versus rpm or time (needs --csv)")->group("Output");

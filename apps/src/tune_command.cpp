@@ -12,7 +12,7 @@
 #include "amcd/apps/output_files.hpp"
 #include "amcd/model/case_parameters.hpp"
 #include "amcd/apps/plot.hpp"
-#include "amcd/apps/zone_options.hpp"
+#include "amcd/apps/request_options.hpp"
 #include "amcd/optimize/tune_report.hpp"
 #include "amcd/optimize/tuner.hpp"
 
@@ -25,13 +25,9 @@ namespace {
 
 struct TuneCommandOptions {
   CaseOptions case_options;
-  std::string tune, objective = "gprms", bounds, algorithm = "halton+pattern", zone = "A", search_trig = "polynomial";
-  int max_evaluations = 200, threads = 0, linear_points = 5, batch = 0;
-  double max_time = 0.0, global_fraction = 0.6, z_margin = 0.0;
-  unsigned seed = 1;
-  bool no_saturation = false, allow_supply_limit = false, quiet = false, no_early_stop = false;
-  double target_damping = NAN, target_frequency = NAN;
-  ZoneOptions zones;
+  opt::TuneRequest request;  // its fields are the Tuning and Constraints options
+  RequestOptions<opt::TuneRequest> request_options;
+  bool quiet = false;
   std::string json_file, csv_file, intervals_file, plot_file;
 };
 
@@ -51,39 +47,13 @@ struct RowsObserver : SimulationObserver {
 
 int run_tune(const TuneCommandOptions& o) {
   const SimulationCase base = build_case(o.case_options);
-  opt::TuneRequest request;
-  for (std::size_t at = 0; at <= o.tune.size();) {  // "kaa,kar" -> {"kaa", "kar"}
-    const std::size_t comma = std::min(o.tune.find(',', at), o.tune.size());
-    request.tune.push_back(o.tune.substr(at, comma - at));
-    at = comma + 1;
-  }
-  request.objective = o.objective;
-  request.bounds = o.bounds;
-  request.algorithm = o.algorithm;
-  request.max_evaluations = o.max_evaluations;
-  request.early_stop = !o.no_early_stop;
-  request.batch = o.batch;
-  request.search_trig = o.search_trig;
-  request.max_time = o.max_time;
-  request.seed = o.seed;
-  request.threads = o.threads;
-  request.global_fraction = o.global_fraction;
-  request.no_saturation = o.no_saturation;
-  request.allow_supply_limit = o.allow_supply_limit;
-  request.z_margin = o.z_margin;
-  request.iso_zone = o.zone;
-  request.zones = o.zones.limits;
-  request.linear_points = o.linear_points;
-  request.target_damping = o.target_damping;
-  request.target_frequency = o.target_frequency;
+  o.request_options.finish();
+  const opt::TuneRequest& request = o.request;
   opt::TuneOptions t;
   try {
     t = opt::make_tune_options(base, request);
   } catch (const amcd::InputError& e) {
-    throw InputError(with_flags(e.what(), {"tune", "objective", "bounds", "algorithm", "max_evaluations", "max_time", "seed",
-                                           "threads", "global_fraction", "z_margin", "linear_points", "iso_zone",
-                                           "iso_ab", "iso_bc", "iso_cd", "target_damping", "target_frequency", "batch",
-                                           "search_trig"}));
+    throw InputError(with_flags(e.what(), o.request_options.keywords()));
   }
 
   // Option combinations and output paths first: nothing is opened before they pass.
@@ -145,16 +115,16 @@ int run_tune(const TuneCommandOptions& o) {
     }
     const auto now = std::chrono::steady_clock::now();
     if (o.quiet) return;
-    if (std::chrono::duration<double>(now - last_progress).count() >= 1.0 || done == o.max_evaluations) {
+    if (std::chrono::duration<double>(now - last_progress).count() >= 1.0 || done == request.max_evaluations) {
       last_progress = now;
       const double elapsed = std::chrono::duration<double>(now - start).count();
-      double left = elapsed / done * std::max(0, o.max_evaluations - done);
-      if (o.max_time > 0) left = std::min(left, std::max(0.0, o.max_time - elapsed));
+      double left = elapsed / done * std::max(0, request.max_evaluations - done);
+      if (request.max_time > 0) left = std::min(left, std::max(0.0, request.max_time - elapsed));
       char best_text[96];
       if (best_feasible) std::snprintf(best_text, sizeof best_text, "best %.5g", best);
       else std::snprintf(best_text, sizeof best_text, "no feasible candidate yet");
       std::fprintf(stderr, "amcd tune: %d/%d evaluations, %s (%s), %.0f s elapsed, about %.0f s left\n", done,
-                   o.max_evaluations, best_text, t.placement ? "placement" : t.objective.describe().c_str(), elapsed, left);
+                   request.max_evaluations, best_text, t.placement ? "placement" : t.objective.describe().c_str(), elapsed, left);
     }
   };
   opt::TuneResult r;
@@ -238,65 +208,13 @@ int run_tune(const TuneCommandOptions& o) {
 }  // namespace
 
 
-namespace {
-
-std::string bounds_help() {
-  std::string s = "bounds of the tuned variables, NAME=LOWER:UPPER,... [defaults:";
-  for (const auto& v : opt::design_variables()) {
-    char b[96];
-    std::snprintf(b, sizeof b, " %s %g:%g", v.name.c_str(), v.lower, v.upper);
-    s += b;
-  }
-  return s + " (gains A/ft, A*s/ft; set points in)]";
-}
-
-}  // namespace
-
 std::function<int()> add_tune_command(CLI::App& app) {
   auto o = std::make_shared<TuneCommandOptions>();
   CLI::App* sub = app.add_subcommand(
       "tune", "Tune PD gains and set points (NLopt global search + local polish, or Ceres mode placement); every "
               "candidate is checked by the linear models and run in the nonlinear simulation");
   add_case_options(*sub, o->case_options);
-  sub->add_option("--tune", o->tune, "design variables, the case-file keys (dashes or underscores): kaa,kar,kra,krr, set_point (all stations) or "
-                  "set_point_a,set_point_b,set_point_c; with controller tables in the case file, any block field by name, "
-                  "GROUP[.STATION].BLOCK.FIELD, e.g. axial.notch.frequency, axial.pd.kar, radial.pid.ki (default bounds "
-                  "from its value: a third to three times, gains as kaa..krr, phases -180:180 deg)")->required()->group("Tuning");
-  sub->add_option("--objective", o->objective,
-                  "gprms|gppp|saturation|crbar|cru, a weighted sum such as gprms=1,cru=0.0001 (weights in the metrics' "
-                  "units), or placement [default gprms]")
-      ->group("Tuning");
-  sub->add_option("--bounds", o->bounds, bounds_help())->group("Tuning");
-  sub->add_option("--algorithm", o->algorithm, "GLOBAL+LOCAL, GLOBAL or LOCAL; " + opt::known_algorithms() + " [default halton+pattern]")
-      ->group("Tuning");
-  sub->add_option("--max-evaluations", o->max_evaluations, "candidate evaluations, all threads [default 200]")->group("Tuning");
-  sub->add_option("--max-time", o->max_time, "stop after S seconds (0: no limit; results then depend on the machine)")->group("Tuning");
-  sub->add_option("--seed", o->seed, "seed of the stochastic algorithms (thread t uses seed + t) [default 1]")->group("Tuning");
-  sub->add_option("--threads", o->threads, "worker threads [default 0: all cores]")->group("Tuning");
-  sub->add_option("--batch", o->batch,
-                  "candidates simulated in lock-step per thread by the batched stages (halton, pattern): 0 the CPU's "
-                  "natural width, or 1, 2, 4, 8, 16 [default 0]")
-      ->group("Tuning");
-  sub->add_option("--search-trig", o->search_trig,
-                  "sin/cos of the search's candidate runs: polynomial (vectorized, within rounding of the library's) "
-                  "or library; the baseline and the tuned candidate are re-run with the case's own (--trig) "
-                  "[default polynomial]")
-      ->check(CLI::IsMember({"polynomial", "library"}))
-      ->group("Tuning");
-  sub->add_flag("--no-early-stop", o->no_early_stop,
-                "run every candidate to its end (by default a run whose max-over-intervals objective\n"
-                "(gprms, gppp, cru) already exceeds its thread's best feasible score is stopped as beaten)")
-      ->group("Tuning");
-  sub->add_option("--global-fraction", o->global_fraction, "share of the evaluations for the global stage [default 0.6]")->group("Tuning");
-  sub->add_option("--target-damping", o->target_damping, "placement: target damping ratio of the tuned loops' modes")->group("Tuning");
-  sub->add_option("--target-frequency", o->target_frequency, "placement: target natural frequency, Hz")->group("Tuning");
-  sub->add_flag("--no-saturation", o->no_saturation, "constraint: no driver saturation (CNG + CPS = 0 in every interval)")->group("Constraints");
-  sub->add_flag("--allow-supply-limit", o->allow_supply_limit, "drop the constraint CRU < CRLIM")->group("Constraints");
-  sub->add_option("--z-margin", o->z_margin, "constraint: sampled closed loop max |z| <= 1 - M over the run's rpm range [default 0]")->group("Constraints");
-  sub->add_option("--iso-zone", o->zone, "constraint: tuned loops' sensitivity peaks within ISO 14839-3 zone A, B, C (D or none: off) [default A]")
-      ->group("Constraints");
-  o->zones.add(*sub, "Constraints");
-  sub->add_option("--linear-points", o->linear_points, "rpm points of the linear checks from rpm-initial to rpm-final [default 5]")->group("Constraints");
+  o->request_options.add(*sub, o->request);
   sub->add_flag("--quiet", o->quiet, "no progress on stderr (errors and the stdout report stay)")->group("Output");
   sub->add_option("--json", o->json_file, "write the report: tuned, baseline, metrics {baseline, tuned}, ...")->group("Output");
   sub->add_option("--csv", o->csv_file, "write every evaluation as it finishes (the history)")->group("Output");

@@ -83,4 +83,10 @@ json to_json(const WarpFitResult& r) {
   return j;
 }
 
+json to_json(const WarpFitResult& result, const FitRequest& request) {
+  json j = to_json(result);
+  j["request"] = request_json(request);
+  return j;
+}
+
 }  // namespace amcd::optimize

@@ -3,6 +3,7 @@
 #include "amcd/model/errors.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "amcd/linearize/report.hpp"
@@ -90,6 +91,16 @@ json values_json(const SimulationCase& c, const std::vector<DesignVariable>& tun
 
 }  // namespace
 
+std::string design_bounds_help() {
+  std::string s = "bounds of the tuned variables, NAME=LOWER:UPPER,... [defaults:";
+  for (const auto& v : design_variables()) {
+    char b[96];
+    std::snprintf(b, sizeof b, " %s %g:%g", v.name.c_str(), v.lower, v.upper);
+    s += b;
+  }
+  return s + " (gains A/ft, A*s/ft; set points in)]";
+}
+
 json to_json(const TuneResult& r, const TuneOptions& t, const TuneRequest& q) {
   json j;
   j["tuned"] = values_json(r.tuned.c, t.variables);
@@ -132,6 +143,7 @@ json to_json(const TuneResult& r, const TuneOptions& t, const TuneRequest& q) {
                       {"z_margin", t.constraints.z_margin},
                       {"iso_zone", q.iso_zone},
                       {"linear_points", t.constraints.linear_points}};
+  j["request"] = request_json(q);
   if (t.placement) j["placement_targets"] = {{"damping", t.targets.damping}, {"frequency_hz", t.targets.frequency_hz}};
   return j;
 }

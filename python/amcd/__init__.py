@@ -11,5 +11,6 @@ Long calls release the GIL and stop on Ctrl-C (KeyboardInterrupt).
 
 from ._amcd import *  # noqa: F401,F403
 from ._amcd import __version__  # noqa: F401
+from ._requests import fit_warp, tune  # noqa: F401
 
 __all__ = [name for name in dir() if not name.startswith("_")]

@@ -15,6 +15,9 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
+#include <type_traits>
+#include <utility>
 #include <string>
 #include <variant>
 #include <vector>
@@ -341,66 +344,125 @@ std::string bounds_text(const py::object& bounds) {
   return text;
 }
 
-py::object tune_case(const SimulationCase& c, const std::vector<std::string>& tune, const std::string& objective,
-                     const py::object& bounds, const std::string& algorithm, int max_evaluations, double max_time,
-                     unsigned seed, int threads, double global_fraction, bool no_saturation, bool allow_supply_limit,
-                     double z_margin, const std::string& iso_zone, double iso_ab, double iso_bc, double iso_cd,
-                     int linear_points, double target_damping, double target_frequency, int batch,
-                     const std::string& search_trig, bool early_stop) {
-  optimize::TuneRequest request;
-  request.batch = batch;
-  request.search_trig = search_trig;
-  request.early_stop = early_stop;
-  request.tune = tune;
-  request.objective = objective;
-  request.bounds = bounds_text(bounds);
-  request.algorithm = algorithm;
-  request.max_evaluations = max_evaluations;
-  request.max_time = max_time;
-  request.seed = seed;
-  request.threads = threads;
-  request.global_fraction = global_fraction;
-  request.no_saturation = no_saturation;
-  request.allow_supply_limit = allow_supply_limit;
-  request.z_margin = z_margin;
-  request.iso_zone = iso_zone;
-  request.zones = {iso_ab, iso_bc, iso_cd};
-  request.linear_points = linear_points;
-  request.target_damping = target_damping;
-  request.target_frequency = target_frequency;
+/// optimize::visit_fields, found by argument-dependent lookup.
+template <class Request, class Visitor>
+void visit_request(Request& request, Visitor&& visit) {
+  visit_fields(request, std::forward<Visitor>(visit));
+}
+
+/// One request field from a Python value, refusing a value of another type (TypeError naming
+/// the keyword): int for int/unsigned (not bool), a number for float, bool, str, a list of them.
+template <class Value>
+void set_field(Value& field, py::handle value, const std::string& name, const std::string& keyword) {
+  auto wrong = [&](const char* expected) {
+    return py::type_error(name + "(): " + keyword + " must be " + expected + " (given " + python_repr(value) + ")");
+  };
+  auto whole = [&](py::handle v) {
+    if (PyBool_Check(v.ptr()) || !PyLong_Check(v.ptr())) throw wrong("an int");
+    return v.cast<long long>();
+  };
+  if constexpr (std::is_same_v<Value, bool>) {
+    if (!PyBool_Check(value.ptr())) throw wrong("a bool");
+    field = value.cast<bool>();
+  } else if constexpr (std::is_same_v<Value, double>) {
+    if (value.is_none()) {  // a field NaN by default: not given
+      field = NAN;
+      return;
+    }
+    if (PyBool_Check(value.ptr()) || PyUnicode_Check(value.ptr())) throw wrong("a number or None");
+    field = number(value, keyword);
+  } else if constexpr (std::is_integral_v<Value>) {
+    const long long n = whole(value);
+    if (n < static_cast<long long>(std::numeric_limits<Value>::min()) ||
+        n > static_cast<long long>(std::numeric_limits<Value>::max()))
+      throw py::value_error(keyword + ": " + std::to_string(n) + " is out of range");
+    field = static_cast<Value>(n);
+  } else if constexpr (std::is_same_v<Value, std::string>) {
+    if (!PyUnicode_Check(value.ptr())) throw wrong("a str");
+    field = value.cast<std::string>();
+  } else {  // a list of str or of int
+    if (PyUnicode_Check(value.ptr()) || !PySequence_Check(value.ptr())) throw wrong("a list");
+    field.clear();
+    for (py::handle item : value.cast<py::sequence>()) {
+      if constexpr (std::is_same_v<Value, std::vector<std::string>>) {
+        if (!PyUnicode_Check(item.ptr())) throw wrong("a list of str");
+        field.push_back(item.cast<std::string>());
+      } else {
+        field.push_back(static_cast<int>(whole(item)));
+      }
+    }
+  }
+}
+
+/// A request from the keyword arguments of `name` (every key a field of the request: the
+/// Python wrapper bound them against the signature the fields give).
+template <class Request>
+Request request_from(const py::dict& options, const std::string& name) {
+  Request request;
+  std::size_t used = 0;
+  visit_request(request, [&](const optimize::RequestField& field, auto& value) {
+    const py::str key(field.keyword);
+    if (!options.contains(key)) return;
+    ++used;
+    py::object given = options[key];
+    if constexpr (std::is_same_v<Request, optimize::TuneRequest> && std::is_same_v<std::decay_t<decltype(value)>, std::string>)
+      if (field.keyword == "bounds") given = py::str(bounds_text(given));
+    set_field(value, given, name, field.keyword);
+  });
+  if (used != options.size()) throw py::type_error(name + "(): an argument is not one of its fields");
+  return request;
+}
+
+/// The fields of a request as Python sees them: keyword, type, default (None: required), help.
+template <class Request>
+py::list fields_list() {
+  py::list out;
+  const Request defaults;
+  visit_request(defaults, [&](const optimize::RequestField& field, const auto& value) {
+    using Value = std::decay_t<decltype(value)>;
+    const char* type = std::is_same_v<Value, bool>                       ? "bool"
+                       : std::is_same_v<Value, double>                   ? "float"
+                       : std::is_integral_v<Value>                       ? "int"
+                       : std::is_same_v<Value, std::string>              ? "str"
+                       : std::is_same_v<Value, std::vector<std::string>> ? "list[str]"
+                                                                         : "list[int]";
+    py::dict d;
+    d["keyword"] = field.keyword;
+    d["type"] = type;
+    d["required"] = field.required;
+    bool unset = field.required;  // a float NaN by default is None ("not given") in Python
+    if constexpr (std::is_same_v<Value, double>) unset = unset || std::isnan(value);
+    d["default"] = unset ? py::object(py::none()) : py::cast(value);
+    d["help"] = field.help;
+    out.append(d);
+  });
+  return out;
+}
+
+py::object tune_case(const SimulationCase& c, const py::dict& options) {
+  const optimize::TuneRequest request = request_from<optimize::TuneRequest>(options, "tune");
   const SimulationCase base = c;
-  const optimize::TuneOptions options = optimize::make_tune_options(base, request);
+  const optimize::TuneOptions tune_options = optimize::make_tune_options(base, request);
   const nlohmann::json j = run_interruptible([&] {
-    const optimize::TuneResult result = optimize::tune(base, options);
+    const optimize::TuneResult result = optimize::tune(base, tune_options);
     check_interrupt();  // a stopped tuning ends with every candidate failed: not a result
-    return optimize::to_json(result, options, request);
+    return optimize::to_json(result, tune_options, request);
   });
   return to_python(j);
 }
 
 py::object fit_warp_case(const SimulationCase& c, const std::vector<std::string>& data,
-                         const std::vector<std::string>& fit, const std::vector<std::string>& columns,
-                         const std::vector<int>& harmonics, bool fit_phase, double noise, double noise_current,
-                         double noise_relative, bool rpm_initial_given, int threads, int max_iterations) {
+                         const std::vector<std::string>& columns, const py::dict& options) {
   if (data.empty()) throw py::value_error("data: give at least one measured-data file");
-  optimize::FitRequest request;
-  request.fit = fit;
-  request.harmonics = harmonics;
-  request.fit_phase = fit_phase;
-  request.noise = noise;
-  request.noise_current = noise_current;
-  request.noise_relative = noise_relative;
-  request.rpm_initial_given = rpm_initial_given;
-  request.threads = threads;
-  request.max_iterations = max_iterations;
-  const optimize::WarpFitOptions options = optimize::make_fit_options(request);
+  const optimize::FitRequest request = request_from<optimize::FitRequest>(options, "fit_warp");
+  const optimize::WarpFitOptions fit_options = optimize::make_fit_options(request);
   const SimulationCase& base = c;  // fit_warp takes each run's spin schedule from its data
   std::vector<optimize::MeasuredRun> runs;
   for (const std::string& path : data) runs.push_back(optimize::read_measured(path, columns));
   const nlohmann::json j = run_interruptible([&] {
-    const optimize::WarpFitResult result = optimize::fit_warp(base, runs, options);
+    const optimize::WarpFitResult result = optimize::fit_warp(base, runs, fit_options);
     check_interrupt();
-    return optimize::to_json(result);
+    return optimize::to_json(result, request);
   });
   return to_python(j);
 }
@@ -643,76 +705,43 @@ dict
     (rev/min, None when stable), first_unstable_mode, critical_speeds (a list of dicts: rpm,
     order, mode, whirl, frequency_hz, separation margin, ...), modes, and the sweep's settings.)doc");
 
-  const optimize::TuneRequest tune_defaults;
-  m.def("tune", &tune_case, py::arg("case"), py::arg("tune"), py::arg("objective") = tune_defaults.objective,
-        py::arg("bounds") = py::none(), py::arg("algorithm") = tune_defaults.algorithm,
-        py::arg("max_evaluations") = tune_defaults.max_evaluations, py::arg("max_time") = tune_defaults.max_time,
-        py::arg("seed") = tune_defaults.seed, py::arg("threads") = tune_defaults.threads,
-        py::arg("global_fraction") = tune_defaults.global_fraction,
-        py::arg("no_saturation") = tune_defaults.no_saturation,
-        py::arg("allow_supply_limit") = tune_defaults.allow_supply_limit,
-        py::arg("z_margin") = tune_defaults.z_margin, py::arg("iso_zone") = tune_defaults.iso_zone,
-        py::arg("iso_ab") = zones.ab, py::arg("iso_bc") = zones.bc, py::arg("iso_cd") = zones.cd,
-        py::arg("linear_points") = tune_defaults.linear_points,
-        py::arg("target_damping") = tune_defaults.target_damping,
-        py::arg("target_frequency") = tune_defaults.target_frequency, py::arg("batch") = tune_defaults.batch,
-        py::arg("search_trig") = tune_defaults.search_trig, py::arg("early_stop") = tune_defaults.early_stop, R"doc(
+  // tune and fit_warp: amcd/__init__.py wraps these with the signature and the Parameters
+  // section that _request_fields gives (the requests' fields, listed once in the library).
+  m.def("_tune", &tune_case, py::arg("case"), py::arg("options"), R"doc(
 Tunes gains and set points as `amcd tune` does, every candidate run in the nonlinear simulation.
 Releases the GIL; Ctrl-C stops it. Every argument is the option of the same name of
-`amcd tune` (docs/reference/options.md), with its unit and range.
-
-Parameters
-----------
-case : amcd.Case
-tune : list of str
-    The design variables: kaa (A/ft), kar (A*s/ft), kra, krr, set_point, set_point_a/_b/_c
-    (in), or a controller block's field by name (axial.notch.frequency).
-objective : str
-    gprms, gppp, saturation, crbar, cru, a weighted sum "gprms=1,cru=0.001", or placement.
-bounds : dict or str, optional
-    {"kaa": (3000, 12000)} or "kaa=3000:12000", in the variables' units.
-batch, search_trig, early_stop
-    The CLI's --batch, --search-trig and --no-early-stop.
+`amcd tune` (docs/reference/options.md); bounds also takes a dict {"kaa": (3000, 12000)}.
 
 Returns
 -------
 dict
     The keys of `amcd tune --json`: tuned and baseline (the variables' values), metrics
     {baseline, tuned} (gprms, gppp in in; saturation_pct in %; crbar, cru in A; touchdown),
-    objective_value, evaluations and the search's settings.)doc");
+    objective_value, evaluations, the search's settings and request (every argument).)doc");
 
-  const optimize::FitRequest fit_defaults;
-  m.def("fit_warp", &fit_warp_case, py::arg("case"), py::arg("data"), py::arg("fit") = fit_defaults.fit,
-        py::arg("columns") = std::vector<std::string>{}, py::arg("harmonics") = fit_defaults.harmonics,
-        py::arg("fit_phase") = fit_defaults.fit_phase, py::arg("noise") = fit_defaults.noise,
-        py::arg("noise_current") = fit_defaults.noise_current, py::arg("noise_relative") = fit_defaults.noise_relative,
-        py::arg("rpm_initial_given") = fit_defaults.rpm_initial_given, py::arg("threads") = fit_defaults.threads,
-        py::arg("max_iterations") = fit_defaults.max_iterations, R"doc(
+  m.def("_fit_warp", &fit_warp_case, py::arg("case"), py::arg("data"), py::arg("columns"), py::arg("options"), R"doc(
 Fits the rim warp to measured data files as `amcd fit-warp` does.
 
-Parameters
-----------
-case : amcd.Case
 data : list of str
     Measured files in simulate's --csv or --history format (one run each).
-fit : list of str
-    axial, radial, phase, offsets.
 columns : list of str
     Only these measured columns (default all).
-harmonics : list of int
-    Extra axial warp orders to fit, 1..8 except 2.
-noise, noise_current, noise_relative : float
-    Measurement noise: of the gap columns (in), of CRBAR (A), as a fraction of each value;
-    NaN: estimated from the residuals.
-rpm_initial_given : bool
-    Start from the case's rpm_initial instead of the data's first RPM.
-threads, max_iterations : int
 
 Returns
 -------
 dict
     The keys of `amcd fit-warp --json`: the estimates (axial_warp in in, its _stddev, phases in
-    deg, ...), residual_rms (normalized by the noise), the covariance note and the runs.)doc");
+    deg, ...), residual_rms (normalized by the noise), the covariance note, the runs and request
+    (every argument).)doc");
+
+  m.def(
+      "_request_fields",
+      [](const std::string& name) {
+        if (name == "tune") return fields_list<optimize::TuneRequest>();
+        if (name == "fit_warp") return fields_list<optimize::FitRequest>();
+        throw py::value_error("no request named " + name + ": tune or fit_warp");
+      },
+      py::arg("name"), "The fields of a request (tune, fit_warp): dicts of keyword, type, required, default, help.");
 
   m.def("sweep", &sweep_study, py::arg("study"), py::arg("threads") = 0, R"doc(
 Runs a study file (grid or Monte Carlo), as `amcd sweep --study`. Releases the GIL; Ctrl-C

@@ -1,5 +1,6 @@
 """linearize, campbell, tune, fit_warp and sweep against the CLI's --json for the same case."""
 
+import inspect
 import json
 import math
 
@@ -86,7 +87,7 @@ def test_tune_equals_cli_json(run_cli, tmp_path):
     same(t, cli, skip=("seconds",))
     with pytest.raises(ValueError, match="tune"):
         amcd.tune(amcd.Case(), tune=["no_such_variable"], max_evaluations=2)
-    # The issue-12 options as the CLI's: --batch, --search-trig, --no-early-stop.
+    # The batch, sin/cos and early-stop options as the CLI's: --batch, --search-trig, --no-early-stop.
     run_cli("tune", *short, "--tune", "kaa,kar", "--objective", "gprms", "--max-evaluations", 8, "--threads", 1,
             "--batch", 2, "--search-trig", "library", "--no-early-stop", "--json", out)
     cli = json.loads(out.read_text())
@@ -128,3 +129,35 @@ def test_sweep_equals_cli_summary(run_cli, tmp_path):
     assert sorted(set(rows["kaa"])) == [5000.0, 6000.0]
     with pytest.raises(ValueError):
         amcd.sweep(str(tmp_path / "missing.toml"))
+
+
+def test_tune_and_fit_keywords_are_the_request_fields():
+    # One list of fields (the C++ request's) gives the signature, the defaults and the docs.
+    for function, name, leading in ((amcd.tune, "tune", ["case"]), (amcd.fit_warp, "fit_warp", ["case", "data"])):
+        fields = amcd._amcd._request_fields(name)
+        params = inspect.signature(function).parameters
+        keywords = [k for k in params if k not in leading and k != "columns"]
+        assert keywords == [f["keyword"] for f in fields if f["required"]] + \
+            [f["keyword"] for f in fields if not f["required"]]
+        for f in fields:
+            assert f["keyword"] in function.__doc__
+            if not f["required"]:
+                assert params[f["keyword"]].default == f["default"] or f["default"] is None
+    assert inspect.signature(amcd.tune).parameters["max_evaluations"].default == 200
+    assert inspect.signature(amcd.fit_warp).parameters["fit"].default == ["axial"]
+
+
+def test_tune_arguments_are_checked_and_echoed():
+    case = amcd.Case(rpm_final=20, dt=0.002)
+    with pytest.raises(TypeError, match="unexpected keyword"):
+        amcd.tune(case, ["kaa"], max_evalutions=2)
+    with pytest.raises(TypeError, match="max_evaluations must be an int"):
+        amcd.tune(case, ["kaa"], max_evaluations=2.5)
+    with pytest.raises(TypeError, match="early_stop must be a bool"):
+        amcd.tune(case, ["kaa"], early_stop=1)
+    with pytest.raises(TypeError, match="tune must be a list"):
+        amcd.tune(case, "kaa")
+    t = amcd.tune(case, ["kaa"], max_evaluations=3, threads=1, bounds={"kaa": (4000, 8000)}, target_damping=None)
+    assert t["request"]["bounds"] == "kaa=4000:8000"
+    assert t["request"]["max_evaluations"] == 3 and t["request"]["target_damping"] is None
+    assert t["request"]["seed"] == 1  # the default, as the command line's

@@ -7,6 +7,7 @@
 
 #include "amcd/apps/fit_command.hpp"
 #include "amcd/apps/plot.hpp"
+#include "amcd/optimize/fit_report.hpp"
 #include "test_support.hpp"
 
 namespace amcd {
@@ -35,7 +36,26 @@ TEST(FitWarpCommand, RecoversTheAxialWarpOfSyntheticDataWithTheJsonContract) {
   const std::string table = slurp(csv);
   EXPECT_NE(table.find("file,kind,line,TIME,RPM,column,measured,fitted,residual\n"), std::string::npos);
   EXPECT_NE(table.find(",GPRMS,"), std::string::npos);
+  // The request the fit answers: every field, the options given and the defaults.
+  EXPECT_EQ(j["request"]["noise_relative"], 0.02);
+  EXPECT_EQ(j["request"]["fit"], json::array({"axial"}));
+  EXPECT_EQ(j["request"]["max_iterations"], 50);
+  EXPECT_TRUE(j["request"]["noise"].is_null());
   for (const auto& p : {data, js, csv}) std::remove(p.c_str());
+}
+
+TEST(FitWarpCommand, EveryFitRequestFieldIsAnOption) {
+  const auto help = run_amcd("fit-warp --help");
+  ASSERT_EQ(help.status, 0);
+  optimize::FitRequest q;
+  visit_fields(q, [&](const optimize::RequestField& f, auto&) {
+    if (f.command_line) {
+      EXPECT_NE(help.out.find(optimize::option_of(f) + " "), std::string::npos) << f.keyword;
+    }
+  });
+  const auto bad = run_amcd("fit-warp --data x.csv --harmonics 1,x");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--harmonics: 'x' is not a whole number"), std::string::npos) << bad.err;
 }
 
 TEST(FitWarpCommand, FitPhaseFlagFreesThePhases) {

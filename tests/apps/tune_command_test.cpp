@@ -8,6 +8,7 @@
 
 #include "amcd/apps/plot.hpp"
 #include "amcd/apps/tune_command.hpp"
+#include "amcd/optimize/tune_report.hpp"
 #include "test_support.hpp"
 
 namespace amcd {
@@ -52,7 +53,35 @@ TEST(TuneCommand, JsonHasTunedBaselineAndMetricsWithEveryKey) {
   const auto intervals = testing::read_csv(iv);
   EXPECT_EQ(intervals.rows.size(), testing::read_csv(testing::data_path("g1_short_spinup.csv")).rows.size());  // g1 conditions
   EXPECT_NE(r.err.find("evaluations"), std::string::npos);  // progress on stderr
+  // The request the report answers: every field, the options given and the defaults.
+  EXPECT_EQ(j["request"]["tune"], json::array({"kar", "set-point-b"}));
+  EXPECT_EQ(j["request"]["seed"], 3);
+  EXPECT_EQ(j["request"]["max_evaluations"], 8);
+  EXPECT_EQ(j["request"]["early_stop"], true);
+  EXPECT_EQ(j["request"]["iso_ab"], 3.0);
   for (const auto& p : {js, csv, iv}) std::remove(p.c_str());
+}
+
+TEST(TuneCommand, EveryTuneRequestFieldIsAnOptionThatReachesTheRequest) {
+  const auto help = run_amcd("tune --help");
+  ASSERT_EQ(help.status, 0);
+  optimize::TuneRequest q;
+  visit_fields(q, [&](const optimize::RequestField& f, auto&) {
+    EXPECT_NE(help.out.find(optimize::option_of(f) + " "), std::string::npos) << f.keyword;
+  });
+  const std::string js = temp_path("request.json");
+  const auto r = run_amcd(std::string("tune ") + kShortCase +
+                          "--tune 'kaa, kar' --max-evaluations 3 --threads 1 --no-early-stop --iso-bc 4.5 --z-margin 0.001 "
+                          "--quiet --json " + js);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(slurp(js));
+  EXPECT_EQ(j["request"]["tune"], json::array({"kaa", "kar"}));
+  EXPECT_EQ(j["request"]["early_stop"], false);
+  EXPECT_EQ(j["early_stop"]["enabled"], false);
+  EXPECT_EQ(j["request"]["iso_bc"], 4.5);
+  EXPECT_EQ(j["request"]["z_margin"], 0.001);
+  EXPECT_EQ(j["request"]["threads"], 1);
+  std::remove(js.c_str());
 }
 
 TEST(TuneCommand, SameSeedSameAnswer) {

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <type_traits>
+#include <vector>
 
 #include "amcd/optimize/fit_report.hpp"
 #include "amcd/optimize/tune_report.hpp"
@@ -64,7 +67,7 @@ TEST(TuneRequest, BadFieldsAreNamed) {
       {[](TuneRequest& q) { q.threads = 5000; }, "threads"},
       {[](TuneRequest& q) { q.global_fraction = 1.0; }, "global_fraction"},
       {[](TuneRequest& q) { q.z_margin = 1.0; }, "z_margin"},
-      {[](TuneRequest& q) { q.iso_zone = "E"; }, "iso_zone"},
+      {[](TuneRequest& q) { q.iso_zone.assign(1, 'E'); }, "iso_zone"},
       {[](TuneRequest& q) { q.linear_points = 0; }, "linear_points"},
       {[](TuneRequest& q) { q.objective = "placement"; }, "target_damping"},
       {[](TuneRequest& q) { q.zones.ab = 0.5; }, "iso_ab"},
@@ -119,6 +122,68 @@ TEST(FitRequest, BadFieldsAreNamed) {
     EXPECT_NE(why.find(c.field), std::string::npos) << c.field << ": " << why;
     EXPECT_EQ(why.find("--"), std::string::npos) << why;
   }
+}
+
+// The field lists: every field once, with help and a group, so every door lists it.
+template <class Request>
+void expect_complete_field_list(const std::vector<std::string>& expected) {
+  std::vector<std::string> keywords;
+  Request q;
+  visit_fields(q, [&](const RequestField& f, auto&) {
+    keywords.push_back(f.keyword);
+    EXPECT_FALSE(f.help.empty()) << f.keyword;
+    EXPECT_FALSE(f.group.empty()) << f.keyword;
+    EXPECT_EQ(option_of(f).substr(0, 2), "--") << f.keyword;
+  });
+  EXPECT_EQ(keywords, expected);
+}
+
+TEST(RequestFields, ListEveryFieldOnce) {
+  expect_complete_field_list<TuneRequest>({"tune", "objective", "bounds", "algorithm", "max_evaluations", "max_time",
+                                           "seed", "threads", "global_fraction", "no_saturation", "allow_supply_limit",
+                                           "z_margin", "iso_zone", "iso_ab", "iso_bc", "iso_cd", "linear_points",
+                                           "target_damping", "target_frequency", "batch", "search_trig", "early_stop"});
+  expect_complete_field_list<FitRequest>({"fit", "fit_phase", "harmonics", "noise", "noise_current", "noise_relative",
+                                          "rpm_initial_given", "threads", "max_iterations"});
+}
+
+TEST(RequestFields, VisitReachesTheFieldsThemselves) {
+  // Writing through the visitor changes the request: the doors bind options to these fields.
+  TuneRequest q;
+  visit_fields(q, [](const RequestField& f, auto& value) {
+    using Value = std::decay_t<decltype(value)>;
+    if constexpr (std::is_same_v<Value, int>)
+      if (f.keyword == "max_evaluations") value = 41;
+    if constexpr (std::is_same_v<Value, double>)
+      if (f.keyword == "iso_bc") value = 3.5;
+  });
+  EXPECT_EQ(q.max_evaluations, 41);
+  EXPECT_EQ(q.zones.bc, 3.5);
+  EXPECT_EQ(option_of({"max_evaluations", "h", "g"}), "--max-evaluations");
+  EXPECT_EQ(option_of({"early_stop", "h", "g", "--no-early-stop"}), "--no-early-stop");
+}
+
+TEST(RequestFields, JsonHasEveryFieldWithNanAsNull) {
+  TuneRequest q;
+  q.tune = {"kaa"};
+  q.seed = 7;
+  const nlohmann::json j = request_json(q);
+  EXPECT_EQ(j.size(), 22u);
+  EXPECT_EQ(j["seed"], 7);
+  EXPECT_EQ(j["tune"], nlohmann::json::array({"kaa"}));
+  EXPECT_TRUE(j["target_damping"].is_null());
+  EXPECT_EQ(j["iso_cd"], 5.0);
+  FitRequest f;
+  f.harmonics = {1, 3};
+  EXPECT_EQ(request_json(f)["harmonics"], nlohmann::json::array({1, 3}));
+}
+
+TEST(RequestFields, ListTextSplitsTrimmedWithoutEmptyItems) {
+  EXPECT_EQ(split_list("kaa, kar"), (std::vector<std::string>{"kaa", "kar"}));
+  EXPECT_EQ(split_list("kaa,,kar,"), (std::vector<std::string>{"kaa", "kar"}));
+  EXPECT_TRUE(split_list("").empty());
+  EXPECT_TRUE(split_list(" , ").empty());
+  EXPECT_EQ(split_list("axial"), (std::vector<std::string>{"axial"}));
 }
 
 }  // namespace

@@ -6,10 +6,12 @@
 
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "amcd/optimize/request_fields.hpp"
 #include "amcd/optimize/tuner.hpp"
 
 namespace amcd::optimize {
@@ -37,6 +39,68 @@ struct TuneRequest {
   int batch = 0;                           ///< batch simulator lanes (TuneOptions::batch): 0 natural, 1..16
   std::string search_trig = "polynomial";  ///< the search's sin/cos: polynomial or library
 };
+
+/// The help of TuneRequest::bounds: the form and every design variable's default bounds.
+std::string design_bounds_help();
+
+/// Calls `visit(const RequestField&, field&)` for every TuneRequest field, in the order the
+/// command line's help and the Python keywords list them. Request: TuneRequest, const or not.
+template <class Request, class Visitor>
+  requires std::is_same_v<std::remove_const_t<Request>, TuneRequest>
+void visit_fields(Request& q, Visitor&& visit) {
+  visit({"tune",
+         "design variables, the case-file keys (dashes or underscores): kaa, kar, kra, krr (A/ft, A*s/ft), "
+         "set_point (all stations) or set_point_a, set_point_b, set_point_c (in); with controller tables in the case "
+         "file, any block field by name, GROUP[.STATION].BLOCK.FIELD, e.g. axial.notch.frequency, axial.pd.kar, "
+         "radial.pid.ki (default bounds from its value: a third to three times, gains as kaa..krr, phases -180:180 deg)",
+         "Tuning", "", true, true},
+        q.tune);
+  visit({"objective",
+         "gprms|gppp|saturation|crbar|cru, a weighted sum such as gprms=1,cru=0.0001 (weights in the metrics' "
+         "units), or placement",
+         "Tuning"},
+        q.objective);
+  visit({"bounds", design_bounds_help(), "Tuning"}, q.bounds);
+  visit({"algorithm", known_algorithms(), "Tuning"}, q.algorithm);
+  visit({"max_evaluations", "candidate evaluations, all threads, 1..1000000", "Tuning"}, q.max_evaluations);
+  visit({"max_time", "stop after S seconds (0: no limit; results then depend on the machine)", "Tuning"}, q.max_time);
+  visit({"seed", "seed of the stochastic algorithms (thread t uses seed + t)", "Tuning"}, q.seed);
+  visit({"threads", "worker threads, 0..1024 (0: all cores)", "Tuning"}, q.threads);
+  visit({"global_fraction", "share of the evaluations for the global stage, (0, 1)", "Tuning"}, q.global_fraction);
+  visit({"no_saturation", "constraint: no driver saturation (CNG + CPS = 0 in every interval)", "Constraints"},
+        q.no_saturation);
+  visit({"allow_supply_limit", "drop the constraint CRU < CRLIM", "Constraints"}, q.allow_supply_limit);
+  visit({"z_margin", "constraint: sampled closed loop max |z| <= 1 - M over the run's rpm range, [0, 1)",
+         "Constraints"},
+        q.z_margin);
+  visit({"iso_zone", "constraint: tuned loops' sensitivity peaks within ISO 14839-3 zone A, B, C (D or none: off)",
+         "Constraints"},
+        q.iso_zone);
+  visit({"iso_ab", "ISO 14839-3 zone A/B limit of the peak sensitivity |S| (3 = 9.5 dB)", "Constraints"}, q.zones.ab);
+  visit({"iso_bc", "ISO 14839-3 zone B/C limit (4 = 12 dB)", "Constraints"}, q.zones.bc);
+  visit({"iso_cd", "ISO 14839-3 zone C/D limit (5 = 14 dB)", "Constraints"}, q.zones.cd);
+  visit({"linear_points", "rpm points of the linear checks from rpm-initial to rpm-final, 1..1000", "Constraints"},
+        q.linear_points);
+  visit({"target_damping", "placement: target damping ratio of the tuned loops' modes, (0, 1.5)", "Tuning"},
+        q.target_damping);
+  visit({"target_frequency", "placement: target natural frequency, Hz, (0, 1/(4 dt))", "Tuning"},
+        q.target_frequency);
+  visit({"batch",
+         "candidates simulated in lock-step per thread by the batched stages (halton, pattern): 0 the CPU's "
+         "natural width, or 1, 2, 4, 8, 16",
+         "Tuning"},
+        q.batch);
+  visit({"search_trig",
+         "sin/cos of the search's candidate runs: polynomial (vectorized, within rounding of the library's) or "
+         "library; the baseline and the tuned candidate are re-run with the case's own (trig)",
+         "Tuning"},
+        q.search_trig);
+  visit({"early_stop",
+         "early stop of beaten candidates: a run whose max-over-intervals objective (gprms, gppp, cru) already "
+         "exceeds its thread's best feasible score is stopped; off, every candidate runs to its end",
+         "Tuning", "--no-early-stop"},
+        q.early_stop);
+}
 
 /// Validated options for tune(); throws std::invalid_argument naming the field
 /// (tune, objective, bounds, max_evaluations, ...) and its range.
