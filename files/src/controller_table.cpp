@@ -66,8 +66,8 @@ struct Reader {
     f->set(b, *v);
   }
 
-  /// One block table of a block list; `group` 0 axial, 1 radial.
-  BlockDescription block(const toml::table& t, const std::string& at, int group) const {
+  /// The block's kind, from its type key.
+  BlockKind block_kind(const toml::table& t, const std::string& at) const {
     const toml::node* type = t.get("type");
     if (!type) throw FileError(where(source, t, at) + ": a block needs type = one of " + known_blocks());
     const auto* type_name = type->as_string();
@@ -76,9 +76,13 @@ struct Reader {
     if (!kind)
       throw FileError(where(source, *type, at + ".type") + ": unknown block '" + type_name->get() +
                        "' (known blocks: " + known_blocks() + ")");
+    return *kind;
+  }
+
+  /// A block of `kind` with the defaults from the case: the PD gains of the group, the warp's harmonic.
+  BlockDescription with_case_defaults(BlockKind kind, int group) const {
     BlockDescription b;
-    b.kind = *kind;
-    // Defaults from the case: the PD gains of the group, the warp's harmonic.
+    b.kind = kind;
     const ControllerParameters& k = c.controller;
     const double kp = group == 0 ? k.axial_position_gain : k.radial_position_gain;
     const double kd = group == 0 ? k.axial_rate_gain : k.radial_rate_gain;
@@ -87,82 +91,101 @@ struct Reader {
     b.pid.kd = kd;
     b.kp_from_case = b.kd_from_case = true;  // until the table gives them (BlockField::set clears)
     b.synchronous.harmonic = group == 0 ? 2.0 : 3.0;
-    // Keys whose meaning the others depend on first.
-    if (const toml::node* n = t.get("target")) {
-      const auto* s = n->as_string();
+    return b;
+  }
+
+  /// The synchronous block's target, read before the other keys (their meaning depends on it).
+  void read_target(BlockDescription& b, const toml::table& t, const std::string& at) const {
+    const toml::node* n = t.get("target");
+    if (!n) return;
+    const auto* s = n->as_string();
+    const std::string v = s ? s->get() : "";
+    if (b.kind != BlockKind::kSynchronous)
+      throw FileError(where(source, *n, at + ".target") + ": only a synchronous block has a target");
+    if (v == "gap_error") {
+      b.synchronous.target = blocks::SynchronousTarget::kGapError;
+    } else if (v == "current") {
+      b.synchronous.target = blocks::SynchronousTarget::kCurrent;
+      b.synchronous.max_amplitude = 0.01 / kInchesPerFoot;  // 0.01 in
+    } else {
+      throw FileError(where(source, *n, at + ".target") + ": must be \"gap_error\" or \"current\"");
+    }
+  }
+
+  /// One key of a block table other than type and target.
+  void read_key(BlockDescription& b, const std::string& key, const toml::node& node, const std::string& key_at) const {
+    if (key == "name") {
+      const auto* s = node.as_string();
+      if (!s || s->get().empty() || s->get().find('.') != std::string::npos)
+        throw FileError(where(source, node, key_at) + ": must be a nonempty string without '.'");
+      b.name = s->get();
+    } else if (key == "parallel") {
+      const auto* v = node.as_boolean();
+      if (!v) throw FileError(where(source, node, key_at) + ": must be a boolean (true or false)");
+      b.parallel = v->get();
+    } else if (key == "anti_windup" && b.kind == BlockKind::kPid) {
+      const auto* s = node.as_string();
       const std::string v = s ? s->get() : "";
-      if (b.kind != BlockKind::kSynchronous)
-        throw FileError(where(source, *n, at + ".target") + ": only a synchronous block has a target");
-      if (v == "gap_error") {
-        b.synchronous.target = blocks::SynchronousTarget::kGapError;
-      } else if (v == "current") {
-        b.synchronous.target = blocks::SynchronousTarget::kCurrent;
-        b.synchronous.max_amplitude = 0.01 / kInchesPerFoot;  // 0.01 in
-      } else {
-        throw FileError(where(source, *n, at + ".target") + ": must be \"gap_error\" or \"current\"");
+      if (v == "clamping")
+        b.pid.anti_windup = blocks::AntiWindup::kClamping;
+      else if (v == "back_calculation")
+        b.pid.anti_windup = blocks::AntiWindup::kBackCalculation;
+      else
+        throw FileError(where(source, node, key_at) + ": must be \"clamping\" or \"back_calculation\"");
+    } else if (key == "order" && b.kind == BlockKind::kLowPass) {
+      const auto* i = node.as_integer();
+      if (!i || (i->get() != 1 && i->get() != 2)) throw FileError(where(source, node, key_at) + ": must be 1 or 2");
+      b.low_pass.order = static_cast<int>(i->get());
+    } else {
+      set_number(b, key, node, key_at);
+    }
+  }
+
+  /// A notch's centre: a fixed frequency (Hz) or a spin harmonic (n x rev), not both.
+  void read_notch_centre(BlockDescription& b, const toml::table& t, const std::string& at) const {
+    const bool has_frequency = t.get("frequency") != nullptr, has_harmonic = t.get("harmonic") != nullptr;
+    if (has_frequency && has_harmonic)
+      throw FileError(where(source, t, at) + ": a notch takes frequency (fixed, Hz) or harmonic (n x rev), not both");
+    if (has_harmonic) b.notch.centre = blocks::NotchCentre::kSpinHarmonic;
+  }
+
+  /// A zero_power block: in an axial loop, with the magnets' bias, its set points inside the nominal gap.
+  void check_zero_power(const BlockDescription& b, const toml::table& t, const std::string& at, int group) const {
+    const toml::node& type = *t.get("type");
+    if (group != 0)
+      throw FileError(where(source, type, at + ".type") + ": zero_power belongs to an axial loop (radial loops have no set point)");
+    if (!(c.plant.bearing.bias_current > 0.0))
+      throw FileError(where(source, type, at + ".type") +
+                       ": zero_power needs the permanent magnets' bias (bias_current = " +
+                       (std::ostringstream() << c.plant.bearing.bias_current).str() +
+                       " A): without it no gap carries the rim at zero current");
+    const double limit = c.plant.bearing.nominal_gap;
+    for (const char* field : {"set_point_min", "set_point_max"}) {
+      const double v = std::string(field) == "set_point_min" ? b.zero_power.set_point_min : b.zero_power.set_point_max;
+      if (!(std::abs(v) < limit)) {
+        const toml::node* n = t.get(field);
+        std::ostringstream m;
+        m << ": " << v * kInchesPerFoot << " in must lie inside the nominal gap, -" << limit * kInchesPerFoot << " to "
+          << limit * kInchesPerFoot << " in";
+        throw FileError(where(source, n ? *n : t, at + "." + field) + m.str());
       }
     }
-    bool has_frequency = false, has_harmonic = false;
+  }
+
+  /// One block table of a block list; `group` 0 axial, 1 radial.
+  BlockDescription block(const toml::table& t, const std::string& at, int group) const {
+    BlockDescription b = with_case_defaults(block_kind(t, at), group);
+    read_target(b, t, at);
     for (auto&& [key_view, node] : t) {
       const std::string key(key_view.str());
-      const std::string key_at = at + "." + key;
       if (key == "type" || key == "target") continue;
-      if (key == "name") {
-        const auto* s = node.as_string();
-        if (!s || s->get().empty() || s->get().find('.') != std::string::npos)
-          throw FileError(where(source, node, key_at) + ": must be a nonempty string without '.'");
-        b.name = s->get();
-      } else if (key == "parallel") {
-        const auto* v = node.as_boolean();
-        if (!v) throw FileError(where(source, node, key_at) + ": must be a boolean (true or false)");
-        b.parallel = v->get();
-      } else if (key == "anti_windup" && b.kind == BlockKind::kPid) {
-        const auto* s = node.as_string();
-        const std::string v = s ? s->get() : "";
-        if (v == "clamping")
-          b.pid.anti_windup = blocks::AntiWindup::kClamping;
-        else if (v == "back_calculation")
-          b.pid.anti_windup = blocks::AntiWindup::kBackCalculation;
-        else
-          throw FileError(where(source, node, key_at) + ": must be \"clamping\" or \"back_calculation\"");
-      } else if (key == "order" && b.kind == BlockKind::kLowPass) {
-        const auto* i = node.as_integer();
-        if (!i || (i->get() != 1 && i->get() != 2)) throw FileError(where(source, node, key_at) + ": must be 1 or 2");
-        b.low_pass.order = static_cast<int>(i->get());
-      } else {
-        set_number(b, key, node, key_at);
-        if (b.kind == BlockKind::kNotch && key == "frequency") has_frequency = true;
-        if (b.kind == BlockKind::kNotch && key == "harmonic") has_harmonic = true;
-      }
+      read_key(b, key, node, at + "." + key);
     }
-    if (b.kind == BlockKind::kNotch) {
-      if (has_frequency && has_harmonic)
-        throw FileError(where(source, t, at) + ": a notch takes frequency (fixed, Hz) or harmonic (n x rev), not both");
-      if (has_harmonic) b.notch.centre = blocks::NotchCentre::kSpinHarmonic;
-    }
+    if (b.kind == BlockKind::kNotch) read_notch_centre(b, t, at);
     if (b.kind == BlockKind::kSynchronous && !t.get("gain"))
       throw FileError(where(source, t, at) + ": a synchronous block needs its adaptation gain (gain = ..., "
                        "A/(ft*s) for target \"gap_error\", 1/s for \"current\")");
-    if (b.kind == BlockKind::kZeroPower) {
-      if (group != 0)
-        throw FileError(where(source, *type, at + ".type") + ": zero_power belongs to an axial loop (radial loops have no set point)");
-      if (!(c.plant.bearing.bias_current > 0.0))
-        throw FileError(where(source, *type, at + ".type") +
-                         ": zero_power needs the permanent magnets' bias (bias_current = " +
-                         (std::ostringstream() << c.plant.bearing.bias_current).str() +
-                         " A): without it no gap carries the rim at zero current");
-      const double limit = c.plant.bearing.nominal_gap;
-      for (const char* field : {"set_point_min", "set_point_max"}) {
-        const double v = std::string(field) == "set_point_min" ? b.zero_power.set_point_min : b.zero_power.set_point_max;
-        if (!(std::abs(v) < limit)) {
-          const toml::node* n = t.get(field);
-          std::ostringstream m;
-          m << ": " << v * kInchesPerFoot << " in must lie inside the nominal gap, -" << limit * kInchesPerFoot << " to "
-            << limit * kInchesPerFoot << " in";
-          throw FileError(where(source, n ? *n : t, at + "." + field) + m.str());
-        }
-      }
-    }
+    if (b.kind == BlockKind::kZeroPower) check_zero_power(b, t, at, group);
     validate(b, t, at);
     return b;
   }

@@ -256,10 +256,34 @@ bool IsValid(const CampbellOptions& o, std::string* why) {
   return true;
 }
 
-CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
-                        const std::function<void(const CampbellPoint&)>& on_point) {
-  if (std::string why; !IsValid(o, &why)) throw InputError(why);
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+/// body(i) for each i in [begin, end) on `workers` threads (the calling one among them); the
+/// first exception thrown is rethrown once all have finished.
+void parallel_for(std::size_t begin, std::size_t end, std::size_t workers,
+                  const std::function<void(std::size_t)>& body) {
+  std::atomic<std::size_t> next{begin};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&]() {
+    for (std::size_t i; (i = next.fetch_add(1)) < end;) {
+      try {
+        body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+/// The result's settings, rpm grid, excitation lines and operating speed range (rev/min).
+CampbellResult sweep_setup(const SimulationCase& c, const CampbellOptions& o) {
   CampbellResult result;
   result.options = o;
   result.time_step = c.run.time_step;
@@ -268,217 +292,265 @@ CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
   result.substeps = c.run.substeps;
   result.rpms = rpm_grid(o);
   result.excitation_orders = excitation_orders(c);
-  {
-    const double a = c.run.rpm_initial, b = c.run.rpm_final;
-    result.speed_range_min = o.speed_range_min.value_or(std::max(0.0, std::min(a, b)));
-    result.speed_range_max = o.speed_range_max.value_or(std::max(0.0, std::max(a, b)));
-    if (result.speed_range_max < result.speed_range_min)
-      throw InputError("speed_range_max is below speed_range_min (one of them from the case's run)");
+  const double a = c.run.rpm_initial, b = c.run.rpm_final;
+  result.speed_range_min = o.speed_range_min.value_or(std::max(0.0, std::min(a, b)));
+  result.speed_range_max = o.speed_range_max.value_or(std::max(0.0, std::max(a, b)));
+  if (result.speed_range_max < result.speed_range_min)
+    throw InputError("speed_range_max is below speed_range_min (one of them from the case's run)");
+  return result;
+}
+
+/// The three models' modes (and the warp transmissibility) at one rpm.
+void analyse_point(const SimulationCase& c, const CampbellOptions& o, double rpm, CampbellPoint& p) {
+  check_interrupt();
+  p.rpm = rpm;
+  const LinearModels m = linearize(c, p.rpm);
+  for (int k = 0; k < 3; ++k) p.models[k] = analyse(model_matrix(m, kAllModels[k]), c);
+  if (o.transmissibility) p.transmissibility = transmissibility(m, c);
+}
+
+/// What the sweep carries from point to point, in rpm order.
+struct SweepTracks {
+  CampbellPoint previous;
+  // The sweep's points without eigenvectors, named once the sweep is done.
+  std::vector<CampbellPoint> points;
+  // Votes per model and id: how often each character; the sum of whirl ratios (complex points).
+  std::array<std::vector<std::map<std::string, int>>, 3> votes;
+  std::array<std::vector<double>, 3> whirl_sum;
+  std::vector<CrossingBracket> brackets;
+};
+
+/// Model k's modes at a point vote for their lines' characters; `character` gets their labels.
+void vote(const std::vector<Mode>& modes, int k, SweepTracks& s, std::vector<std::string>& character) {
+  if (s.votes[k].size() < modes.size()) s.votes[k].resize(modes.size()), s.whirl_sum[k].resize(modes.size(), 0.0);
+  character.clear();
+  for (const Mode& m : modes) {
+    character.push_back(m.label);
+    if (m.id < 0 || m.id >= static_cast<int>(s.votes[k].size())) continue;
+    ++s.votes[k][m.id][m.label];
+    s.whirl_sum[k][m.id] += m.whirl_ratio;
   }
+}
+
+/// Crossings of model k's lines with the excitation lines between `previous` and `p`:
+/// f_mode - order rpm / 60 changes sign.
+void bracket_crossings(const CampbellPoint& previous, const CampbellPoint& p, int k, bool discrete,
+                       const std::vector<ExcitationOrder>& orders, std::vector<CrossingBracket>& brackets) {
+  for (const Mode& m : p.models[k].modes) {
+    // Complex physical modes that resonate: real, memory and overdamped (z near 0) poles do not.
+    // (memory lines are left out once named, below)
+    if (m.s.imag() <= 0.0 || real_pole(m, discrete) || m.damping_ratio >= kOverdamped) continue;
+    const Mode* before = nullptr;
+    for (const Mode& q : previous.models[k].modes)
+      if (q.id == m.id) before = &q;
+    if (!before || before->s.imag() <= 0.0 || real_pole(*before, discrete)) continue;
+    for (const ExcitationOrder& e : orders) {
+      const double g0 = before->frequency_hz - e.order * previous.rpm / 60.0;
+      const double g1 = m.frequency_hz - e.order * p.rpm / 60.0;
+      if (!((g0 > 0.0 && g1 <= 0.0) || (g0 < 0.0 && g1 >= 0.0))) continue;
+      brackets.push_back({k, m.id, e.order, previous.rpm, p.rpm, g0, g1, *before, m});
+    }
+  }
+}
+
+/// Sweep point i in rpm order: its lines numbered (the first point) or tracked from the previous
+/// point, their votes and crossings; then kept without eigenvectors.
+void track_point(std::size_t i, CampbellPoint& p, const CampbellOptions& o,
+                 const std::vector<ExcitationOrder>& orders, SweepTracks& s) {
+  for (int k = 0; k < 3; ++k) {
+    const bool discrete = kAllModels[k] != ModelKind::kContinuous;
+    std::vector<Mode>& modes = p.models[k].modes;
+    if (i == 0)
+      number(modes);
+    else
+      track(s.previous.models[k].modes, modes, discrete);
+    vote(modes, k, s, p.character[k]);
+    if (i == 0 || !o.critical_speeds) continue;
+    bracket_crossings(s.previous, p, k, discrete, orders, s.brackets);
+  }
+  s.previous = p;
+  CampbellPoint stored = p;
+  for (auto& a : stored.models)
+    for (Mode& m : a.modes) m.shape.resize(0);  // eigenvectors only for tracking
+  s.points.push_back(std::move(stored));
+}
+
+/// The sweep: blocks of points analysed in parallel, each block then tracked in rpm order.
+SweepTracks sweep(const SimulationCase& c, const CampbellOptions& o, const CampbellResult& result, unsigned threads) {
+  const std::size_t n = result.rpms.size();
+  const std::size_t block = std::max<std::size_t>(64, 16 * threads);
+  std::vector<CampbellPoint> chunk;
+  SweepTracks s;
+  s.points.reserve(n);
+  for (std::size_t begin = 0; begin < n; begin += block) {
+    const std::size_t end = std::min(n, begin + block);
+    chunk.assign(end - begin, CampbellPoint{});
+    parallel_for(begin, end, threads, [&](std::size_t i) { analyse_point(c, o, result.rpms[i], chunk[i - begin]); });
+    for (std::size_t i = begin; i < end; ++i) track_point(i, chunk[i - begin], o, result.excitation_orders, s);
+  }
+  return s;
+}
+
+/// Line `id`'s name: the character it has at most of its points (ties: the first in name order);
+/// whirl: the sign of its mean whirl ratio (|mean| < 0.1: a planar orbit, no whirl).
+TrackedMode named_track(int id, const std::map<std::string, int>& votes, double whirl_sum) {
+  TrackedMode t;
+  t.id = id;
+  int best = -1;
+  for (const auto& [label, count] : votes)
+    if (count > best) best = count, t.name = label;
+  const int total = [&] {
+    int s = 0;
+    for (const auto& v : votes) s += v.second;
+    return s;
+  }();
+  const double mean = total > 0 ? whirl_sum / total : 0.0;
+  if (t.name == "tilt nutation") t.whirl = Whirl::kForward;
+  else if (t.name == "tilt precession") t.whirl = Whirl::kBackward;
+  else if (!is_memory(t.name) && std::abs(mean) >= 0.1) t.whirl = mean > 0.0 ? Whirl::kForward : Whirl::kBackward;
+  return t;
+}
+
+void name_tracks(const SweepTracks& s, CampbellResult& result) {
+  for (int k = 0; k < 3; ++k)
+    for (std::size_t id = 0; id < s.votes[k].size(); ++id)
+      result.tracks[k].push_back(named_track(static_cast<int>(id), s.votes[k][id], s.whirl_sum[k][id]));
+}
+
+const TrackedMode* track_of(const CampbellResult& result, int k, int id) {
+  return id >= 0 && id < static_cast<int>(result.tracks[k].size()) ? &result.tracks[k][id] : nullptr;
+}
+
+/// Each model's first unstable sweep point, scanned in rpm order.
+struct StabilityScan {
+  std::array<bool, 3> found{false, false, false};
+  std::array<double, 3> last_stable_rpm{};
+  std::array<bool, 3> have_stable{false, false, false};
+};
+
+/// Model k at point p: the first unstable point, its worst mode (largest |z| or Re s) and the
+/// boundary from the last stable point refined (o.refine).
+void scan_stability(const SimulationCase& c, const CampbellOptions& o, const CampbellPoint& p, int k,
+                    StabilityScan& scan, CampbellResult& result) {
+  const bool discrete = kAllModels[k] != ModelKind::kContinuous;
+  const ModalAnalysis& a = p.models[k];
+  if (scan.found[k]) return;
+  if (!a.unstable) {
+    scan.have_stable[k] = true;
+    scan.last_stable_rpm[k] = p.rpm;
+    return;
+  }
+  scan.found[k] = true;
+  result.first_unstable_rpm[k] = p.rpm;
+  const Mode* worst = nullptr;
+  for (const Mode& m : a.modes)
+    if (!worst || (discrete ? std::abs(m.z) > std::abs(worst->z) : m.s.real() > worst->s.real())) worst = &m;
+  result.first_unstable_mode[k] = worst->label;
+  result.first_unstable_frequency_hz[k] = worst->frequency_hz;
+  if (scan.have_stable[k] && o.refine)
+    result.boundary_rpm[k] = refine_boundary(c, kAllModels[k], scan.last_stable_rpm[k], p.rpm);
+}
+
+/// The points' modes named by their lines, the stability scanned, each point then handed to
+/// `on_point`, in rpm order.
+void name_points(const SimulationCase& c, const CampbellOptions& o, std::vector<CampbellPoint>& points,
+                 CampbellResult& result, const std::function<void(const CampbellPoint&)>& on_point) {
+  StabilityScan scan;
+  for (CampbellPoint& p : points) {
+    for (int k = 0; k < 3; ++k) {
+      const bool discrete = kAllModels[k] != ModelKind::kContinuous;
+      for (Mode& m : p.models[k].modes)
+        if (const TrackedMode* t = track_of(result, k, m.id)) {
+          m.label = t->name;
+          m.whirl = real_pole(m, discrete) ? Whirl::kNone : t->whirl;
+        }
+      scan_stability(c, o, p, k, scan, result);
+    }
+    if (on_point) on_point(p);
+  }
+}
+
+using CriticalSpeedTask = std::function<CriticalSpeed()>;
+
+/// A refinement per crossing bracket, named by its line (memory lines left out).
+void add_crossing_tasks(const SimulationCase& c, const std::vector<CrossingBracket>& brackets,
+                        const CampbellResult& result, std::vector<CriticalSpeedTask>& tasks) {
+  for (const CrossingBracket& b : brackets) {
+    const TrackedMode* t = track_of(result, b.model, b.id);
+    if (!t || is_memory(t->name)) continue;
+    tasks.push_back([&c, &b, t] {
+      CriticalSpeed s = refine_crossing(c, b);
+      s.mode = t->name, s.whirl = t->whirl;
+      return s;
+    });
+  }
+}
+
+/// A refinement per model and gap with a response peak in the grid; `responses` keeps the
+/// responses on the grid that the tasks read.
+void add_peak_tasks(const SimulationCase& c, const std::vector<CampbellPoint>& points, const CampbellResult& result,
+                    std::vector<std::vector<double>>& responses, std::vector<CriticalSpeedTask>& tasks) {
+  const std::size_t n = result.rpms.size();
+  for (int model = 0; model < 2; ++model)
+    for (int g = 0; g < 6; ++g) {
+      std::vector<double> r(n);
+      for (std::size_t i = 0; i < n; ++i) r[i] = response_of(points[i].transmissibility, model, g);
+      // The highest interior local maximum of the grid (a maximum at a sweep end is no peak).
+      std::size_t best = 0;
+      for (std::size_t i = 1; i + 1 < n; ++i)
+        if (r[i] > r[i - 1] && r[i] >= r[i + 1] && (best == 0 || r[i] > r[best])) best = i;
+      if (best == 0) continue;
+      responses.push_back(std::move(r));
+      const std::vector<double>& kept = responses.back();
+      tasks.push_back([&c, &result, &kept, best, model, g] { return refine_peak(c, result.rpms, kept, best, model, g); });
+    }
+}
+
+/// The critical speeds: crossings (by model, then rpm), then peak responses, each with its
+/// separation margin to the operating speed range. Each refinement is independent: run on the
+/// sweep's threads, results by index.
+std::vector<CriticalSpeed> critical_speeds(const SimulationCase& c, const CampbellOptions& o, const SweepTracks& s,
+                                           const CampbellResult& result, unsigned threads) {
+  std::vector<CriticalSpeedTask> tasks;
+  add_crossing_tasks(c, s.brackets, result, tasks);
+  const std::size_t crossing_count = tasks.size();
+  std::vector<std::vector<double>> responses;
+  responses.reserve(12);
+  if (o.transmissibility && result.rpms.size() >= 3) add_peak_tasks(c, s.points, result, responses, tasks);
+  std::vector<CriticalSpeed> found(tasks.size());
+  parallel_for(0, tasks.size(), std::min<std::size_t>(threads, tasks.size()),
+               [&](std::size_t i) { found[i] = tasks[i](); });
+  std::stable_sort(found.begin(), found.begin() + static_cast<long>(crossing_count),
+                   [](const CriticalSpeed& a, const CriticalSpeed& b) {
+                     if (a.model != b.model) return a.model < b.model;
+                     return a.rpm < b.rpm;
+                   });
+  for (CriticalSpeed& speed : found) {
+    speed.in_speed_range = speed.rpm >= result.speed_range_min && speed.rpm <= result.speed_range_max;
+    speed.separation_margin_percent =
+        separation_margin_percent(speed.rpm, result.speed_range_min, result.speed_range_max);
+  }
+  return found;
+}
+
+}  // namespace
+
+CampbellResult campbell(const SimulationCase& c, const CampbellOptions& o,
+                        const std::function<void(const CampbellPoint&)>& on_point) {
+  if (std::string why; !IsValid(o, &why)) throw InputError(why);
+  const auto start = std::chrono::steady_clock::now();
+  CampbellResult result = sweep_setup(c, o);
   const std::size_t n = result.rpms.size();
   // Validate once on the calling thread so bad input is reported before any work.
   (void)linearize(c, result.rpms.front());
 
   unsigned threads = o.threads > 0 ? static_cast<unsigned>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, n));
-  const std::size_t block = std::max<std::size_t>(64, 16 * threads);
-  std::vector<CampbellPoint> chunk;
-  CampbellPoint previous;
-  // The sweep's points without eigenvectors, named once the sweep is done.
-  std::vector<CampbellPoint> points;
-  points.reserve(n);
-  // Votes per model and id: how often each character; the sum of whirl ratios (complex points).
-  std::array<std::vector<std::map<std::string, int>>, 3> votes;
-  std::array<std::vector<double>, 3> whirl_sum;
-  std::vector<CrossingBracket> brackets;
-
-  for (std::size_t begin = 0; begin < n; begin += block) {
-    const std::size_t end = std::min(n, begin + block);
-    chunk.assign(end - begin, CampbellPoint{});
-    std::atomic<std::size_t> next{begin};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    auto work = [&]() {
-      for (std::size_t i; (i = next.fetch_add(1)) < end;) {
-        try {
-          check_interrupt();
-          CampbellPoint& p = chunk[i - begin];
-          p.rpm = result.rpms[i];
-          const LinearModels m = linearize(c, p.rpm);
-          for (int k = 0; k < 3; ++k) p.models[k] = analyse(model_matrix(m, kAllModels[k]), c);
-          if (o.transmissibility) p.transmissibility = transmissibility(m, c);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
-
-    for (std::size_t i = begin; i < end; ++i) {
-      CampbellPoint& p = chunk[i - begin];
-      for (int k = 0; k < 3; ++k) {
-        const bool discrete = kAllModels[k] != ModelKind::kContinuous;
-        std::vector<Mode>& modes = p.models[k].modes;
-        if (i == 0)
-          number(modes);
-        else
-          track(previous.models[k].modes, modes, discrete);
-        if (votes[k].size() < modes.size()) votes[k].resize(modes.size()), whirl_sum[k].resize(modes.size(), 0.0);
-        p.character[k].clear();
-        for (const Mode& m : modes) {
-          p.character[k].push_back(m.label);
-          if (m.id < 0 || m.id >= static_cast<int>(votes[k].size())) continue;
-          ++votes[k][m.id][m.label];
-          whirl_sum[k][m.id] += m.whirl_ratio;
-        }
-        // Crossings of this model's lines with the excitation lines since the previous point.
-        if (i == 0 || !o.critical_speeds) continue;
-        for (const Mode& m : modes) {
-          // Complex physical modes that resonate: real, memory and overdamped (z near 0) poles do not.
-          // (memory lines are left out once named, below)
-          if (m.s.imag() <= 0.0 || real_pole(m, discrete) || m.damping_ratio >= kOverdamped) continue;
-          const Mode* before = nullptr;
-          for (const Mode& q : previous.models[k].modes)
-            if (q.id == m.id) before = &q;
-          if (!before || before->s.imag() <= 0.0 || real_pole(*before, discrete)) continue;
-          for (const ExcitationOrder& e : result.excitation_orders) {
-            const double g0 = before->frequency_hz - e.order * previous.rpm / 60.0;
-            const double g1 = m.frequency_hz - e.order * p.rpm / 60.0;
-            if (!((g0 > 0.0 && g1 <= 0.0) || (g0 < 0.0 && g1 >= 0.0))) continue;
-            brackets.push_back({k, m.id, e.order, previous.rpm, p.rpm, g0, g1, *before, m});
-          }
-        }
-      }
-      previous = p;
-      CampbellPoint stored = p;
-      for (auto& a : stored.models)
-        for (Mode& m : a.modes) m.shape.resize(0);  // eigenvectors only for tracking
-      points.push_back(std::move(stored));
-    }
-  }
-
-  // Names: the character a line has at most of its points (ties: the first in name order);
-  // whirl: the sign of its mean whirl ratio (|mean| < 0.1: a planar orbit, no whirl).
-  for (int k = 0; k < 3; ++k) {
-    for (std::size_t id = 0; id < votes[k].size(); ++id) {
-      TrackedMode t;
-      t.id = static_cast<int>(id);
-      int best = -1;
-      for (const auto& [label, count] : votes[k][id])
-        if (count > best) best = count, t.name = label;
-      const int total = [&] {
-        int s = 0;
-        for (const auto& v : votes[k][id]) s += v.second;
-        return s;
-      }();
-      const double mean = total > 0 ? whirl_sum[k][id] / total : 0.0;
-      if (t.name == "tilt nutation") t.whirl = Whirl::kForward;
-      else if (t.name == "tilt precession") t.whirl = Whirl::kBackward;
-      else if (!is_memory(t.name) && std::abs(mean) >= 0.1) t.whirl = mean > 0.0 ? Whirl::kForward : Whirl::kBackward;
-      result.tracks[k].push_back(t);
-    }
-  }
-  auto track_of = [&](int k, int id) -> const TrackedMode* {
-    return id >= 0 && id < static_cast<int>(result.tracks[k].size()) ? &result.tracks[k][id] : nullptr;
-  };
-
-  std::array<bool, 3> found{false, false, false};
-  std::array<double, 3> last_stable_rpm{};
-  std::array<bool, 3> have_stable{false, false, false};
-  for (CampbellPoint& p : points) {
-    for (int k = 0; k < 3; ++k) {
-      const bool discrete = kAllModels[k] != ModelKind::kContinuous;
-      for (Mode& m : p.models[k].modes)
-        if (const TrackedMode* t = track_of(k, m.id)) {
-          m.label = t->name;
-          m.whirl = real_pole(m, discrete) ? Whirl::kNone : t->whirl;
-        }
-      const ModalAnalysis& a = p.models[k];
-      if (found[k]) continue;
-      if (!a.unstable) {
-        have_stable[k] = true;
-        last_stable_rpm[k] = p.rpm;
-        continue;
-      }
-      found[k] = true;
-      result.first_unstable_rpm[k] = p.rpm;
-      const Mode* worst = nullptr;
-      for (const Mode& m : a.modes)
-        if (!worst || (discrete ? std::abs(m.z) > std::abs(worst->z) : m.s.real() > worst->s.real())) worst = &m;
-      result.first_unstable_mode[k] = worst->label;
-      result.first_unstable_frequency_hz[k] = worst->frequency_hz;
-      if (have_stable[k] && o.refine)
-        result.boundary_rpm[k] = refine_boundary(c, kAllModels[k], last_stable_rpm[k], p.rpm);
-    }
-    if (on_point) on_point(p);
-  }
-
-  if (o.critical_speeds) {
-    // Each refinement is independent: run them on the sweep's threads, results by index.
-    std::vector<std::function<CriticalSpeed()>> tasks;
-    for (const CrossingBracket& b : brackets) {
-      const TrackedMode* t = track_of(b.model, b.id);
-      if (!t || is_memory(t->name)) continue;
-      tasks.push_back([&c, &b, t] {
-        CriticalSpeed s = refine_crossing(c, b);
-        s.mode = t->name, s.whirl = t->whirl;
-        return s;
-      });
-    }
-    const std::size_t crossing_count = tasks.size();
-    std::vector<std::vector<double>> responses;
-    responses.reserve(12);
-    if (o.transmissibility && n >= 3) {
-      for (int model = 0; model < 2; ++model)
-        for (int g = 0; g < 6; ++g) {
-          std::vector<double> r(n);
-          for (std::size_t i = 0; i < n; ++i) r[i] = response_of(points[i].transmissibility, model, g);
-          // The highest interior local maximum of the grid (a maximum at a sweep end is no peak).
-          std::size_t best = 0;
-          for (std::size_t i = 1; i + 1 < n; ++i)
-            if (r[i] > r[i - 1] && r[i] >= r[i + 1] && (best == 0 || r[i] > r[best])) best = i;
-          if (best == 0) continue;
-          responses.push_back(std::move(r));
-          const std::vector<double>& kept = responses.back();
-          tasks.push_back([&c, &result, &kept, best, model, g] { return refine_peak(c, result.rpms, kept, best, model, g); });
-        }
-    }
-    std::vector<CriticalSpeed> found(tasks.size());
-    std::atomic<std::size_t> next_task{0};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    auto work = [&]() {
-      for (std::size_t i; (i = next_task.fetch_add(1)) < tasks.size();) {
-        try {
-          found[i] = tasks[i]();
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < std::min<std::size_t>(threads, tasks.size()); ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
-    std::stable_sort(found.begin(), found.begin() + static_cast<long>(crossing_count),
-                     [](const CriticalSpeed& a, const CriticalSpeed& b) {
-                       if (a.model != b.model) return a.model < b.model;
-                       return a.rpm < b.rpm;
-                     });
-    result.critical_speeds = std::move(found);
-    for (CriticalSpeed& s : result.critical_speeds) {
-      s.in_speed_range = s.rpm >= result.speed_range_min && s.rpm <= result.speed_range_max;
-      s.separation_margin_percent = separation_margin_percent(s.rpm, result.speed_range_min, result.speed_range_max);
-    }
-  }
-  if (o.keep_points) result.points = std::move(points);
+  SweepTracks s = sweep(c, o, result, threads);
+  name_tracks(s, result);
+  name_points(c, o, s.points, result, on_point);
+  if (o.critical_speeds) result.critical_speeds = critical_speeds(c, o, s, result, threads);
+  if (o.keep_points) result.points = std::move(s.points);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -262,85 +262,116 @@ std::vector<LoopResponse> loop_responses(const LinearModels& m, ModelKind kind, 
   return out;
 }
 
+namespace {
+
+/// A warp harmonic: its frequency w (rad/s) and unit phasor D on d = (WAL sin2, WAL cos2, WR);
+/// sin(w t) = Re(-j e^{jwt}), cos(w t) = Re(e^{jwt}).
+struct WarpHarmonic {
+  double w;
+  Eigen::Vector3cd D;
+};
+
+/// G = int_0^dt e^{A(dt - tau)} E e^{j w tau} dtau: the top-right block of exp([[A, E], [0, jw I]] dt),
+/// the warp's effect over a sample on the held plant.
+MatrixXcd held_warp_integral(const MatrixXd& A, const MatrixXd& E, double w, double dt) {
+  const Complex j(0.0, 1.0);
+  const int n = static_cast<int>(A.rows());
+  MatrixXcd aug = MatrixXcd::Zero(n + 3, n + 3);
+  aug.topLeftCorner(n, n) = A.cast<Complex>() * dt;
+  aug.topRightCorner(n, 3) = E.cast<Complex>() * dt;
+  aug.bottomRightCorner(3, 3) = j * w * dt * MatrixXcd::Identity(3, 3);
+  return MatrixXcd(aug.exp()).topRightCorner(n, 3);
+}
+
+/// The gaps' phasors y = C X + F D of the state phasor W (its first n rows the plant's).
+Eigen::VectorXcd gap_phasors(const MatrixXd& C, const MatrixXd& F, const Eigen::VectorXcd& W, const WarpHarmonic& h) {
+  const int n = static_cast<int>(C.cols());
+  return Eigen::VectorXcd(C.cast<Complex>() * W.head(n) + F.cast<Complex>() * h.D);
+}
+
+/// The analog PD's loop: (jw I - A_closed) X = (E - B Kp F - B Kd C E - jw B Kd F) D.
+Eigen::VectorXcd pd_continuous_gaps(const LinearModels& m, const ReducedPlant& plant, const WarpHarmonic& h) {
+  const MatrixXd &Acl = plant.A_closed, &B = plant.B, &E = plant.E, &C = plant.C, &F = m.F;
+  const int n = static_cast<int>(plant.A.rows());
+  const Complex j(0.0, 1.0);
+  const MatrixXcd M = j * h.w * MatrixXcd::Identity(n, n) - Acl.cast<Complex>();
+  const MatrixXcd rhs = (E - B * m.position_gain * F - B * m.rate_gain * C * E).cast<Complex>() -
+                        j * h.w * (B * m.rate_gain * F).cast<Complex>();
+  const Eigen::VectorXcd X = M.partialPivLu().solve(rhs * h.D);
+  return Eigen::VectorXcd(C.cast<Complex>() * X + F.cast<Complex>() * h.D);
+}
+
+/// The listing's sampled loop: x_k = X z^k, e_prev_k = M z^k (z = e^{jw dt}) with
+/// z X = Ad X + Bd (Ky (C X + F D) + Ke M) + G D,  z M = C X + F D.
+Eigen::VectorXcd pd_sampled_gaps(const LinearModels& m, const ReducedPlant& plant, const WarpHarmonic& h) {
+  const MatrixXd &A = plant.A, &E = plant.E, &C = plant.C, &Ad = plant.Ad, &Bd = plant.Bd, &F = m.F;
+  const int n = static_cast<int>(A.rows());
+  const Complex j(0.0, 1.0);
+  const MatrixXcd G = held_warp_integral(A, E, h.w, m.dt);
+  const Complex z = std::exp(j * h.w * m.dt);
+  MatrixXcd S = MatrixXcd::Zero(n + 6, n + 6);
+  const MatrixXd BK = Bd * m.control_gain_gap;
+  S.topLeftCorner(n, n) = z * MatrixXcd::Identity(n, n) - (Ad + BK * C).cast<Complex>();
+  S.topRightCorner(n, 6) = -(Bd * m.control_gain_memory).cast<Complex>();
+  S.bottomLeftCorner(6, n) = -C.cast<Complex>();
+  S.bottomRightCorner(6, 6) = z * MatrixXcd::Identity(6, 6);
+  Eigen::VectorXcd rhs(n + 6);
+  rhs.head(n) = (BK * F).cast<Complex>() * h.D + G * h.D;
+  rhs.tail(6) = F.cast<Complex>() * h.D;
+  const Eigen::VectorXcd X = S.partialPivLu().solve(rhs);
+  return Eigen::VectorXcd(C.cast<Complex>() * X.head(n) + F.cast<Complex>() * h.D);
+}
+
+// With blocks, w = (x, controller states) on the closed (continuous) and sampled layouts; the
+// plant's rows are its non-neutral states in order (the first n of the kept ones).
+
+/// The blocks' continuous loop: (jw I - A_closed) W = (Fd + G (I - J)^-1 (Hd + jw Hd_rate)) D.
+Eigen::VectorXcd block_continuous_gaps(const LinearModels& m, const ReducedPlant& plant, const WarpHarmonic& h) {
+  const Complex j(0.0, 1.0);
+  const ControllerLoopForm& f = m.continuous_loop;
+  const std::vector<int>& kept = m.closed_layout.kept;
+  const int nw = static_cast<int>(kept.size());
+  const MatrixXd closing = (MatrixXd::Identity(6, 6) - f.J).inverse();
+  const MatrixXcd M = j * h.w * MatrixXcd::Identity(nw, nw) - MatrixXd(m.A_closed(kept, kept)).cast<Complex>();
+  const MatrixXd G = f.G(kept, Eigen::all);
+  const MatrixXcd rhs = MatrixXd(f.Fd(kept, Eigen::all)).cast<Complex>() +
+                        (G * closing).cast<Complex>() * (f.Hd.cast<Complex>() + j * h.w * f.Hd_rate.cast<Complex>());
+  return gap_phasors(plant.C, m.F, M.partialPivLu().solve(rhs * h.D), h);
+}
+
+/// The blocks' sampled loop: (z I - sampled) W = (the held warp's integral + Fd + G Hd) D.
+Eigen::VectorXcd block_sampled_gaps(const LinearModels& m, const ReducedPlant& plant, const WarpHarmonic& h) {
+  const Complex j(0.0, 1.0);
+  const ControllerLoopForm& f = m.sampled_loop;
+  const std::vector<int>& kept = m.sampled_layout.kept;
+  const int n = static_cast<int>(plant.A.rows());
+  const int nw = static_cast<int>(kept.size());
+  MatrixXcd rhs = MatrixXcd::Zero(nw, 3);
+  rhs.topRows(n) = held_warp_integral(plant.A, plant.E, h.w, m.dt);
+  rhs += MatrixXd(f.Fd(kept, Eigen::all) + f.G(kept, Eigen::all) * f.Hd).cast<Complex>();
+  const Complex z = std::exp(j * h.w * m.dt);
+  const MatrixXcd S = z * MatrixXcd::Identity(nw, nw) - MatrixXd(m.sampled(kept, kept)).cast<Complex>();
+  return gap_phasors(plant.C, m.F, S.partialPivLu().solve(rhs * h.D), h);
+}
+
+}  // namespace
+
 Transmissibility transmissibility(const LinearModels& m, const SimulationCase& c) {
   const ReducedPlant plant = reduced_plant(m);
-  const MatrixXd &A = plant.A, &Acl = plant.A_closed, &B = plant.B, &E = plant.E, &C = plant.C, &Ad = plant.Ad,
-                 &Bd = plant.Bd;
-  const int n = static_cast<int>(A.rows());
-  const MatrixXd& F = m.F;
   Transmissibility t;
   t.rpm = m.point.rpm;
   const double omega = m.point.spin_rate;
-  const double wal = c.plant.warp.axial_amplitude, wrl = c.plant.warp.radial_amplitude;
+  const double wal = c.plant.warp.axial_amplitude;
   const Complex j(0.0, 1.0);
-  // Phasors: sin(w t) = Re(-j e^{jwt}), cos(w t) = Re(e^{jwt}); unit amplitudes.
-  struct Harmonic {
-    double w;
-    Eigen::Vector3cd D;
+  // Unit amplitudes: the axial warp at 2X (WAL sin2, WAL cos2), the radial at 3X (WR).
+  const WarpHarmonic axial{2.0 * omega, Eigen::Vector3cd(-j, 1.0, 0.0)};
+  const WarpHarmonic radial{3.0 * omega, Eigen::Vector3cd(0.0, 0.0, -j)};
+  auto continuous = [&](const WarpHarmonic& h) {
+    return m.controller_blocks ? block_continuous_gaps(m, plant, h) : pd_continuous_gaps(m, plant, h);
   };
-  const Harmonic axial{2.0 * omega, Eigen::Vector3cd(-j, 1.0, 0.0)};
-  const Harmonic radial{3.0 * omega, Eigen::Vector3cd(0.0, 0.0, -j)};
-  std::function<Eigen::VectorXcd(const Harmonic&)> continuous = [&](const Harmonic& h) {
-    const MatrixXcd M = j * h.w * MatrixXcd::Identity(n, n) - Acl.cast<Complex>();
-    const MatrixXcd rhs = (E - B * m.position_gain * F - B * m.rate_gain * C * E).cast<Complex>() -
-                          j * h.w * (B * m.rate_gain * F).cast<Complex>();
-    const Eigen::VectorXcd X = M.partialPivLu().solve(rhs * h.D);
-    return Eigen::VectorXcd(C.cast<Complex>() * X + F.cast<Complex>() * h.D);
+  auto sampled = [&](const WarpHarmonic& h) {
+    return m.controller_blocks ? block_sampled_gaps(m, plant, h) : pd_sampled_gaps(m, plant, h);
   };
-  std::function<Eigen::VectorXcd(const Harmonic&)> sampled = [&](const Harmonic& h) {
-    // G = int_0^dt e^{A(dt - tau)} E e^{j w tau} dtau: the top-right block of exp([[A, E], [0, jw I]] dt).
-    MatrixXcd aug = MatrixXcd::Zero(n + 3, n + 3);
-    aug.topLeftCorner(n, n) = A.cast<Complex>() * m.dt;
-    aug.topRightCorner(n, 3) = E.cast<Complex>() * m.dt;
-    aug.bottomRightCorner(3, 3) = j * h.w * m.dt * MatrixXcd::Identity(3, 3);
-    const MatrixXcd G = MatrixXcd(aug.exp()).topRightCorner(n, 3);
-    const Complex z = std::exp(j * h.w * m.dt);
-    // x_k = X z^k, e_prev_k = M z^k:  z X = Ad X + Bd (Ky (C X + F D) + Ke M) + G D,  z M = C X + F D.
-    MatrixXcd S = MatrixXcd::Zero(n + 6, n + 6);
-    const MatrixXd BK = Bd * m.control_gain_gap;
-    S.topLeftCorner(n, n) = z * MatrixXcd::Identity(n, n) - (Ad + BK * C).cast<Complex>();
-    S.topRightCorner(n, 6) = -(Bd * m.control_gain_memory).cast<Complex>();
-    S.bottomLeftCorner(6, n) = -C.cast<Complex>();
-    S.bottomRightCorner(6, 6) = z * MatrixXcd::Identity(6, 6);
-    Eigen::VectorXcd rhs(n + 6);
-    rhs.head(n) = (BK * F).cast<Complex>() * h.D + G * h.D;
-    rhs.tail(6) = F.cast<Complex>() * h.D;
-    const Eigen::VectorXcd X = S.partialPivLu().solve(rhs);
-    return Eigen::VectorXcd(C.cast<Complex>() * X.head(n) + F.cast<Complex>() * h.D);
-  };
-  // With blocks, w = (x, controller states) on the closed (continuous) and sampled layouts; the
-  // plant's rows are its non-neutral states in order (the first n of the kept ones).
-  auto gaps_of = [&](const Eigen::VectorXcd& W, const Harmonic& h) {
-    return Eigen::VectorXcd(C.cast<Complex>() * W.head(n) + F.cast<Complex>() * h.D);
-  };
-  if (m.controller_blocks) {
-    continuous = [&](const Harmonic& h) {
-      const ControllerLoopForm& f = m.continuous_loop;
-      const std::vector<int>& kept = m.closed_layout.kept;
-      const int nw = static_cast<int>(kept.size());
-      const MatrixXd closing = (MatrixXd::Identity(6, 6) - f.J).inverse();
-      const MatrixXcd M = j * h.w * MatrixXcd::Identity(nw, nw) - MatrixXd(m.A_closed(kept, kept)).cast<Complex>();
-      const MatrixXd G = f.G(kept, Eigen::all);
-      const MatrixXcd rhs = MatrixXd(f.Fd(kept, Eigen::all)).cast<Complex>() +
-                            (G * closing).cast<Complex>() * (f.Hd.cast<Complex>() + j * h.w * f.Hd_rate.cast<Complex>());
-      return gaps_of(M.partialPivLu().solve(rhs * h.D), h);
-    };
-    sampled = [&](const Harmonic& h) {
-      const ControllerLoopForm& f = m.sampled_loop;
-      const std::vector<int>& kept = m.sampled_layout.kept;
-      const int nw = static_cast<int>(kept.size());
-      MatrixXcd aug = MatrixXcd::Zero(n + 3, n + 3);
-      aug.topLeftCorner(n, n) = A.cast<Complex>() * m.dt;
-      aug.topRightCorner(n, 3) = E.cast<Complex>() * m.dt;
-      aug.bottomRightCorner(3, 3) = j * h.w * m.dt * MatrixXcd::Identity(3, 3);
-      MatrixXcd rhs = MatrixXcd::Zero(nw, 3);
-      rhs.topRows(n) = MatrixXcd(aug.exp()).topRightCorner(n, 3);  // the held warp's integral
-      rhs += MatrixXd(f.Fd(kept, Eigen::all) + f.G(kept, Eigen::all) * f.Hd).cast<Complex>();
-      const Complex z = std::exp(j * h.w * m.dt);
-      const MatrixXcd S = z * MatrixXcd::Identity(nw, nw) - MatrixXd(m.sampled(kept, kept)).cast<Complex>();
-      return gaps_of(S.partialPivLu().solve(rhs * h.D), h);
-    };
-  }
   const Eigen::VectorXcd ya = continuous(axial), ys = sampled(axial);
   const Eigen::VectorXcd ra = continuous(radial), rs = sampled(radial);
   for (int st = 0; st < 3; ++st) {
@@ -351,7 +382,6 @@ Transmissibility transmissibility(const LinearModels& m, const SimulationCase& c
   }
   t.gppp_continuous = 2.0 * std::abs(wal) * t.axial_continuous[0];
   t.gppp_sampled = 2.0 * std::abs(wal) * t.axial_sampled[0];
-  (void)wrl;
   return t;
 }
 

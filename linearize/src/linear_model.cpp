@@ -325,7 +325,6 @@ bool frozen_at_spin(const blocks::LoopDescription& loop) {  // states at rest de
   return false;
 }
 
-/// The operating point with controller blocks (see the header). `p` has rpm and spin_rate.
 /// The gaps of the equilibrium state x; LinearizationError if an axial gap is at or beyond a pole face.
 Gaps<double> equilibrium_gaps(const SimulationCase& c, const StateVector<double>& x) {
   const Gaps<double> gaps = bearing_gaps(c.plant, x);
@@ -354,95 +353,120 @@ void finish_operating_point(const SimulationCase& c, const StateVector<double>& 
   p.current_limits_active = p.current_limits_active || !(supply < c.controller.supply_current_limit);
 }
 
-OperatingPoint operating_point_with_blocks(const SimulationCase& c, OperatingPoint p) {
-  const blocks::ControllerDescription& desc = *c.controller_blocks;
-  const double dt = c.run.time_step;
-  const blocks::DiscreteController bc = blocks::discretize(desc, dt);
+using RestJet = Jet<6>;
+
+/// How the six loops stand at rest with the controller blocks.
+struct LoopsAtRest {
   std::array<Rest, 6> rest{};
   std::array<double, 6> gain{};  // the starting DC gain, A/ft (the listing's PD: -KAA)
-  for (int k = 0; k < 6; ++k) {
-    gain[k] = blocks::starting_dc_gain(bc.loops[k]);
-    rest[k] = has_integral(desc.loops[k]) ? Rest::kIntegral : Rest::kProportional;
-  }
-  std::array<double, 3> low{}, guess{};  // secant low parts; integral loops' starting currents
-  for (int st = 0; st < kStations; ++st) {
-    p.set_point[st] = c.controller.set_point[st];
-    ControllerParameters k = c.controller;
-    try {
-      if (const BlockDescription* z = zero_power_block(desc.loops[st])) {
-        k.axial_position_gain = 0.0;  // no current: the magnets alone
-        const EquilibriumSolution e = solve_equilibrium_gap(c.plant, k, p.set_point[st]);
-        const blocks::ZeroPowerParameters& q = z->zero_power;
-        if (e.gap >= q.set_point_min && e.gap <= q.set_point_max) {
-          rest[st] = Rest::kZeroPower;
-          p.equilibrium_gap[st] = e.gap, low[st] = e.gap_low, p.set_point[st] = e.gap;
-          continue;
-        }
-        p.set_point[st] = std::clamp(e.gap, q.set_point_min, q.set_point_max);  // held at its bound
-      }
-      k.axial_position_gain = -gain[st];
-      const EquilibriumSolution e = solve_equilibrium_gap(c.plant, k, p.set_point[st]);
-      p.equilibrium_gap[st] = e.gap, low[st] = e.gap_low;
-      if (rest[st] == Rest::kIntegral) {  // zero error: at the set point, with the secant's current
-        guess[st] = gain[st] * (e.gap - p.set_point[st]);
-        p.equilibrium_gap[st] = p.set_point[st], low[st] = 0.0;
-      }
-    } catch (const EquilibriumError& e) {
-      throw LinearizationError(e.what());
-    }
-  }
-  StateVector<double> x = initial_state(c, p.equilibrium_gap, low);
-  x[kH3] = p.spin_rate * c.plant.rim.inertia_polar;
-  std::vector<int> integral;  // axial loops whose current is an unknown
-  for (int st = 0; st < kStations; ++st)
-    if (rest[st] == Rest::kIntegral) integral.push_back(st);
-  const int n = 3 + static_cast<int>(integral.size());
-  std::array<double, 3> current = guess;
+  std::vector<int> integral;     // axial loops whose current is an unknown
+};
 
-  using J = Jet<6>;
-  auto commands = [&](const Gaps<J>& g, const std::array<J, 3>& i) {
-    BasicControllerOutput<J> out;
-    for (int st = 0; st < kStations; ++st)
-      out.current[st] = rest[st] == Rest::kZeroPower ? J(0.0)
-                        : rest[st] == Rest::kIntegral ? i[st]
-                                                      : gain[st] * (g.axial[st] - p.set_point[st]);
-    for (int r = 0; r < kStations; ++r)
-      out.current[3 + r] = rest[3 + r] == Rest::kIntegral ? J(0.0) : gain[3 + r] * g.radial[r];
-    return out;
-  };
-  const double weight = c.plant.rim.weight();
-  // Residual (F3 - WEIGHT, T1, T2, and the integral loops' errors) of (X3, TH1, TH2, their currents).
-  auto residual = [&](const StateVector<double>& state, const std::array<double, 3>& i_now, Eigen::MatrixXd* jacobian) {
-    StateVector<J> xs;
-    for (std::size_t v = 0; v < kStateSize; ++v) xs[v] = J(state[v]);
-    xs[kX3] = J(state[kX3], 0);
-    xs[kTH1] = J(state[kTH1], 1);
-    xs[kTH2] = J(state[kTH2], 2);
-    std::array<J, 3> i{J(i_now[0]), J(i_now[1]), J(i_now[2])};
-    for (std::size_t v = 0; v < integral.size(); ++v) i[integral[v]] = J(i_now[integral[v]], 3 + static_cast<int>(v));
-    const Gaps<J> gaps = bearing_gaps(c.plant, xs);
-    BasicControllerOutput<J> out = commands(gaps, i);
-    apply_current_limits(c.controller, out);
-    const BearingLoads<J> loads = bearing_loads(c.plant, gaps, out.current);
-    std::vector<J> r{loads.force_z - weight, loads.torque_x, loads.torque_y};
-    for (int st : integral) r.push_back(gaps.axial[st] - p.set_point[st]);
-    Eigen::VectorXd value(n);
-    if (jacobian) jacobian->resize(n, n);
-    for (int v = 0; v < n; ++v) {
-      value[v] = r[v].a;
-      if (jacobian) jacobian->row(v) = r[v].v.head(n).transpose();
+LoopsAtRest loops_at_rest(const blocks::ControllerDescription& desc, const blocks::DiscreteController& bc) {
+  LoopsAtRest l;
+  for (int k = 0; k < 6; ++k) {
+    l.gain[k] = blocks::starting_dc_gain(bc.loops[k]);
+    l.rest[k] = has_integral(desc.loops[k]) ? Rest::kIntegral : Rest::kProportional;
+  }
+  return l;
+}
+
+/// Axial station st's equilibrium gap and set point: a zero-power loop's at the magnets' own
+/// gap when that is within its set-point range (else held at the bound), the others' by the
+/// secant with the starting DC gain; an integral loop at its set point (zero error) with the
+/// secant's current as the starting `guess`. `low`: the secant's low part.
+void station_at_rest(const SimulationCase& c, const blocks::LoopDescription& loop, int st, LoopsAtRest& l,
+                     OperatingPoint& p, double& low, double& guess) {
+  p.set_point[st] = c.controller.set_point[st];
+  ControllerParameters k = c.controller;
+  try {
+    if (const BlockDescription* z = zero_power_block(loop)) {
+      k.axial_position_gain = 0.0;  // no current: the magnets alone
+      const EquilibriumSolution e = solve_equilibrium_gap(c.plant, k, p.set_point[st]);
+      const blocks::ZeroPowerParameters& q = z->zero_power;
+      if (e.gap >= q.set_point_min && e.gap <= q.set_point_max) {
+        l.rest[st] = Rest::kZeroPower;
+        p.equilibrium_gap[st] = e.gap, low = e.gap_low, p.set_point[st] = e.gap;
+        return;
+      }
+      p.set_point[st] = std::clamp(e.gap, q.set_point_min, q.set_point_max);  // held at its bound
     }
-    return value;
-  };
-  auto too_large = [&](const Eigen::VectorXd& r) {
-    bool large = !(std::abs(r[0]) <= kEquilibriumTolerance * weight) ||
-                 !(std::abs(r[1]) <= kEquilibriumTolerance * weight * c.plant.rim.radius) ||
-                 !(std::abs(r[2]) <= kEquilibriumTolerance * weight * c.plant.rim.radius);
-    for (int v = 3; v < n; ++v) large = large || !(std::abs(r[v]) <= kEquilibriumTolerance * c.plant.bearing.nominal_gap);
-    return large;
-  };
-  Eigen::VectorXd r = residual(x, current, nullptr);
-  for (int iteration = 0; too_large(r); ++iteration) {
+    k.axial_position_gain = -l.gain[st];
+    const EquilibriumSolution e = solve_equilibrium_gap(c.plant, k, p.set_point[st]);
+    p.equilibrium_gap[st] = e.gap, low = e.gap_low;
+    if (l.rest[st] == Rest::kIntegral) {  // zero error: at the set point, with the secant's current
+      guess = l.gain[st] * (e.gap - p.set_point[st]);
+      p.equilibrium_gap[st] = p.set_point[st], low = 0.0;
+    }
+  } catch (const EquilibriumError& e) {
+    throw LinearizationError(e.what());
+  }
+}
+
+/// The loops' commands at rest, A: zero power 0, integral the unknown current i, proportional
+/// gain * error (axial error: gap - set point; radial: the gap).
+BasicControllerOutput<RestJet> commands_at_rest(const LoopsAtRest& l, const std::array<double, 3>& set_point,
+                                                const Gaps<RestJet>& g, const std::array<RestJet, 3>& i) {
+  using J = RestJet;
+  BasicControllerOutput<J> out;
+  for (int st = 0; st < kStations; ++st)
+    out.current[st] = l.rest[st] == Rest::kZeroPower ? J(0.0)
+                      : l.rest[st] == Rest::kIntegral ? i[st]
+                                                      : l.gain[st] * (g.axial[st] - set_point[st]);
+  for (int r = 0; r < kStations; ++r)
+    out.current[3 + r] = l.rest[3 + r] == Rest::kIntegral ? J(0.0) : l.gain[3 + r] * g.radial[r];
+  return out;
+}
+
+/// Residual (F3 - WEIGHT, T1, T2, and the integral loops' errors) of (X3, TH1, TH2, their
+/// currents), with its Jacobian when `jacobian` is given.
+Eigen::VectorXd rest_residual(const SimulationCase& c, const LoopsAtRest& l, const std::array<double, 3>& set_point,
+                              const StateVector<double>& state, const std::array<double, 3>& i_now,
+                              Eigen::MatrixXd* jacobian) {
+  using J = RestJet;
+  const double weight = c.plant.rim.weight();
+  const int n = 3 + static_cast<int>(l.integral.size());
+  StateVector<J> xs;
+  for (std::size_t v = 0; v < kStateSize; ++v) xs[v] = J(state[v]);
+  xs[kX3] = J(state[kX3], 0);
+  xs[kTH1] = J(state[kTH1], 1);
+  xs[kTH2] = J(state[kTH2], 2);
+  std::array<J, 3> i{J(i_now[0]), J(i_now[1]), J(i_now[2])};
+  for (std::size_t v = 0; v < l.integral.size(); ++v)
+    i[l.integral[v]] = J(i_now[l.integral[v]], 3 + static_cast<int>(v));
+  const Gaps<J> gaps = bearing_gaps(c.plant, xs);
+  BasicControllerOutput<J> out = commands_at_rest(l, set_point, gaps, i);
+  apply_current_limits(c.controller, out);
+  const BearingLoads<J> loads = bearing_loads(c.plant, gaps, out.current);
+  std::vector<J> r{loads.force_z - weight, loads.torque_x, loads.torque_y};
+  for (int st : l.integral) r.push_back(gaps.axial[st] - set_point[st]);
+  Eigen::VectorXd value(n);
+  if (jacobian) jacobian->resize(n, n);
+  for (int v = 0; v < n; ++v) {
+    value[v] = r[v].a;
+    if (jacobian) jacobian->row(v) = r[v].v.head(n).transpose();
+  }
+  return value;
+}
+
+/// Forces beyond kEquilibriumTolerance * WEIGHT (torques: * WEIGHT * radius), errors beyond
+/// kEquilibriumTolerance * the nominal gap.
+bool rest_residual_too_large(const SimulationCase& c, const Eigen::VectorXd& r) {
+  const double weight = c.plant.rim.weight();
+  bool large = !(std::abs(r[0]) <= kEquilibriumTolerance * weight) ||
+               !(std::abs(r[1]) <= kEquilibriumTolerance * weight * c.plant.rim.radius) ||
+               !(std::abs(r[2]) <= kEquilibriumTolerance * weight * c.plant.rim.radius);
+  for (int v = 3; v < r.size(); ++v)
+    large = large || !(std::abs(r[v]) <= kEquilibriumTolerance * c.plant.bearing.nominal_gap);
+  return large;
+}
+
+/// Newton on (X3, TH1, TH2, the integral loops' currents) until the residual is within the
+/// tolerance; LinearizationError after 50 steps or on a non-finite residual.
+void solve_rest(const SimulationCase& c, const LoopsAtRest& l, StateVector<double>& x, std::array<double, 3>& current,
+                OperatingPoint& p) {
+  Eigen::VectorXd r = rest_residual(c, l, p.set_point, x, current, nullptr);
+  for (int iteration = 0; rest_residual_too_large(c, r); ++iteration) {
     if (iteration >= 50 || !r.allFinite()) {
       std::ostringstream msg;
       msg << "no levitated equilibrium with the controller blocks: after " << iteration
@@ -451,55 +475,84 @@ OperatingPoint operating_point_with_blocks(const SimulationCase& c, OperatingPoi
       throw LinearizationError(msg.str());
     }
     Eigen::MatrixXd jac;
-    r = residual(x, current, &jac);
+    r = rest_residual(c, l, p.set_point, x, current, &jac);
     const Eigen::VectorXd delta = jac.fullPivLu().solve(-r);
     x[kX3] += delta[0];
     x[kTH1] += delta[1];
     x[kTH2] += delta[2];
-    for (std::size_t v = 0; v < integral.size(); ++v) current[integral[v]] += delta[3 + static_cast<int>(v)];
-    r = residual(x, current, nullptr);
+    for (std::size_t v = 0; v < l.integral.size(); ++v) current[l.integral[v]] += delta[3 + static_cast<int>(v)];
+    r = rest_residual(c, l, p.set_point, x, current, nullptr);
     p.refined = true;
     p.newton_iterations = iteration + 1;
   }
-  p.state = x;
-  const Gaps<double> gaps = equilibrium_gaps(c, x);
-  for (int st = 0; st < kStations; ++st)  // the zero-power set points: at their gaps (zero error)
-    if (rest[st] == Rest::kZeroPower) p.set_point[st] = gaps.axial[st];
+}
+
+/// p.command at the equilibrium gaps (the zero-power set points moved to their gaps: zero
+/// error), and p.current: the commands through the current limits.
+void commands_at_equilibrium(const SimulationCase& c, const LoopsAtRest& l, const Gaps<double>& gaps,
+                             const std::array<double, 3>& current, OperatingPoint& p) {
+  using J = RestJet;
+  for (int st = 0; st < kStations; ++st)
+    if (l.rest[st] == Rest::kZeroPower) p.set_point[st] = gaps.axial[st];
   {
     Gaps<J> g;
     for (int st = 0; st < 3; ++st) g.axial[st] = J(gaps.axial[st]), g.radial[st] = J(gaps.radial[st]);
-    const BasicControllerOutput<J> cmd = commands(g, {J(current[0]), J(current[1]), J(current[2])});
+    const BasicControllerOutput<J> cmd =
+        commands_at_rest(l, p.set_point, g, {J(current[0]), J(current[1]), J(current[2])});
     for (int i = 0; i < 6; ++i) p.command[i] = cmd.current[i].a;
   }
-  {
-    ControllerOutput out;
-    out.current = p.command;
-    apply_current_limits(c.controller, out);
-    p.current = out.current;
+  ControllerOutput out;
+  out.current = p.command;
+  apply_current_limits(c.controller, out);
+  p.current = out.current;
+}
+
+/// Loop k's states at rest: the steady state for its constant error and its command.
+std::vector<double> loop_states_at_rest(const blocks::LoopDescription& loop, const blocks::DiscreteLoop& discrete,
+                                        Rest rest, double error, double command, double dt, double spin_rate) {
+  std::vector<double> states;
+  if (rest == Rest::kIntegral || frozen_at_spin(loop)) {
+    // [I - A; C] s = [B e; u - D e], least squares (an integral's state is fixed by the command).
+    const SisoMatrices f = matrices(loop_form(loop, dt, spin_rate));
+    const int m = static_cast<int>(f.A.rows());
+    Eigen::MatrixXd lhs(m + 1, m);
+    lhs.topRows(m) = Eigen::MatrixXd::Identity(m, m) - f.A;
+    lhs.bottomRows(1) = f.C;
+    Eigen::VectorXd rhs(m + 1);
+    rhs.head(m) = f.B.col(0) * error;
+    rhs[m] = command - f.D * error;
+    const Eigen::VectorXd s = lhs.completeOrthogonalDecomposition().solve(rhs);
+    states.assign(s.data(), s.data() + m);
+  } else {
+    blocks::LoopState<double> s;
+    blocks::start_at_rest(discrete, s, error, 0.0);
+    for (int b = 0; b < discrete.path_length; ++b)
+      for (int j = 0; j < blocks::state_count(discrete.path[b]); ++j) states.push_back(s.block[b].x[j]);
   }
-  // The loops' states at rest: their steady state for the constant error and the command.
+  return states;
+}
+
+/// The operating point with controller blocks (see the header). `p` has rpm and spin_rate.
+OperatingPoint operating_point_with_blocks(const SimulationCase& c, OperatingPoint p) {
+  const blocks::ControllerDescription& desc = *c.controller_blocks;
+  const double dt = c.run.time_step;
+  const blocks::DiscreteController bc = blocks::discretize(desc, dt);
+  LoopsAtRest l = loops_at_rest(desc, bc);
+  std::array<double, 3> low{}, guess{};  // secant low parts; integral loops' starting currents
+  for (int st = 0; st < kStations; ++st) station_at_rest(c, desc.loops[st], st, l, p, low[st], guess[st]);
+  StateVector<double> x = initial_state(c, p.equilibrium_gap, low);
+  x[kH3] = p.spin_rate * c.plant.rim.inertia_polar;
+  for (int st = 0; st < kStations; ++st)
+    if (l.rest[st] == Rest::kIntegral) l.integral.push_back(st);
+  std::array<double, 3> current = guess;
+  solve_rest(c, l, x, current, p);
+  p.state = x;
+  const Gaps<double> gaps = equilibrium_gaps(c, x);
+  commands_at_equilibrium(c, l, gaps, current, p);
   for (int k = 0; k < 6; ++k) {
-    const blocks::LoopDescription& loop = desc.loops[k];
     const double error = k < kStations ? gaps.axial[k] - p.set_point[k] : gaps.radial[k - kStations];
-    std::vector<double> states;
-    if (rest[k] == Rest::kIntegral || frozen_at_spin(loop)) {
-      // [I - A; C] s = [B e; u - D e], least squares (an integral's state is fixed by the command).
-      const SisoMatrices f = matrices(loop_form(loop, dt, p.spin_rate));
-      const int m = static_cast<int>(f.A.rows());
-      Eigen::MatrixXd lhs(m + 1, m);
-      lhs.topRows(m) = Eigen::MatrixXd::Identity(m, m) - f.A;
-      lhs.bottomRows(1) = f.C;
-      Eigen::VectorXd rhs(m + 1);
-      rhs.head(m) = f.B.col(0) * error;
-      rhs[m] = p.command[k] - f.D * error;
-      const Eigen::VectorXd s = lhs.completeOrthogonalDecomposition().solve(rhs);
-      states.assign(s.data(), s.data() + m);
-    } else {
-      blocks::LoopState<double> s;
-      blocks::start_at_rest(bc.loops[k], s, error, 0.0);
-      for (int b = 0; b < bc.loops[k].path_length; ++b)
-        for (int j = 0; j < blocks::state_count(bc.loops[k].path[b]); ++j) states.push_back(s.block[b].x[j]);
-    }
+    const std::vector<double> states =
+        loop_states_at_rest(desc.loops[k], bc.loops[k], l.rest[k], error, p.command[k], dt, p.spin_rate);
     p.controller_state.insert(p.controller_state.end(), states.begin(), states.end());
     if (bc.loops[k].has_zero_power) p.controller_state.push_back(p.set_point[k]);
   }
@@ -645,6 +698,144 @@ bool set_point_clamped(const BlockDescription& z, double dt, double set_point, d
   return next < z.zero_power.set_point_min || next > z.zero_power.set_point_max;
 }
 
+/// The limits' Jacobian at the commands u0 (identity where no limit binds).
+Eigen::MatrixXd current_limit_jacobian(const SimulationCase& c, const CurrentVector<double>& command) {
+  Eigen::MatrixXd limits(6, 6);
+  using J = Jet<6>;
+  BasicControllerOutput<J> out;
+  for (int i = 0; i < 6; ++i) out.current[i] = J(command[i], i);
+  apply_current_limits(c.controller, out);
+  for (int i = 0; i < 6; ++i) limits.row(i) = out.current[i].v.transpose();
+  return limits;
+}
+
+/// The gaps' rates the continuous loops' derivative terms see: e' = (C A) x + (C B) u + (C E) d + F d'.
+struct GapRates {
+  Eigen::MatrixXd CA, CB, CE;
+};
+
+/// Loop k's rows of f, its nk states at `at` (then its set point sp, with a zero_power block z):
+/// e = C_k x - sp + F_k d;  states' = A s + B e;  command = C s + D e (+ E e', continuous).
+void add_loop_rows(const LinearModels& m, const SisoMatrices& g, const BlockDescription* z, int k, int at,
+                   bool discrete, const GapRates& rates, ControllerLoopForm& f) {
+  const OperatingPoint& p = m.point;
+  const double dt = m.dt;
+  const int nk = static_cast<int>(g.A.rows());
+  const int sp = z ? at + nk : -1;
+  f.F.block(at, 0, nk, 12) = g.B * m.C.row(k);
+  f.F.block(at, at, nk, nk) = g.A;
+  f.Fd.block(at, 0, nk, 3) = g.B * m.F.row(k);
+  f.H.block(k, 0, 1, 12) = g.D * m.C.row(k);
+  f.H.block(k, at, 1, nk) = g.C;
+  f.Hd.row(k) = g.D * m.F.row(k);
+  if (!discrete) {  // e' = (C A) x + (C B) u - sp' + (C E) d + F d'
+    f.H.block(k, 0, 1, 12) += g.E * rates.CA.row(k);
+    f.J.row(k) = g.E * rates.CB.row(k);
+    f.Hd.row(k) += g.E * rates.CE.row(k);
+    f.Hd_rate.row(k) = g.E * m.F.row(k);
+  }
+  if (z) {
+    f.F.block(at, sp, nk, 1) = -g.B;
+    f.H(k, sp) = -g.D;
+    if (!set_point_clamped(*z, dt, p.set_point[k], p.current[k])) {
+      // sp+ = sp + gain*dt*u (discrete), sp' = gain*u (continuous); e' carries -sp'.
+      if (discrete) f.F(sp, sp) = 1.0;
+      f.G(sp, k) = z->zero_power.gain * (discrete ? dt : 1.0);
+      if (!discrete) f.J(k, k) -= g.E * z->zero_power.gain;
+    }
+  }
+}
+
+/// The plant closed by the blocks, discrete (the step's coordinates, the plant held over dt) or
+/// continuous (the prototypes), on w = (x, each loop's states and set point).
+ControllerLoopForm block_loop_form(const blocks::ControllerDescription& desc, const LinearModels& m, bool discrete,
+                                   const GapRates& rates) {
+  std::vector<SisoMatrices> forms;
+  int n = 12;
+  for (int k = 0; k < 6; ++k) {
+    forms.push_back(matrices(loop_form(desc.loops[k], discrete ? m.dt : 0.0, m.point.spin_rate)));
+    n += static_cast<int>(forms.back().A.rows()) + (zero_power_block(desc.loops[k]) ? 1 : 0);
+  }
+  ControllerLoopForm f;
+  f.F = Eigen::MatrixXd::Zero(n, n);
+  f.G = Eigen::MatrixXd::Zero(n, 6);
+  f.H = Eigen::MatrixXd::Zero(6, n);
+  f.J = Eigen::MatrixXd::Zero(6, 6);
+  f.Fd = Eigen::MatrixXd::Zero(n, 3);
+  f.Hd = Eigen::MatrixXd::Zero(6, 3);
+  f.Hd_rate = Eigen::MatrixXd::Zero(6, 3);
+  f.F.topLeftCorner(12, 12) = discrete ? m.Ad : m.A;
+  f.G.topRows(12) = discrete ? m.Bd : m.B;
+  if (!discrete) f.Fd.topRows(12) = m.E;
+  int at = 12;
+  for (int k = 0; k < 6; ++k) {
+    const BlockDescription* z = zero_power_block(desc.loops[k]);
+    add_loop_rows(m, forms[k], z, k, at, discrete, rates, f);
+    at += static_cast<int>(forms[k].A.rows()) + (z ? 1 : 0);
+  }
+  return f;
+}
+
+/// The Jacobian of one simulator step with the blocks, in chunks of 32 dual variables.
+Eigen::MatrixXd block_step_jacobian(const SimulationCase& c, const blocks::DiscreteController& bc,
+                                    const OperatingPoint& p) {
+  const std::vector<double> z0 = block_step_point(c, p);
+  const int n = static_cast<int>(z0.size());
+  constexpr int kChunk = 32;
+  using J = Jet<kChunk>;
+  Eigen::MatrixXd jacobian(n, n);
+  for (int first = 0; first < n; first += kChunk) {
+    std::vector<J> z(n), out(n);
+    for (int i = 0; i < n; ++i) z[i] = J(z0[i]);
+    for (int i = first; i < std::min(n, first + kChunk); ++i) z[i].v[i - first] = 1.0;
+    block_step(c, bc, p.current, z.data(), out.data());
+    for (int i = 0; i < n; ++i)
+      for (int j = first; j < std::min(n, first + kChunk); ++j) jacobian(i, j) = out[i].v[j - first];
+  }
+  return jacobian;
+}
+
+/// The simulation model's states with the blocks: x, [f_prev,] the controller states.
+StateLayout block_simulation_layout(const SimulationCase& c, const blocks::ControllerDescription& desc, double dt,
+                                    double spin) {
+  std::vector<std::string> names = plant_state_names(), units;
+  for (const auto& s : names) units.push_back(state_unit(s));
+  std::vector<int> neutral{kH3, kTH3};
+  if (c.run.integrator == Integrator::kAdamsBashforth2) {
+    for (const auto& s : plant_state_names()) names.push_back(s + "DT_prev"), units.push_back(state_unit(s + "DT_prev"));
+    neutral.push_back(12 + kH3);
+    neutral.push_back(12 + kTH3);
+  }
+  controller_states(desc, true, dt, spin, names, units);
+  return layout(names, neutral, units);
+}
+
+/// The input of the simulation model: a current v added to loop k's command is, as for the
+/// listing's PD, a change of e_prev of the pd/pid block that makes the command by dt/kd*v
+/// (its output moves by kd/dt per ft of e_prev, and e_prev is overwritten by the next error).
+/// That block must be in the loop's last group (its output is the command, no filter after it).
+void simulation_command_inputs(const blocks::ControllerDescription& desc, double dt, LinearModels& m) {
+  const std::vector<std::string>& names = m.simulation_layout.names;
+  for (int k = 0; k < blocks::kLoops; ++k) {
+    const std::vector<const BlockDescription*> path = path_blocks(desc.loops[k]);
+    std::size_t group = path.size();
+    while (group > 0 && path[group - 1]->parallel) --group;
+    if (group > 0) --group;  // the group's first block
+    for (std::size_t i = group; i < path.size(); ++i) {
+      const BlockDescription& b = *path[i];
+      const double kd = b.kind == BlockKind::kPd ? b.pd.kd : b.kind == BlockKind::kPid ? b.pid.kd : 0.0;
+      if (!(kd > 0.0)) continue;
+      const std::string name = loop_prefix(k) + b.display_name() + ".x0";
+      for (std::size_t j = 0; j < names.size(); ++j)
+        if (names[j] == name) {
+          m.simulation_command_state[k] = static_cast<int>(j);
+          m.simulation_command_gain[k] = kd / dt;
+        }
+      break;
+    }
+  }
+}
+
 /// The three models with the controller blocks (plant Jacobians already in m).
 void block_models(const SimulationCase& c, LinearModels& m) {
   m.controller_blocks = true;
@@ -653,68 +844,12 @@ void block_models(const SimulationCase& c, LinearModels& m) {
   const double dt = m.dt, spin = p.spin_rate;
   const blocks::DiscreteController bc = blocks::discretize(desc, dt);
   zero_order_hold(m);
-  const Eigen::MatrixXd CA = m.C * m.A, CB = m.C * m.B, CE = m.C * m.E;
-
-  // The limits' Jacobian at the commands u0 (identity where no limit binds).
-  Eigen::MatrixXd limits(6, 6);
-  {
-    using J = Jet<6>;
-    BasicControllerOutput<J> out;
-    for (int i = 0; i < 6; ++i) out.current[i] = J(p.command[i], i);
-    apply_current_limits(c.controller, out);
-    for (int i = 0; i < 6; ++i) limits.row(i) = out.current[i].v.transpose();
-  }
+  const GapRates rates{m.C * m.A, m.C * m.B, m.C * m.E};
+  const Eigen::MatrixXd limits = current_limit_jacobian(c, p.command);
 
   // Both forms, discrete (the step's coordinates) and continuous (prototypes).
   for (const bool discrete : {true, false}) {
-    std::vector<SisoMatrices> forms;
-    int n = 12;
-    for (int k = 0; k < 6; ++k) {
-      forms.push_back(matrices(loop_form(desc.loops[k], discrete ? dt : 0.0, spin)));
-      n += static_cast<int>(forms.back().A.rows()) + (zero_power_block(desc.loops[k]) ? 1 : 0);
-    }
-    ControllerLoopForm f;
-    f.F = Eigen::MatrixXd::Zero(n, n);
-    f.G = Eigen::MatrixXd::Zero(n, 6);
-    f.H = Eigen::MatrixXd::Zero(6, n);
-    f.J = Eigen::MatrixXd::Zero(6, 6);
-    f.Fd = Eigen::MatrixXd::Zero(n, 3);
-    f.Hd = Eigen::MatrixXd::Zero(6, 3);
-    f.Hd_rate = Eigen::MatrixXd::Zero(6, 3);
-    f.F.topLeftCorner(12, 12) = discrete ? m.Ad : m.A;
-    f.G.topRows(12) = discrete ? m.Bd : m.B;
-    if (!discrete) f.Fd.topRows(12) = m.E;
-    int at = 12;
-    for (int k = 0; k < 6; ++k) {
-      const SisoMatrices& g = forms[k];
-      const int nk = static_cast<int>(g.A.rows());
-      const BlockDescription* z = zero_power_block(desc.loops[k]);
-      const int sp = z ? at + nk : -1;
-      // e = C_k x - sp + F_k d;  states' = A s + B e;  command = C s + D e (+ E e', continuous).
-      f.F.block(at, 0, nk, 12) = g.B * m.C.row(k);
-      f.F.block(at, at, nk, nk) = g.A;
-      f.Fd.block(at, 0, nk, 3) = g.B * m.F.row(k);
-      f.H.block(k, 0, 1, 12) = g.D * m.C.row(k);
-      f.H.block(k, at, 1, nk) = g.C;
-      f.Hd.row(k) = g.D * m.F.row(k);
-      if (!discrete) {  // e' = (C A) x + (C B) u - sp' + (C E) d + F d'
-        f.H.block(k, 0, 1, 12) += g.E * CA.row(k);
-        f.J.row(k) = g.E * CB.row(k);
-        f.Hd.row(k) += g.E * CE.row(k);
-        f.Hd_rate.row(k) = g.E * m.F.row(k);
-      }
-      if (z) {
-        f.F.block(at, sp, nk, 1) = -g.B;
-        f.H(k, sp) = -g.D;
-        if (!set_point_clamped(*z, dt, p.set_point[k], p.current[k])) {
-          // sp+ = sp + gain*dt*u (discrete), sp' = gain*u (continuous); e' carries -sp'.
-          if (discrete) f.F(sp, sp) = 1.0;
-          f.G(sp, k) = z->zero_power.gain * (discrete ? dt : 1.0);
-          if (!discrete) f.J(k, k) -= g.E * z->zero_power.gain;
-        }
-      }
-      at += nk + (z ? 1 : 0);
-    }
+    ControllerLoopForm f = block_loop_form(desc, m, discrete, rates);
     std::vector<std::string> names = plant_state_names(), units;
     for (const auto& s : names) units.push_back(state_unit(s));
     controller_states(desc, discrete, dt, spin, names, units);
@@ -732,54 +867,10 @@ void block_models(const SimulationCase& c, LinearModels& m) {
     }
   }
 
-  // Simulation: the Jacobian of one step with the blocks, in chunks of 32 dual variables.
-  {
-    const std::vector<double> z0 = block_step_point(c, p);
-    const int n = static_cast<int>(z0.size());
-    constexpr int kChunk = 32;
-    using J = Jet<kChunk>;
-    m.simulation.resize(n, n);
-    for (int first = 0; first < n; first += kChunk) {
-      std::vector<J> z(n), out(n);
-      for (int i = 0; i < n; ++i) z[i] = J(z0[i]);
-      for (int i = first; i < std::min(n, first + kChunk); ++i) z[i].v[i - first] = 1.0;
-      block_step(c, bc, p.current, z.data(), out.data());
-      for (int i = 0; i < n; ++i)
-        for (int j = first; j < std::min(n, first + kChunk); ++j) m.simulation(i, j) = out[i].v[j - first];
-    }
-    std::vector<std::string> names = plant_state_names(), units;
-    for (const auto& s : names) units.push_back(state_unit(s));
-    std::vector<int> neutral{kH3, kTH3};
-    if (c.run.integrator == Integrator::kAdamsBashforth2) {
-      for (const auto& s : plant_state_names()) names.push_back(s + "DT_prev"), units.push_back(state_unit(s + "DT_prev"));
-      neutral.push_back(12 + kH3);
-      neutral.push_back(12 + kTH3);
-    }
-    controller_states(desc, true, dt, spin, names, units);
-    m.simulation_layout = layout(names, neutral, units);
-    // The input of the simulation model: a current v added to loop k's command is, as for the
-    // listing's PD, a change of e_prev of the pd/pid block that makes the command by dt/kd*v
-    // (its output moves by kd/dt per ft of e_prev, and e_prev is overwritten by the next error).
-    // That block must be in the loop's last group (its output is the command, no filter after it).
-    for (int k = 0; k < blocks::kLoops; ++k) {
-      const std::vector<const BlockDescription*> path = path_blocks(desc.loops[k]);
-      std::size_t group = path.size();
-      while (group > 0 && path[group - 1]->parallel) --group;
-      if (group > 0) --group;  // the group's first block
-      for (std::size_t i = group; i < path.size(); ++i) {
-        const BlockDescription& b = *path[i];
-        const double kd = b.kind == BlockKind::kPd ? b.pd.kd : b.kind == BlockKind::kPid ? b.pid.kd : 0.0;
-        if (!(kd > 0.0)) continue;
-        const std::string name = loop_prefix(k) + b.display_name() + ".x0";
-        for (std::size_t j = 0; j < names.size(); ++j)
-          if (names[j] == name) {
-            m.simulation_command_state[k] = static_cast<int>(j);
-            m.simulation_command_gain[k] = kd / dt;
-          }
-        break;
-      }
-    }
-  }
+  // Simulation: the Jacobian of one step with the blocks.
+  m.simulation = block_step_jacobian(c, bc, p);
+  m.simulation_layout = block_simulation_layout(c, desc, dt, spin);
+  simulation_command_inputs(desc, dt, m);
 }
 
 }  // namespace
@@ -839,6 +930,88 @@ PlantJacobians plant_jacobians(const SimulationCase& c, const StateVector<double
   return m;
 }
 
+namespace {
+
+/// The analog PD as gain matrices, A/ft and A s/ft: u = -Kp y - Kd y', y' = C x' (C B = 0: gaps
+/// do not depend on momenta), so A_closed = A - B (Kp C + Kd C A).
+void analog_pd_model(const ControllerParameters& k, LinearModels& m) {
+  m.position_gain = Eigen::MatrixXd::Zero(6, 6);
+  m.rate_gain = Eigen::MatrixXd::Zero(6, 6);
+  for (int st = 0; st < 3; ++st) {
+    m.position_gain(st, st) = k.axial_position_gain;
+    m.position_gain(3 + st, 3 + st) = k.radial_position_gain;
+    m.rate_gain(st, st) = k.axial_rate_gain;
+    m.rate_gain(3 + st, 3 + st) = k.radial_rate_gain;
+  }
+  m.A_closed = m.A - m.B * (m.position_gain * m.C + m.rate_gain * m.C * m.A);
+}
+
+/// Sampled: the plant held over dt (zero-order hold) under the listing's control law, with its
+/// limits as they stand at u0: u = Ky y + Ke e_prev; z = (x, e_prev).
+void sampled_pd_model(const SimulationCase& c, LinearModels& m) {
+  const ControllerParameters& k = c.controller;
+  const OperatingPoint& p = m.point;
+  zero_order_hold(m);
+  using J = Jet<12>;
+  const Gaps<double> g0 = bearing_gaps(c.plant, p.state);
+  Gaps<J> gaps{};
+  for (auto& s : gaps.segment) s = J(0.0);
+  BasicControllerMemory<J> memory;
+  for (int st = 0; st < 3; ++st) {
+    gaps.axial[st] = J(g0.axial[st], st);
+    gaps.radial[st] = J(g0.radial[st], 3 + st);
+    memory.previous_error[st] = J(g0.axial[st] - k.set_point[st], 6 + st);
+    memory.previous_error[3 + st] = J(g0.radial[st], 9 + st);
+  }
+  const BasicControllerOutput<J> out = controller_sample(k, m.dt, gaps, memory);
+  m.control_gain_gap.resize(6, 6);
+  m.control_gain_memory.resize(6, 6);
+  for (int i = 0; i < 6; ++i) {
+    m.control_gain_gap.row(i) = out.current[i].v.segment<6>(0).transpose();
+    m.control_gain_memory.row(i) = out.current[i].v.segment<6>(6).transpose();
+  }
+  m.sampled = Eigen::MatrixXd::Zero(18, 18);
+  m.sampled.topLeftCorner(12, 12) = m.Ad + m.Bd * m.control_gain_gap * m.C;
+  m.sampled.topRightCorner(12, 6) = m.Bd * m.control_gain_memory;
+  m.sampled.bottomLeftCorner(6, 12) = m.C;
+  std::vector<std::string> sampled_names = plant_state_names();
+  for (const auto& n : output_names()) sampled_names.push_back(n + "_prev");
+  m.sampled_layout = layout(sampled_names, {kH3, kTH3});
+}
+
+/// Simulation: the Jacobian of one step of the simulator's own arithmetic on z = (x, [f_prev,] e_prev).
+void simulation_pd_model(const SimulationCase& c, LinearModels& m) {
+  const OperatingPoint& p = m.point;
+  using J = Jet<kStepVariables>;
+  const int n = step_size(c.run);
+  std::vector<double> z0(n);
+  {
+    StateVector<double> f_prev = p.derivative;  // at the fixed point f_prev = f(x0)
+    const std::array<double, 6> e_prev = memory_at_rest(c.controller, bearing_gaps(c.plant, p.state)).previous_error;
+    pack(c.run, p.state, f_prev, e_prev, z0.data());
+  }
+  std::vector<J> z(n);
+  for (int i = 0; i < n; ++i) z[i] = J(z0[i], i);
+  StateVector<J> x, f_prev;
+  std::array<J, 6> e_prev;
+  unpack(c.run, z.data(), x, f_prev, e_prev);
+  step(c, x, f_prev, e_prev);
+  pack(c.run, x, f_prev, e_prev, z.data());
+  m.simulation.resize(n, n);
+  for (int i = 0; i < n; ++i) m.simulation.row(i) = z[i].v.head(n).transpose();
+  std::vector<std::string> names = plant_state_names();
+  std::vector<int> neutral{kH3, kTH3};
+  if (c.run.integrator == Integrator::kAdamsBashforth2) {
+    for (const auto& s : plant_state_names()) names.push_back(s + "DT_prev");
+    neutral.push_back(12 + kH3);
+    neutral.push_back(12 + kTH3);
+  }
+  for (const auto& s : output_names()) names.push_back(s + "_prev");
+  m.simulation_layout = layout(names, neutral);
+}
+
+}  // namespace
+
 LinearModels linearize(const SimulationCase& c_in, double rpm) {
   LinearModels m;
   m.point = operating_point(c_in, rpm);
@@ -859,79 +1032,9 @@ LinearModels linearize(const SimulationCase& c_in, double rpm) {
     return m;
   }
   m.closed_layout = m.continuous_layout;
-
-  // Ideal analog PD: u = -Kp y - Kd y', y' = C x' (C B = 0: gaps do not depend on momenta).
-  const ControllerParameters& k = c.controller;
-  m.position_gain = Eigen::MatrixXd::Zero(6, 6);
-  m.rate_gain = Eigen::MatrixXd::Zero(6, 6);
-  for (int st = 0; st < 3; ++st) {
-    m.position_gain(st, st) = k.axial_position_gain;
-    m.position_gain(3 + st, 3 + st) = k.radial_position_gain;
-    m.rate_gain(st, st) = k.axial_rate_gain;
-    m.rate_gain(3 + st, 3 + st) = k.radial_rate_gain;
-  }
-  m.A_closed = m.A - m.B * (m.position_gain * m.C + m.rate_gain * m.C * m.A);
-
-  // Sampled: zero-order hold over dt, exp([[A B],[0 0]] dt) = [[Ad Bd],[0 I]].
-  {
-    zero_order_hold(m);
-    // The listing's control law (with its limits, as they stand at u0): u = Ky y + Ke e_prev.
-    using J = Jet<12>;
-    const Gaps<double> g0 = bearing_gaps(c.plant, p.state);
-    Gaps<J> gaps{};
-    for (auto& s : gaps.segment) s = J(0.0);
-    BasicControllerMemory<J> memory;
-    for (int st = 0; st < 3; ++st) {
-      gaps.axial[st] = J(g0.axial[st], st);
-      gaps.radial[st] = J(g0.radial[st], 3 + st);
-      memory.previous_error[st] = J(g0.axial[st] - k.set_point[st], 6 + st);
-      memory.previous_error[3 + st] = J(g0.radial[st], 9 + st);
-    }
-    const BasicControllerOutput<J> out = controller_sample(k, m.dt, gaps, memory);
-    m.control_gain_gap.resize(6, 6);
-    m.control_gain_memory.resize(6, 6);
-    for (int i = 0; i < 6; ++i) {
-      m.control_gain_gap.row(i) = out.current[i].v.segment<6>(0).transpose();
-      m.control_gain_memory.row(i) = out.current[i].v.segment<6>(6).transpose();
-    }
-    m.sampled = Eigen::MatrixXd::Zero(18, 18);
-    m.sampled.topLeftCorner(12, 12) = m.Ad + m.Bd * m.control_gain_gap * m.C;
-    m.sampled.topRightCorner(12, 6) = m.Bd * m.control_gain_memory;
-    m.sampled.bottomLeftCorner(6, 12) = m.C;
-  }
-  std::vector<std::string> sampled_names = plant_state_names();
-  for (const auto& n : output_names()) sampled_names.push_back(n + "_prev");
-  m.sampled_layout = layout(sampled_names, {kH3, kTH3});
-
-  // Simulation: Jacobian of one step of the simulator's own arithmetic.
-  {
-    using J = Jet<kStepVariables>;
-    const int n = step_size(c.run);
-    std::vector<double> z0(n);
-    {
-      StateVector<double> f_prev = p.derivative;  // at the fixed point f_prev = f(x0)
-      const std::array<double, 6> e_prev = memory_at_rest(k, bearing_gaps(c.plant, p.state)).previous_error;
-      pack(c.run, p.state, f_prev, e_prev, z0.data());
-    }
-    std::vector<J> z(n);
-    for (int i = 0; i < n; ++i) z[i] = J(z0[i], i);
-    StateVector<J> x, f_prev;
-    std::array<J, 6> e_prev;
-    unpack(c.run, z.data(), x, f_prev, e_prev);
-    step(c, x, f_prev, e_prev);
-    pack(c.run, x, f_prev, e_prev, z.data());
-    m.simulation.resize(n, n);
-    for (int i = 0; i < n; ++i) m.simulation.row(i) = z[i].v.head(n).transpose();
-    std::vector<std::string> names = plant_state_names();
-    std::vector<int> neutral{kH3, kTH3};
-    if (c.run.integrator == Integrator::kAdamsBashforth2) {
-      for (const auto& s : plant_state_names()) names.push_back(s + "DT_prev");
-      neutral.push_back(12 + kH3);
-      neutral.push_back(12 + kTH3);
-    }
-    for (const auto& s : output_names()) names.push_back(s + "_prev");
-    m.simulation_layout = layout(names, neutral);
-  }
+  analog_pd_model(c.controller, m);
+  sampled_pd_model(c, m);
+  simulation_pd_model(c, m);
   return m;
 }
 

@@ -96,20 +96,59 @@ void describe(Mode& mode) {
   mode.damping_ratio = magnitude > 0.0 ? -mode.s.real() / magnitude : 1.0;
 }
 
+/// Indices of the whirl pairs (TH1, TH2) and (X1, X2) among the states, -1 where absent.
+struct WhirlPairs {
+  int th1 = -1, th2 = -1, x1 = -1, x2 = -1;
+};
+
+/// The mode's label and whirl from its unit eigenvector v: the group with the most weight
+/// (|v_i|^2, in common units), memory when the controller and integrator states outweigh the rim.
+void classify(Mode& mode, const Eigen::VectorXcd& v, const std::vector<StateInfo>& states, const WhirlPairs& pairs) {
+  const int n = static_cast<int>(v.size());
+  double weight[5] = {0, 0, 0, 0, 0};
+  // A rate state X/s of the mode e^(s t) is s times its X: weighed as X.
+  const double rate_weight = 1.0 / std::max(std::norm(mode.s), 1e-12);
+  for (int i = 0; i < n; ++i)
+    weight[static_cast<int>(states[i].group)] += std::norm(v[i]) * (states[i].per_second ? rate_weight : 1.0);
+  const double memory = weight[3] + weight[4];
+  const double physical = weight[0] + weight[1] + weight[2];
+  // Whirl of the (x, y) pair a, b: see the header; +1 forward, -1 backward.
+  auto whirl_of = [&](int ix, int iy) {
+    if (ix < 0 || iy < 0 || mode.s.imag() == 0.0) return 0.0;
+    const double size = std::norm(v[ix]) + std::norm(v[iy]);
+    if (!(size > 0.0)) return 0.0;
+    return -2.0 * std::imag(std::conj(v[ix]) * v[iy]) * (mode.s.imag() > 0 ? 1.0 : -1.0) / size;
+  };
+  if (memory > physical) {
+    mode.label = weight[4] > weight[3] ? "integrator memory" : "controller memory";
+  } else if (weight[1] >= weight[0] && weight[1] >= weight[2]) {
+    // Nutation whirls forward (with the spin), precession backward.
+    mode.whirl_ratio = whirl_of(pairs.th1, pairs.th2);
+    mode.label = (mode.s.imag() != 0.0 && mode.whirl_ratio > 0.0) ? "tilt nutation" : "tilt precession";
+  } else if (weight[0] >= weight[2]) {
+    mode.label = "axial translation";
+  } else {
+    mode.whirl_ratio = whirl_of(pairs.x1, pairs.x2);
+    mode.label = "radial";
+  }
+  if (mode.s.imag() != 0.0 && mode.whirl_ratio != 0.0)
+    mode.whirl = mode.whirl_ratio > 0.0 ? Whirl::kForward : Whirl::kBackward;
+}
+
 }  // namespace
 
 ModalAnalysis analyse(const ModelMatrix& m, const SimulationCase& c) {
   const int n = static_cast<int>(m.matrix.rows());
   std::vector<StateInfo> states;
   Eigen::VectorXd scale(n);
-  int th1 = -1, th2 = -1, x1 = -1, x2 = -1;
+  WhirlPairs pairs;
   for (int i = 0; i < n; ++i) {
     states.push_back(info(m.names[i], i < static_cast<int>(m.units.size()) ? m.units[i] : "", c, m.dt));
     scale[i] = states.back().scale;
-    if (m.names[i] == "TH1") th1 = i;
-    if (m.names[i] == "TH2") th2 = i;
-    if (m.names[i] == "X1") x1 = i;
-    if (m.names[i] == "X2") x2 = i;
+    if (m.names[i] == "TH1") pairs.th1 = i;
+    if (m.names[i] == "TH2") pairs.th2 = i;
+    if (m.names[i] == "X1") pairs.x1 = i;
+    if (m.names[i] == "X2") pairs.x2 = i;
   }
   // Similarity scaling to common units (ft, ft/s) before the eigen-solve: S M S^-1.
   const Eigen::MatrixXd scaled = scale.asDiagonal() * m.matrix * scale.cwiseInverse().asDiagonal();
@@ -141,34 +180,7 @@ ModalAnalysis analyse(const ModelMatrix& m, const SimulationCase& c) {
     const double norm = v.norm();
     if (norm > 0.0) v /= norm;
     mode.shape = v;
-    double weight[5] = {0, 0, 0, 0, 0};
-    // A rate state X/s of the mode e^(s t) is s times its X: weighed as X.
-    const double rate_weight = 1.0 / std::max(std::norm(mode.s), 1e-12);
-    for (int i = 0; i < n; ++i)
-      weight[static_cast<int>(states[i].group)] += std::norm(v[i]) * (states[i].per_second ? rate_weight : 1.0);
-    const double memory = weight[3] + weight[4];
-    const double physical = weight[0] + weight[1] + weight[2];
-    // Whirl of the (x, y) pair a, b: see the header; +1 forward, -1 backward.
-    auto whirl_of = [&](int ix, int iy) {
-      if (ix < 0 || iy < 0 || mode.s.imag() == 0.0) return 0.0;
-      const double size = std::norm(v[ix]) + std::norm(v[iy]);
-      if (!(size > 0.0)) return 0.0;
-      return -2.0 * std::imag(std::conj(v[ix]) * v[iy]) * (mode.s.imag() > 0 ? 1.0 : -1.0) / size;
-    };
-    if (memory > physical) {
-      mode.label = weight[4] > weight[3] ? "integrator memory" : "controller memory";
-    } else if (weight[1] >= weight[0] && weight[1] >= weight[2]) {
-      // Nutation whirls forward (with the spin), precession backward.
-      mode.whirl_ratio = whirl_of(th1, th2);
-      mode.label = (mode.s.imag() != 0.0 && mode.whirl_ratio > 0.0) ? "tilt nutation" : "tilt precession";
-    } else if (weight[0] >= weight[2]) {
-      mode.label = "axial translation";
-    } else {
-      mode.whirl_ratio = whirl_of(x1, x2);
-      mode.label = "radial";
-    }
-    if (mode.s.imag() != 0.0 && mode.whirl_ratio != 0.0)
-      mode.whirl = mode.whirl_ratio > 0.0 ? Whirl::kForward : Whirl::kBackward;
+    classify(mode, v, states, pairs);
     out.modes.push_back(std::move(mode));
   }
   return out;

@@ -123,7 +123,7 @@ LinearizationReport analyse(const SimulationCase& c, const AnalysisOptions& o) {
   const LinearModels& m = r.models;
   r.stiffness = bearing_stiffness(c, m.point);
   for (int i = 0; i < 3; ++i) r.modes[i] = analyse(model_matrix(m, kAllModels[i]), c);
-  ModelMatrix open{ModelKind::kContinuous, false, m.dt, reduce(m.A, m.continuous_layout.kept), {}};
+  ModelMatrix open{ModelKind::kContinuous, false, m.dt, reduce(m.A, m.continuous_layout.kept), {}, {}};
   for (int i : m.continuous_layout.kept) open.names.push_back(m.continuous_layout.names[i]);
   r.open_loop = analyse(open, c);
   r.loops_sampled = loop_responses(m, ModelKind::kSampled, o.points, o.zones);
@@ -189,82 +189,96 @@ json stiffness_json(const BearingStiffness& k) {
                     {"tilt_closed_lb_ft_per_rad", matrix_json(k.tilt_closed)}};
 }
 
+// The continuous model: the open-loop plant (with its warp input) and the analog PD's closed loop.
+json continuous_model_json(const LinearModels& m, bool all_states) {
+  const StateSpaceModel plant_c = plant_model(m, ModelKind::kContinuous, all_states);
+  const StateSpaceModel closed_c = closed_loop_model(m, ModelKind::kContinuous, all_states);
+  const std::vector<int> plant_states =
+      all_states ? std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11} : m.continuous_layout.kept;
+  return {{"state_names", plant_c.state_names},
+         {"input_names", input_names()},
+         {"output_names", output_names()},
+         {"disturbance_names", disturbance_names()},
+         {"state_units", plant_c.state_units},
+         {"input_units", plant_c.input_units},
+         {"output_units", plant_c.output_units},
+         {"disturbance_units", {"ft", "ft", "ft"}},
+         {"sample_time_s", 0.0},
+         {"A", matrix_json(plant_c.A)},
+         {"B", matrix_json(plant_c.B)},
+         {"C", matrix_json(plant_c.C)},
+         {"D", matrix_json(plant_c.D)},
+         {"E", matrix_json(m.E(plant_states, Eigen::all))},
+         {"F", matrix_json(m.F)},
+         {"Kp", matrix_json(m.position_gain)},
+         {"Kd", matrix_json(m.rate_gain)},
+         {"A_closed", matrix_json(closed_c.A)},
+         {"closed_loop", state_space_json(closed_c)},
+         {"sign_convention",
+          "open-loop plant x' = A x + B u + E d, y = C x + D u + F d (u: coil currents, A, deviations "
+          "from the operating currents; y: gaps, ft). The analog PD closes it as u = -Kp y - Kd y' + v "
+          "with Kp (KAA, KRA, A/ft) and Kd (KAR, KRR, A*s/ft) positive: A_closed = A - B (Kp C + Kd C A); "
+          "closed_loop takes v (A) in"}};
+}
+
+// The sampled model: the closed sampled loop and the held plant.
+json sampled_model_json(const LinearModels& m, bool all_states) {
+  const StateSpaceModel plant_s = plant_model(m, ModelKind::kSampled, all_states);
+  const StateSpaceModel closed_s = closed_loop_model(m, ModelKind::kSampled, all_states);
+  return {{"state_names", closed_s.state_names},
+         {"input_names", closed_s.input_names},
+         {"output_names", closed_s.output_names},
+         {"state_units", closed_s.state_units},
+         {"input_units", closed_s.input_units},
+         {"output_units", closed_s.output_units},
+         {"sample_time_s", m.dt},
+         {"Phi", matrix_json(closed_s.A)},
+         {"A", matrix_json(closed_s.A)},
+         {"B", matrix_json(closed_s.B)},
+         {"C", matrix_json(closed_s.C)},
+         {"D", matrix_json(closed_s.D)},
+         {"Ad", matrix_json(plant_s.A)},
+         {"Bd", matrix_json(plant_s.B)},
+         {"plant", state_space_json(plant_s)},
+         {"control_gain_gap", matrix_json(m.control_gain_gap)},
+         {"control_gain_memory", matrix_json(m.control_gain_memory)},
+         {"sign_convention",
+          "closed sampled loop z+ = A z + B v, y = C z (z = plant state and the previous-sample errors "
+          "e_prev; A = Phi). The plant is held over dt (zero-order hold: x+ = Ad x + Bd u) and the listing's "
+          "PD sets u = control_gain_gap y + control_gain_memory e_prev + v, gains as they act (negative "
+          "on y: control_gain_gap = -(Kp + Kd/dt), control_gain_memory = Kd/dt on the diagonal at the "
+          "operating point, Kp = KAA, KRA and Kd = KAR, KRR); "
+          "v (A) is a current added to the command"}};
+}
+
+// The simulation model: the Jacobian of one simulator step.
+json simulation_model_json(const LinearModels& m, bool all_states) {
+  const StateSpaceModel closed_sim = closed_loop_model(m, ModelKind::kSimulation, all_states);
+  return {{"state_names", closed_sim.state_names},
+         {"input_names", closed_sim.input_names},
+         {"output_names", closed_sim.output_names},
+         {"state_units", closed_sim.state_units},
+         {"input_units", closed_sim.input_units},
+         {"output_units", closed_sim.output_units},
+         {"sample_time_s", m.dt},
+         {"Phi", matrix_json(closed_sim.A)},
+         {"A", matrix_json(closed_sim.A)},
+         {"B", matrix_json(closed_sim.B)},
+         {"C", matrix_json(closed_sim.C)},
+         {"D", matrix_json(closed_sim.D)},
+         {"sign_convention",
+          "one step of the simulator z+ = A z + B v, y = C z (A = Phi, its Jacobian; z = plant state, "
+          "AB2's previous derivatives *DT_prev, the previous-sample errors *_prev); v (A) is a current "
+          "added to the command as the sampled model's"}};
+}
+
 // j["continuous"], j["sampled"], j["simulation"]: the three models' matrices with their names,
 // units and sign conventions.
 void add_models(const LinearizationReport& r, json& j) {
-  const LinearModels& m = r.models;
   const bool all_states = r.options.keep_neutral_states;
-  const StateSpaceModel plant_c = plant_model(m, ModelKind::kContinuous, all_states);
-  const StateSpaceModel plant_s = plant_model(m, ModelKind::kSampled, all_states);
-  const StateSpaceModel closed_c = closed_loop_model(m, ModelKind::kContinuous, all_states);
-  const StateSpaceModel closed_s = closed_loop_model(m, ModelKind::kSampled, all_states);
-  const StateSpaceModel closed_sim = closed_loop_model(m, ModelKind::kSimulation, all_states);
-  const std::vector<int> plant_states =
-      all_states ? std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11} : m.continuous_layout.kept;
-  j["continuous"] = {{"state_names", plant_c.state_names},
-                     {"input_names", input_names()},
-                     {"output_names", output_names()},
-                     {"disturbance_names", disturbance_names()},
-                     {"state_units", plant_c.state_units},
-                     {"input_units", plant_c.input_units},
-                     {"output_units", plant_c.output_units},
-                     {"disturbance_units", {"ft", "ft", "ft"}},
-                     {"sample_time_s", 0.0},
-                     {"A", matrix_json(plant_c.A)},
-                     {"B", matrix_json(plant_c.B)},
-                     {"C", matrix_json(plant_c.C)},
-                     {"D", matrix_json(plant_c.D)},
-                     {"E", matrix_json(m.E(plant_states, Eigen::all))},
-                     {"F", matrix_json(m.F)},
-                     {"Kp", matrix_json(m.position_gain)},
-                     {"Kd", matrix_json(m.rate_gain)},
-                     {"A_closed", matrix_json(closed_c.A)},
-                     {"closed_loop", state_space_json(closed_c)},
-                     {"sign_convention",
-                      "open-loop plant x' = A x + B u + E d, y = C x + D u + F d (u: coil currents, A, deviations "
-                      "from the operating currents; y: gaps, ft). The analog PD closes it as u = -Kp y - Kd y' + v "
-                      "with Kp (KAA, KRA, A/ft) and Kd (KAR, KRR, A*s/ft) positive: A_closed = A - B (Kp C + Kd C A); "
-                      "closed_loop takes v (A) in"}};
-  j["sampled"] = {{"state_names", closed_s.state_names},
-                  {"input_names", closed_s.input_names},
-                  {"output_names", closed_s.output_names},
-                  {"state_units", closed_s.state_units},
-                  {"input_units", closed_s.input_units},
-                  {"output_units", closed_s.output_units},
-                  {"sample_time_s", m.dt},
-                  {"Phi", matrix_json(closed_s.A)},
-                  {"A", matrix_json(closed_s.A)},
-                  {"B", matrix_json(closed_s.B)},
-                  {"C", matrix_json(closed_s.C)},
-                  {"D", matrix_json(closed_s.D)},
-                  {"Ad", matrix_json(plant_s.A)},
-                  {"Bd", matrix_json(plant_s.B)},
-                  {"plant", state_space_json(plant_s)},
-                  {"control_gain_gap", matrix_json(m.control_gain_gap)},
-                  {"control_gain_memory", matrix_json(m.control_gain_memory)},
-                  {"sign_convention",
-                   "closed sampled loop z+ = A z + B v, y = C z (z = plant state and the previous-sample errors "
-                   "e_prev; A = Phi). The plant is held over dt (zero-order hold: x+ = Ad x + Bd u) and the listing's "
-                   "PD sets u = control_gain_gap y + control_gain_memory e_prev + v, gains as they act (negative "
-                   "on y: control_gain_gap = -(Kp + Kd/dt), control_gain_memory = Kd/dt on the diagonal at the "
-                   "operating point, Kp = KAA, KRA and Kd = KAR, KRR); "
-                   "v (A) is a current added to the command"}};
-  j["simulation"] = {{"state_names", closed_sim.state_names},
-                     {"input_names", closed_sim.input_names},
-                     {"output_names", closed_sim.output_names},
-                     {"state_units", closed_sim.state_units},
-                     {"input_units", closed_sim.input_units},
-                     {"output_units", closed_sim.output_units},
-                     {"sample_time_s", m.dt},
-                     {"Phi", matrix_json(closed_sim.A)},
-                     {"A", matrix_json(closed_sim.A)},
-                     {"B", matrix_json(closed_sim.B)},
-                     {"C", matrix_json(closed_sim.C)},
-                     {"D", matrix_json(closed_sim.D)},
-                     {"sign_convention",
-                      "one step of the simulator z+ = A z + B v, y = C z (A = Phi, its Jacobian; z = plant state, "
-                      "AB2's previous derivatives *DT_prev, the previous-sample errors *_prev); v (A) is a current "
-                      "added to the command as the sampled model's"}};
+  j["continuous"] = continuous_model_json(r.models, all_states);
+  j["sampled"] = sampled_model_json(r.models, all_states);
+  j["simulation"] = simulation_model_json(r.models, all_states);
   j["matrices_include_neutral_states"] = all_states;
 }
 

@@ -182,6 +182,93 @@ bool stable_filter(const BlockDescription& block, const std::string& field, cons
                        ", outside the unit circle)");
 }
 
+// The checks of each block kind; `n` is the block's display name and a dot, prefixing each field.
+
+bool valid_pd(const PdParameters& q, const std::string& n, std::string* why) {
+  return finite_at_least(q.kp, 0.0, n + "kp", "A/ft", why) && finite_at_least(q.kd, 0.0, n + "kd", "A*s/ft", why);
+}
+
+bool valid_pid(const PidParameters& q, const std::string& n, std::string* why) {
+  return finite_at_least(q.kp, 0.0, n + "kp", "A/ft", why) &&
+         finite_at_least(q.ki, 0.0, n + "ki", "A/(ft*s)", why) &&
+         finite_at_least(q.kd, 0.0, n + "kd", "A*s/ft", why) &&
+         finite_above(q.tracking_time, 0.0, n + "tracking_time", "s", why);
+}
+
+bool valid_lead_lag(const BlockDescription& block, const std::string& n, const BlockCheckContext& cx,
+                    std::string* why) {
+  const LeadLagParameters& q = block.lead_lag;
+  if (!std::isfinite(q.zero) || q.zero == 0.0)
+    return fail(why, n + "zero = " + number(q.zero) + ": must be a finite nonzero frequency, Hz");
+  if (!std::isfinite(q.pole) || q.pole == 0.0)
+    return fail(why, n + "pole = " + number(q.pole) + ": must be a finite frequency > 0 Hz");
+  if (!std::isfinite(q.gain)) return fail(why, n + "gain = " + number(q.gain) + ": must be finite");
+  if (!below_nyquist(std::abs(q.zero), n + "zero", cx, why) || !below_nyquist(std::abs(q.pole), n + "pole", cx, why))
+    return false;
+  return stable_filter(block, n + "pole", cx, why);
+}
+
+// A harmonic's top frequency, harmonic x spin (Hz, spin in rev/s), below the Nyquist frequency.
+bool harmonic_below_nyquist(double harmonic, double spin, const std::string& n, const BlockCheckContext& cx,
+                            std::string* why) {
+  const double top = harmonic * spin;
+  return below_nyquist(top, n + "harmonic", cx, why,
+                       number(harmonic) + " x rev at " + number(spin * 60.0) + " rpm = " + number(top) + " Hz");
+}
+
+bool valid_notch(const BlockDescription& block, const std::string& n, const BlockCheckContext& cx, double spin,
+                 std::string* why) {
+  const NotchParameters& q = block.notch;
+  if (!finite_above(q.width, 0.0, n + "width", "Hz", why)) return false;
+  if (!(q.depth > 0.0)) return fail(why, n + "depth = " + number(q.depth) + ": must be > 0 dB (inf: a full notch)");
+  if (q.centre == NotchCentre::kFixed) {
+    if (!finite_above(q.frequency, 0.0, n + "frequency", "Hz", why) || !below_nyquist(q.frequency, n + "frequency", cx, why))
+      return false;
+  } else {
+    if (!finite_above(q.harmonic, 0.0, n + "harmonic", "per revolution", why) ||
+        !finite_above(q.min_frequency, 0.0, n + "min_frequency", "Hz", why) ||
+        !below_nyquist(q.min_frequency, n + "min_frequency", cx, why))
+      return false;
+    if (!harmonic_below_nyquist(q.harmonic, spin, n, cx, why)) return false;
+  }
+  return stable_filter(block, n + "width", cx, why);
+}
+
+bool valid_low_pass(const BlockDescription& block, const std::string& n, const BlockCheckContext& cx,
+                    std::string* why) {
+  const LowPassParameters& q = block.low_pass;
+  if (q.order != 1 && q.order != 2) return fail(why, n + "order = " + std::to_string(q.order) + ": must be 1 or 2");
+  if (!finite_above(q.frequency, 0.0, n + "frequency", "Hz", why) || !below_nyquist(q.frequency, n + "frequency", cx, why))
+    return false;
+  if (q.order == 2 && !std::isfinite(q.damping)) return fail(why, n + "damping: must be finite");
+  if (q.order == 2 && !(q.damping > 0.0))
+    return fail(why, n + "damping = " + number(q.damping) + ": unstable filter (damping must be > 0)");
+  return stable_filter(block, n + "damping", cx, why);
+}
+
+bool valid_synchronous(const SynchronousParameters& q, const std::string& n, const BlockCheckContext& cx, double spin,
+                       std::string* why) {
+  if (!finite_above(q.harmonic, 0.0, n + "harmonic", "per revolution", why) ||
+      !finite_at_least(q.gain, 0.0, n + "gain", q.target == SynchronousTarget::kGapError ? "A/(ft*s)" : "1/s", why) ||
+      !finite_above(q.max_amplitude, 0.0, n + "max_amplitude", "", why))
+    return false;
+  if (q.harmonic != std::round(q.harmonic))
+    return fail(why, n + "harmonic = " + number(q.harmonic) +
+                         ": must be a whole number per revolution (the rim angle TH3 wraps at 360 deg)");
+  if (!std::isfinite(q.phase)) return fail(why, n + "phase: must be finite");
+  if (!std::isfinite(q.phase_slope)) return fail(why, n + "phase_slope: must be finite");
+  if (!finite_at_least(q.min_frequency, 0.0, n + "min_frequency", "Hz", why)) return false;
+  return harmonic_below_nyquist(q.harmonic, spin, n, cx, why);
+}
+
+bool valid_zero_power(const ZeroPowerParameters& q, const std::string& n, std::string* why) {
+  if (!finite_above(q.gain, 0.0, n + "gain", "ft/(A*s)", why)) return false;
+  if (!std::isfinite(q.set_point_min) || !std::isfinite(q.set_point_max) || !(q.set_point_min < q.set_point_max))
+    return fail(why, n + "set_point_min, set_point_max = " + number(q.set_point_min * kInchesPerFoot) + ", " +
+                         number(q.set_point_max * kInchesPerFoot) + " in: must be finite with min < max");
+  return true;
+}
+
 }  // namespace
 
 double zero_power_gain_limit(double m, double kg, double ki, double kp, double kd) {
@@ -217,80 +304,15 @@ bool IsValid(const BlockDescription& block, const BlockCheckContext& cx, std::st
   const std::string n = block.display_name() + ".";
   if (!(cx.sample_period > 0.0) || !std::isfinite(cx.sample_period))
     return fail(why, "sample period dt = " + number(cx.sample_period) + ": must be a finite number > 0 s");
-  const double spin = std::isfinite(cx.max_spin_rate) ? std::abs(cx.max_spin_rate) : 0.0;
+  const double spin = std::isfinite(cx.max_spin_rate) ? std::abs(cx.max_spin_rate) : 0.0;  // rev/s
   switch (block.kind) {
-    case BlockKind::kPd:
-      return finite_at_least(block.pd.kp, 0.0, n + "kp", "A/ft", why) &&
-             finite_at_least(block.pd.kd, 0.0, n + "kd", "A*s/ft", why);
-    case BlockKind::kPid:
-      return finite_at_least(block.pid.kp, 0.0, n + "kp", "A/ft", why) &&
-             finite_at_least(block.pid.ki, 0.0, n + "ki", "A/(ft*s)", why) &&
-             finite_at_least(block.pid.kd, 0.0, n + "kd", "A*s/ft", why) &&
-             finite_above(block.pid.tracking_time, 0.0, n + "tracking_time", "s", why);
-    case BlockKind::kLeadLag: {
-      const LeadLagParameters& q = block.lead_lag;
-      if (!std::isfinite(q.zero) || q.zero == 0.0)
-        return fail(why, n + "zero = " + number(q.zero) + ": must be a finite nonzero frequency, Hz");
-      if (!std::isfinite(q.pole) || q.pole == 0.0)
-        return fail(why, n + "pole = " + number(q.pole) + ": must be a finite frequency > 0 Hz");
-      if (!std::isfinite(q.gain)) return fail(why, n + "gain = " + number(q.gain) + ": must be finite");
-      if (!below_nyquist(std::abs(q.zero), n + "zero", cx, why) || !below_nyquist(std::abs(q.pole), n + "pole", cx, why))
-        return false;
-      return stable_filter(block, n + "pole", cx, why);
-    }
-    case BlockKind::kNotch: {
-      const NotchParameters& q = block.notch;
-      if (!finite_above(q.width, 0.0, n + "width", "Hz", why)) return false;
-      if (!(q.depth > 0.0)) return fail(why, n + "depth = " + number(q.depth) + ": must be > 0 dB (inf: a full notch)");
-      if (q.centre == NotchCentre::kFixed) {
-        if (!finite_above(q.frequency, 0.0, n + "frequency", "Hz", why) || !below_nyquist(q.frequency, n + "frequency", cx, why))
-          return false;
-      } else {
-        if (!finite_above(q.harmonic, 0.0, n + "harmonic", "per revolution", why) ||
-            !finite_above(q.min_frequency, 0.0, n + "min_frequency", "Hz", why) ||
-            !below_nyquist(q.min_frequency, n + "min_frequency", cx, why))
-          return false;
-        const double top = q.harmonic * spin;
-        if (!below_nyquist(top, n + "harmonic", cx, why,
-                           number(q.harmonic) + " x rev at " + number(spin * 60.0) + " rpm = " + number(top) + " Hz"))
-          return false;
-      }
-      return stable_filter(block, n + "width", cx, why);
-    }
-    case BlockKind::kLowPass: {
-      const LowPassParameters& q = block.low_pass;
-      if (q.order != 1 && q.order != 2) return fail(why, n + "order = " + std::to_string(q.order) + ": must be 1 or 2");
-      if (!finite_above(q.frequency, 0.0, n + "frequency", "Hz", why) || !below_nyquist(q.frequency, n + "frequency", cx, why))
-        return false;
-      if (q.order == 2 && !std::isfinite(q.damping)) return fail(why, n + "damping: must be finite");
-      if (q.order == 2 && !(q.damping > 0.0))
-        return fail(why, n + "damping = " + number(q.damping) + ": unstable filter (damping must be > 0)");
-      return stable_filter(block, n + "damping", cx, why);
-    }
-    case BlockKind::kSynchronous: {
-      const SynchronousParameters& q = block.synchronous;
-      if (!finite_above(q.harmonic, 0.0, n + "harmonic", "per revolution", why) ||
-          !finite_at_least(q.gain, 0.0, n + "gain", q.target == SynchronousTarget::kGapError ? "A/(ft*s)" : "1/s", why) ||
-          !finite_above(q.max_amplitude, 0.0, n + "max_amplitude", "", why))
-        return false;
-      if (q.harmonic != std::round(q.harmonic))
-        return fail(why, n + "harmonic = " + number(q.harmonic) +
-                             ": must be a whole number per revolution (the rim angle TH3 wraps at 360 deg)");
-      if (!std::isfinite(q.phase)) return fail(why, n + "phase: must be finite");
-      if (!std::isfinite(q.phase_slope)) return fail(why, n + "phase_slope: must be finite");
-      if (!finite_at_least(q.min_frequency, 0.0, n + "min_frequency", "Hz", why)) return false;
-      const double top = q.harmonic * spin;
-      return below_nyquist(top, n + "harmonic", cx, why,
-                           number(q.harmonic) + " x rev at " + number(spin * 60.0) + " rpm = " + number(top) + " Hz");
-    }
-    case BlockKind::kZeroPower: {
-      const ZeroPowerParameters& q = block.zero_power;
-      if (!finite_above(q.gain, 0.0, n + "gain", "ft/(A*s)", why)) return false;
-      if (!std::isfinite(q.set_point_min) || !std::isfinite(q.set_point_max) || !(q.set_point_min < q.set_point_max))
-        return fail(why, n + "set_point_min, set_point_max = " + number(q.set_point_min * kInchesPerFoot) + ", " +
-                             number(q.set_point_max * kInchesPerFoot) + " in: must be finite with min < max");
-      return true;
-    }
+    case BlockKind::kPd: return valid_pd(block.pd, n, why);
+    case BlockKind::kPid: return valid_pid(block.pid, n, why);
+    case BlockKind::kLeadLag: return valid_lead_lag(block, n, cx, why);
+    case BlockKind::kNotch: return valid_notch(block, n, cx, spin, why);
+    case BlockKind::kLowPass: return valid_low_pass(block, n, cx, why);
+    case BlockKind::kSynchronous: return valid_synchronous(block.synchronous, n, cx, spin, why);
+    case BlockKind::kZeroPower: return valid_zero_power(block.zero_power, n, why);
   }
   return fail(why, n + ": unknown block kind");
 }

@@ -371,8 +371,9 @@ CaseResult run_study_case(const StudySpec& spec, long index) {
   return std::move(run_study_cases(spec, {index}, 0, 1, 1).front());
 }
 
-StudyResult run_study(const StudySpec& spec, const StudyRunOptions& options,
-                      const std::function<void(const CaseResult&)>& on_case) {
+namespace {
+
+void check_run_options(const StudySpec& spec, const StudyRunOptions& options) {
   if (std::string why; !spec.IsValid(&why)) throw ParameterError("study: " + why);
   if (options.threads < 0) throw ParameterError("study: threads = " + std::to_string(options.threads) + " must be >= 0");
   if (std::string why = check_study_work(spec, options.threads, options.max_memory_mb); !why.empty())
@@ -380,6 +381,10 @@ StudyResult run_study(const StudySpec& spec, const StudyRunOptions& options,
   if (options.batch != 0 && options.batch != 1 && options.batch != 2 && options.batch != 4 && options.batch != 8 &&
       options.batch != 16)
     throw ParameterError("study: batch = " + std::to_string(options.batch) + " must be 0, 1, 2, 4, 8 or 16");
+}
+
+/// The case indices to run, in order: the options' list (each checked against the study), or all.
+std::vector<long> cases_to_run(const StudySpec& spec, const StudyRunOptions& options) {
   const long total = spec.cases();
   std::vector<long> todo;
   if (options.cases) {
@@ -391,76 +396,114 @@ StudyResult run_study(const StudySpec& spec, const StudyRunOptions& options,
     todo.resize(static_cast<std::size_t>(total));
     for (long i = 0; i < total; ++i) todo[static_cast<std::size_t>(i)] = i;
   }
+  return todo;
+}
 
-  StudyResult out;
+/// Worker threads: the options' (0: every hardware thread), at most one a case.
+int worker_threads(const StudyRunOptions& options, std::size_t cases) {
   int threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, todo.size()))));
-  out.threads = threads;
-  const auto start = std::chrono::steady_clock::now();
+  return std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, cases))));
+}
 
-  // Workers compute; the calling thread hands each finished case to on_case.
+/// Cases a worker takes at a time, to run in lock-step batches of `lanes`: two batches' worth,
+/// fewer when that would leave a thread without work at the end (about four chunks a thread).
+std::size_t cases_per_chunk(int lanes, std::size_t cases, int threads) {
+  return lanes == 1 ? 1
+                    : std::max<std::size_t>(1, std::min<std::size_t>(2 * static_cast<std::size_t>(lanes),
+                                                                     cases / (4 * static_cast<std::size_t>(threads))));
+}
+
+/// What the workers share: the cases to hand out, and the finished cases the calling thread
+/// hands to on_case.
+struct CaseQueue {
+  CaseQueue(const StudySpec& s, const std::vector<long>& t, std::size_t c, int l, int threads)
+      : spec(s), todo(t), chunk(c), lanes(l), running(threads) {}
+  const StudySpec& spec;
+  const std::vector<long>& todo;
+  const std::size_t chunk;  // cases a worker takes at a time
+  const int lanes;
+  int running;  // workers not yet ended
   std::mutex lock;
   std::condition_variable ready;
   std::deque<CaseResult> finished;
   std::exception_ptr failure;
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
-  int running = threads;
-  // Each worker takes `chunk` cases at a time and runs them in lock-step batches: two batches'
-  // worth, fewer when that would leave a thread without work at the end (about four chunks a thread).
-  const int lanes = options.batch == 0 ? natural_batch_lanes() : options.batch;
-  const std::size_t chunk =
-      lanes == 1 ? 1
-                 : std::max<std::size_t>(1, std::min<std::size_t>(2 * static_cast<std::size_t>(lanes),
-                                                                  todo.size() / (4 * static_cast<std::size_t>(threads))));
-  auto work = [&]() {
-    try {
-      for (std::size_t k; !stop && (k = next.fetch_add(chunk)) < todo.size();) {
-        check_interrupt();
-        std::vector<CaseResult> rs = run_study_cases(spec, todo, k, std::min(todo.size(), k + chunk), lanes);
-        std::lock_guard<std::mutex> g(lock);
-        for (CaseResult& r : rs) finished.push_back(std::move(r));
-        ready.notify_one();
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> g(lock);
-      if (!failure) failure = std::current_exception();
-      stop = true;
+};
+
+/// One worker: chunks of cases until none is left or the queue stops; its first exception stops
+/// every worker.
+void run_worker(CaseQueue& q) {
+  try {
+    for (std::size_t k; !q.stop && (k = q.next.fetch_add(q.chunk)) < q.todo.size();) {
+      check_interrupt();
+      std::vector<CaseResult> rs = run_study_cases(q.spec, q.todo, k, std::min(q.todo.size(), k + q.chunk), q.lanes);
+      std::lock_guard<std::mutex> g(q.lock);
+      for (CaseResult& r : rs) q.finished.push_back(std::move(r));
+      q.ready.notify_one();
     }
-    std::lock_guard<std::mutex> g(lock);
-    --running;
-    ready.notify_one();
-  };
+  } catch (...) {
+    std::lock_guard<std::mutex> g(q.lock);
+    if (!q.failure) q.failure = std::current_exception();
+    q.stop = true;
+  }
+  std::lock_guard<std::mutex> g(q.lock);
+  --q.running;
+  q.ready.notify_one();
+}
+
+/// The calling thread, until every worker has ended: each finished case to on_case (and into
+/// out.cases when kept); on_wait about every 20 ms.
+void hand_out_finished(CaseQueue& q, const StudyRunOptions& options,
+                       const std::function<void(const CaseResult&)>& on_case, StudyResult& out) {
+  bool done = false;
+  while (!done) {
+    std::deque<CaseResult> batch;
+    {
+      std::unique_lock<std::mutex> g(q.lock);
+      q.ready.wait_for(g, std::chrono::milliseconds(20), [&] { return !q.finished.empty() || q.running == 0; });
+      batch.swap(q.finished);
+      done = q.running == 0;
+    }
+    for (CaseResult& r : batch) {
+      ++out.computed;
+      if (on_case) on_case(r);
+      if (options.keep_results) out.cases.push_back(std::move(r));
+    }
+    if (options.on_wait) options.on_wait();
+  }
+}
+
+}  // namespace
+
+StudyResult run_study(const StudySpec& spec, const StudyRunOptions& options,
+                      const std::function<void(const CaseResult&)>& on_case) {
+  check_run_options(spec, options);
+  const std::vector<long> todo = cases_to_run(spec, options);
+
+  StudyResult out;
+  const int threads = worker_threads(options, todo.size());
+  out.threads = threads;
+  const auto start = std::chrono::steady_clock::now();
+
+  // Workers compute; the calling thread hands each finished case to on_case.
+  const int lanes = options.batch == 0 ? natural_batch_lanes() : options.batch;
+  CaseQueue q(spec, todo, cases_per_chunk(lanes, todo.size(), threads), lanes, threads);
   std::vector<std::thread> pool;
   auto stop_and_join = [&]() {
-    stop = true;
+    q.stop = true;
     for (auto& t : pool)
       if (t.joinable()) t.join();
   };
   try {
-    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
-    bool done = false;
-    while (!done) {
-      std::deque<CaseResult> batch;
-      {
-        std::unique_lock<std::mutex> g(lock);
-        ready.wait_for(g, std::chrono::milliseconds(20), [&] { return !finished.empty() || running == 0; });
-        batch.swap(finished);
-        done = running == 0;
-      }
-      for (CaseResult& r : batch) {
-        ++out.computed;
-        if (on_case) on_case(r);
-        if (options.keep_results) out.cases.push_back(std::move(r));
-      }
-      if (options.on_wait) options.on_wait();
-    }
+    for (int t = 0; t < threads; ++t) pool.emplace_back([&q] { run_worker(q); });
+    hand_out_finished(q, options, on_case, out);
   } catch (...) {
     stop_and_join();
     throw;
   }
   stop_and_join();
-  if (failure) std::rethrow_exception(failure);
+  if (q.failure) std::rethrow_exception(q.failure);
   std::sort(out.cases.begin(), out.cases.end(), [](const CaseResult& a, const CaseResult& b) { return a.index < b.index; });
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

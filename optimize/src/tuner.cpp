@@ -311,6 +311,86 @@ bool TuneOptions::IsValid(std::string* why) const {
 
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
+// --max-time: the batched evaluations end their runs at it (NLopt's stages stop between
+// candidates, checking the same clock).
+std::optional<Clock::time_point> search_deadline(const TuneOptions& o) {
+  std::optional<Clock::time_point> deadline;
+  if (o.minimizer.max_time > 0)
+    deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.minimizer.max_time));
+  return deadline;
+}
+
+/// What the search's evaluations share across the minimizer's threads.
+struct SearchState {
+  SearchState(const SimulationCase& base, const TuneOptions& options, const CandidateCallback& callback,
+              const Candidate& baseline)
+      : o(options), on_candidate(callback), search_base(base), deadline(search_deadline(options)),
+        first_bound(baseline.feasible ? baseline.score : std::numeric_limits<double>::infinity()) {
+    search_base.plant.warp.trigonometry = o.search_trigonometry;
+  }
+  const TuneOptions& o;
+  const CandidateCallback& on_candidate;
+  // The search's candidates with the search's sin/cos; the baseline and the tuned candidate
+  // with the case's own.
+  SimulationCase search_base;
+  std::optional<Clock::time_point> deadline;
+  // Candidates keep their results so the callback can see them; the minimizer sees the score.
+  // Each thread's best feasible score so far: the early stop's bound (per thread, so a
+  // thread's sequence of candidates, and the result, do not depend on the other threads' timing).
+  // The bound starts at the baseline's score when the baseline is feasible: a candidate
+  // beaten by it is never reported (see below), so its run need not go on.
+  const double first_bound;
+  std::mutex lock;
+  std::map<int, double> best_feasible;
+  std::atomic<int> nonlinear{0}, rejected{0}, count{0};
+  std::atomic<int> stopped_early{0};
+  std::atomic<long> samples_saved{0};
+};
+
+/// One batch of the minimizer's points (unit box) from its `thread`: the candidates, each
+/// reported as soon as it is final; returns their scores.
+std::vector<double> evaluate_points(SearchState& s, const std::vector<std::vector<double>>& units, int thread,
+                                    const char* stage) {
+  const TuneOptions& o = s.o;
+  const int n = static_cast<int>(o.variables.size());
+  std::vector<std::vector<double>> values(units.size(), std::vector<double>(n));
+  for (std::size_t p = 0; p < units.size(); ++p)
+    for (int i = 0; i < n; ++i) values[p][i] = from_unit(o.variables[i], units[p][i]);
+  double bound = s.first_bound;
+  {
+    std::lock_guard<std::mutex> guard(s.lock);
+    if (auto it = s.best_feasible.find(thread); it != s.best_feasible.end()) bound = it->second;
+  }
+  // Each candidate is reported as soon as it is final (a batch's while the others run on).
+  auto report = [&](std::size_t, const Candidate& k) {
+    if (k.stopped_early) ++s.stopped_early, s.samples_saved += k.samples_saved;
+    (k.simulated ? s.nonlinear : s.rejected)++;
+    const int done = ++s.count;
+    if (s.on_candidate) {
+      std::lock_guard<std::mutex> guard(s.lock);
+      s.on_candidate(k, thread, stage, done);
+    }
+  };
+  // One point (NLopt's stages): simulate(), the fastest for one case; several: the batch.
+  std::vector<Candidate> candidates;
+  if (values.size() == 1) {
+    candidates.push_back(evaluate_candidate(s.search_base, o, values[0], bound));
+    if (candidates[0].feasible) bound = std::min(bound, candidates[0].score);
+    report(0, candidates[0]);
+  } else {
+    candidates = evaluate_candidates(s.search_base, o, values, &bound, report, s.deadline);
+  }
+  {
+    std::lock_guard<std::mutex> guard(s.lock);
+    s.best_feasible[thread] = bound;
+  }
+  std::vector<double> scores;
+  for (const Candidate& k : candidates) scores.push_back(k.score);
+  return scores;
+}
+
 // The search: the minimizer over the variables' unit box, from the baseline's values; each batch
 // of points evaluated (linear checks, then the nonlinear runs in lock-step with the early stop),
 // every candidate reported as soon as it is final. Fills r's search figures; returns the best
@@ -320,76 +400,23 @@ std::vector<double> search(const SimulationCase& base, const TuneOptions& o, con
   const int n = static_cast<int>(o.variables.size());
   std::vector<double> start_unit;
   for (const auto& v : o.variables) start_unit.push_back(to_unit(v, get_variable(base, v.name)));
-  // --max-time: the batched evaluations end their runs at it (NLopt's stages stop between
-  // candidates, checking the same clock).
-  std::optional<std::chrono::steady_clock::time_point> deadline;
-  if (o.minimizer.max_time > 0)
-    deadline = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                       std::chrono::duration<double>(o.minimizer.max_time));
-  // The search's candidates with the search's sin/cos; the baseline and the tuned candidate
-  // with the case's own.
-  SimulationCase search_base = base;
-  search_base.plant.warp.trigonometry = o.search_trigonometry;
-  std::mutex lock;
-  std::atomic<int> nonlinear{0}, rejected{0}, count{0};
-  std::vector<double> best_values;
-  // Candidates keep their results so the callback can see them; the minimizer sees the score.
-  // Each thread's best feasible score so far: the early stop's bound (per thread, so a
-  // thread's sequence of candidates, and the result, do not depend on the other threads' timing).
-  // The bound starts at the baseline's score when the baseline is feasible: a candidate
-  // beaten by it is never reported (see below), so its run need not go on.
-  const double first_bound = r.baseline.feasible ? r.baseline.score : std::numeric_limits<double>::infinity();
-  std::map<int, double> best_feasible;
-  std::atomic<int> stopped_early{0};
-  std::atomic<long> samples_saved{0};
+  SearchState s(base, o, on_candidate, r.baseline);
   auto f = [&](const std::vector<std::vector<double>>& units, int thread, const char* stage) {
-    std::vector<std::vector<double>> values(units.size(), std::vector<double>(n));
-    for (std::size_t p = 0; p < units.size(); ++p)
-      for (int i = 0; i < n; ++i) values[p][i] = from_unit(o.variables[i], units[p][i]);
-    double bound = first_bound;
-    {
-      std::lock_guard<std::mutex> guard(lock);
-      if (auto it = best_feasible.find(thread); it != best_feasible.end()) bound = it->second;
-    }
-    // Each candidate is reported as soon as it is final (a batch's while the others run on).
-    auto report = [&](std::size_t, const Candidate& k) {
-      if (k.stopped_early) ++stopped_early, samples_saved += k.samples_saved;
-      (k.simulated ? nonlinear : rejected)++;
-      const int done = ++count;
-      if (on_candidate) {
-        std::lock_guard<std::mutex> guard(lock);
-        on_candidate(k, thread, stage, done);
-      }
-    };
-    // One point (NLopt's stages): simulate(), the fastest for one case; several: the batch.
-    std::vector<Candidate> candidates;
-    if (values.size() == 1) {
-      candidates.push_back(evaluate_candidate(search_base, o, values[0], bound));
-      if (candidates[0].feasible) bound = std::min(bound, candidates[0].score);
-      report(0, candidates[0]);
-    } else {
-      candidates = evaluate_candidates(search_base, o, values, &bound, report, deadline);
-    }
-    {
-      std::lock_guard<std::mutex> guard(lock);
-      best_feasible[thread] = bound;
-    }
-    std::vector<double> scores;
-    for (const Candidate& k : candidates) scores.push_back(k.score);
-    return scores;
+    return evaluate_points(s, units, thread, stage);
   };
   const MinimizerOptions& minimizer = o.minimizer;
   const MinimizerResult m = minimize_box(n, BatchObjective(f), start_unit, minimizer);
+  std::vector<double> best_values;
   for (int i = 0; i < n; ++i) best_values.push_back(from_unit(o.variables[i], m.best_unit[i]));
   r.evaluations = m.evaluations;
   r.stopped_by_time = m.stopped_by_time;
   r.threads = m.threads;
   r.batch_lanes = o.batch > 0 ? o.batch : natural_batch_lanes();
   r.method = o.minimizer.global + "+" + o.minimizer.local;
-  r.stopped_early = stopped_early;
-  r.samples_saved = samples_saved;
-  r.nonlinear_runs = nonlinear;
-  r.linear_rejections = rejected;
+  r.stopped_early = s.stopped_early;
+  r.samples_saved = s.samples_saved;
+  r.nonlinear_runs = s.nonlinear;
+  r.linear_rejections = s.rejected;
   return best_values;
 }
 

@@ -479,6 +479,342 @@ void starting_guess(FitContext& f, std::vector<double>& theta) {
     if (f.specs[j].kind == ParameterKind::kHarmonic && theta[j] == 0.0) theta[j] = 0.1 * std::max(axial, 1e-4);
 }
 
+// ---------------------------------------------------------------- the fit's stages
+
+/// The fit's parameters and runs: the case with the extra harmonics, one run model per data file.
+void set_up_fit(FitContext& f, const SimulationCase& base_in, const std::vector<MeasuredRun>& data,
+                const WarpFitOptions& o) {
+  f.base = base_in;
+  f.specs = parameter_specs(o);
+  if (f.specs.empty()) throw DataError("fit: nothing to fit");
+  // Extra harmonics join the case's warp (their orders checked by IsValid).
+  if (!o.harmonics.empty()) {
+    f.base.plant.warp.harmonic_count = static_cast<int>(o.harmonics.size());
+    for (std::size_t h = 0; h < o.harmonics.size(); ++h) f.base.plant.warp.harmonics[h] = {o.harmonics[h], 0.0, 0.0};
+  }
+  f.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (const MeasuredRun& d : data) {
+    if (o.fit_offsets && d.kind != DataKind::kHistory)
+      throw DataError(d.path + ": fit offsets applies to time histories (sensor offsets), not per-interval tables");
+    f.runs.push_back(build_run(f.base, d, o));
+  }
+  f.known.resize(f.runs.size());
+}
+
+// Noise: given (absolute, current, relative) or estimated per column from the residuals.
+bool noise_given(const WarpFitOptions& o) { return o.noise || o.noise_relative || o.noise_current; }
+
+// residuals: [run][column] -> the raw residuals of the rows in the fit.
+using ResidualsByColumn = std::vector<std::vector<std::vector<double>>>;
+
+/// A row's given noise: absolute (noise in, noise_current A) plus relative, floored at 1e-3 of
+/// the column's RMS so near-zero values keep a sane weight. Relative to the model's value when
+/// `model` points at a finite one, else to the measured value.
+double given_sigma(const WarpFitOptions& o, bool current, double measured, const double* model, double column_scale) {
+  double s = 0.0;
+  if (current) s = o.noise_current.value_or(0.0);
+  else s = o.noise.value_or(0.0);
+  const double reference = model && std::isfinite(*model) ? *model : measured;
+  if (o.noise_relative) s += *o.noise_relative * std::max(std::abs(reference), 1e-3 * column_scale);
+  if (!(s > 0.0)) s = 1e-12 + 1e-6 * std::abs(measured);  // an exact column: weight it heavily
+  return s;
+}
+
+/// Every run's sigma, [column][row]: given, or estimated per column (from `residuals`, else 1%
+/// of the data's RMS). Relative noise is relative to the true value: the first pass takes the
+/// measured values, the second (relative_to_model) the fitted model's in `fits` (measured values
+/// would weight the ones that happened to read low more heavily and bias the fit low by about 2 r^2).
+void set_sigma(FitContext& f, const WarpFitOptions& o, const std::vector<RunFit>& fits, bool relative_to_model,
+               const ResidualsByColumn* residuals) {
+  const bool given = noise_given(o);
+  for (std::size_t r = 0; r < f.runs.size(); ++r) {
+    RunModel& m = f.runs[r];
+    const MeasuredRun& d = *m.data;
+    m.sigma.assign(d.columns.size(), std::vector<double>(d.time.size(), 1.0));
+    for (std::size_t c = 0; c < d.columns.size(); ++c) {
+      const bool current = d.columns[c] == "CRBAR";
+      double estimated = 0.0;
+      if (!given) {
+        const std::vector<double>& v = residuals ? (*residuals)[r][c] : d.values[c];
+        estimated = std::max(rms(v) * (residuals ? 1.0 : 0.01), 1e-12);
+      }
+      const double column_scale = rms(d.values[c]);
+      for (std::size_t i = 0; i < d.time.size(); ++i) {
+        if (d.kind == DataKind::kIntervals && i == 0) {
+          // The listing's first print (TIME = 0) is a one-sample statistic: GPPP, GPRMS are
+          // zero to rounding, and it says nothing of the warp. Left out (zero weight).
+          m.sigma[c][i] = std::numeric_limits<double>::infinity();
+          continue;
+        }
+        // NaN where the model's run did not reach
+        const double* model = relative_to_model ? &fits[r].fitted[c][i] : nullptr;
+        m.sigma[c][i] = given ? given_sigma(o, current, d.values[c][i], model, column_scale) : estimated;
+      }
+    }
+  }
+}
+
+/// Check the schedule: the model must reproduce the data's RPM (else the spin torque is wrong).
+void check_schedule(FitContext& f, const std::vector<double>& start) {
+  for (const RunModel& m : f.runs) {
+    const Prediction& p = f.prediction(static_cast<std::size_t>(&m - f.runs.data()), start);
+    if (!p.ok)
+      throw DataError(m.data->path + ": the run cannot be simulated over the data's span with the starting warp "
+                      "(touchdown or divergence); check dt, the gains and the data's rpm range");
+    if (m.data->rpm.empty()) continue;
+    double worst = 0.0;
+    std::size_t row = 0;
+    double scale = 0.0;
+    for (double r : m.data->rpm) scale = std::max(scale, std::abs(r));
+    for (std::size_t i = 0; i < p.rpm.size(); ++i)
+      if (std::abs(p.rpm[i] - m.data->rpm[i]) > worst) worst = std::abs(p.rpm[i] - m.data->rpm[i]), row = i;
+    if (worst > 0.005 * scale + 0.5)
+      throw DataError(at_line(*m.data, row) + "measured RPM " + std::to_string(m.data->rpm[row]) +
+                      " but the simulation from RPM " + std::to_string(m.c.run.rpm_initial) + " with spin torque " +
+                      std::to_string(m.c.plant.spin_torque) + " lb ft gives " + std::to_string(p.rpm[row]) +
+                      ": the fit cannot reproduce this spin schedule; set spin_torque (or rpm_initial)");
+  }
+}
+
+/// Covariances at a solve's end: of the internal shared parameters (k x k, row-major) and of
+/// each run's offsets ([run], row-major).
+struct Covariances {
+  std::vector<double> shared;
+  std::vector<std::vector<double>> offsets;
+};
+
+/// The problem: one residual block per run, on z (and the run's offsets, in); amplitudes fitted
+/// alone bounded below by 0.
+void add_run_costs(ceres::Problem& problem, FitContext& f, const WarpFitOptions& o, std::vector<double>& z,
+                   std::vector<std::vector<double>>& offsets) {
+  for (std::size_t r = 0; r < f.runs.size(); ++r) {
+    offsets[r].resize(f.runs[r].data->columns.size(), 0.0);
+    auto* cost = new RunCost(f, static_cast<int>(r), o.fit_offsets);
+    if (o.fit_offsets) problem.AddResidualBlock(cost, nullptr, z.data(), offsets[r].data());
+    else problem.AddResidualBlock(cost, nullptr, z.data());
+  }
+  for (int j = 0; j < static_cast<int>(f.specs.size()); ++j)
+    if (!f.specs[j].phase() && !paired(f.specs, j)) problem.SetParameterLowerBound(z.data(), j, 0.0);
+}
+
+ceres::Solver::Options solver_options(bool sparse, int iterations) {
+  ceres::Solver::Options options;
+  options.linear_solver_type = sparse && ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)
+                                   ? ceres::SPARSE_NORMAL_CHOLESKY
+                                   : ceres::DENSE_QR;
+  options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  options.max_num_iterations = iterations;
+  options.function_tolerance = 1e-10;
+  options.parameter_tolerance = 1e-10;
+  options.gradient_tolerance = 1e-14;
+  options.logging_type = ceres::SILENT;
+  options.num_threads = 1;  // the first cost at a point runs every run's simulations in parallel itself
+  return options;
+}
+
+// Guard: Eigen's SVD under the covariance can crash on non-finite or overflowing entries
+// (one measured value of 1e300); such a Jacobian gets a note instead of a covariance.
+bool jacobian_scaled(ceres::Problem& problem) {
+  double cost = 0.0;
+  std::vector<double> residuals;
+  ceres::CRSMatrix jacobian;
+  bool scaled = problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, &residuals, nullptr, &jacobian) &&
+                std::isfinite(cost);
+  constexpr double kLargest = 1e100;  // squares and products stay far from overflow
+  for (double v : residuals) scaled = scaled && std::isfinite(v) && std::abs(v) <= kLargest;
+  for (double v : jacobian.values) scaled = scaled && std::isfinite(v) && std::abs(v) <= kLargest;
+  return scaled;
+}
+
+/// Covariance of the shared parameters (and of the offsets); `ok` false when the Jacobian is not
+/// scaled or Ceres cannot compute it.
+Covariances covariances_at(ceres::Problem& problem, bool sparse, bool scaled, const std::vector<double>& z,
+                           const std::vector<std::vector<double>>& offsets, bool fit_offsets, bool& ok) {
+  ceres::Covariance::Options copt;
+  copt.algorithm_type = sparse ? ceres::SPARSE_QR : ceres::DENSE_SVD;
+  copt.null_space_rank = sparse ? 0 : -1;
+  copt.min_reciprocal_condition_number = 1e-14;
+  ceres::Covariance covariance(copt);
+  std::vector<std::pair<const double*, const double*>> blocks{{z.data(), z.data()}};
+  if (fit_offsets)
+    for (auto& off : offsets) blocks.emplace_back(off.data(), off.data());
+  Covariances out{std::vector<double>(z.size() * z.size()), std::vector<std::vector<double>>(offsets.size())};
+  ok = scaled && covariance.Compute(blocks, &problem) && covariance.GetCovarianceBlock(z.data(), z.data(), out.shared.data());
+  if (ok && fit_offsets)
+    for (std::size_t r = 0; r < offsets.size(); ++r) {
+      out.offsets[r].resize(offsets[r].size() * offsets[r].size());
+      covariance.GetCovarianceBlock(offsets[r].data(), offsets[r].data(), out.offsets[r].data());
+    }
+  return out;
+}
+
+/// One solve from z (and the offsets), at most `iterations` Ceres iterations; the solver's figures
+/// and covariance_ok into result, covariance_scaled: the Jacobian at the end was fit for the covariance.
+Covariances solve(FitContext& f, const WarpFitOptions& o, int iterations, std::vector<double>& z,
+                  std::vector<std::vector<double>>& offsets, WarpFitResult& result, bool& covariance_scaled) {
+  const bool sparse = f.runs.size() > 1 || o.fit_offsets;
+  ceres::Problem problem;
+  add_run_costs(problem, f, o, z, offsets);
+  const ceres::Solver::Options options = solver_options(sparse, iterations);
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  result.iterations += static_cast<int>(summary.iterations.size());
+  result.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.termination = summary.message;
+  result.linear_solver = options.linear_solver_type == ceres::SPARSE_NORMAL_CHOLESKY ? "SPARSE_NORMAL_CHOLESKY (SuiteSparse)" : "DENSE_QR";
+  covariance_scaled = jacobian_scaled(problem);
+  return covariances_at(problem, sparse, covariance_scaled, z, offsets, o.fit_offsets, result.covariance_ok);
+}
+
+/// A run's fit at prediction p: the model's rpm and values; rows the model's run did not reach
+/// have no fitted value (NaN: an empty cell), not 0.
+RunFit run_fit(const RunModel& m, const Prediction& p) {
+  const MeasuredRun& d = *m.data;
+  RunFit fit;
+  fit.path = d.path;
+  fit.kind = d.kind;
+  fit.columns = d.columns;
+  fit.rpm_initial = m.c.run.rpm_initial;
+  fit.rpm_final = p.rpm.empty() ? 0.0 : p.rpm.back();
+  fit.model_rpm = p.rpm;
+  fit.fitted = p.values;
+  for (std::size_t i = p.rows_reached; i < fit.model_rpm.size(); ++i) {
+    fit.model_rpm[i] = std::numeric_limits<double>::quiet_NaN();
+    for (auto& column : fit.fitted) column[i] = std::numeric_limits<double>::quiet_NaN();
+  }
+  return fit;
+}
+
+/// Every run's fit at z (fitted values with their offsets, in) into `fits`; returns the raw
+/// residuals of the rows in the fit, [run][column].
+ResidualsByColumn fit_runs(FitContext& f, const WarpFitOptions& o, const std::vector<double>& z,
+                           const std::vector<std::vector<double>>& offsets, std::vector<RunFit>& fits) {
+  ResidualsByColumn out(f.runs.size());
+  fits.clear();
+  for (std::size_t r = 0; r < f.runs.size(); ++r) {
+    const RunModel& m = f.runs[r];
+    const MeasuredRun& d = *m.data;
+    const Prediction p = f.prediction(r, z);
+    RunFit fit = run_fit(m, p);
+    std::vector<double> all;
+    out[r].resize(d.columns.size());
+    for (std::size_t c = 0; c < d.columns.size(); ++c) {
+      for (std::size_t i = 0; i < d.time.size(); ++i) {
+        const double off = o.fit_offsets ? offsets[r][c] : 0.0;
+        if (p.ok) fit.fitted[c][i] += off;
+        const double e = p.ok ? fit.fitted[c][i] - d.values[c][i] : 0.0;
+        if (!std::isfinite(m.sigma[c][i])) continue;  // a row left out of the fit
+        out[r][c].push_back(e);
+        all.push_back(e);
+      }
+    }
+    fit.residual_rms = rms(all);
+    fits.push_back(std::move(fit));
+  }
+  return out;
+}
+
+/// The solve, then with noise not given (weights from the first pass's residuals, per column)
+/// or relative (on the fitted model's values) a second; result.runs: the fit at the end.
+Covariances solve_in_passes(FitContext& f, const WarpFitOptions& o, std::vector<double>& z,
+                            std::vector<std::vector<double>>& offsets, WarpFitResult& result, bool& covariance_scaled) {
+  Covariances covariances = solve(f, o, o.max_iterations, z, offsets, result, covariance_scaled);
+  if (!noise_given(o)) {
+    const ResidualsByColumn residuals = fit_runs(f, o, z, offsets, result.runs);
+    set_sigma(f, o, result.runs, false, &residuals);
+    covariances = solve(f, o, o.max_iterations, z, offsets, result, covariance_scaled);
+  } else if (o.noise_relative) {
+    fit_runs(f, o, z, offsets, result.runs);
+    set_sigma(f, o, result.runs, true, nullptr);
+    covariances = solve(f, o, o.max_iterations, z, offsets, result, covariance_scaled);
+  }
+  fit_runs(f, o, z, offsets, result.runs);
+  return covariances;
+}
+
+/// Normalized and raw residual RMS into result; returns the variance scale: chi2 per degree of
+/// freedom when the noise is estimated, else 1.
+double report_residual_rms(const FitContext& f, const WarpFitOptions& o,
+                           const std::vector<std::vector<double>>& offsets, WarpFitResult& result) {
+  double chi2 = 0.0, raw2 = 0.0;
+  std::size_t n = 0;
+  for (std::size_t r = 0; r < f.runs.size(); ++r) {
+    const MeasuredRun& d = *f.runs[r].data;
+    for (std::size_t c = 0; c < d.columns.size(); ++c)
+      for (std::size_t i = 0; i < d.time.size(); ++i) {
+        if (!std::isfinite(f.runs[r].sigma[c][i])) continue;
+        const double e = result.runs[r].fitted[c][i] - d.values[c][i];
+        if (!std::isfinite(e)) continue;  // a row the model's run did not reach
+        chi2 += std::pow(e / f.runs[r].sigma[c][i], 2);
+        raw2 += e * e;
+        ++n;
+      }
+  }
+  std::size_t free = f.specs.size();
+  if (o.fit_offsets)
+    for (const auto& off : offsets) free += off.size();
+  result.residual_rms = std::sqrt(chi2 / n);
+  result.residual_rms_raw = std::sqrt(raw2 / n);
+  return noise_given(o) ? 1.0 : (n > free ? chi2 / (n - free) : 1.0);
+}
+
+/// The shared parameters back in amplitude and phase: theta = to_report(z), cov = J cov_z J^T;
+/// their standard deviations (cov scaled by `scale`) and correlation, or why there are none.
+void report_parameters(const std::vector<ParameterSpec>& specs, const std::vector<double>& z,
+                       const std::vector<double>& cov_internal, double scale, bool covariance_scaled,
+                       WarpFitResult& result) {
+  const int k = static_cast<int>(specs.size());
+  const std::vector<double> theta = to_report(specs, z.data());
+  std::vector<double> cov(k * k, 0.0);
+  if (result.covariance_ok) {
+    const Eigen::MatrixXd J = report_jacobian(specs, z);
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> cz(cov_internal.data(), k, k);
+    const Eigen::MatrixXd c = J * cz * J.transpose();
+    for (int a = 0; a < k; ++a)
+      for (int b = 0; b < k; ++b) cov[a * k + b] = c(a, b);
+  }
+  for (int j = 0; j < k; ++j) {
+    result.parameters[j].value = theta[j];
+    if (result.covariance_ok && cov[j * k + j] >= 0) result.parameters[j].stddev = std::sqrt(cov[j * k + j] * scale);
+  }
+  if (result.covariance_ok) {
+    result.correlation.resize(k, k);
+    for (int a = 0; a < k; ++a) {
+      result.correlation_names.push_back(specs[a].name);
+      for (int b = 0; b < k; ++b) {
+        const double d = std::sqrt(cov[a * k + a] * cov[b * k + b]);
+        result.correlation(a, b) = d > 0 ? cov[a * k + b] / d : (a == b ? 1.0 : 0.0);
+      }
+    }
+  } else if (!covariance_scaled) {
+    result.covariance_note = "no covariance: the residuals or their Jacobian are not finite or beyond 1e100 at the fit's end (check the data's magnitudes and units)";
+  } else {
+    result.covariance_note = "the covariance is rank deficient: the data do not determine every free parameter (try fewer fitted parameters or more data)";
+  }
+}
+
+/// Each run's fitted sensor offsets (in) with their standard deviations (cov scaled by `scale`).
+void report_offsets(const FitContext& f, const std::vector<std::vector<double>>& offsets,
+                    const std::vector<std::vector<double>>& cov_off, double scale, WarpFitResult& result) {
+  for (std::size_t r = 0; r < f.runs.size(); ++r)
+    for (std::size_t c = 0; c < offsets[r].size(); ++c) {
+      FittedParameter p{"offset_" + f.runs[r].data->columns[c], "in", 0.0, offsets[r][c], {}};
+      if (result.covariance_ok) {
+        const std::size_t m = offsets[r].size();
+        p.stddev = std::sqrt(std::max(0.0, cov_off[r][c * m + c] * scale));
+      }
+      result.runs[r].offsets.push_back(p);
+    }
+}
+
+/// Noise as used: per run and column, the relative noise or the last row's sigma.
+void report_noise(const FitContext& f, const WarpFitOptions& o, WarpFitResult& result) {
+  for (std::size_t r = 0; r < f.runs.size(); ++r)
+    for (std::size_t c = 0; c < f.runs[r].data->columns.size(); ++c)
+      result.noise.emplace_back(f.runs[r].data->path + ":" + f.runs[r].data->columns[c],
+                                o.noise_relative ? *o.noise_relative : f.runs[r].sigma[c].back());
+}
+
 }  // namespace
 
 bool WarpFitOptions::IsValid(std::string* why) const {
@@ -511,21 +847,7 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
   if (std::string why; !o.IsValid(&why)) throw InputError(why);
   if (data.empty()) throw DataError("give at least one data file");
   FitContext f;
-  f.base = base_in;
-  f.specs = parameter_specs(o);
-  if (f.specs.empty()) throw DataError("fit: nothing to fit");
-  // Extra harmonics join the case's warp (their orders checked by IsValid).
-  if (!o.harmonics.empty()) {
-    f.base.plant.warp.harmonic_count = static_cast<int>(o.harmonics.size());
-    for (std::size_t h = 0; h < o.harmonics.size(); ++h) f.base.plant.warp.harmonics[h] = {o.harmonics[h], 0.0, 0.0};
-  }
-  f.threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  for (const MeasuredRun& d : data) {
-    if (o.fit_offsets && d.kind != DataKind::kHistory)
-      throw DataError(d.path + ": fit offsets applies to time histories (sensor offsets), not per-interval tables");
-    f.runs.push_back(build_run(f.base, d, o));
-  }
-  f.known.resize(f.runs.size());
+  set_up_fit(f, base_in, data, o);
   const int k = static_cast<int>(f.specs.size());
   std::vector<double> theta(k);
   for (int j = 0; j < k; ++j) theta[j] = get_parameter(f.base, f.specs[j]);
@@ -533,263 +855,17 @@ WarpFitResult fit_warp(const SimulationCase& base_in, const std::vector<Measured
   WarpFitResult result;
   for (int j = 0; j < k; ++j) result.parameters.push_back({f.specs[j].name, f.specs[j].unit, theta[j], theta[j], {}});
   std::vector<double> z = to_internal(f.specs, theta);  // what Ceres moves
+  std::vector<std::vector<double>> offsets(f.runs.size());  // [run][column], in: Ceres moves them with fit offsets
 
-  // Noise: given (absolute, current, relative) or estimated per column from the residuals.
-  const bool given = o.noise || o.noise_relative || o.noise_current;
-  result.noise_estimated = !given;
-  // Relative noise is relative to the true value: the first pass takes the measured values,
-  // the second the fitted model's (measured values would weight the ones that happened to read
-  // low more heavily and bias the fit low by about 2 r^2).
-  bool relative_to_model = false;
-  // residuals: [run][column] -> the raw residuals of the rows in the fit.
-  using ResidualsByColumn = std::vector<std::vector<std::vector<double>>>;
-  auto set_sigma = [&](const ResidualsByColumn* residuals) {
-    for (std::size_t r = 0; r < f.runs.size(); ++r) {
-      RunModel& m = f.runs[r];
-      const MeasuredRun& d = *m.data;
-      m.sigma.assign(d.columns.size(), std::vector<double>(d.time.size(), 1.0));
-      for (std::size_t c = 0; c < d.columns.size(); ++c) {
-        const bool current = d.columns[c] == "CRBAR";
-        double estimated = 0.0;
-        if (!given) {
-          const std::vector<double>& v = residuals ? (*residuals)[r][c] : d.values[c];
-          estimated = std::max(rms(v) * (residuals ? 1.0 : 0.01), 1e-12);
-        }
-        const double column_scale = rms(d.values[c]);
-        for (std::size_t i = 0; i < d.time.size(); ++i) {
-          double s = 0.0;
-          if (d.kind == DataKind::kIntervals && i == 0) {
-            // The listing's first print (TIME = 0) is a one-sample statistic: GPPP, GPRMS are
-            // zero to rounding, and it says nothing of the warp. Left out (zero weight).
-            m.sigma[c][i] = std::numeric_limits<double>::infinity();
-            continue;
-          }
-          if (given) {
-            if (current) s = o.noise_current.value_or(0.0);
-            else s = o.noise.value_or(0.0);
-            // relative noise, floored at 1e-3 of the column's RMS so near-zero values keep a sane weight
-            const double model = result.runs[r].fitted[c][i];  // NaN where the model's run did not reach
-            const double reference = relative_to_model && std::isfinite(model) ? model : d.values[c][i];
-            if (o.noise_relative) s += *o.noise_relative * std::max(std::abs(reference), 1e-3 * column_scale);
-            if (!(s > 0.0)) s = 1e-12 + 1e-6 * std::abs(d.values[c][i]);  // an exact column: weight it heavily
-          } else {
-            s = estimated;
-          }
-          m.sigma[c][i] = s;
-        }
-      }
-    }
-  };
-  set_sigma(nullptr);
-
-  // Check the schedule: the model must reproduce the data's RPM (else the spin torque is wrong).
-  {
-    std::vector<double> start(z);
-    for (const RunModel& m : f.runs) {
-      const Prediction& p = f.prediction(static_cast<std::size_t>(&m - f.runs.data()), start);
-      if (!p.ok)
-        throw DataError(m.data->path + ": the run cannot be simulated over the data's span with the starting warp "
-                        "(touchdown or divergence); check dt, the gains and the data's rpm range");
-      if (!m.data->rpm.empty()) {
-        double worst = 0.0;
-        std::size_t row = 0;
-        double scale = 0.0;
-        for (double r : m.data->rpm) scale = std::max(scale, std::abs(r));
-        for (std::size_t i = 0; i < p.rpm.size(); ++i)
-          if (std::abs(p.rpm[i] - m.data->rpm[i]) > worst) worst = std::abs(p.rpm[i] - m.data->rpm[i]), row = i;
-        if (worst > 0.005 * scale + 0.5)
-          throw DataError(at_line(*m.data, row) + "measured RPM " + std::to_string(m.data->rpm[row]) +
-                          " but the simulation from RPM " + std::to_string(m.c.run.rpm_initial) + " with spin torque " +
-                          std::to_string(m.c.plant.spin_torque) + " lb ft gives " + std::to_string(p.rpm[row]) +
-                          ": the fit cannot reproduce this spin schedule; set spin_torque (or rpm_initial)");
-      }
-    }
-  }
-
-  const bool sparse = f.runs.size() > 1 || o.fit_offsets;
-  std::vector<std::vector<double>> offsets(f.runs.size());
+  result.noise_estimated = !noise_given(o);
+  set_sigma(f, o, result.runs, false, nullptr);
+  check_schedule(f, z);
   bool covariance_scaled = true;  // the last solve's Jacobian was fit for the covariance
-  auto solve = [&](int iterations) {
-    ceres::Problem problem;
-    for (std::size_t r = 0; r < f.runs.size(); ++r) {
-      offsets[r].resize(f.runs[r].data->columns.size(), 0.0);
-      auto* cost = new RunCost(f, static_cast<int>(r), o.fit_offsets);
-      if (o.fit_offsets) problem.AddResidualBlock(cost, nullptr, z.data(), offsets[r].data());
-      else problem.AddResidualBlock(cost, nullptr, z.data());
-    }
-    for (int j = 0; j < k; ++j)
-      if (!f.specs[j].phase() && !paired(f.specs, j)) problem.SetParameterLowerBound(z.data(), j, 0.0);
-    ceres::Solver::Options options;
-    options.linear_solver_type = sparse && ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE)
-                                     ? ceres::SPARSE_NORMAL_CHOLESKY
-                                     : ceres::DENSE_QR;
-    options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
-    options.max_num_iterations = iterations;
-    options.function_tolerance = 1e-10;
-    options.parameter_tolerance = 1e-10;
-    options.gradient_tolerance = 1e-14;
-    options.logging_type = ceres::SILENT;
-    options.num_threads = 1;  // the first cost at a point runs every run's simulations in parallel itself
-    ceres::Solver::Summary summary;
-    ceres::Solve(options, &problem, &summary);
-    result.iterations += static_cast<int>(summary.iterations.size());
-    result.converged = summary.termination_type == ceres::CONVERGENCE;
-    result.termination = summary.message;
-    result.linear_solver = options.linear_solver_type == ceres::SPARSE_NORMAL_CHOLESKY ? "SPARSE_NORMAL_CHOLESKY (SuiteSparse)" : "DENSE_QR";
-    // Covariance of the shared parameters (and of the offsets).
-    ceres::Covariance::Options copt;
-    copt.algorithm_type = sparse ? ceres::SPARSE_QR : ceres::DENSE_SVD;
-    copt.null_space_rank = sparse ? 0 : -1;
-    copt.min_reciprocal_condition_number = 1e-14;
-    ceres::Covariance covariance(copt);
-    std::vector<std::pair<const double*, const double*>> blocks{{z.data(), z.data()}};
-    if (o.fit_offsets)
-      for (auto& off : offsets) blocks.emplace_back(off.data(), off.data());
-    std::vector<double> cov_shared(k * k);
-    std::vector<std::vector<double>> cov_offsets(f.runs.size());
-    // Guard: Eigen's SVD under the covariance can crash on non-finite or overflowing entries
-    // (one measured value of 1e300); such a Jacobian gets a note instead of a covariance.
-    bool scaled = true;
-    {
-      double cost = 0.0;
-      std::vector<double> residuals;
-      ceres::CRSMatrix jacobian;
-      scaled = problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, &residuals, nullptr, &jacobian) &&
-               std::isfinite(cost);
-      constexpr double kLargest = 1e100;  // squares and products stay far from overflow
-      for (double v : residuals) scaled = scaled && std::isfinite(v) && std::abs(v) <= kLargest;
-      for (double v : jacobian.values) scaled = scaled && std::isfinite(v) && std::abs(v) <= kLargest;
-    }
-    covariance_scaled = scaled;
-    result.covariance_ok = scaled && covariance.Compute(blocks, &problem) &&
-                           covariance.GetCovarianceBlock(z.data(), z.data(), cov_shared.data());
-    if (result.covariance_ok && o.fit_offsets)
-      for (std::size_t r = 0; r < f.runs.size(); ++r) {
-        cov_offsets[r].resize(offsets[r].size() * offsets[r].size());
-        covariance.GetCovarianceBlock(offsets[r].data(), offsets[r].data(), cov_offsets[r].data());
-      }
-    return std::make_pair(cov_shared, cov_offsets);
-  };
-
-  auto residuals_by_column = [&]() {
-    // [run][column] -> raw residuals; also fills the runs' fitted values.
-    ResidualsByColumn out(f.runs.size());
-    result.runs.clear();
-    for (std::size_t r = 0; r < f.runs.size(); ++r) {
-      const RunModel& m = f.runs[r];
-      const MeasuredRun& d = *m.data;
-      const Prediction p = f.prediction(r, z);
-      RunFit fit;
-      fit.path = d.path;
-      fit.kind = d.kind;
-      fit.columns = d.columns;
-      fit.rpm_initial = m.c.run.rpm_initial;
-      fit.rpm_final = p.rpm.empty() ? 0.0 : p.rpm.back();
-      fit.model_rpm = p.rpm;
-      fit.fitted = p.values;
-      // Rows the model's run did not reach have no fitted value (NaN: an empty cell), not 0.
-      for (std::size_t i = p.rows_reached; i < fit.model_rpm.size(); ++i) {
-        fit.model_rpm[i] = std::numeric_limits<double>::quiet_NaN();
-        for (auto& column : fit.fitted) column[i] = std::numeric_limits<double>::quiet_NaN();
-      }
-      std::vector<double> all;
-      out[r].resize(d.columns.size());
-      for (std::size_t c = 0; c < d.columns.size(); ++c) {
-        for (std::size_t i = 0; i < d.time.size(); ++i) {
-          const double off = o.fit_offsets ? offsets[r][c] : 0.0;
-          if (p.ok) fit.fitted[c][i] += off;
-          const double e = p.ok ? fit.fitted[c][i] - d.values[c][i] : 0.0;
-          if (!std::isfinite(m.sigma[c][i])) continue;  // a row left out of the fit
-          out[r][c].push_back(e);
-          all.push_back(e);
-        }
-      }
-      fit.residual_rms = rms(all);
-      result.runs.push_back(std::move(fit));
-    }
-    return out;
-  };
-
-  auto covariances = solve(o.max_iterations);
-  if (!given) {
-    // Second pass: weights from the first pass's residuals, per column.
-    const auto residuals = residuals_by_column();
-    set_sigma(&residuals);
-    covariances = solve(o.max_iterations);
-  } else if (o.noise_relative) {
-    // Second pass: relative noise on the fitted model's values.
-    residuals_by_column();
-    relative_to_model = true;
-    set_sigma(nullptr);
-    covariances = solve(o.max_iterations);
-  }
-  residuals_by_column();
-
-  // Normalized residual RMS and the variance scale.
-  double chi2 = 0.0, raw2 = 0.0;
-  std::size_t n = 0;
-  for (std::size_t r = 0; r < f.runs.size(); ++r) {
-    const MeasuredRun& d = *f.runs[r].data;
-    for (std::size_t c = 0; c < d.columns.size(); ++c)
-      for (std::size_t i = 0; i < d.time.size(); ++i) {
-        if (!std::isfinite(f.runs[r].sigma[c][i])) continue;
-        const double e = result.runs[r].fitted[c][i] - d.values[c][i];
-        if (!std::isfinite(e)) continue;  // a row the model's run did not reach
-        chi2 += std::pow(e / f.runs[r].sigma[c][i], 2);
-        raw2 += e * e;
-        ++n;
-      }
-  }
-  std::size_t free = k;
-  if (o.fit_offsets)
-    for (const auto& off : offsets) free += off.size();
-  result.residual_rms = std::sqrt(chi2 / n);
-  result.residual_rms_raw = std::sqrt(raw2 / n);
-  const double scale = given ? 1.0 : (n > free ? chi2 / (n - free) : 1.0);
-  const auto& [cov_internal, cov_off] = covariances;
-  // Back to amplitude and phase: theta = to_report(z), cov = J cov_z J^T.
-  theta = to_report(f.specs, z.data());
-  std::vector<double> cov(k * k, 0.0);
-  if (result.covariance_ok) {
-    const Eigen::MatrixXd J = report_jacobian(f.specs, z);
-    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> cz(cov_internal.data(), k, k);
-    const Eigen::MatrixXd c = J * cz * J.transpose();
-    for (int a = 0; a < k; ++a)
-      for (int b = 0; b < k; ++b) cov[a * k + b] = c(a, b);
-  }
-  for (int j = 0; j < k; ++j) {
-    result.parameters[j].value = theta[j];
-    if (result.covariance_ok && cov[j * k + j] >= 0) result.parameters[j].stddev = std::sqrt(cov[j * k + j] * scale);
-  }
-  if (result.covariance_ok) {
-    result.correlation.resize(k, k);
-    for (int a = 0; a < k; ++a) {
-      result.correlation_names.push_back(f.specs[a].name);
-      for (int b = 0; b < k; ++b) {
-        const double d = std::sqrt(cov[a * k + a] * cov[b * k + b]);
-        result.correlation(a, b) = d > 0 ? cov[a * k + b] / d : (a == b ? 1.0 : 0.0);
-      }
-    }
-  } else if (!covariance_scaled) {
-    result.covariance_note = "no covariance: the residuals or their Jacobian are not finite or beyond 1e100 at the fit's end (check the data's magnitudes and units)";
-  } else {
-    result.covariance_note = "the covariance is rank deficient: the data do not determine every free parameter (try fewer fitted parameters or more data)";
-  }
-  if (o.fit_offsets)
-    for (std::size_t r = 0; r < f.runs.size(); ++r)
-      for (std::size_t c = 0; c < offsets[r].size(); ++c) {
-        FittedParameter p{"offset_" + f.runs[r].data->columns[c], "in", 0.0, offsets[r][c], {}};
-        if (result.covariance_ok) {
-          const std::size_t m = offsets[r].size();
-          p.stddev = std::sqrt(std::max(0.0, cov_off[r][c * m + c] * scale));
-        }
-        result.runs[r].offsets.push_back(p);
-      }
-  // Noise as used.
-  for (std::size_t r = 0; r < f.runs.size(); ++r)
-    for (std::size_t c = 0; c < f.runs[r].data->columns.size(); ++c)
-      result.noise.emplace_back(f.runs[r].data->path + ":" + f.runs[r].data->columns[c],
-                                o.noise_relative ? *o.noise_relative : f.runs[r].sigma[c].back());
+  const Covariances covariances = solve_in_passes(f, o, z, offsets, result, covariance_scaled);
+  const double scale = report_residual_rms(f, o, offsets, result);
+  report_parameters(f.specs, z, covariances.shared, scale, covariance_scaled, result);
+  if (o.fit_offsets) report_offsets(f, offsets, covariances.offsets, scale, result);
+  report_noise(f, o, result);
   result.evaluations = f.evaluations;
   return result;
 }
