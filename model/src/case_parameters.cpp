@@ -13,9 +13,13 @@ constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
 }  // namespace
 
-const std::vector<CaseParameter>& case_parameters() {
-  using C = SimulationCase;
-  static const std::vector<CaseParameter> table = {
+namespace {
+
+using C = SimulationCase;
+
+// The parameters of the run (block 1000 and beyond) and the rim warp.
+std::vector<CaseParameter> run_and_warp_parameters() {
+  return {
       // Run: the listing's case input (block 1000) and what lies beyond it.
       {"dt", "DELT: integration step and controller sample period, s", "s", ParameterRange::kPositive,
        [](const C& c) { return c.run.time_step; }, [](C& c, double v) { c.run.time_step = v; }},
@@ -44,6 +48,12 @@ const std::vector<CaseParameter>& case_parameters() {
       {"radial_warp_phase", "phase added to 3*TH3 in the radial warp, deg (listing: 0)", "deg", ParameterRange::kFinite,
        [](const C& c) { return c.plant.warp.radial_phase / kDegree; },
        [](C& c, double v) { c.plant.warp.radial_phase = v * kDegree; }},
+  };
+}
+
+// The parameters of the PD controller, its set points and current limits.
+std::vector<CaseParameter> controller_parameters() {
+  return {
       // Controller.
       {"kaa", "KAA: axial position gain, A/ft", "A/ft", ParameterRange::kNonNegative,
        [](const C& c) { return c.controller.axial_position_gain; },
@@ -87,6 +97,12 @@ const std::vector<CaseParameter>& case_parameters() {
       {"crlim", "CRLIM: power-supply limit on the sum of |currents|, A", "A", ParameterRange::kPositive,
        [](const C& c) { return c.controller.supply_current_limit; },
        [](C& c, double v) { c.controller.supply_current_limit = v; }},
+  };
+}
+
+// The parameters of the bearings and the rim.
+std::vector<CaseParameter> bearing_and_rim_parameters() {
+  return {
       // Bearings.
       {"k1", "K1: axial electromagnet constant, lb*ft^2/A^2", "lb*ft^2/A^2", ParameterRange::kPositive,
        [](const C& c) { return c.plant.bearing.axial_force_constant; },
@@ -118,6 +134,19 @@ const std::vector<CaseParameter>& case_parameters() {
       {"spin_torque", "T3: spin motor torque, lb*ft", "lb*ft", ParameterRange::kFinite, [](const C& c) { return c.plant.spin_torque; },
        [](C& c, double v) { c.plant.spin_torque = v; }},
   };
+}
+
+}  // namespace
+
+const std::vector<CaseParameter>& case_parameters() {
+  static const std::vector<CaseParameter> table = [] {
+    std::vector<CaseParameter> all = run_and_warp_parameters();
+    for (auto group : {controller_parameters, bearing_and_rim_parameters}) {
+      std::vector<CaseParameter> more = group();
+      all.insert(all.end(), more.begin(), more.end());
+    }
+    return all;
+  }();
   return table;
 }
 

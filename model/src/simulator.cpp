@@ -281,6 +281,39 @@ RunStart start_run(const SimulationCase& c) {
   return start;
 }
 
+// One history sample (inches, rpm, A) at TIME = time, from the sample's outputs.
+SampleRecord sample_record(double time, const StateVector<double>& state, const SampleOutputs<double>& o) {
+  SampleRecord r;
+  r.time = time;
+  r.rpm = rpm_from_spin_rate(o.derivative[kTH3]);
+  for (int st = 0; st < 3; ++st) {
+    r.axial_gap[st] = o.gaps.axial[st] * kInchesPerFoot;
+    r.radial_gap[st] = o.gaps.radial[st] * kInchesPerFoot;
+  }
+  r.current = o.command.current;
+  r.supply_current = o.command.supply_current;
+  r.axial_position = state[kX3] * kInchesPerFoot;
+  r.tilt_x = state[kTH1];
+  r.tilt_y = state[kTH2];
+  return r;
+}
+
+// The state, derivative, loads and currents at the first print (the listing's first page).
+FirstPrintState first_print_state(const StateVector<double>& state, const SampleOutputs<double>& o) {
+  FirstPrintState f;
+  f.state = state;
+  f.derivative = o.derivative;
+  f.torque_x = o.loads.torque_x;
+  f.torque_y = o.loads.torque_y;
+  f.force_z = o.loads.force_z;
+  for (int st = 0; st < 3; ++st) {
+    const double* seg = &o.loads.segment_force[st * kSegmentsPerStation];
+    f.station_force[st] = seg[0] + seg[1] + seg[2] + seg[3];  // lbf, the station's four segments
+  }
+  f.current = o.command.current;
+  return f;
+}
+
 }  // namespace detail
 
 
@@ -346,38 +379,11 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
       const Gaps<double>& gaps = o.gaps;
       stats.collect(gaps.axial[0], command.supply_current, gaps.axial[1], gaps.axial[2],
                     command.station_a_negative_limit, command.station_a_positive_limit);
-      if (history_every > 0 && sample % history_every == 0) {
-        SampleRecord r;
-        r.time = time;
-        r.rpm = rpm_from_spin_rate(o.derivative[kTH3]);
-        for (int st = 0; st < 3; ++st) {
-          r.axial_gap[st] = gaps.axial[st] * kInchesPerFoot;
-          r.radial_gap[st] = gaps.radial[st] * kInchesPerFoot;
-        }
-        r.current = command.current;
-        r.supply_current = command.supply_current;
-        r.axial_position = state[kX3] * kInchesPerFoot;
-        r.tilt_x = state[kTH1];
-        r.tilt_y = state[kTH2];
-        observer->on_sample(r);
-      }
+      if (history_every > 0 && sample % history_every == 0) observer->on_sample(detail::sample_record(time, state, o));
       if (time >= time_print) {
         time_print = time_print + run.print_interval;
         rpm = rpm_from_spin_rate(o.derivative[kTH3]);
-        if (first_print && observer) {
-          FirstPrintState f;
-          f.state = state;
-          f.derivative = o.derivative;
-          f.torque_x = o.loads.torque_x;
-          f.torque_y = o.loads.torque_y;
-          f.force_z = o.loads.force_z;
-          for (int st = 0; st < 3; ++st) {
-            const double* seg = &o.loads.segment_force[st * kSegmentsPerStation];
-            f.station_force[st] = seg[0] + seg[1] + seg[2] + seg[3];
-          }
-          f.current = command.current;
-          observer->on_first_print(f);
-        }
+        if (first_print && observer) observer->on_first_print(detail::first_print_state(state, o));
         first_print = false;
         result.rows.push_back(stats.print_and_restart(time, rpm));
         if (observer) observer->on_interval(result.rows.back());
