@@ -46,8 +46,8 @@ std::string optional_text(const std::optional<double>& v, const char* format) {
   return b;
 }
 
-int run_campbell(const CampbellCommandOptions& o) {
-  SimulationCase c = build_case(o.case_options);
+/// The sweep's settings: the options' sweep, the refinement and the operating speed range, checked.
+lin::CampbellOptions sweep_options(const CampbellCommandOptions& o) {
   lin::CampbellOptions s = o.sweep;
   s.refine = !o.no_refine;
   s.keep_points = false;
@@ -56,7 +56,11 @@ int run_campbell(const CampbellCommandOptions& o) {
   if (std::string why; !lin::IsValid(s, &why))
     throw InputError(with_flags(why, {"rpm_min", "rpm_max", "rpm_step", "threads", "speed_range_min", "speed_range_max",
                                       "max_memory_mb"}));
-  // Option combinations and output paths first: nothing is opened before they pass.
+  return s;
+}
+
+/// Option combinations and output paths first: nothing is opened before they pass.
+void check_outputs(const CampbellCommandOptions& o) {
   if (!o.plot_file.empty() && o.csv_file.empty()) throw InputError("--plot needs --csv FILE (the plot's modes are that table)");
   if (!o.plot_script_file.empty() && o.plot_file.empty()) throw InputError("--plot-script needs --plot FILE.png");
   const std::string& config = o.case_options.config_file;
@@ -72,59 +76,163 @@ int run_campbell(const CampbellCommandOptions& o) {
                                                                     {"--plot-script", o.plot_script_file}});
   check_output_path({"--plot", o.plot_file}, {{"--config", config}, {"--plot-script", o.plot_script_file}});
   check_output_path({"--plot-script", o.plot_script_file}, {{"--config", config}});
+}
+
+/// The output files asked for (null: not asked for), each renamed into place when committed.
+struct CampbellOutputs {
   std::unique_ptr<OutputFile> csv, js, tr, cs, script_out;
-  if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
-  if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
-  if (!o.transmissibility_file.empty()) tr = std::make_unique<OutputFile>(o.transmissibility_file, "--transmissibility");
-  if (!o.critical_speeds_file.empty()) cs = std::make_unique<OutputFile>(o.critical_speeds_file, "--critical-speeds");
-  if (!o.plot_script_file.empty()) script_out = std::make_unique<OutputFile>(o.plot_script_file, "--plot-script");
-  if (csv) {
-    std::fprintf(csv->get(), "# amcd campbell: dt %g s, integrator %s x%d; s in 1/s and rad/s, z for the discrete models;"
-                             " neutral spin states left out; mode: the tracked mode, label: its name (its whirl: the JSON's modes)\n",
+};
+
+/// The outputs opened, and the eigenvalue and transmissibility tables' headers written.
+CampbellOutputs open_outputs(const CampbellCommandOptions& o, const SimulationCase& c) {
+  CampbellOutputs out;
+  if (!o.csv_file.empty()) out.csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
+  if (!o.json_file.empty()) out.js = std::make_unique<OutputFile>(o.json_file, "--json");
+  if (!o.transmissibility_file.empty()) out.tr = std::make_unique<OutputFile>(o.transmissibility_file, "--transmissibility");
+  if (!o.critical_speeds_file.empty()) out.cs = std::make_unique<OutputFile>(o.critical_speeds_file, "--critical-speeds");
+  if (!o.plot_script_file.empty()) out.script_out = std::make_unique<OutputFile>(o.plot_script_file, "--plot-script");
+  if (out.csv) {
+    std::fprintf(out.csv->get(), "# amcd campbell: dt %g s, integrator %s x%d; s in 1/s and rad/s, z for the discrete models;"
+                                 " neutral spin states left out; mode: the tracked mode, label: its name (its whirl: the JSON's modes)\n",
                  c.run.time_step, integrator_name(c.run.integrator), c.run.substeps);
-    std::fprintf(csv->get(), "model,rpm,mode,label,s_real,s_imag,z_real,z_imag,z_abs,frequency_hz,natural_frequency_hz,"
-                             "damping_ratio,unstable\n");
+    std::fprintf(out.csv->get(), "model,rpm,mode,label,s_real,s_imag,z_real,z_imag,z_abs,frequency_hz,natural_frequency_hz,"
+                                 "damping_ratio,unstable\n");
   }
-  if (tr)
-    std::fprintf(tr->get(), "rpm,axial_a_sampled,axial_b_sampled,axial_c_sampled,axial_a_continuous,radial_a_sampled,"
-                            "radial_a_continuous,gppp_predicted_in,gppp_predicted_continuous_in\n");
-  // What the picture draws: per model, each drawn mode's line (upper half plane; memory modes
-  // and real or overdamped poles left out; those poles with --real-poles as points).
+  if (out.tr)
+    std::fprintf(out.tr->get(), "rpm,axial_a_sampled,axial_b_sampled,axial_c_sampled,axial_a_continuous,radial_a_sampled,"
+                                "radial_a_continuous,gppp_predicted_in,gppp_predicted_continuous_in\n");
+  return out;
+}
+
+/// What the picture draws: per model, each drawn mode's line (upper half plane; memory modes
+/// and real or overdamped poles left out; those poles with --real-poles as points).
+struct CampbellPicture {
   std::array<std::map<int, std::vector<PlotSample>>, 3> lines;
   std::array<std::vector<PlotSample>, 3> real_poles;
+};
+
+/// Model k's mode m at the point p: its row of the --csv table (z only for the discrete models).
+void write_mode_row(std::FILE* f, int k, const lin::CampbellPoint& p, const lin::Mode& m) {
+  const bool discrete = lin::kAllModels[k] != lin::ModelKind::kContinuous;
+  std::fprintf(f, "%s,%.10g,%d,%s,%s,%s,", lin::model_name(lin::kAllModels[k]), p.rpm, m.id, m.label.c_str(),
+               format_number(m.s.real()).c_str(), format_number(m.s.imag()).c_str());
+  if (discrete)
+    std::fprintf(f, "%s,%s,%s,", format_number(m.z.real()).c_str(), format_number(m.z.imag()).c_str(),
+                 format_number(std::abs(m.z)).c_str());
+  else
+    std::fprintf(f, ",,,");
+  std::fprintf(f, "%s,%s,%s,%d\n", format_number(m.frequency_hz).c_str(), format_number(m.natural_frequency_hz).c_str(),
+               format_number(m.damping_ratio).c_str(), m.unstable ? 1 : 0);
+}
+
+/// Model k's mode m at `rpm` into the picture: a sample of its line, or (with --real-poles) a
+/// real or overdamped pole's point; memory modes are not drawn.
+void add_to_picture(CampbellPicture& picture, int k, double rpm, const lin::Mode& m, bool real_poles) {
+  if (m.label.find("memory") != std::string::npos) return;
+  const bool discrete = lin::kAllModels[k] != lin::ModelKind::kContinuous;
+  const bool real = discrete ? m.z.imag() == 0.0 : m.s.imag() == 0.0;
+  if (real || m.damping_ratio >= 0.99) {
+    if (real_poles) picture.real_poles[k].push_back({rpm, m.frequency_hz, m.damping_ratio});
+  } else if (m.s.imag() > 0.0) {
+    picture.lines[k][m.id].push_back({rpm, m.frequency_hz, m.damping_ratio});
+  }
+}
+
+/// The point's row of the --transmissibility table (the predicted GPPP in inches).
+void write_transmissibility_row(std::FILE* f, const lin::CampbellPoint& p) {
+  const lin::Transmissibility& t = p.transmissibility;
+  std::fprintf(f, "%.10g,%s,%s,%s,%s,%s,%s,%s,%s\n", p.rpm, format_number(t.axial_sampled[0]).c_str(),
+               format_number(t.axial_sampled[1]).c_str(), format_number(t.axial_sampled[2]).c_str(),
+               format_number(t.axial_continuous[0]).c_str(), format_number(t.radial_sampled[0]).c_str(),
+               format_number(t.radial_continuous[0]).c_str(), format_number(t.gppp_sampled * kIn).c_str(),
+               format_number(t.gppp_continuous * kIn).c_str());
+}
+
+/// The --critical-speeds table, committed.
+void write_critical_speeds(OutputFile& cs, const lin::CampbellResult& r) {
+  std::FILE* f = cs.get();
+  std::fprintf(f, "# amcd campbell critical speeds: %s\n", lin::kCriticalSpeedNote);
+  std::fprintf(f, "kind,model,rpm,order,mode,mode_id,whirl,frequency_hz,damping,gap,peak_response,amplification_factor,"
+                  "half_power_low_rpm,half_power_high_rpm,in_speed_range,separation_margin_percent\n");
+  auto opt = [](const std::optional<double>& v) { return v ? format_number(*v) : std::string(); };
+  for (const lin::CriticalSpeed& x : r.critical_speeds) {
+    const bool crossing = x.kind == lin::CriticalSpeedKind::kCrossing;
+    std::fprintf(f, "%s,%s,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%d,%s\n", lin::critical_speed_kind_name(x.kind),
+                 lin::model_name(x.model), format_number(x.rpm).c_str(), x.order, crossing ? x.mode.c_str() : "",
+                 crossing ? std::to_string(x.mode_id).c_str() : "", crossing ? lin::whirl_name(x.whirl) : "",
+                 crossing ? format_number(x.frequency_hz).c_str() : "", crossing ? format_number(x.damping).c_str() : "",
+                 crossing ? "" : x.gap.c_str(), crossing ? "" : format_number(x.peak_response).c_str(),
+                 opt(x.amplification_factor).c_str(), opt(x.half_power_low_rpm).c_str(), opt(x.half_power_high_rpm).c_str(),
+                 x.in_speed_range ? 1 : 0, format_number(x.separation_margin_percent).c_str());
+  }
+  cs.commit();
+}
+
+/// The report's head: the sweep, and each model's first unstable rpm (or that it is stable).
+void print_stability(const lin::CampbellResult& r, const lin::CampbellOptions& s, const SimulationCase& c) {
+  std::printf(" AMCD modes versus spin rate: %zu rpm points %g..%g by %g, dt %g s, integrator %s x%d (%.3f s)\n",
+              r.rpms.size(), s.rpm_min, s.rpm_max, s.rpm_step, c.run.time_step, integrator_name(c.run.integrator),
+              c.run.substeps, r.seconds);
+  const char* meaning[3] = {"ideal analog PD", "the real sampled-data loop (ZOH plant, listing PD)",
+                            "the listing's simulation (its integrator at dt)"};
+  if (r.controller_blocks) {
+    meaning[0] = "analog prototypes of the controller blocks";
+    meaning[1] = "the sampled-data loop (ZOH plant, controller blocks)";
+    meaning[2] = "the simulation's step (its integrator and controller blocks at dt)";
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (r.first_unstable_rpm[k]) {
+      std::printf("   %-10s first unstable at %9.3f rpm", lin::model_name(lin::kAllModels[k]), *r.first_unstable_rpm[k]);
+      if (r.boundary_rpm[k]) std::printf(" (boundary %.4f rpm)", *r.boundary_rpm[k]);
+      std::printf(": %s at %.2f Hz  [%s]\n", r.first_unstable_mode[k].c_str(), r.first_unstable_frequency_hz[k], meaning[k]);
+    } else {
+      std::printf("   %-10s stable over the sweep  [%s]\n", lin::model_name(lin::kAllModels[k]), meaning[k]);
+    }
+  }
+  if (r.integration_artifact())
+    std::printf(" note: the simulation and sampled boundaries differ; the difference is an artifact of the integration "
+                "(%s at dt), not of the hardware\n", integrator_name(c.run.integrator));
+}
+
+/// The report's critical speeds: the crossings with the excitation lines and the peak responses,
+/// with their separation margins from the operating speed range (rev/min).
+void print_critical_speeds(const lin::CampbellResult& r) {
+  std::printf(" critical speeds (excitation orders");
+  for (const lin::ExcitationOrder& e : r.excitation_orders) std::printf(" %dX", e.order);
+  std::printf("; operating speed range %g..%g rpm for the separation margin):\n", r.speed_range_min, r.speed_range_max);
+  std::printf("   %-13s %-10s %10s %5s  %-26s %9s %8s %7s %9s\n", "kind", "model", "rpm", "order", "mode (whirl) / gap",
+              "f Hz", "damping", "AF", "margin %");
+  for (const lin::CriticalSpeed& x : r.critical_speeds) {
+    if (x.kind == lin::CriticalSpeedKind::kCrossing) {
+      const std::string what = x.mode + " (" + lin::whirl_name(x.whirl) + ")";
+      std::printf("   %-13s %-10s %10.2f %4dX  %-26s %9.3f %8.4f %7s %9.1f\n", "crossing", lin::model_name(x.model), x.rpm,
+                  x.order, what.c_str(), x.frequency_hz, x.damping, "-", x.separation_margin_percent);
+    } else {
+      std::printf("   %-13s %-10s %10.2f %4dX  %-26s %9.3f %8s %7s %9.1f\n", "peak_response", lin::model_name(x.model), x.rpm,
+                  x.order, x.gap.c_str(), x.order * x.rpm / 60.0, "-", optional_text(x.amplification_factor, "%.3f").c_str(),
+                  x.separation_margin_percent);
+    }
+  }
+  for (const lin::ExcitationOrder& e : r.excitation_orders)
+    if (!e.peak_response && e.order != 1)
+      std::printf("   %dX (%s): crossings only; the linear models' warp inputs are the 2X axial and 3X radial warp\n", e.order,
+                  e.source.c_str());
+  std::printf(" note: %s\n", lin::kCriticalSpeedNote);
+}
+
+int run_campbell(const CampbellCommandOptions& o) {
+  SimulationCase c = build_case(o.case_options);
+  const lin::CampbellOptions s = sweep_options(o);
+  check_outputs(o);
+  CampbellOutputs out = open_outputs(o, c);
+  CampbellPicture picture;
   auto on_point = [&](const lin::CampbellPoint& p) {
-    for (int k = 0; k < 3; ++k) {
-      const bool discrete = lin::kAllModels[k] != lin::ModelKind::kContinuous;
-      for (std::size_t j = 0; j < p.models[k].modes.size(); ++j) {
-        const lin::Mode& m = p.models[k].modes[j];
-        if (csv)
-          std::fprintf(csv->get(), "%s,%.10g,%d,%s,%s,%s,", lin::model_name(lin::kAllModels[k]), p.rpm, m.id, m.label.c_str(),
-                       format_number(m.s.real()).c_str(), format_number(m.s.imag()).c_str());
-        if (csv && discrete)
-          std::fprintf(csv->get(), "%s,%s,%s,", format_number(m.z.real()).c_str(), format_number(m.z.imag()).c_str(),
-                       format_number(std::abs(m.z)).c_str());
-        else if (csv)
-          std::fprintf(csv->get(), ",,,");
-        if (csv)
-          std::fprintf(csv->get(), "%s,%s,%s,%d\n", format_number(m.frequency_hz).c_str(),
-                       format_number(m.natural_frequency_hz).c_str(), format_number(m.damping_ratio).c_str(), m.unstable ? 1 : 0);
-        if (o.plot_file.empty() || m.label.find("memory") != std::string::npos) continue;
-        const bool real = discrete ? m.z.imag() == 0.0 : m.s.imag() == 0.0;
-        if (real || m.damping_ratio >= 0.99) {
-          if (o.real_poles) real_poles[k].push_back({p.rpm, m.frequency_hz, m.damping_ratio});
-        } else if (m.s.imag() > 0.0) {
-          lines[k][m.id].push_back({p.rpm, m.frequency_hz, m.damping_ratio});
-        }
+    for (int k = 0; k < 3; ++k)
+      for (const lin::Mode& m : p.models[k].modes) {
+        if (out.csv) write_mode_row(out.csv->get(), k, p, m);
+        if (!o.plot_file.empty()) add_to_picture(picture, k, p.rpm, m, o.real_poles);
       }
-    }
-    if (tr) {
-      const lin::Transmissibility& t = p.transmissibility;
-      std::fprintf(tr->get(), "%.10g,%s,%s,%s,%s,%s,%s,%s,%s\n", p.rpm, format_number(t.axial_sampled[0]).c_str(),
-                   format_number(t.axial_sampled[1]).c_str(), format_number(t.axial_sampled[2]).c_str(),
-                   format_number(t.axial_continuous[0]).c_str(), format_number(t.radial_sampled[0]).c_str(),
-                   format_number(t.radial_continuous[0]).c_str(), format_number(t.gppp_sampled * kIn).c_str(),
-                   format_number(t.gppp_continuous * kIn).c_str());
-    }
+    if (out.tr) write_transmissibility_row(out.tr->get(), p);
   };
   lin::CampbellResult r;
   try {
@@ -132,84 +240,24 @@ int run_campbell(const CampbellCommandOptions& o) {
   } catch (const lin::LinearizationError& e) {
     throw InputError(e.what());
   }
-  const double seconds = r.seconds;
   // The tables into place (a failed write: exit 2, the previous files left as they were).
-  if (csv) csv->commit();
-  if (tr) tr->commit();
-  if (cs) {
-    std::FILE* f = cs->get();
-    std::fprintf(f, "# amcd campbell critical speeds: %s\n", lin::kCriticalSpeedNote);
-    std::fprintf(f, "kind,model,rpm,order,mode,mode_id,whirl,frequency_hz,damping,gap,peak_response,amplification_factor,"
-                    "half_power_low_rpm,half_power_high_rpm,in_speed_range,separation_margin_percent\n");
-    auto opt = [](const std::optional<double>& v) { return v ? format_number(*v) : std::string(); };
-    for (const lin::CriticalSpeed& x : r.critical_speeds) {
-      const bool crossing = x.kind == lin::CriticalSpeedKind::kCrossing;
-      std::fprintf(f, "%s,%s,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%d,%s\n", lin::critical_speed_kind_name(x.kind),
-                   lin::model_name(x.model), format_number(x.rpm).c_str(), x.order, crossing ? x.mode.c_str() : "",
-                   crossing ? std::to_string(x.mode_id).c_str() : "", crossing ? lin::whirl_name(x.whirl) : "",
-                   crossing ? format_number(x.frequency_hz).c_str() : "", crossing ? format_number(x.damping).c_str() : "",
-                   crossing ? "" : x.gap.c_str(), crossing ? "" : format_number(x.peak_response).c_str(),
-                   opt(x.amplification_factor).c_str(), opt(x.half_power_low_rpm).c_str(), opt(x.half_power_high_rpm).c_str(),
-                   x.in_speed_range ? 1 : 0, format_number(x.separation_margin_percent).c_str());
-    }
-    cs->commit();
-  }
-
+  if (out.csv) out.csv->commit();
+  if (out.tr) out.tr->commit();
+  if (out.cs) write_critical_speeds(*out.cs, r);
   if (!o.quiet) {
-    std::printf(" AMCD modes versus spin rate: %zu rpm points %g..%g by %g, dt %g s, integrator %s x%d (%.3f s)\n",
-                r.rpms.size(), s.rpm_min, s.rpm_max, s.rpm_step, c.run.time_step, integrator_name(c.run.integrator),
-                c.run.substeps, seconds);
-    const char* meaning[3] = {"ideal analog PD", "the real sampled-data loop (ZOH plant, listing PD)",
-                              "the listing's simulation (its integrator at dt)"};
-    if (r.controller_blocks) {
-      meaning[0] = "analog prototypes of the controller blocks";
-      meaning[1] = "the sampled-data loop (ZOH plant, controller blocks)";
-      meaning[2] = "the simulation's step (its integrator and controller blocks at dt)";
-    }
-    for (int k = 0; k < 3; ++k) {
-      if (r.first_unstable_rpm[k]) {
-        std::printf("   %-10s first unstable at %9.3f rpm", lin::model_name(lin::kAllModels[k]), *r.first_unstable_rpm[k]);
-        if (r.boundary_rpm[k]) std::printf(" (boundary %.4f rpm)", *r.boundary_rpm[k]);
-        std::printf(": %s at %.2f Hz  [%s]\n", r.first_unstable_mode[k].c_str(), r.first_unstable_frequency_hz[k], meaning[k]);
-      } else {
-        std::printf("   %-10s stable over the sweep  [%s]\n", lin::model_name(lin::kAllModels[k]), meaning[k]);
-      }
-    }
-    if (r.integration_artifact())
-      std::printf(" note: the simulation and sampled boundaries differ; the difference is an artifact of the integration "
-                  "(%s at dt), not of the hardware\n", integrator_name(c.run.integrator));
-    std::printf(" critical speeds (excitation orders");
-    for (const lin::ExcitationOrder& e : r.excitation_orders) std::printf(" %dX", e.order);
-    std::printf("; operating speed range %g..%g rpm for the separation margin):\n", r.speed_range_min, r.speed_range_max);
-    std::printf("   %-13s %-10s %10s %5s  %-26s %9s %8s %7s %9s\n", "kind", "model", "rpm", "order", "mode (whirl) / gap",
-                "f Hz", "damping", "AF", "margin %");
-    for (const lin::CriticalSpeed& x : r.critical_speeds) {
-      if (x.kind == lin::CriticalSpeedKind::kCrossing) {
-        const std::string what = x.mode + " (" + lin::whirl_name(x.whirl) + ")";
-        std::printf("   %-13s %-10s %10.2f %4dX  %-26s %9.3f %8.4f %7s %9.1f\n", "crossing", lin::model_name(x.model), x.rpm,
-                    x.order, what.c_str(), x.frequency_hz, x.damping, "-", x.separation_margin_percent);
-      } else {
-        std::printf("   %-13s %-10s %10.2f %4dX  %-26s %9.3f %8s %7s %9.1f\n", "peak_response", lin::model_name(x.model), x.rpm,
-                    x.order, x.gap.c_str(), x.order * x.rpm / 60.0, "-", optional_text(x.amplification_factor, "%.3f").c_str(),
-                    x.separation_margin_percent);
-      }
-    }
-    for (const lin::ExcitationOrder& e : r.excitation_orders)
-      if (!e.peak_response && e.order != 1)
-        std::printf("   %dX (%s): crossings only; the linear models' warp inputs are the 2X axial and 3X radial warp\n", e.order,
-                    e.source.c_str());
-    std::printf(" note: %s\n", lin::kCriticalSpeedNote);
+    print_stability(r, s, c);
+    print_critical_speeds(r);
   }
-  if (js) {
-    js->write(lin::to_json(r).dump(2) + "\n");
-    js->commit();
+  if (out.js) {
+    out.js->write(lin::to_json(r).dump(2) + "\n");
+    out.js->commit();
   }
   if (!o.plot_file.empty()) {
-    if (script_out) {
-      script_out->write(campbell_script(r, lines, real_poles, o.real_poles, o.plot_file));
-      script_out->commit();
+    if (out.script_out) {
+      out.script_out->write(campbell_script(r, picture.lines, picture.real_poles, o.real_poles, o.plot_file));
+      out.script_out->commit();
     }
-    draw_picture([&](const std::string& file) { return campbell_script(r, lines, real_poles, o.real_poles, file); },
+    draw_picture([&](const std::string& file) { return campbell_script(r, picture.lines, picture.real_poles, o.real_poles, file); },
                  o.plot_file, "--plot");
   }
   return kExitOk;

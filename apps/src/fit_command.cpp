@@ -44,23 +44,33 @@ const char* const kScheduleFromData[][2] = {
     {"--rpm-final", "each run ends at its data's last row"},
 };
 
-int run_fit(const FitOptions& o) {
-  // Not an error (a script may pass the synthetic case's options to both synth-data and
-  // fit-warp), but never silent.
+/// Schedule options given though the data's schedule is used: not an error (a script may pass
+/// the synthetic case's options to both synth-data and fit-warp), but never silent.
+void note_schedule_options(const FitOptions& o) {
   for (const auto& [option, why] : kScheduleFromData)
     if (option_given(o.case_options, option))
       std::fprintf(stderr, "amcd fit-warp: note: %s is not used: %s\n", option, why);
-  const SimulationCase base = build_case(o.case_options, false);  // fit_warp takes the schedule from the data
+}
+
+/// The fit's request from the options (whether --rpm-initial was given among them).
+opt::FitRequest fit_request(const FitOptions& o) {
   o.request_options.finish();
   opt::FitRequest request = o.request;
   request.rpm_initial_given = option_given(o.case_options, "--rpm-initial");
-  opt::WarpFitOptions w;
+  return request;
+}
+
+/// The fit's settings from the request (a bad request names its options).
+opt::WarpFitOptions fit_options(const FitOptions& o, const opt::FitRequest& request) {
   try {
-    w = opt::make_fit_options(request);
+    return opt::make_fit_options(request);
   } catch (const amcd::InputError& e) {
     throw InputError(with_flags(e.what(), o.request_options.keywords()));
   }
-  // Option combinations and output paths first: nothing is opened (or emptied) before they pass.
+}
+
+/// Option combinations and output paths first: nothing is opened (or emptied) before they pass.
+void check_outputs(const FitOptions& o) {
   if (!o.plot_file.empty() && o.csv_file.empty()) throw InputError("--plot needs --csv FILE (the plot reads that table)");
   std::vector<std::pair<std::string, std::string>> inputs{{"--config", o.case_options.config_file}};
   for (const std::string& path : o.data) inputs.emplace_back("--data", path);
@@ -69,19 +79,22 @@ int run_fit(const FitOptions& o) {
     check_output_path({option, path}, inputs);
     inputs.emplace_back(option, path);  // and the outputs differ from each other
   }
-  std::unique_ptr<OutputFile> js, csv;
-  if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
-  if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
+}
 
-  std::vector<opt::MeasuredRun> runs;
-  opt::WarpFitResult r;
+/// The measured runs read into *runs, and the fit to them.
+opt::WarpFitResult fit_runs(const FitOptions& o, const SimulationCase& base, const opt::WarpFitOptions& w,
+                            std::vector<opt::MeasuredRun>* runs) {
   try {
-    for (const std::string& path : o.data) runs.push_back(opt::read_measured(path, opt::split_list(o.columns)));
-    r = opt::fit_warp(base, runs, w);
+    for (const std::string& path : o.data) runs->push_back(opt::read_measured(path, opt::split_list(o.columns)));
+    return opt::fit_warp(base, *runs, w);
   } catch (const opt::DataError& e) {
     throw InputError(with_flags(e.what(), {"dt", "spin_torque", "rpm_initial", "harmonics"}));
   }
+}
 
+/// The report: the fit's work, each parameter's start, estimate and standard deviation, the
+/// sensor offsets per run, and the residual.
+void print_estimates(const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitResult& r) {
   std::printf(" amcd fit-warp: %zu run(s), %d simulations, %d Ceres iterations, %s; linear solver %s\n", runs.size(),
               r.evaluations, r.iterations, r.converged ? "converged" : ("stopped: " + r.termination).c_str(),
               r.linear_solver.c_str());
@@ -103,7 +116,10 @@ int run_fit(const FitOptions& o) {
   std::printf(" residual RMS %.4g (normalized by the noise%s), %.4E raw\n", r.residual_rms,
               r.noise_estimated ? ", estimated from the residuals" : "", r.residual_rms_raw);
   if (!r.covariance_note.empty()) std::printf(" note: %s\n", r.covariance_note.c_str());
-  // A fitted parameter given as a case option is a start value the fit may replace: say so.
+}
+
+/// A fitted parameter given as a case option is a start value the fit may replace: say so.
+void note_replaced_starts(const FitOptions& o, const opt::WarpFitResult& r) {
   const auto& table = case_parameters();
   for (const auto& p : r.parameters)
     for (std::size_t i = 0; i < table.size(); ++i)
@@ -114,30 +130,50 @@ int run_fit(const FitOptions& o) {
                     p.unit.c_str(),
                     p.unit == "in" ? "the linear warp transmissibility's estimate from the data"
                                    : "the start the fit derives from the data");
+}
+
+/// The --csv table: each run's data against the fitted model, row by row (in; A for CRBAR),
+/// committed.
+void write_fit_table(OutputFile& csv, const std::vector<opt::MeasuredRun>& runs, const opt::WarpFitResult& r) {
+  std::FILE* f = csv.get();
+  std::fprintf(f, "# amcd fit-warp: the data against the fitted model (in; A for CRBAR)\n");
+  std::fprintf(f, "file,kind,line,TIME,RPM,column,measured,fitted,residual\n");
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const opt::MeasuredRun& d = runs[k];
+    const opt::RunFit& fit = r.runs[k];
+    for (std::size_t c = 0; c < d.columns.size(); ++c)
+      for (std::size_t i = 0; i < d.time.size(); ++i) {
+        const double rpm = d.rpm.empty() ? fit.model_rpm[i] : d.rpm[i];
+        std::fprintf(f, "%s,%s,%d,%s,%s,%s,%s,%s,%s\n", d.path.c_str(),
+                     d.kind == opt::DataKind::kIntervals ? "intervals" : "history", d.line[i],
+                     format_number(d.time[i]).c_str(), format_number(rpm).c_str(), d.columns[c].c_str(),
+                     format_number(d.values[c][i]).c_str(), format_number(fit.fitted[c][i]).c_str(),
+                     format_number(fit.fitted[c][i] - d.values[c][i]).c_str());
+      }
+  }
+  csv.commit();
+}
+
+int run_fit(const FitOptions& o) {
+  note_schedule_options(o);
+  const SimulationCase base = build_case(o.case_options, false);  // fit_warp takes the schedule from the data
+  const opt::FitRequest request = fit_request(o);
+  const opt::WarpFitOptions w = fit_options(o, request);
+  check_outputs(o);
+  std::unique_ptr<OutputFile> js, csv;
+  if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
+  if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
+
+  std::vector<opt::MeasuredRun> runs;
+  const opt::WarpFitResult r = fit_runs(o, base, w, &runs);
+  print_estimates(runs, r);
+  note_replaced_starts(o, r);
 
   if (js) {
     js->write(opt::to_json(r, request).dump(2) + "\n");
     js->commit();
   }
-  if (csv) {
-    std::FILE* f = csv->get();
-    std::fprintf(f, "# amcd fit-warp: the data against the fitted model (in; A for CRBAR)\n");
-    std::fprintf(f, "file,kind,line,TIME,RPM,column,measured,fitted,residual\n");
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      const opt::MeasuredRun& d = runs[k];
-      const opt::RunFit& fit = r.runs[k];
-      for (std::size_t c = 0; c < d.columns.size(); ++c)
-        for (std::size_t i = 0; i < d.time.size(); ++i) {
-          const double rpm = d.rpm.empty() ? fit.model_rpm[i] : d.rpm[i];
-          std::fprintf(f, "%s,%s,%d,%s,%s,%s,%s,%s,%s\n", d.path.c_str(),
-                       d.kind == opt::DataKind::kIntervals ? "intervals" : "history", d.line[i],
-                       format_number(d.time[i]).c_str(), format_number(rpm).c_str(), d.columns[c].c_str(),
-                       format_number(d.values[c][i]).c_str(), format_number(fit.fitted[c][i]).c_str(),
-                       format_number(fit.fitted[c][i] - d.values[c][i]).c_str());
-        }
-    }
-    csv->commit();
-  }
+  if (csv) write_fit_table(*csv, runs, r);
   if (!o.plot_file.empty()) {
     draw_picture([&](const std::string& file) { return fit_plot(runs, r, file).script; }, o.plot_file, "--plot");
   }

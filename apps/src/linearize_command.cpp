@@ -73,15 +73,20 @@ void print_loops(const char* title, const std::vector<lin::LoopResponse>& loops)
   }
 }
 
-int run_linearize(const LinearizeOptions& o) {
-  SimulationCase c = build_case(o.case_options);
+/// The analysis's settings from the options, checked.
+lin::AnalysisOptions analysis_options(const LinearizeOptions& o) {
   lin::AnalysisOptions analysis;
   analysis.rpm = o.rpm;
   analysis.points = o.points;
   analysis.zones = o.zones.limits;
   analysis.keep_neutral_states = !o.no_neutral_states;
   if (std::string why; !analysis.IsValid(&why)) throw InputError(with_flags(why, {"rpm", "points", "iso_ab", "iso_bc", "iso_cd"}));
-  // Output paths first: nothing is opened before they pass.
+  return analysis;
+}
+
+/// Output paths first: nothing is opened before they pass (each differs from the case file and
+/// from the outputs after it).
+void check_outputs(const LinearizeOptions& o) {
   const std::string& config = o.case_options.config_file;
   const std::vector<std::pair<std::string, std::string>> outputs{
       {"--json", o.json_file}, {"--sensitivity", o.sensitivity_file}, {"--matlab", o.matlab_file},
@@ -91,27 +96,29 @@ int run_linearize(const LinearizeOptions& o) {
     others.insert(others.end(), outputs.begin() + i + 1, outputs.end());
     check_output_path(outputs[i], others);
   }
-  std::unique_ptr<OutputFile> json_out, sens_out, matlab_out;
-  if (!o.json_file.empty()) json_out = std::make_unique<OutputFile>(o.json_file, "--json");
-  if (!o.sensitivity_file.empty()) sens_out = std::make_unique<OutputFile>(o.sensitivity_file, "--sensitivity");
-  if (!o.matlab_file.empty()) matlab_out = std::make_unique<OutputFile>(o.matlab_file, "--matlab");
+}
 
-  lin::LinearizationReport report;
-  try {
-    report = lin::analyse(c, analysis);
-  } catch (const lin::LinearizationError& e) {
-    throw InputError(e.what());
-  }
+/// The document outputs asked for (null: not asked for), each renamed into place when committed.
+struct LinearizeOutputs {
+  std::unique_ptr<OutputFile> json_out, sens_out, matlab_out;
+};
+
+LinearizeOutputs open_outputs(const LinearizeOptions& o) {
+  LinearizeOutputs out;
+  if (!o.json_file.empty()) out.json_out = std::make_unique<OutputFile>(o.json_file, "--json");
+  if (!o.sensitivity_file.empty()) out.sens_out = std::make_unique<OutputFile>(o.sensitivity_file, "--sensitivity");
+  if (!o.matlab_file.empty()) out.matlab_out = std::make_unique<OutputFile>(o.matlab_file, "--matlab");
+  return out;
+}
+
+/// The report's operating point: the gaps (in), the rotor's state and the currents (A), the
+/// equilibrium's residual, each station's stiffness, and the controller blocks' set points.
+void print_operating_point(const lin::LinearizationReport& report, double rpm) {
   const lin::LinearModels& m = report.models;
   const lin::OperatingPoint& p = m.point;
   const lin::BearingStiffness& k = report.stiffness;
-  const auto& modes = report.modes;
-  const lin::ModalAnalysis& open_modes = report.open_loop;
-  const lin::Transmissibility& t = report.transmissibility;
-
-  // Report.
   std::printf(" AMCD linearization at %.3f rpm (OMG3 = %.6f rad/s), controller period dt = %g s, integrator %s x%d\n",
-              o.rpm, p.spin_rate, m.dt, integrator_name(m.integrator), m.substeps);
+              rpm, p.spin_rate, m.dt, integrator_name(m.integrator), m.substeps);
   std::printf(" operating point: X30 = %.9E / %.9E / %.9E in (stations A/B/C, the listing's secant)%s\n",
               p.equilibrium_gap[0] * kIn, p.equilibrium_gap[1] * kIn, p.equilibrium_gap[2] * kIn,
               p.refined ? "; Newton-polished for the differing set points" : "");
@@ -125,13 +132,21 @@ int run_linearize(const LinearizeOptions& o) {
                 k.axial[st].current_gain, k.axial[st].closed_loop_stiffness / kIn, k.axial[st].closed_loop_damping / kIn);
   std::printf("   radial    %12.3f %12.5f %13.3f %12.5f   (KRM, KRB)\n", k.radial[0].position_stiffness / kIn,
               k.radial[0].current_gain, k.radial[0].closed_loop_stiffness / kIn, k.radial[0].closed_loop_damping / kIn);
-  const bool blocks = m.controller_blocks;
-  if (blocks)
+  if (m.controller_blocks)
     std::printf(" controller blocks (the case's tables): set points %.9E / %.9E / %.9E in, commands %.6f/%.6f/%.6f A;"
                 " %zu controller states\n",
                 p.set_point[0] * kIn, p.set_point[1] * kIn, p.set_point[2] * kIn, p.command[0], p.command[1],
                 p.command[2], p.controller_state.size());
-  print_modes("open loop (currents held)", open_modes, false);
+}
+
+/// The report's models: the open loop's and the three closed loops' modes, the station loops'
+/// margins, and the warp transmissibility.
+void print_models(const lin::LinearizationReport& report) {
+  const lin::LinearModels& m = report.models;
+  const auto& modes = report.modes;
+  const lin::Transmissibility& t = report.transmissibility;
+  const bool blocks = m.controller_blocks;
+  print_modes("open loop (currents held)", report.open_loop, false);
   print_modes(blocks ? "continuous closed loop (the blocks' prototypes)" : "continuous closed loop (analog PD)", modes[0], false);
   print_modes(blocks ? "sampled (ZOH plant, the controller blocks)" : "sampled (ZOH plant, the listing's PD)", modes[1], true);
   print_modes("simulation (one step of the simulator)", modes[2], true);
@@ -148,20 +163,26 @@ int run_linearize(const LinearizeOptions& o) {
   std::printf(" warp transmissibility: axial 2/rev |GAA|/WAL = %.4f (sampled), %.4f (continuous); predicted GPPP %.4E in;"
               " radial 3/rev |GRA|/WRL = %.4f\n",
               t.axial_sampled[0], t.axial_continuous[0], t.gppp_sampled * kIn, t.radial_sampled[0]);
-  std::fflush(stdout);
+}
 
-  if (sens_out) {
-    write_frequency_response_csv(sens_out->get(), report);
-    sens_out->commit();
+/// The documents into place: the frequency responses, the JSON, the MATLAB script.
+void write_documents(LinearizeOutputs& out, const lin::LinearizationReport& report) {
+  if (out.sens_out) {
+    write_frequency_response_csv(out.sens_out->get(), report);
+    out.sens_out->commit();
   }
-  if (json_out) {
-    json_out->write(lin::to_json(report).dump(2) + "\n");
-    json_out->commit();
+  if (out.json_out) {
+    out.json_out->write(lin::to_json(report).dump(2) + "\n");
+    out.json_out->commit();
   }
-  if (matlab_out) {
-    matlab_out->write(matlab_script(report));
-    matlab_out->commit();
+  if (out.matlab_out) {
+    out.matlab_out->write(matlab_script(report));
+    out.matlab_out->commit();
   }
+}
+
+/// The pictures asked for: the sensitivity, Bode and Nyquist diagrams.
+void draw_pictures(const LinearizeOptions& o, const lin::LinearizationReport& report) {
   struct Picture {
     const std::string* file;
     const char* option;
@@ -173,6 +194,24 @@ int run_linearize(const LinearizeOptions& o) {
     if (p.file->empty()) continue;
     draw_picture([&](const std::string& file) { return p.script(report, file); }, *p.file, p.option);
   }
+}
+
+int run_linearize(const LinearizeOptions& o) {
+  SimulationCase c = build_case(o.case_options);
+  const lin::AnalysisOptions analysis = analysis_options(o);
+  check_outputs(o);
+  LinearizeOutputs out = open_outputs(o);
+  lin::LinearizationReport report;
+  try {
+    report = lin::analyse(c, analysis);
+  } catch (const lin::LinearizationError& e) {
+    throw InputError(e.what());
+  }
+  print_operating_point(report, o.rpm);
+  print_models(report);
+  std::fflush(stdout);
+  write_documents(out, report);
+  draw_pictures(o, report);
   return kExitOk;
 }
 

@@ -359,33 +359,29 @@ void report(const Study& study, const std::string& summary_path, const std::stri
   draw_picture([&](const std::string& file) { return sweep_plot(study, file, rows, summary).script; }, plot_file, "--plot");
 }
 
-int run_sweep(const SweepOptions& o) {
-  int rank = 0, size = 1;
-#ifdef AMCD_HAVE_MPI
-  int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  struct Finalize {
-    ~Finalize() { MPI_Finalize(); }
-  } finalize;
-#endif
-  const Study study = read_study(o.study);
-  const StudySpec& s = study.spec;
+/// The output's path (--out, else the study's `out`), once the options' ranges and the study's
+/// work bound pass: before anything is written, the rows held for the sorted file and the
+/// summary, and the linear sweeps on the threads.
+std::string checked_output(const SweepOptions& o, const Study& study) {
   const std::string out = !o.out.empty() ? o.out : study.out;
   if (out.empty()) throw InputError("--out FILE.csv is required (or out = \"FILE.csv\" in the study)");
   if (o.threads < 0 || o.threads > 1024) throw InputError("--threads must be in 0..1024 (0: all cores)");
-  // The work bound, before anything is written: the rows held for the sorted file and the
-  // summary, and the linear sweeps on the threads.
-  if (std::string why = optimize::check_study_work(s, o.threads, o.max_memory_mb); !why.empty())
+  if (std::string why = optimize::check_study_work(study.spec, o.threads, o.max_memory_mb); !why.empty())
     throw InputError(o.study + ": " + with_flags(why, {"max_memory_mb"}));
-  const std::string header = header_of(s), key = study_key(s);
-  const long total = s.cases();
+  return out;
+}
 
-  // The output, its summary and picture: not the study, not a directory, not each other
-  // (checked on every rank, before the run).
-  const std::string summary_path = !o.json_file.empty() ? o.json_file : out + ".summary.json";
-  const std::string plot_file = !o.plot_file.empty() ? o.plot_file : default_plot_file(s, out);
+/// The files beside --out: the summary, the picture and the lock.
+struct SweepPaths {
+  std::string summary, plot, lock;
+};
+
+/// The output, its summary and picture: not the study, not a directory, not each other
+/// (checked on every rank, before the run).
+SweepPaths check_paths(const SweepOptions& o, const StudySpec& s, const std::string& out) {
+  SweepPaths paths;
+  paths.summary = !o.json_file.empty() ? o.json_file : out + ".summary.json";
+  paths.plot = !o.plot_file.empty() ? o.plot_file : default_plot_file(s, out);
   if (o.no_plot && !o.plot_file.empty()) throw InputError("--plot and --no-plot exclude each other");
   // The rows stream into a regular file that the sweep completes, sorts and --resume reads back:
   // standard output, a device or a FIFO cannot be.
@@ -401,36 +397,47 @@ int run_sweep(const SweepOptions& o) {
       same_file(out, "/dev/stderr"))
     throw InputError("--out " + out + ": names a standard stream or a device, not a file of its own; a sweep streams "
                      "its rows into a file that it sorts when done and --resume completes");
-  const std::string lock_path = out + ".lock";
+  paths.lock = out + ".lock";
   check_output_path({"--out", out}, {{"--study", o.study}});
-  check_output_path({"--json", summary_path}, {{"--study", o.study}, {"--out", out}, {"--out's lock file", lock_path}});
+  check_output_path({"--json", paths.summary}, {{"--study", o.study}, {"--out", out}, {"--out's lock file", paths.lock}});
   if (!o.no_plot)
-    check_output_path({"--plot", plot_file}, {{"--study", o.study}, {"--out", out}, {"--json", summary_path},
-                                               {"--out's lock file", lock_path}});
+    check_output_path({"--plot", paths.plot}, {{"--study", o.study}, {"--out", out}, {"--json", paths.summary},
+                                               {"--out's lock file", paths.lock}});
+  return paths;
+}
 
-  // Rank 0 owns the file. It holds an advisory lock (flock on OUT.lock beside it, kept for the
-  // whole run) so a second sweep on the same --out is refused at once; then the header and what
-  // is already done (--resume) go through a temporary file renamed over --out (the kept rows
-  // are never truncated), and the new rows are appended to --out as they finish (readable,
-  // and what a --resume after a kill continues from).
+/// Rank 0's hold on --out: the cases already done, the file the new rows are appended to, and
+/// the lock kept for the whole run.
+struct SweepOutput {
   std::map<long, CaseResult> done;
   std::unique_ptr<OutputFile> file;
   OutputLock lock;
-  if (rank == 0) {
-    lock = OutputLock(out, "--out");
-    if (o.resume) done = read_done(out, s, key, header, true);
-    {
-      OutputFile start(out, "--out");
-      start.write(header + "\n");
-      for (const auto& [i, r] : done) start.write(row_of(s, key, r) + "\n");
-      start.commit();
-    }
-    file = std::make_unique<OutputFile>(out, "--out", OutputFile::Mode::kAppend);
-    if (!o.quiet)
-      std::fprintf(stderr, "amcd sweep: %ld cases, %zu already done, %d rank(s)%s\n", total, done.size(), size,
-                   kMpiNote);
+};
+
+/// Rank 0 owns the file. It holds an advisory lock (flock on OUT.lock beside it, kept for the
+/// whole run) so a second sweep on the same --out is refused at once; then the header and what
+/// is already done (--resume) go through a temporary file renamed over --out (the kept rows
+/// are never truncated), and the new rows are appended to --out as they finish (readable,
+/// and what a --resume after a kill continues from).
+void start_output(const SweepOptions& o, const StudySpec& s, const std::string& out, const std::string& key,
+                  const std::string& header, int size, SweepOutput& output) {
+  output.lock = OutputLock(out, "--out");
+  if (o.resume) output.done = read_done(out, s, key, header, true);
+  {
+    OutputFile start(out, "--out");
+    start.write(header + "\n");
+    for (const auto& [i, r] : output.done) start.write(row_of(s, key, r) + "\n");
+    start.commit();
   }
-  // Every rank learns which cases are done.
+  output.file = std::make_unique<OutputFile>(out, "--out", OutputFile::Mode::kAppend);
+  if (!o.quiet)
+    std::fprintf(stderr, "amcd sweep: %ld cases, %zu already done, %d rank(s)%s\n", s.cases(), output.done.size(), size,
+                 kMpiNote);
+}
+
+/// This rank's cases: every size-th from its rank on, less those done (every rank learns from
+/// rank 0 which cases are). *todo_all: the cases left to compute over all ranks.
+std::vector<long> cases_of_rank(long total, const std::map<long, CaseResult>& done, int rank, int size, long* todo_all) {
   std::vector<char> is_done(static_cast<std::size_t>(total), 0);
   for (const auto& [i, r] : done) is_done[i] = 1;
 #ifdef AMCD_HAVE_MPI
@@ -439,56 +446,80 @@ int run_sweep(const SweepOptions& o) {
   std::vector<long> mine;
   for (long i = rank; i < total; i += size)
     if (!is_done[i]) mine.push_back(i);
-  long todo_all = 0;
-  for (char d : is_done) todo_all += !d;
+  *todo_all = 0;
+  for (char d : is_done) *todo_all += !d;
+  return mine;
+}
 
-  // The library's workers compute; this thread writes (rank 0) or sends (others): MPI from one thread only.
-  const auto start = std::chrono::steady_clock::now();
-  auto last = start;
-  long written = 0;
-  auto write_row = [&](const std::string& row) {
-    file->write(row + "\n");
-    file->check();  // a failed write (a full disk) stops the sweep: exit 2, the rows before it kept
-    ++written;
+/// Rank 0's writer of the new rows into --out as they finish, with a progress line on standard
+/// error at most once a second (and at the last row).
+class RowWriter {
+ public:
+  /// `kept`: the rows already done; `todo_all`: the rows to come from all ranks.
+  RowWriter(OutputFile* file, bool quiet, long total, long kept, long todo_all)
+      : file_(file), quiet_(quiet), total_(total), kept_(kept), todo_all_(todo_all) {}
+
+  void write(const std::string& row) {
+    file_->write(row + "\n");
+    file_->check();  // a failed write (a full disk) stops the sweep: exit 2, the rows before it kept
+    ++written_;
     const auto now = std::chrono::steady_clock::now();
-    if (!o.quiet && (std::chrono::duration<double>(now - last).count() >= 1.0 || written == todo_all)) {
-      last = now;
-      const double elapsed = std::chrono::duration<double>(now - start).count();
-      const double rate = written / std::max(elapsed, 1e-9);
-      std::fprintf(stderr, "amcd sweep: %ld/%ld done, %.2f cases/s, about %.0f s left\n", written + static_cast<long>(done.size()),
-                   total, rate, (todo_all - written) / std::max(rate, 1e-9));
+    if (!quiet_ && (std::chrono::duration<double>(now - last_).count() >= 1.0 || written_ == todo_all_)) {
+      last_ = now;
+      const double elapsed = std::chrono::duration<double>(now - start_).count();
+      const double rate = written_ / std::max(elapsed, 1e-9);  // cases/s
+      std::fprintf(stderr, "amcd sweep: %ld/%ld done, %.2f cases/s, about %.0f s left\n", written_ + kept_,
+                   total_, rate, (todo_all_ - written_) / std::max(rate, 1e-9));
     }
-  };
-  int ranks_finished = 1;  // rank 0 counts itself when its workers are done
-  std::map<long, std::string> linear_failures;  // case -> why its linear check failed (rank 0)
+  }
+  long written() const { return written_; }
+  std::chrono::steady_clock::time_point start() const { return start_; }
+
+ private:
+  OutputFile* file_;
+  bool quiet_;
+  long total_, kept_, todo_all_;
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_ = start_;
+  long written_ = 0;
+};
+
 #ifdef AMCD_HAVE_MPI
-  // Rows (tag 1) and end-of-work notes (tag 2) from the other ranks.
-  auto receive = [&](bool wait) {
-    while (true) {
-      int flag = 1;
-      MPI_Status st;
-      if (wait) MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
-      else MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-      if (!flag) return;
-      int n = 0;
-      MPI_Get_count(&st, MPI_CHAR, &n);
-      std::string row(static_cast<std::size_t>(n), '\0');
-      MPI_Recv(row.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      if (st.MPI_TAG == 1) {
-        // A row, then after a newline the reason of a linear_failed case.
-        const std::size_t newline = row.find('\n');
-        if (newline != std::string::npos) {
-          linear_failures[std::stol(row.substr(0, row.find(',')))] = row.substr(newline + 1);
-          row.resize(newline);
-        }
-        write_row(row);
-      } else {
-        ++ranks_finished;
+/// Rank 0: rows (tag 1) and end-of-work notes (tag 2) from the other ranks. `wait`: one
+/// message, waited for; otherwise every message that has arrived.
+void receive_rows(bool wait, RowWriter& writer, std::map<long, std::string>& linear_failures, int& ranks_finished) {
+  while (true) {
+    int flag = 1;
+    MPI_Status st;
+    if (wait) MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+    else MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+    if (!flag) return;
+    int n = 0;
+    MPI_Get_count(&st, MPI_CHAR, &n);
+    std::string row(static_cast<std::size_t>(n), '\0');
+    MPI_Recv(row.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (st.MPI_TAG == 1) {
+      // A row, then after a newline the reason of a linear_failed case.
+      const std::size_t newline = row.find('\n');
+      if (newline != std::string::npos) {
+        linear_failures[std::stol(row.substr(0, row.find(',')))] = row.substr(newline + 1);
+        row.resize(newline);
       }
-      if (wait) return;
+      writer.write(row);
+    } else {
+      ++ranks_finished;
     }
-  };
+    if (wait) return;
+  }
+}
 #endif
+
+/// This rank's cases, computed by the library's workers; this thread writes their rows (rank
+/// 0) or sends them to rank 0 (MPI from one thread only), and rank 0 waits for every rank.
+/// `linear_failures`: rank 0's reasons of the linear_failed cases, by case.
+optimize::StudyResult run_cases(const SweepOptions& o, const StudySpec& s, const std::string& key,
+                                const std::vector<long>& mine, int rank, int size, RowWriter& writer,
+                                std::map<long, std::string>& linear_failures) {
   optimize::StudyRunOptions run;
   run.threads = o.threads;
   run.batch = o.batch;
@@ -496,13 +527,16 @@ int run_sweep(const SweepOptions& o) {
   run.keep_results = false;
   run.max_memory_mb = o.max_memory_mb;
 #ifdef AMCD_HAVE_MPI
-  if (rank == 0 && size > 1) run.on_wait = [&] { receive(false); };
+  int ranks_finished = 1;  // rank 0 counts itself when its workers are done
+  if (rank == 0 && size > 1) run.on_wait = [&] { receive_rows(false, writer, linear_failures, ranks_finished); };
+#else
+  (void)size;
 #endif
   const optimize::StudyResult result = optimize::run_study(s, run, [&](const CaseResult& r) {
     const std::string row = row_of(s, key, r);
     if (rank == 0) {
       if (!r.linear_failure.empty()) linear_failures[r.index] = r.linear_failure;
-      write_row(row);
+      writer.write(row);
     } else {
 #ifdef AMCD_HAVE_MPI
       const std::string message = r.linear_failure.empty() ? row : row + "\n" + r.linear_failure;
@@ -515,39 +549,76 @@ int run_sweep(const SweepOptions& o) {
     char none = 0;
     MPI_Send(&none, 0, MPI_CHAR, 0, 2, MPI_COMM_WORLD);
   } else {
-    while (ranks_finished < size) receive(true);
+    while (ranks_finished < size) receive_rows(true, writer, linear_failures, ranks_finished);
   }
 #endif
-  if (rank != 0) return kExitOk;
+  return result;
+}
 
-  // The finished file, sorted by case: the same bytes however the work was split.
-  // The rewrite goes to a temporary file renamed over the streamed one only when complete and
-  // checked: a failure here (a full disk) is exit 2 and leaves the streamed rows as they were.
-  file->commit();
-  file.reset();
+/// The finished file, sorted by case: the same bytes however the work was split. The rewrite
+/// goes to a temporary file renamed over the streamed one only when complete and checked: a
+/// failure here (a full disk) is exit 2 and leaves the streamed rows as they were. Returns the
+/// rows, each with its linear failure's reason.
+std::vector<CaseResult> sort_output(const std::string& out, const StudySpec& s, const std::string& key,
+                                    const std::string& header, const std::map<long, std::string>& linear_failures) {
   const std::map<long, CaseResult> all = read_done(out, s, key, header, false);
   std::vector<CaseResult> rows;
   rows.reserve(all.size());
-  {
-    OutputFile sorted(out, "--out");
-    sorted.write(header + "\n");
-    for (const auto& [i, r] : all) {
-      sorted.write(row_of(s, key, r) + "\n");
-      rows.push_back(r);
-      if (const auto reason = linear_failures.find(i); reason != linear_failures.end()) rows.back().linear_failure = reason->second;
-    }
-    sorted.commit();
+  OutputFile sorted(out, "--out");
+  sorted.write(header + "\n");
+  for (const auto& [i, r] : all) {
+    sorted.write(row_of(s, key, r) + "\n");
+    rows.push_back(r);
+    if (const auto reason = linear_failures.find(i); reason != linear_failures.end()) rows.back().linear_failure = reason->second;
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!o.quiet)
-    std::fprintf(stderr, "amcd sweep: %ld cases computed in %.1f s (%.2f cases/s) on %d rank(s) x %d thread(s)\n",
-                 written, seconds, written / std::max(seconds, 1e-9), size, result.threads);
-  if (!o.quiet && rank == 0 && o.batch != 1 && written >= 16 && s.base.plant.warp.trigonometry == Trigonometry::kLibrary)
+  sorted.commit();
+  return rows;
+}
+
+/// The run's rate on standard error, and a note on the polynomial trig where it would help.
+void timing_notes(const SweepOptions& o, const StudySpec& s, long written, double seconds, int size, int threads) {
+  if (o.quiet) return;
+  std::fprintf(stderr, "amcd sweep: %ld cases computed in %.1f s (%.2f cases/s) on %d rank(s) x %d thread(s)\n",
+               written, seconds, written / std::max(seconds, 1e-9), size, threads);
+  if (o.batch != 1 && written >= 16 && s.base.plant.warp.trigonometry == Trigonometry::kLibrary)
     std::fprintf(stderr, "amcd sweep: note: trig = \"polynomial\" in [case] runs the batches about 1.5 times faster "
                          "(the warp's sin/cos vectorized; results differ from the library's by rounding only)\n");
-  if (static_cast<long>(all.size()) != total)
-    throw std::runtime_error("the output has " + std::to_string(all.size()) + " of " + std::to_string(total) + " cases");
-  report(study, summary_path, plot_file, rows, !o.no_plot);
+}
+
+int run_sweep(const SweepOptions& o) {
+  int rank = 0, size = 1;
+#ifdef AMCD_HAVE_MPI
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  struct Finalize {
+    ~Finalize() { MPI_Finalize(); }
+  } finalize;
+#endif
+  const Study study = read_study(o.study);
+  const StudySpec& s = study.spec;
+  const std::string out = checked_output(o, study);
+  const std::string header = header_of(s), key = study_key(s);
+  const long total = s.cases();
+  const SweepPaths paths = check_paths(o, s, out);
+  SweepOutput output;  // rank 0's
+  if (rank == 0) start_output(o, s, out, key, header, size, output);
+  long todo_all = 0;
+  const std::vector<long> mine = cases_of_rank(total, output.done, rank, size, &todo_all);
+  RowWriter writer(output.file.get(), o.quiet, total, static_cast<long>(output.done.size()), todo_all);
+  std::map<long, std::string> linear_failures;  // case -> why its linear check failed (rank 0)
+  const optimize::StudyResult result = run_cases(o, s, key, mine, rank, size, writer, linear_failures);
+  if (rank != 0) return kExitOk;
+
+  output.file->commit();
+  output.file.reset();
+  const std::vector<CaseResult> rows = sort_output(out, s, key, header, linear_failures);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - writer.start()).count();
+  timing_notes(o, s, writer.written(), seconds, size, result.threads);
+  if (static_cast<long>(rows.size()) != total)
+    throw std::runtime_error("the output has " + std::to_string(rows.size()) + " of " + std::to_string(total) + " cases");
+  report(study, paths.summary, paths.plot, rows, !o.no_plot);
   return kExitOk;
 }
 

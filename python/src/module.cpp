@@ -500,17 +500,10 @@ py::object sweep_study(const std::string& path, int threads) {
   return out;
 }
 
-}  // namespace
+// ------------------------------------------------------------------ the module's parts
 
-}  // namespace amcd::python
-
-PYBIND11_MODULE(_amcd, m) {
-  using namespace amcd;
-  using namespace amcd::python;
-  m.doc() = "The AMCD workbench: the nonlinear simulation of NASA's AMCD magnetic-bearing rim, its "
-            "linearization and analyses (the same libraries as the amcd command line).";
-  m.attr("__version__") = AMCD_VERSION;
-
+/// Bad input as ValueError, an interrupted call as KeyboardInterrupt.
+void register_exceptions() {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -520,7 +513,10 @@ PYBIND11_MODULE(_amcd, m) {
       PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
     }
   });
+}
 
+/// amcd.Case: a case by key (file units), its controller blocks, copies and validation.
+void bind_case(py::module_& m) {
   py::class_<SimulationCase>(m, "Case", R"doc(
 A simulation case: the listing's defaults, then an optional case file (config=), then keyword
 arguments. Keys are the case-file keys (amcd.case_keys()) in file units: inches for lengths,
@@ -575,7 +571,10 @@ case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.
       .def(
           "validate", [](const SimulationCase& c) { return validate_case(c); },
           "\"\" if the case can run, else the problem (naming the key and its range).");
+}
 
+/// The tables of keys and columns: amcd.case_keys, case_parameters, interval_columns, history_columns.
+void bind_case_tables(py::module_& m) {
   m.def("case_keys", &case_keys, "Every key a case accepts, as in case files.");
   m.def(
       "case_parameters",
@@ -593,7 +592,10 @@ case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.
   m.def(
       "history_columns", [] { return columns_list(history_columns()); },
       "(name, unit, description) of each history column (the --history header).");
+}
 
+/// amcd.SimulationResult, amcd.simulate and amcd.simulate_batch.
+void bind_simulation(py::module_& m) {
   py::class_<PySimulationResult>(m, "SimulationResult", "What amcd.simulate returns.")
       .def_readonly("status", &PySimulationResult::status, "\"completed\", \"touchdown\" or \"diverged\"")
       .def_readonly("intervals", &PySimulationResult::intervals,
@@ -648,7 +650,10 @@ list of amcd.SimulationResult, length n
     In the order of `cases`, each equal to amcd.simulate(case)'s bit for bit (no history).
     A case simulate() would refuse raises ValueError naming its index. With trig="polynomial"
     the warp's sin/cos run in the vector lanes (faster).)doc");
+}
 
+/// amcd.linearize (one spin rate) and amcd.campbell (a sweep of spin rates).
+void bind_linearize(py::module_& m) {
   const linearize::IsoZoneLimits zones;
   m.def("linearize", &linearize_case, py::arg("case"), py::arg("rpm") = 0.0, py::arg("points") = 1200,
         py::arg("iso_ab") = zones.ab, py::arg("iso_bc") = zones.bc, py::arg("iso_cd") = zones.cd, R"doc(
@@ -704,7 +709,10 @@ dict
     The keys of `amcd campbell --json`: first_unstable_rpm and stability_boundary_rpm per model
     (rev/min, None when stable), first_unstable_mode, critical_speeds (a list of dicts: rpm,
     order, mode, whirl, frequency_hz, separation margin, ...), modes, and the sweep's settings.)doc");
+}
 
+/// amcd._tune, amcd._fit_warp and amcd._request_fields (wrapped by amcd/__init__.py).
+void bind_optimize(py::module_& m) {
   // tune and fit_warp: amcd/__init__.py wraps these with the signature and the Parameters
   // section that _request_fields gives (the requests' fields, listed once in the library).
   m.def("_tune", &tune_case, py::arg("case"), py::arg("options"), R"doc(
@@ -742,7 +750,10 @@ dict
         throw py::value_error("no request named " + name + ": tune or fit_warp");
       },
       py::arg("name"), "The fields of a request (tune, fit_warp): dicts of keyword, type, required, default, help.");
+}
 
+/// amcd.sweep: a study file's cases and summary.
+void bind_sweep(py::module_& m) {
   m.def("sweep", &sweep_study, py::arg("study"), py::arg("threads") = 0, R"doc(
 Runs a study file (grid or Monte Carlo), as `amcd sweep --study`. Releases the GIL; Ctrl-C
 stops it.
@@ -761,4 +772,23 @@ dict
     plus "rows": the case table, each column a 1-D array of shape (n_cases,) (the parameters in
     file units, the metrics as in the CSV, NaN where the CSV cell is empty) and "status" a list
     of n_cases words; "threads" and "seconds" (wall time, s).)doc");
+}
+
+}  // namespace
+
+}  // namespace amcd::python
+
+PYBIND11_MODULE(_amcd, m) {
+  using namespace amcd::python;
+  m.doc() = "The AMCD workbench: the nonlinear simulation of NASA's AMCD magnetic-bearing rim, its "
+            "linearization and analyses (the same libraries as the amcd command line).";
+  m.attr("__version__") = AMCD_VERSION;
+
+  register_exceptions();
+  bind_case(m);
+  bind_case_tables(m);
+  bind_simulation(m);
+  bind_linearize(m);
+  bind_optimize(m);
+  bind_sweep(m);
 }
