@@ -37,8 +37,8 @@ void BM_BatchG2(benchmark::State& state) {
   std::vector<amcd::SimulationCase> cases = g2_cases(lanes == 0 ? 8 : lanes);
   if (state.range(1) == 1)
     for (auto& c : cases) c.run.integrator = amcd::Integrator::kRungeKutta4;
-  if (state.range(2) == 1)
-    for (auto& c : cases) c.plant.warp.trigonometry = amcd::Trigonometry::kPolynomial;
+  for (auto& c : cases)
+    c.plant.warp.trigonometry = state.range(2) == 1 ? amcd::Trigonometry::kPolynomial : amcd::Trigonometry::kLibrary;
   amcd::BatchOptions options;
   options.lanes = lanes;
   long samples = 0;

@@ -3,6 +3,9 @@
 //   build/bench/amcd_benchmarks --benchmark_repetitions=7 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <string>
+
+#include "amcd/model/case_parameters.hpp"
 #include "amcd/model/simulator.hpp"
 
 namespace {
@@ -21,7 +24,9 @@ amcd::SimulationCase g2_case() {
 void BM_ListingCaseG2(benchmark::State& state) {
   amcd::SimulationCase c = g2_case();
   if (state.range(0) == 1) c.run.integrator = amcd::Integrator::kRungeKutta4;
-  state.SetLabel(amcd::integrator_name(c.run.integrator));
+  // The default case's sin/cos (the polynomial); the label says which.
+  state.SetLabel(std::string(amcd::integrator_name(c.run.integrator)) + ", " +
+                 amcd::trigonometry_name(c.plant.warp.trigonometry) + " sin/cos");
   long samples = 0;
   for (auto _ : state) {
     const amcd::SimulationResult r = amcd::simulate(c);

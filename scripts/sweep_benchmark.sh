@@ -21,7 +21,7 @@ TRIG_LINE
 kaa = { from = 4000, to = 8500, step = 500 }
 kar = { from = 10, to = 48, step = 2 }
 TOML
-sed "s/TRIG_LINE//" "$work/grid.toml" > "$work/grid_library.toml"
+sed "s/TRIG_LINE/trig = \"library\"/" "$work/grid.toml" > "$work/grid_library.toml"
 sed "s/TRIG_LINE/trig = \"$trig\"/" "$work/grid.toml" > "$work/grid_batched.toml"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 rate() {  # the sweep's own figure: "N cases computed in T s (R cases/s)"

@@ -67,6 +67,15 @@ add_test(NAME docs.reference
   COMMAND bash -c "out=$(mktemp -d) && trap 'rm -rf \"$out\"' EXIT && \"$0\" \"$out\" && for f in case-keys.md columns.md options.md; do diff -u \"$1/$f\" \"$out/$f\" || { echo \"docs/reference/$f differs from the code's tables: cmake --build build --target reference\"; exit 1; }; done"
     $<TARGET_FILE:amcd_reference> ${PROJECT_SOURCE_DIR}/docs/reference)
 
+# No function over 80 lines in the libraries, the command line or the Python module: stages
+# with names (scripts/function_lengths.py lists the offenders).
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME shape.function_lengths
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py 80 model files linearize optimize apps python/src
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
+
 # Fuzz targets for the parsers, replayed on their seed corpus (tests/fuzz/).
 add_subdirectory(fuzz)
 

@@ -68,9 +68,9 @@ void add_case_options(CLI::App& app, CaseOptions& o, CaseOptionSet set) {
                             ->check(CLI::IsMember({"ab2", "rk4"}))
                             ->group("Case");
   o.trig_option = app.add_option("--trig", o.trig,
-                                 "sin and cos of the rim warp: library (the listing's numbers, bit for bit) or polynomial "
-                                 "(vectorized in a batch, within 1 ulp of the library; for sweeps, tuning and fits) "
-                                 "[default library]")
+                                 "sin and cos of the rim warp: polynomial (fdlibm's polynomials, the same bits in a single "
+                                 "run and in a batch's lanes, within 1 ulp of the library) or library (the C library's: "
+                                 "the listing's numbers, bit for bit) [default polynomial]")
                       ->check(CLI::IsMember({"library", "polynomial"}))
                       ->group("Case");
   o.substeps_option = app.add_option("--substeps", o.substeps,

@@ -33,7 +33,7 @@ void print_case_header(const SimulationCase& c) {
               c.controller.set_point[2] * 12);
   std::printf(" integrator %s, %d step(s) per sample%s; radial resolution %s; spin torque T3 = %g lb*ft%s\n",
               integrator_name(r.integrator), r.substeps,
-              c.plant.warp.trigonometry == Trigonometry::kPolynomial ? ", warp sin/cos polynomial" : "",
+              c.plant.warp.trigonometry == Trigonometry::kLibrary ? ", warp sin/cos library" : "",
               c.plant.radial_resolution == RadialResolution::kListing ? "as listed (FRA-FRB)" : "fixed (FRA+FRB)",
               c.plant.spin_torque, r.duration > 0 ? (", duration " + std::to_string(r.duration) + " s").c_str() : "");
 }
@@ -62,7 +62,7 @@ class Writer : public SimulationObserver {
                    c_.plant.warp.axial_amplitude * 12, c_.plant.warp.radial_amplitude * 12,
                    integrator_name(c_.run.integrator), c_.run.substeps,
                    c_.plant.radial_resolution == RadialResolution::kListing ? "listing" : "fixed",
-                   c_.plant.warp.trigonometry == Trigonometry::kPolynomial ? ", warp sin/cos polynomial" : "");
+                   c_.plant.warp.trigonometry == Trigonometry::kLibrary ? ", warp sin/cos library" : "");
       std::fprintf(csv_->get(), "%s\n", kIntervalCsvHeader);
       csv_->flush();
     }

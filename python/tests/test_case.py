@@ -61,7 +61,8 @@ def test_bad_keys_and_values_raise_value_error_naming_the_key():
 def test_trig_chooses_the_warps_sin_cos():
     case = amcd.Case(trig="polynomial", rpm_final=60, dt=0.002, print_interval=1)
     assert case.trig == "polynomial"
-    assert amcd.Case().trig == "library"
+    assert amcd.Case().trig == "polynomial"  # the default
+    assert amcd.Case(trig="library").trig == "library"
     polynomial = amcd.simulate(case)
     case.trig = "library"
     library = amcd.simulate(case)

@@ -68,7 +68,8 @@ void expect_error(const std::string& text, const std::string& fragment) {
 }
 
 TEST(CaseOptions, TrigChoosesTheWarpsSinCosFromTheOptionOrTheFile) {
-  EXPECT_EQ(parse({}).plant.warp.trigonometry, Trigonometry::kLibrary);
+  EXPECT_EQ(parse({}).plant.warp.trigonometry, Trigonometry::kPolynomial);  // the default
+  EXPECT_EQ(parse({"--trig", "library"}).plant.warp.trigonometry, Trigonometry::kLibrary);
   EXPECT_EQ(parse({"--trig", "polynomial"}).plant.warp.trigonometry, Trigonometry::kPolynomial);
   const std::string path = write_file("trig.toml", "trig = \"polynomial\"\n");
   EXPECT_EQ(parse({"--config", path}).plant.warp.trigonometry, Trigonometry::kPolynomial);

@@ -2,6 +2,8 @@
 // after a kill, bad study files, and the files are the study library's results.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <csignal>
 #include <cmath>
@@ -107,9 +109,9 @@ TEST(SweepCommand, SameBytesWhateverTheBatchWidth) {
   for (const auto& p : {study, single, single + ".summary.json"}) std::remove(p.c_str());
 }
 
-// With the polynomial sin/cos the batch computes the warp in vector registers: the bytes are
-// still the same for every batch width and thread count, and differ from the library's run
-// only in the last digits.
+// With the polynomial sin/cos (the default) the batch computes the warp in vector registers:
+// the bytes are the same for every batch width and thread count, and differ from the library's
+// run (trig = "library") only in the last digits.
 TEST(SweepCommand, PolynomialTrigGivesTheSameBytesWhateverTheBatchWidth) {
   std::string grid = kGrid;
   grid.replace(grid.find("axial_warp"), 0, "trig = \"polynomial\"\n");
@@ -125,7 +127,9 @@ TEST(SweepCommand, PolynomialTrigGivesTheSameBytesWhateverTheBatchWidth) {
     for (const auto& p : {out, out + ".summary.json"}) std::remove(p.c_str());
   }
   const std::string library_study = temp_path("library_grid.toml"), library = temp_path("library.csv");
-  write(library_study, kGrid);
+  std::string library_grid = kGrid;
+  library_grid.replace(library_grid.find("axial_warp"), 0, "trig = \"library\"\n");
+  write(library_study, library_grid);
   ASSERT_EQ(run_amcd("sweep --study " + library_study + " --out " + library + " --threads 2 --no-plot").status, 0);
   const auto a = testing::read_csv_lenient(single), b = testing::read_csv_lenient(library);
   ASSERT_EQ(a.rows.size(), b.rows.size());
@@ -135,6 +139,44 @@ TEST(SweepCommand, PolynomialTrigGivesTheSameBytesWhateverTheBatchWidth) {
   }
   for (const auto& p : {study, single, single + ".summary.json", library_study, library, library + ".summary.json"})
     std::remove(p.c_str());
+}
+
+// One default: a sweep row and `amcd simulate` of the same case, both with their default
+// settings (batched lanes, polynomial sin/cos), give the same bits; with the library's sin/cos
+// the same case differs in the last digits, so the comparison can tell them apart.
+TEST(SweepCommand, ADefaultSweepRowIsTheDefaultSimulateOfItsCase) {
+  const char* case_text = "dt = 0.002\nprint_interval = 5\nrpm_final = 150\naxial_warp = 0.005\n";
+  const std::string study = temp_path("one_default.toml"), out = temp_path("one_default.csv");
+  const std::string case_file = temp_path("one_default_case.toml"), csv = temp_path("one_default_simulate.csv");
+  write(study, std::string("[case]\n") + case_text + "\n[grid]\nkaa = [4000, 6000]\nkar = [25, 40]\n");
+  write(case_file, case_text);
+  const auto sweep = run_amcd("sweep --study " + study + " --out " + out + " --threads 2 --no-plot");
+  ASSERT_EQ(sweep.status, 0) << sweep.err;
+  const auto rows = testing::read_csv_lenient(out);
+  ASSERT_EQ(rows.rows.size(), 4u);
+  auto simulated_maxima = [&](const std::string& extra) {
+    const auto r = run_amcd("simulate --config " + case_file + " --kaa 6000 --kar 25 --report none --csv " + csv + extra);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const testing::Table t = testing::read_csv(csv);
+    std::array<double, 3> m{0.0, 0.0, 0.0};  // GPPP, GPRMS (in), CRU (A): the sweep's maxima
+    for (const auto& row : t.rows) {
+      m[0] = std::max(m[0], row[t.column("GPPP")]);
+      m[1] = std::max(m[1], row[t.column("GPRMS")]);
+      m[2] = std::max(m[2], row[t.column("CRU")]);
+    }
+    return m;
+  };
+  const std::vector<double>& row = rows.rows[2];  // kaa 6000, kar 25
+  ASSERT_EQ(row[rows.column("kaa")], 6000.0);
+  ASSERT_EQ(row[rows.column("kar")], 25.0);
+  const std::array<double, 3> by_default = simulated_maxima("");
+  EXPECT_EQ(row[rows.column("gppp")], by_default[0]);
+  EXPECT_EQ(row[rows.column("gprms")], by_default[1]);
+  EXPECT_EQ(row[rows.column("cru")], by_default[2]);
+  const std::array<double, 3> library = simulated_maxima(" --trig library");
+  EXPECT_NE(row[rows.column("gppp")], library[0]);
+  EXPECT_NEAR(row[rows.column("gppp")], library[0], 1e-12 * library[0]);
+  for (const auto& p : {study, out, out + ".summary.json", case_file, csv}) std::remove(p.c_str());
 }
 
 TEST(SweepCommand, MonteCarloCasesDoNotDependOnTheCount) {

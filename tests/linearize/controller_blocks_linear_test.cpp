@@ -237,7 +237,9 @@ TEST(ControllerBlocksLinear, TheListingsPdAsATableGivesTheSameModels) {
       for (int j = 0; j < 6; ++j) {
         EXPECT_NEAR(la[j].peak, lb[j].peak, 1e-9 * la[j].peak) << la[j].loop;
         ASSERT_EQ(la[j].phase_margin_deg.has_value(), lb[j].phase_margin_deg.has_value());
-        if (la[j].phase_margin_deg) EXPECT_NEAR(*la[j].phase_margin_deg, *lb[j].phase_margin_deg, 1e-7);
+        if (la[j].phase_margin_deg) {
+          EXPECT_NEAR(*la[j].phase_margin_deg, *lb[j].phase_margin_deg, 1e-7);
+        }
         for (std::size_t i = 0; i < la[j].loop_response.size(); ++i)
           EXPECT_LE(std::abs(la[j].loop_response[i] - lb[j].loop_response[i]), 1e-9 * std::abs(la[j].loop_response[i]));
       }

@@ -119,7 +119,8 @@ TEST(BatchSimulator, EveryCaseEqualsItsSingleRunBitForBitAtEveryLaneWidth) {
 TEST(BatchSimulator, PolynomialTrigonometryCasesEqualTheirSingleRunsBitForBit) {
   std::vector<SimulationCase> cases = mixed_cases();
   for (auto& c : cases) c.plant.warp.trigonometry = Trigonometry::kPolynomial;
-  cases.push_back(short_case());  // the library's
+  cases.push_back(short_case());
+  cases.back().plant.warp.trigonometry = Trigonometry::kLibrary;
   EXPECT_FALSE(batch_compatible(cases.front(), cases.back()));
   for (int lanes : {4, 8}) {
     BatchOptions options;
@@ -140,6 +141,7 @@ TEST(BatchSimulator, PolynomialTrigonometryCasesEqualTheirSingleRunsBitForBit) {
   }
   // The two trigonometries differ (by rounding) on a run with warp.
   SimulationCase library = short_case(), polynomial = short_case();
+  library.plant.warp.trigonometry = Trigonometry::kLibrary;
   polynomial.plant.warp.trigonometry = Trigonometry::kPolynomial;
   const SimulationResult a = simulate(library), b = simulate(polynomial);
   bool differ = false;

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "amcd/model/batch_simulator.hpp"
@@ -171,6 +173,43 @@ TEST(GoldenG4, MatchesToTheStabilityBoundaryAndJumpsInTheSameInterval) {
   ASSERT_LT(golden_jump, golden_gppp.size());
   EXPECT_NEAR(golden_rpm[golden_jump], 1037.0, 3.0);
   EXPECT_EQ(jump(gppp, rpm), golden_jump);
+}
+
+// With the C library's sin/cos (--trig library, trig = "library") the port is the listing: all
+// five golden files, g4 through its instability included, to every printed digit (each cell
+// printed as the golden files are, %.15E, and read back equal).
+// The default, the polynomial sin/cos, is held to the golden bound by the tests above.
+TEST(GoldenLibraryTrig, ReproducesEveryPrintedDigitOfAllFiveFiles) {
+  const GoldenCase goldens[] = {{"g1_short_spinup.csv", 0.001, 1, 0, 10, 0.005, false},
+                                {"g2_critical_speed.csv", 0.0005, 10, 0, 1000, 0.005, false},
+                                {"g3_current_limits.csv", 0.0005, 10, 0, 1000, 0.01, false},
+                                {"g4_discrete_instability.csv", 0.002, 2, 900, 1100, 0.005, false},
+                                {"g5_overrides_fixed_radial.csv", 0.001, 5, 100, 400, 0.004, true}};
+  auto printed = [](double v) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.15E", v);
+    return std::strtod(text, nullptr);
+  };
+  for (const GoldenCase& g : goldens) {
+    SimulationCase c = make_case(g);
+    c.plant.warp.trigonometry = Trigonometry::kLibrary;
+    const testing::Table golden = testing::read_csv(testing::data_path(g.file));
+    const SimulationResult result = simulate(c);
+    ASSERT_EQ(result.rows.size(), golden.rows.size()) << g.file;
+    const std::string& x30_line = golden.comments.at(0);
+    // X30 is printed from the listing's 16-byte secant variable, the port's from its double.
+    const double x30_in = std::stod(x30_line.substr(x30_line.find('=') + 1));
+    EXPECT_NEAR(result.equilibrium_gap[0] * 12.0, x30_in, 1e-15 * x30_in) << g.file;
+    int differing = 0;
+    for (std::size_t i = 0; i < golden.rows.size(); ++i) {
+      const std::vector<double> m = as_vector(result.rows[i]);
+      for (int j = 0; j < 14; ++j)
+        if (printed(m[j]) != golden.rows[i][j] && ++differing <= 3)
+          ADD_FAILURE() << g.file << " row " << i << " column " << golden.header[j] << ": golden " << golden.rows[i][j]
+                        << ", simulated " << m[j];
+    }
+    EXPECT_EQ(differing, 0) << g.file;
+  }
 }
 
 // The polynomial sin/cos (trig.hpp, --trig polynomial): the golden cases through the batch

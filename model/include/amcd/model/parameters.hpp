@@ -72,8 +72,9 @@ using ControllerParameters = BasicControllerParameters<double>;
 /// How the warp's sin and cos are computed (the only transcendental calls of the plant's step).
 enum class Trigonometry {
   kLibrary,     ///< the C library's sin, cos (the listing's numbers, bit for bit)
-  kPolynomial,  ///< trig.hpp: + - * only, vectorized in a batch; within 1 ulp, so a run differs
-                ///< from a library run by rounding only (not in the listing)
+  kPolynomial,  ///< trig.hpp (the default): + - * only, vectorized in a batch; within 1 ulp, so a
+                ///< run differs from a library run by rounding only (within 5e-14 relative on the
+                ///< golden cases)
 };
 
 /// Rim warp: axial 2/rev, radial 3/rev, station A centre as zero reference.
@@ -94,7 +95,9 @@ struct BasicWarpParameters {
   static constexpr int kMaxHarmonics = 4;  ///< capacity of `harmonics`
   std::array<Harmonic, kMaxHarmonics> harmonics{};  ///< the extra harmonics; the first harmonic_count are used
   int harmonic_count = 0;  ///< extra harmonics in use, 0..kMaxHarmonics
-  Trigonometry trigonometry = Trigonometry::kLibrary;  ///< how the warp's sin and cos are computed
+  /// How the warp's sin and cos are computed: the polynomial by default (the same bits in a single
+  /// run and in every lane of a batch); kLibrary reproduces the listing's golden files bit for bit.
+  Trigonometry trigonometry = Trigonometry::kPolynomial;
 };
 /// The warp's parameters of one case.
 using WarpParameters = BasicWarpParameters<double>;
