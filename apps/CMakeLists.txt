@@ -12,6 +12,7 @@ add_library(amcd_cli
   src/fit_command.cpp
   src/fit_plot.cpp
   src/sweep_command.cpp
+  src/mpi_session.cpp
   src/sweep_plot.cpp
   src/plot.cpp
   src/option_checks.cpp

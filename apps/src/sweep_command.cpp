@@ -26,6 +26,7 @@
 #endif
 
 #include "amcd/apps/case_options.hpp"
+#include "amcd/apps/mpi_session.hpp"
 #include "amcd/files/input_files.hpp"
 #include "amcd/apps/option_checks.hpp"
 #include "amcd/apps/output_files.hpp"
@@ -42,11 +43,6 @@ using optimize::CaseResult;
 using optimize::CaseStatus;
 using optimize::StudySpec;
 
-#ifdef AMCD_HAVE_MPI
-const char* const kMpiNote = "";
-#else
-const char* const kMpiNote = " (built without MPI: threads only)";
-#endif
 
 std::string cell(double v) {
   if (!std::isfinite(v)) return "";
@@ -314,6 +310,7 @@ struct SweepOptions {
   int batch = 0;  // cases in lock-step per thread (StudyRunOptions::batch)
   double max_memory_mb = optimize::StudyRunOptions{}.max_memory_mb;
   bool resume = false, no_plot = false, quiet = false;
+  std::string mpi = "auto";  // MpiMode: auto, on, off
 };
 
 void report(const Study& study, const std::string& summary_path, const std::string& plot_file,
@@ -420,7 +417,7 @@ struct SweepOutput {
 /// are never truncated), and the new rows are appended to --out as they finish (readable,
 /// and what a --resume after a kill continues from).
 void start_output(const SweepOptions& o, const StudySpec& s, const std::string& out, const std::string& key,
-                  const std::string& header, int size, SweepOutput& output) {
+                  const std::string& header, int size, const char* mpi_note, SweepOutput& output) {
   output.lock = OutputLock(out, "--out");
   if (o.resume) output.done = read_done(out, s, key, header, true);
   {
@@ -432,7 +429,7 @@ void start_output(const SweepOptions& o, const StudySpec& s, const std::string& 
   output.file = std::make_unique<OutputFile>(out, "--out", OutputFile::Mode::kAppend);
   if (!o.quiet)
     std::fprintf(stderr, "amcd sweep: %ld cases, %zu already done, %d rank(s)%s\n", s.cases(), output.done.size(), size,
-                 kMpiNote);
+                 mpi_note);
 }
 
 /// This rank's cases: every size-th from its rank on, less those done (every rank learns from
@@ -586,16 +583,8 @@ void timing_notes(const SweepOptions& o, const StudySpec& s, long written, doubl
 }
 
 int run_sweep(const SweepOptions& o) {
-  int rank = 0, size = 1;
-#ifdef AMCD_HAVE_MPI
-  int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  struct Finalize {
-    ~Finalize() { MPI_Finalize(); }
-  } finalize;
-#endif
+  const MpiSession mpi(mpi_mode(o.mpi, "--mpi"));  // MPI only under an MPI launcher, or when asked
+  const int rank = mpi.rank(), size = mpi.size();
   const Study study = read_study(o.study);
   const StudySpec& s = study.spec;
   const std::string out = checked_output(o, study);
@@ -603,7 +592,7 @@ int run_sweep(const SweepOptions& o) {
   const long total = s.cases();
   const SweepPaths paths = check_paths(o, s, out);
   SweepOutput output;  // rank 0's
-  if (rank == 0) start_output(o, s, out, key, header, size, output);
+  if (rank == 0) start_output(o, s, out, key, header, size, mpi.note(), output);
   long todo_all = 0;
   const std::vector<long> mine = cases_of_rank(total, output.done, rank, size, &todo_all);
   RowWriter writer(output.file.get(), o.quiet, total, static_cast<long>(output.done.size()), todo_all);
@@ -650,6 +639,10 @@ std::function<int()> add_sweep_command(CLI::App& app) {
   sub->add_option("--max-memory-mb", o->max_memory_mb,
                   "work bound: a study estimated to need more memory than this is refused before it starts (about "
                   "600 B a case, and 10 KB a linear-sweep point per thread), MB [default 4096]");
+  sub->add_option("--mpi", o->mpi,
+                  "split the cases over MPI ranks: auto (when mpirun, mpiexec or srun started the process), on, "
+                  "off [default auto]")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   sub->add_flag("--resume", o->resume, "keep the cases already in --out and compute only the missing ones");
   sub->add_flag("--no-plot", o->no_plot, "skip the heat maps / histograms");
   sub->add_flag("--quiet", o->quiet, "no progress on stderr (errors and notes on kept rows stay)");

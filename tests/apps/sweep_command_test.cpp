@@ -7,6 +7,7 @@
 #include <chrono>
 #include <csignal>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <thread>
@@ -86,7 +87,36 @@ TEST(SweepCommand, SameResultsWithOneThreadTwoThreadsAndTwoMpiRanks) {
   ASSERT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0)
       << "mpirun -np 2 failed (wait status " << raw << "); its stderr:\n" << err_text;
   EXPECT_EQ(slurp(a), slurp(c));
+  EXPECT_NE(err_text.find("on 2 rank(s)"), std::string::npos) << "mpirun -np 2 should split the cases:\n" << err_text;
   for (const auto& p : {study, a, b, c}) std::remove(p.c_str());
+}
+
+// No MPI launcher, no MPI: a sweep started from a shell never calls MPI_Init. An Open MPI
+// setting that makes MPI_Init fail (a point-to-point layer that does not exist) shows it: the
+// sweep still succeeds, and with --mpi on (MPI asked for) the same setting makes it fail.
+TEST(SweepCommand, WithoutAnMpiLauncherMpiIsNeverStarted) {
+  const std::string study = temp_path("no_mpi.toml"), out = temp_path("no_mpi.csv");
+  write(study, "[case]\ndt = 0.001\nprint_interval = 0.01\nduration = 0.01\n\n[grid]\nkaa = [5000, 6000]\n");
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", "MV2_COMM_WORLD_SIZE"})
+    ASSERT_EQ(std::getenv(name), nullptr) << name << " is set: this test must run outside an MPI launcher";
+  ::setenv("OMPI_MCA_pml", "no_such_point_to_point_layer", 1);
+  const auto plain = run_amcd("sweep --study " + study + " --out " + out + " --no-plot");
+  std::remove(out.c_str());
+  const auto asked = run_amcd("sweep --study " + study + " --out " + out + " --no-plot --mpi on");
+  ::unsetenv("OMPI_MCA_pml");
+  EXPECT_EQ(plain.status, 0) << plain.err;
+  const bool built_with_mpi = plain.err.find("built without MPI") == std::string::npos;
+  if (built_with_mpi) {
+    EXPECT_NE(plain.err.find("1 rank(s) (no MPI launcher: MPI not started)"), std::string::npos) << plain.err;
+    EXPECT_NE(asked.status, 0) << "--mpi on did not start MPI:\n" << asked.err;
+  } else {
+    EXPECT_EQ(asked.status, 2) << asked.err;
+    EXPECT_NE(asked.err.find("--mpi on"), std::string::npos) << asked.err;
+  }
+  const auto bad = run_amcd("sweep --study " + study + " --out " + out + " --no-plot --mpi sometimes");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--mpi"), std::string::npos) << bad.err;
+  for (const auto& p : {study, out, out + ".summary.json", out + ".lock"}) std::remove(p.c_str());
 }
 
 TEST(SweepCommand, SameBytesWhateverTheBatchWidth) {
