@@ -183,17 +183,20 @@ void write_documents(LinearizeOutputs& out, const lin::LinearizationReport& repo
 
 /// The pictures asked for: the sensitivity, Bode and Nyquist diagrams.
 void draw_pictures(const LinearizeOptions& o, const lin::LinearizationReport& report) {
-  struct Picture {
+  struct Requested {
     const std::string* file;
     const char* option;
     std::string (*script)(const lin::LinearizationReport&, const std::string&);
   };
-  for (const Picture& p : {Picture{&o.plot_file, "--plot", sensitivity_plot_script},
-                           Picture{&o.bode_file, "--bode", bode_plot_script},
-                           Picture{&o.nyquist_file, "--nyquist", nyquist_plot_script}}) {
+  std::vector<apps::Picture> pictures;
+  for (const Requested& p : {Requested{&o.plot_file, "--plot", sensitivity_plot_script},
+                           Requested{&o.bode_file, "--bode", bode_plot_script},
+                           Requested{&o.nyquist_file, "--nyquist", nyquist_plot_script}}) {
     if (p.file->empty()) continue;
-    draw_picture([&](const std::string& file) { return p.script(report, file); }, *p.file, p.option);
+    const auto script = p.script;
+    pictures.push_back({[&report, script](const std::string& file) { return script(report, file); }, *p.file, p.option});
   }
+  apps::draw_pictures(pictures);
 }
 
 int run_linearize(const LinearizeOptions& o) {

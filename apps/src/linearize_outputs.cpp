@@ -1,6 +1,8 @@
 #include "amcd/apps/linearize_outputs.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cctype>
 #include <cmath>
 #include <complex>
 #include <cstdlib>
@@ -26,11 +28,21 @@ std::string identifier(std::string name) {
   return name;
 }
 
-/// The shortest "%.Ng" that reads back as v (0.0005, not 0.00050000000000000001).
+/// The shortest "%.Ng", N >= 6, that reads back as v (0.0005, not 0.00050000000000000001).
+/// No N below the shortest round-trip digit count (std::to_chars') can read back, so the
+/// search starts there: one or two tries instead of up to twelve.
 std::string number(double v) {
   if (v == 0.0) v = 0.0;  // no "-0"
   char b[40];
-  for (int digits = 6; digits <= 17; ++digits) {
+  int shortest = 6;
+  if (std::isfinite(v)) {
+    const auto [end, error] = std::to_chars(b, b + sizeof b, v, std::chars_format::scientific);
+    if (error == std::errc()) {
+      shortest = 0;
+      for (const char* c = b; c != end && *c != 'e'; ++c) shortest += std::isdigit(static_cast<unsigned char>(*c)) != 0;
+    }
+  }
+  for (int digits = std::max(6, shortest); digits <= 17; ++digits) {
     std::snprintf(b, sizeof b, "%.*g", digits, v);
     if (std::strtod(b, nullptr) == v) break;
   }

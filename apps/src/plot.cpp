@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -88,9 +89,9 @@ class TemporaryFolder {
   int error_ = 0;
 };
 
-/// Runs `gnuplot script_file` with its standard output on standard error and LC_ALL=C.UTF-8.
-/// Returns "" on success, else what went wrong.
-std::string run_gnuplot_file(const std::string& script_file) {
+/// Starts `gnuplot script_file` with its standard output on standard error and LC_ALL=C.UTF-8.
+/// Returns "" with *pid set, else what went wrong.
+std::string spawn_gnuplot(const std::string& script_file, pid_t* pid) {
   std::vector<std::string> environment;
   for (char** e = environ; e && *e; ++e)
     if (std::strncmp(*e, "LC_ALL=", 7) != 0) environment.emplace_back(*e);
@@ -103,11 +104,15 @@ std::string run_gnuplot_file(const std::string& script_file) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
-  pid_t pid = 0;
-  const int spawned = ::posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, envp.data());
+  const int spawned = ::posix_spawnp(pid, "gnuplot", &actions, nullptr, argv, envp.data());
   posix_spawn_file_actions_destroy(&actions);
   if (spawned == ENOENT) return "gnuplot is not installed (Debian package gnuplot-nox)";
   if (spawned != 0) return "cannot start gnuplot (" + os_error(spawned) + ")";
+  return "";
+}
+
+/// Waits for a gnuplot spawn_gnuplot started: "" when it drew, else what went wrong.
+std::string wait_gnuplot(pid_t pid) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0)
     if (errno != EINTR) return "cannot wait for gnuplot (" + os_error(errno) + ")";
@@ -137,32 +142,70 @@ std::optional<std::string> read_whole(const std::string& path, int* error) {
 
 }  // namespace
 
+namespace {
+
+/// One picture on its way: its destination opened, gnuplot's script written in a private
+/// folder, gnuplot started.
+struct PendingPicture {
+  std::string path, option;
+  std::unique_ptr<OutputFile> out;
+  std::unique_ptr<TemporaryFolder> folder;
+  std::string picture;  // gnuplot's output, in `folder`
+  pid_t pid = 0;
+  std::string failure;  // why gnuplot could not start or failed ("" while fine)
+};
+
+/// Opens the destination and writes the script (throws OutputError naming the option).
+void prepare(const Picture& p, PendingPicture& pending) {
+  pending.path = p.path;
+  pending.option = p.option;
+  if (p.path.empty()) throw InputError(p.option + ": an empty file name");
+  pending.out = std::make_unique<OutputFile>(p.path, p.option);  // an unwritable destination is refused first
+  pending.folder = std::make_unique<TemporaryFolder>();
+  const std::string& folder = pending.folder->path();
+  if (folder.empty())
+    throw OutputError(p.option + " " + p.path + ": cannot make a temporary folder for gnuplot (" +
+                      os_error(pending.folder->error()) + ")");
+  pending.picture = folder + "/picture.png";
+  const std::string script_file = folder + "/picture.gp";
+  std::FILE* f = std::fopen(script_file.c_str(), "w");
+  const std::string script = p.script_for(pending.picture);
+  const bool written = f && std::fwrite(script.data(), 1, script.size(), f) == script.size();
+  const int error = errno;
+  if (!f || std::fclose(f) != 0 || !written)
+    throw OutputError(p.option + " " + p.path + ": cannot write gnuplot's script in " + folder + " (" +
+                      os_error(error) + ")");
+}
+
+/// The picture gnuplot made, written to its destination (throws OutputError naming the option).
+void finish(PendingPicture& pending) {
+  const std::string& what = pending.option + " " + pending.path;
+  if (!pending.failure.empty())
+    throw OutputError(what + ": " + pending.failure + "; the picture is not written (the tables are)");
+  int error = 0;
+  const std::optional<std::string> bytes = read_whole(pending.picture, &error);
+  if (!bytes) throw OutputError(what + ": gnuplot wrote no picture (" + os_error(error) + ")");
+  if (bytes->empty()) throw OutputError(what + ": gnuplot wrote an empty picture");
+  pending.out->write(*bytes);
+  pending.out->commit();
+}
+
+}  // namespace
+
+void draw_pictures(const std::vector<Picture>& pictures) {
+  std::vector<PendingPicture> pending(pictures.size());
+  for (std::size_t i = 0; i < pictures.size(); ++i) prepare(pictures[i], pending[i]);  // every script before any gnuplot
+  // One gnuplot per picture at once (each is single-threaded), every one waited for, so a
+  // failure never leaves one running; then the pictures are written in order.
+  for (PendingPicture& p : pending) p.failure = spawn_gnuplot(p.folder->path() + "/picture.gp", &p.pid);
+  for (PendingPicture& p : pending)
+    if (p.failure.empty()) p.failure = wait_gnuplot(p.pid);
+  for (PendingPicture& p : pending) finish(p);
+}
+
 void draw_picture(const std::function<std::string(const std::string& file)>& script_for, const std::string& path,
                   const std::string& option) {
-  if (path.empty()) throw InputError(option + ": an empty file name");
-  OutputFile out(path, option);  // opened first: an unwritable destination is refused before gnuplot runs
-  TemporaryFolder folder;
-  if (folder.path().empty())
-    throw OutputError(option + " " + path + ": cannot make a temporary folder for gnuplot (" +
-                      os_error(folder.error()) + ")");
-  const std::string picture = folder.path() + "/picture.png", script_file = folder.path() + "/picture.gp";
-  {
-    std::FILE* f = std::fopen(script_file.c_str(), "w");
-    const std::string script = script_for(picture);
-    const bool written = f && std::fwrite(script.data(), 1, script.size(), f) == script.size();
-    const int error = errno;
-    if (!f || std::fclose(f) != 0 || !written)
-      throw OutputError(option + " " + path + ": cannot write gnuplot's script in " + folder.path() + " (" +
-                        os_error(error) + ")");
-  }
-  if (const std::string failure = run_gnuplot_file(script_file); !failure.empty())
-    throw OutputError(option + " " + path + ": " + failure + "; the picture is not written (the tables are)");
-  int error = 0;
-  const std::optional<std::string> bytes = read_whole(picture, &error);
-  if (!bytes) throw OutputError(option + " " + path + ": gnuplot wrote no picture (" + os_error(error) + ")");
-  if (bytes->empty()) throw OutputError(option + " " + path + ": gnuplot wrote an empty picture");
-  out.write(*bytes);
-  out.commit();
+  draw_pictures({Picture{script_for, path, option}});
 }
 
 }  // namespace amcd::apps

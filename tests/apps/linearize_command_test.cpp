@@ -1,6 +1,8 @@
 // `amcd linearize` and `amcd campbell` end to end: the contract's options, files, exit statuses.
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include <cmath>
 #include <fstream>
 
@@ -147,12 +149,22 @@ TEST(LinearizeCommand, PrintsBothModelsMarginsWithTheirCrossoversAndDrawsThePict
   EXPECT_NE(r.out.find("station loops, sampled"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("station loops, continuous"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("'-': no such crossing"), std::string::npos) << r.out;
-  for (const auto& png : {sens, bode, nyq}) {
+  // The three gnuplots run side by side: each picture is the one a command drawing it alone makes.
+  const std::string alone = temp_path("alone.png");
+  for (const auto& [png, option] : {std::pair{sens, "--plot"}, std::pair{bode, "--bode"}, std::pair{nyq, "--nyquist"}}) {
     const std::string bytes = slurp(png);
     ASSERT_GT(bytes.size(), 1000u) << png;
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
+    ASSERT_EQ(run_amcd(std::string("linearize --rpm 500 --points 300 ") + option + " " + alone).status, 0) << option;
+    EXPECT_TRUE(slurp(alone) == bytes) << option << " drawn alone differs from the one drawn beside the others";
     std::remove(png.c_str());
   }
+  std::remove(alone.c_str());
+  // One destination that cannot be written: exit 2 naming its option, before any gnuplot runs.
+  const auto bad = run_amcd("linearize --rpm 500 --points 300 --plot " + sens + " --bode /nonexistent-folder/b.png");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--bode"), std::string::npos) << bad.err;
+  std::remove(sens.c_str());
 }
 
 TEST(LinearizeCommand, BadInputIsRefusedWithExitTwo) {

@@ -18,6 +18,17 @@ namespace amcd::apps {
 void draw_picture(const std::function<std::string(const std::string& file)>& script_for, const std::string& path,
                   const std::string& option);
 
+/// One picture of several drawn together: what draw_picture takes.
+struct Picture {
+  std::function<std::string(const std::string& file)> script_for;  ///< the script drawing into `file`
+  std::string path;    ///< destination ("-": standard output)
+  std::string option;  ///< the option that named it, for messages ("--bode")
+};
+/// Several pictures at once: every script written, then one gnuplot per picture running side
+/// by side (a command's pictures take about as long as its slowest, not their sum), then each
+/// picture written as draw_picture writes it, in order; the first failure throws as there.
+void draw_pictures(const std::vector<Picture>& pictures);
+
 /// A number for a picture's labels, ticks and legends: "%.6g".
 std::string plot_number(double v);
 /// A number for a gnuplot data block: format_number's digits, or gnuplot's "NaN" (a point not
