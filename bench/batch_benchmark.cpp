@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "amcd/model/batch_simulator.hpp"
+#include "amcd/model/simulator.hpp"
 
 namespace {
 
@@ -68,5 +69,58 @@ BENCHMARK(BM_BatchG2)
     ->Args({0, 1, 1})
     ->Args({8, 1, 1})
     ->Unit(benchmark::kMillisecond);
+
+// The PD + synchronous (2/rev, phase schedule) + zero-power controller of
+// experiments/controllers on every axial loop, on the g2 spin-up; the gains varied by 1% per
+// case. state.range(0): lanes (0: simulate() per case, on 8 cases).
+std::vector<amcd::SimulationCase> block_cases(int count) {
+  std::vector<amcd::SimulationCase> cases = g2_cases(count);
+  using amcd::blocks::BlockDescription;
+  using amcd::blocks::BlockKind;
+  BlockDescription synchronous;
+  synchronous.kind = BlockKind::kSynchronous;
+  synchronous.parallel = true;
+  synchronous.synchronous.gain = 3000.0;
+  synchronous.synchronous.phase = 115.0 * amcd::blocks::kPi / 180.0;
+  synchronous.synchronous.phase_slope = -1.0 * amcd::blocks::kPi / 180.0;
+  synchronous.synchronous.min_frequency = 1.0;
+  synchronous.synchronous.max_amplitude = 10.0;
+  BlockDescription zero_power;
+  zero_power.kind = BlockKind::kZeroPower;
+  zero_power.zero_power.gain = 0.012 / 12.0;
+  zero_power.zero_power.set_point_min = 0.0;
+  zero_power.zero_power.set_point_max = 0.1 / 12.0;
+  for (amcd::SimulationCase& c : cases) {
+    const amcd::ControllerParameters& k = c.controller;
+    c.controller_blocks = amcd::blocks::ControllerDescription::listing(k.axial_position_gain, k.axial_rate_gain,
+                                                                       k.radial_position_gain, k.radial_rate_gain);
+    for (int st = 0; st < 3; ++st) {
+      c.controller_blocks->loops[st].blocks.push_back(synchronous);
+      c.controller_blocks->loops[st].blocks.push_back(zero_power);
+    }
+  }
+  return cases;
+}
+
+void BM_BatchBlocksG2(benchmark::State& state) {
+  const int lanes = static_cast<int>(state.range(0));
+  const std::vector<amcd::SimulationCase> cases = block_cases(lanes == 0 ? 8 : lanes);
+  amcd::BatchOptions options;
+  options.lanes = lanes;
+  options.threads = 1;
+  long samples = 0;
+  for (auto _ : state) {
+    if (lanes == 0) {
+      for (const auto& c : cases) samples += amcd::simulate(c).samples;
+    } else {
+      const std::vector<amcd::BatchCaseResult> r = amcd::simulate_batch(cases, options);
+      for (const auto& x : r) samples += x.result.samples;
+    }
+  }
+  state.SetLabel(std::string(lanes == 0 ? "simulate()" : amcd::batch_instruction_set()) + " pd+synchronous+zero_power");
+  state.counters["lanes"] = lanes;
+  state.counters["steps_cases_per_s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_BatchBlocksG2)->Arg(0)->Arg(1)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -59,23 +60,65 @@ class Engine {
     for (int h = 0; h < WarpParameters::kMaxHarmonics; ++h) plant_.warp.harmonics[h].order = first.plant.warp.harmonics[h].order;
     plant_.radial_resolution = first.plant.radial_resolution;
     plant_.bearings_enabled = first.plant.bearings_enabled;
+    if (first.controller_blocks) lane_controllers_.resize(N);  // a stream of cases with controller blocks
   }
 
   // The whole stream, in lock-step. Inlined into each per-CPU clone (run_stream_N below).
   AMCD_PHYSICS void run() {
     for (int l = 0; l < N; ++l) take_next_case(l);
+    if (lane_controllers_.empty()) run_samples(PackedPd{});
+    else run_samples(LaneCommands{this});
+  }
+
+ private:
+  // Every sample of the stream, the command from `command` (the packed PD, or the lanes' own).
+  template <class Command>
+  AMCD_PHYSICS void run_samples(Command command) {
     long steps = 0;
     while (owned_lanes() > 0) {
       observed_ = false;
       alive_ = owned_;
-      controller_step(plant_, controller_, run_, step_, GapCheck{this}, Collect{this});
+      controller_step(plant_, controller_, run_, step_, GapCheck{this}, Collect{this}, nullptr, command);
       time_ = time_ + run_.time_step;
       end_of_sample();
       if ((++steps & 0x7fff) == 0) check_interrupt();
     }
   }
 
- private:
+  // A lane's own controller in a stream of cases with controller blocks: its blocks (any
+  // structure, any parameters), its limits and set points, its memory, all in double.
+  struct LaneController {
+    std::optional<blocks::DiscreteController> blocks;  // empty: the case runs the listing's PD
+    ControllerParameters parameters;                   // the set points in effect (the step added)
+    BlockControllerMemory<double> block_memory;        // the blocks' states
+    BasicControllerMemory<double> memory;              // the listing's PD: previous errors
+  };
+  struct LaneCommands {
+    Engine* e;
+    AMCD_PHYSICS BasicControllerOutput<P> operator()(const Gaps<P>& gaps, const StateVector<P>& x) const {
+      return e->lane_commands(gaps, x);
+    }
+  };
+  // Block 3000 lane by lane: each lane's controller on its gaps, spin rate and rim angle, in the
+  // very double operations simulate() does, so every lane keeps its single run's bits.
+  [[gnu::noinline]] BasicControllerOutput<P> lane_commands(const Gaps<P>& gaps, const StateVector<P>& x) {
+    BasicControllerOutput<P> out;
+    const P spin_rate = x[kH3] / plant_.rim.inertia_polar;  // OMG3, rad/s, as controller_step computes it
+    for (int l = 0; l < N; ++l) {
+      LaneController& lane = lane_controllers_[l];
+      Gaps<double> g{};
+      for (int i = 0; i < kStations; ++i) g.axial[i] = gaps.axial[i][l], g.radial[i] = gaps.radial[i][l];
+      const ControllerOutput o =
+          lane.blocks ? block_command(lane.parameters, *lane.blocks, g, spin_rate[l], x[kTH3][l], lane.block_memory)
+                      : controller_sample(lane.parameters, run_.time_step, g, lane.memory);
+      for (int k = 0; k < blocks::kLoops; ++k) out.current[k].set(l, o.current[k]);
+      out.supply_current.set(l, o.supply_current);
+      out.station_a_negative_limit.set(l, o.station_a_negative_limit);
+      out.station_a_positive_limit.set(l, o.station_a_positive_limit);
+    }
+    return out;
+  }
+
   struct GapCheck {
     Engine* e;
     // The fast bound of detail::gaps_clear on every lane; lanes that fail it go to the slow,
@@ -236,6 +279,8 @@ class Engine {
       step_.previous_derivative[i].set(l, s.step.previous_derivative[i]);
     }
     for (int k = 0; k < 6; ++k) step_.memory.previous_error[k].set(l, s.step.memory.previous_error[k]);
+    if (!lane_controllers_.empty())
+      lane_controllers_[l] = LaneController{s.block_controller, s.stepped_controller, s.step.block_memory, s.step.memory};
     stats_.set_lane(l, s.stats);
     time_.set(l, 0.0);
     time_print_.set(l, -run_.time_step / 2.0);  // TIMEPR = -DELT/2: the first print is at TIME = 0
@@ -253,6 +298,7 @@ class Engine {
   M owned_{}, alive_{};  // lanes running a case; those of them not stopped in this sample
   bool observed_ = false;  // this sample's statistics are collected
   std::array<LaneCase, N> lanes_;
+  std::vector<LaneController> lane_controllers_;  // N in a stream of cases with controller blocks, else none
   std::size_t next_ = 0;  // next member of the stream to start
   std::size_t idle_case_ = 0;
   std::unique_ptr<detail::RunStart> idle_start_;  // what idle lanes run (the stream's first case)
@@ -287,7 +333,8 @@ bool batch_compatible(const SimulationCase& a, const SimulationCase& b) {
   const WarpParameters &wa = a.plant.warp, &wb = b.plant.warp;
   if (!(ra.time_step == rb.time_step && ra.print_interval == rb.print_interval && ra.integrator == rb.integrator &&
         ra.substeps == rb.substeps && wa.harmonic_count == wb.harmonic_count && wa.trigonometry == wb.trigonometry &&
-        a.plant.radial_resolution == b.plant.radial_resolution && a.plant.bearings_enabled == b.plant.bearings_enabled))
+        a.plant.radial_resolution == b.plant.radial_resolution && a.plant.bearings_enabled == b.plant.bearings_enabled &&
+        a.controller_blocks.has_value() == b.controller_blocks.has_value()))
     return false;
   for (int h = 0; h < WarpParameters::kMaxHarmonics; ++h)
     if (wa.harmonics[h].order != wb.harmonics[h].order) return false;
@@ -362,37 +409,9 @@ std::vector<BatchCaseResult> simulate_batch(std::span<const SimulationCase> case
                                            : options.threads;
   if (threads > 1 && cases.size() > 1) return simulate_batch_threads(cases, options, lanes, threads);
   std::vector<BatchCaseResult> results(cases.size());
-  // A case with controller blocks runs alone, through simulate() (the blocks run on double and
-  // Jet, not on the lanes' packs); the same result as ever.
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    if (!cases[i].controller_blocks) continue;
-    struct EarlyStop : SimulationObserver {
-      const BatchOptions* options;
-      std::size_t index;
-      bool stopped = false;
-      IntervalRow last;
-      void on_interval(const IntervalRow& row) override { last = row; }
-      bool keep_running() override {
-        if (!options->keep_running || options->keep_running(index, last)) return true;
-        stopped = true;
-        return false;
-      }
-    } observer;
-    observer.options = &options;
-    observer.index = i;
-    try {
-      results[i].result = simulate(cases[i], &observer);
-      results[i].stopped = observer.stopped;
-    } catch (const Interrupted&) {
-      throw;
-    } catch (...) {
-      results[i].error = std::current_exception();
-    }
-  }
   // Streams of compatible cases, in the order of their first case.
   std::vector<Stream> streams;
   for (std::size_t i = 0; i < cases.size(); ++i) {
-    if (cases[i].controller_blocks) continue;
     Stream* home = nullptr;
     for (Stream& s : streams)
       if (batch_compatible(cases[s.members.front()], cases[i])) {

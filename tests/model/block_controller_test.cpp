@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
+#include <utility>
 
 #include "amcd/model/batch_simulator.hpp"
 #include "amcd/model/case_parameters.hpp"
@@ -151,6 +153,114 @@ TEST(BlockController, BatchRunsACaseWithBlocksAsSimulateDoes) {
   for (std::size_t i = 0; i < cases.size(); ++i) {
     ASSERT_FALSE(batch[i].error) << i;
     expect_same_rows(batch[i].result, simulate(cases[i]));
+  }
+}
+
+// Cases with controller blocks share the batch's lanes: every block kind, several structures
+// and parameters in one stream, PD cases beside them, runs of different lengths, touchdowns
+// and a refused case among them; each case equals its simulate() run bit for bit, for every
+// lane count and on two threads.
+TEST(BlockController, BlockCasesShareTheLanesAndEachEqualsItsSingleRunBitForBit) {
+  auto with = [](SimulationCase c, std::initializer_list<BlockDescription> axial, std::initializer_list<BlockDescription> radial = {}) {
+    c.controller_blocks = listing_blocks(c);
+    for (int st = 0; st < kStations; ++st) {
+      for (const BlockDescription& b : axial) c.controller_blocks->loops[st].blocks.push_back(b);
+      for (const BlockDescription& b : radial) c.controller_blocks->loops[kStations + st].blocks.push_back(b);
+    }
+    return c;
+  };
+  BlockDescription pid;
+  pid.kind = BlockKind::kPid;
+  pid.pid.kp = 6000.0;
+  pid.pid.ki = 2.0e4;
+  pid.pid.kd = 25.0;
+  BlockDescription notch;
+  notch.kind = BlockKind::kNotch;
+  notch.notch.frequency = 120.0;
+  BlockDescription scheduled_notch = notch;
+  scheduled_notch.name = "notch2";
+  scheduled_notch.notch.centre = blocks::NotchCentre::kSpinHarmonic;
+  scheduled_notch.notch.harmonic = 3.0;
+  BlockDescription lead_lag;
+  lead_lag.kind = BlockKind::kLeadLag;
+  lead_lag.lead_lag.zero = 60.0;
+  lead_lag.lead_lag.pole = 120.0;
+  BlockDescription low_pass;
+  low_pass.kind = BlockKind::kLowPass;
+  low_pass.low_pass.frequency = 400.0;
+  BlockDescription synchronous;
+  synchronous.kind = BlockKind::kSynchronous;
+  synchronous.parallel = true;
+  synchronous.synchronous.gain = 3000.0;
+  synchronous.synchronous.phase = 115.0 * blocks::kPi / 180.0;
+  synchronous.synchronous.phase_slope = -1.0 * blocks::kPi / 180.0;
+  synchronous.synchronous.min_frequency = 0.2;
+  synchronous.synchronous.max_amplitude = 10.0;
+  BlockDescription notch_sync = synchronous;
+  notch_sync.parallel = false;
+  notch_sync.synchronous.target = blocks::SynchronousTarget::kCurrent;
+  notch_sync.synchronous.harmonic = 3.0;
+  notch_sync.synchronous.gain = 50.0;
+  notch_sync.synchronous.max_amplitude = 1e-3;
+  BlockDescription zero_power;
+  zero_power.kind = BlockKind::kZeroPower;
+  zero_power.zero_power.gain = 0.012 / 12.0;
+
+  std::vector<SimulationCase> cases;
+  cases.push_back(with(short_case(), {}));  // the listing's PD as a table
+  cases.push_back(with(short_case(1.5), {synchronous}));
+  cases.push_back(short_case(1.0));  // no blocks: its own stream
+  cases.push_back(with(short_case(), {zero_power, synchronous}));
+  cases.push_back(with(short_case(2.5), {notch, low_pass}, {lead_lag}));
+  cases.push_back(with(short_case(), {scheduled_notch}, {notch_sync}));
+  SimulationCase falls = with(short_case(), {});
+  set_case_parameter(falls, "axial.pd.kp", 1500.0);  // below the magnets' negative stiffness: touches down
+  cases.push_back(falls);
+  SimulationCase refused = with(short_case(), {});
+  refused.controller_blocks->loops[2].blocks[0].kind = BlockKind::kNotch;  // a loop without pd or pid
+  cases.push_back(refused);
+  SimulationCase with_pid = short_case(1.75);
+  with_pid.controller_blocks = listing_blocks(with_pid);
+  for (int st = 0; st < kStations; ++st) with_pid.controller_blocks->loops[st].blocks[0] = pid;
+  cases.push_back(with_pid);
+  cases.push_back(with(short_case(0.75), {lead_lag, zero_power}));
+  SimulationCase falls_late = cases[1];
+  set_case_parameter(falls_late, "axial.pd.kp", 2500.0);
+  cases.push_back(falls_late);
+
+  std::vector<SimulationResult> single(cases.size());
+  std::vector<bool> throws(cases.size(), false);
+  std::set<RunStatus> statuses;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    try {
+      single[i] = simulate(cases[i]);
+      statuses.insert(single[i].status);
+    } catch (const std::exception&) {
+      throws[i] = true;
+    }
+  }
+  EXPECT_TRUE(throws[7]);
+  EXPECT_TRUE(statuses.count(RunStatus::kCompleted) && statuses.count(RunStatus::kTouchdown))
+      << "the cases should both complete and touch down";
+  for (const auto& [lanes, threads] : {std::pair{1, 1}, std::pair{2, 1}, std::pair{4, 1}, std::pair{8, 1}, std::pair{4, 2}}) {
+    BatchOptions options;
+    options.lanes = lanes;
+    options.threads = threads;
+    const std::vector<BatchCaseResult> batch = simulate_batch(cases, options);
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      SCOPED_TRACE("case " + std::to_string(i) + ", " + std::to_string(lanes) + " lanes, " + std::to_string(threads) +
+                   " thread(s)");
+      if (throws[i]) {
+        EXPECT_TRUE(batch[i].error);
+        continue;
+      }
+      ASSERT_FALSE(batch[i].error);
+      expect_same_rows(batch[i].result, single[i]);
+      EXPECT_EQ(batch[i].result.equilibrium_gap, single[i].equilibrium_gap);
+      EXPECT_EQ(batch[i].result.touchdown.time, single[i].touchdown.time);
+      EXPECT_EQ(batch[i].result.touchdown.station, single[i].touchdown.station);
+      EXPECT_EQ(batch[i].result.last_row_partial, single[i].last_row_partial);
+    }
   }
 }
 

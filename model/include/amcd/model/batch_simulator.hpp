@@ -61,7 +61,8 @@ struct BatchCaseResult {
 std::vector<BatchCaseResult> simulate_batch(std::span<const SimulationCase> cases, const BatchOptions& options = {});
 
 /// True when a and b can share a stream (the same step size, print interval, integrator,
-/// substeps, warp harmonic count and orders, radial resolution and bearings flag).
+/// substeps, warp harmonic count and orders, radial resolution and bearings flag, and both
+/// with controller blocks or both without: any blocks, structures and parameters share one).
 bool batch_compatible(const SimulationCase& a, const SimulationCase& b);
 
 /// The instruction set the batch simulator runs with on this CPU: "avx512f", "avx2" or

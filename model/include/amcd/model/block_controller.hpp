@@ -50,6 +50,7 @@ AMCD_PHYSICS BasicControllerOutput<T> block_controller_sample(const BasicControl
   T previous_total = T(0.0);
   for (const T& i : memory.previous_current) previous_total += abs(i);
   const double inf = std::numeric_limits<double>::infinity();
+  blocks::SynchronousShared<T> shared;  // the synchronous blocks' sin and cos, once per sample
   for (int k = 0; k < blocks::kLoops; ++k) {
     const blocks::DiscreteLoop& loop = controller.loops[k];
     blocks::LoopState<T>& s = memory.loops.loops[k];
@@ -58,6 +59,7 @@ AMCD_PHYSICS BasicControllerOutput<T> block_controller_sample(const BasicControl
     blocks::BlockInputs<T> in;
     in.spin_rate = spin_rate;
     in.rim_angle = rim_angle;
+    in.shared = &shared;
     // The supply's headroom for this loop: CRLIM less the other commands (previous sample).
     const T headroom = T(c.supply_current_limit) - (previous_total - abs(memory.previous_current[k]));
     const T bound = blocks::max_of(headroom, T(0.0));

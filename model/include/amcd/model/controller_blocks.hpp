@@ -331,6 +331,21 @@ struct BlockState {
   std::array<T, 2> x{};  ///< x[0], x[1]: the kind's states (above)
 };
 
+/// What a sample's synchronous blocks share, computed once for the loops that ask with the same
+/// harmonic and phase schedule (the three axial loops, say): the regressor cos, sin(n*TH3) and
+/// the adaptation's phase rotation cos, sin(phase + phase_slope*f_n). The same operations each
+/// block would do, so the same bits.
+template <class T>
+struct SynchronousShared {
+  double harmonic = -1.0;     ///< the harmonic the terms below are of (-1: none yet)
+  double phase = 0.0;         ///< the phase they are of, rad
+  double phase_slope = 0.0;   ///< the phase slope they are of, rad/Hz
+  T cosine{};                 ///< cos(harmonic*TH3)
+  T sine{};                   ///< sin(harmonic*TH3)
+  T phase_cosine{};           ///< cos of the phase in effect
+  T phase_sine{};             ///< sin of the phase in effect
+};
+
 /// The signals a block may need beside its input.
 template <class T>
 struct BlockInputs {
@@ -338,6 +353,7 @@ struct BlockInputs {
   T rim_angle = T(0.0);    ///< TH3, rad
   T command_min = T(-std::numeric_limits<double>::infinity());  ///< A: NILIM, or the supply's headroom
   T command_max = T(std::numeric_limits<double>::infinity());   ///< A: PILIM, or the supply's headroom
+  SynchronousShared<T>* shared = nullptr;  ///< this sample's shared terms (nullptr: each block its own)
 };
 
 /// Tustin with prewarping at `prewarp` (rad/s) of (n0 s^2 + n1 s + n2)/(m0 s^2 + m1 s + m2)
@@ -427,26 +443,51 @@ AMCD_PHYSICS T pid_step(const PidParameters& p, double dt, BlockState<T>& s, con
   return limited;
 }
 
+/// sin and cos of x by the C library (the synchronous blocks'; trig.hpp's polynomials were
+/// measured slower here: in a single run their longer dependency chain sits on the sample's
+/// path, 34 ns a call against the library's 19).
+template <class T>
+AMCD_PHYSICS void block_sin_cos(const T& x, T& sine, T& cosine) {
+  using std::cos;
+  using std::sin;
+  cosine = cos(x);
+  sine = sin(x);
+}
+
+/// The synchronous block's regressor and phase rotation at this sample (SynchronousShared).
+template <class T>
+AMCD_PHYSICS void synchronous_terms(const SynchronousParameters& p, const BlockInputs<T>& in, const T& frequency,
+                                    SynchronousShared<T>& t) {
+  t.harmonic = p.harmonic;
+  t.phase = p.phase;
+  t.phase_slope = p.phase_slope;
+  block_sin_cos(T(p.harmonic * in.rim_angle), t.sine, t.cosine);
+  if (p.phase_slope != 0.0) {
+    block_sin_cos(T(p.phase + p.phase_slope * frequency), t.phase_sine, t.phase_cosine);
+  } else {
+    t.phase_cosine = T(std::cos(p.phase));
+    t.phase_sine = T(std::sin(p.phase));
+  }
+}
+
 /// The synchronous block, one sample; `e` its input (the error, ft).
 template <class T>
 AMCD_PHYSICS T synchronous_step(const SynchronousParameters& p, double dt, BlockState<T>& s, const T& e,
                                 const BlockInputs<T>& in) {
-  using std::cos;
-  using std::sin;
-  const T c = cos(p.harmonic * in.rim_angle);
-  const T sn = sin(p.harmonic * in.rim_angle);
+  using std::abs;
+  const T frequency = p.harmonic * abs(in.spin_rate) / (2.0 * kPi);  // f_n, Hz
+  SynchronousShared<T> own;
+  SynchronousShared<T>& t = in.shared ? *in.shared : own;
+  if (!(t.harmonic == p.harmonic && t.phase == p.phase && t.phase_slope == p.phase_slope))
+    synchronous_terms(p, in, frequency, t);
+  const T& c = t.cosine;
+  const T& sn = t.sine;
   const T estimate = s.x[0] * c + s.x[1] * sn;
   const T y = p.target == SynchronousTarget::kGapError ? estimate : e - estimate;
   const T adapt = p.target == SynchronousTarget::kGapError ? e : y;  // the signal whose n x rev is nulled
-  using std::abs;
-  const T frequency = p.harmonic * abs(in.spin_rate) / (2.0 * kPi);  // f_n, Hz
   const T step = select(frequency < T(p.min_frequency), T(0.0), T(p.gain * dt));  // gated below min_frequency
-  T cp = T(std::cos(p.phase)), sp = T(std::sin(p.phase));
-  if (p.phase_slope != 0.0) {
-    const T phase = p.phase + p.phase_slope * frequency;
-    cp = cos(phase);
-    sp = sin(phase);
-  }
+  const T& cp = t.phase_cosine;
+  const T& sp = t.phase_sine;
   const T gc = adapt * c, gs = adapt * sn;
   const T bound = T(p.max_amplitude), low = T(-p.max_amplitude);
   s.x[0] = clamp(s.x[0] + step * (cp * gc - sp * gs), low, bound);

@@ -69,20 +69,26 @@ template <class T, class S>
   return block_controller_sample(controller, block_controller, gaps, spin_rate, rim_angle, memory);
 }
 
+/// For a batch's packs: no command of its own (controller_step runs the listing's PD on the packs).
+struct PackedPd {};
+
 /// One controller sample: advances `s` by DELT = run.time_step. `gaps_ok(state, gaps)` is asked at the sample and at every plant
 /// evaluation inside the integration (AB2 substeps, RK4 stages); on false the step stops there.
 /// `observe(outputs)` runs after the sample's derivative, before the integration.
 /// `controller` carries the set points in effect (a run's set-point step already added).
 /// `block_controller`: the case's controller blocks in place of the listing's PD (nullptr: the
 /// listing's PD; double and Jet only, not a batch's Pack).
+/// `lane_command(gaps, state)`: a batch's command in place of the packed PD (its lanes' own
+/// controllers, each in double; PackedPd: the listing's PD on the packs).
 /// S: the parameters' scalar (double; a Pack like T for a batch, one case per lane, where
 /// `gaps_ok` returns false only once no lane is left).
 /// Returns kGapsRejected as soon as `gaps_ok` refuses, else kAdvanced.
-template <class T, class GapCheck = AcceptAllGaps, class Observe = IgnoreSample, class S>
+template <class T, class GapCheck = AcceptAllGaps, class Observe = IgnoreSample, class S, class LaneCommand = PackedPd>
 AMCD_PHYSICS StepOutcome controller_step(const BasicPlantParameters<S>& plant, const BasicControllerParameters<S>& controller,
                                          const RunParameters& run, StepState<T>& s, GapCheck&& gaps_ok = {},
                                          Observe&& observe = {},
-                                         const blocks::DiscreteController* block_controller = nullptr) {
+                                         const blocks::DiscreteController* block_controller = nullptr,
+                                         LaneCommand&& lane_command = {}) {
   StateVector<T>& x = s.state;
   // Block 2000: warp and gaps.
   SampleOutputs<T> out;
@@ -96,8 +102,10 @@ AMCD_PHYSICS StepOutcome controller_step(const BasicPlantParameters<S>& plant, c
     } else {
       out.command = controller_sample(controller, run.time_step, out.gaps, s.memory);
     }
-  } else {
+  } else if constexpr (std::is_same_v<std::decay_t<LaneCommand>, PackedPd>) {
     out.command = controller_sample(controller, run.time_step, out.gaps, s.memory);
+  } else {
+    out.command = lane_command(static_cast<const Gaps<T>&>(out.gaps), static_cast<const StateVector<T>&>(x));
   }
   const CurrentVector<T>& held = out.command.current;
   // Blocks 4000, 5000: forces and derivatives.
