@@ -40,7 +40,9 @@ add_executable(amcd_tests
   apps/input_limits_test.cpp
   apps/input_files_test.cpp
   apps/option_checks_test.cpp
-  apps/trusted_outputs_test.cpp)
+  apps/trusted_outputs_test.cpp
+  # Not a source file's: figures docs/validation.md states about the simulator, on the full model.
+  validation/documented_figures_test.cpp)
 target_include_directories(amcd_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(amcd_tests PRIVATE amcd_cli amcd_linearize amcd_optimize nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(amcd_tests PRIVATE

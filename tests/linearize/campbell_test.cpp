@@ -278,8 +278,27 @@ TEST(CriticalSpeeds, SeparationMarginIsThePercentOutsideTheSpeedRange) {
   EXPECT_NE(why.find("speed_range_max"), std::string::npos) << why;
 }
 
-// The acceptance test: the peak-response 2X critical speed (sampled model, gap GAA)
-// predicts the rpm of the nonlinear spin-up's GPPP peak within 3%.
+// The rpm of the nonlinear spin-up's GPPP peak: the listing's case spun 420 -> 720 rpm, printed
+// every second (about 1 rpm per interval), the rows past the start's transient.
+double nonlinear_gppp_peak_rpm(const SimulationCase& c) {
+  SimulationCase run = c;
+  run.run.rpm_initial = 420.0;
+  run.run.rpm_final = 720.0;
+  run.run.print_interval = 1.0;
+  const SimulationResult spin_up = simulate(run);
+  EXPECT_EQ(spin_up.status, RunStatus::kCompleted);
+  EXPECT_GT(spin_up.rows.size(), 100u);
+  double best = -1.0, best_rpm = 0.0;
+  for (std::size_t i = 10; i < spin_up.rows.size(); ++i)  // past the start's transient
+    if (spin_up.rows[i].gppp > best)
+      best = spin_up.rows[i].gppp, best_rpm = 0.5 * (spin_up.rows[i - 1].rpm + spin_up.rows[i].rpm);
+  EXPECT_GT(best_rpm, run.run.rpm_initial + 20.0);
+  EXPECT_LT(best_rpm, run.run.rpm_final - 20.0);  // a peak inside the run, not at its end
+  return best_rpm;
+}
+
+// The peak-response 2X critical speed (sampled model, gap GAA) predicts the rpm of the
+// nonlinear spin-up's GPPP peak within 3%.
 TEST(CriticalSpeeds, PeakResponse2XPredictsTheNonlinearSpinUpGpppPeakWithinThreePercent) {
   SimulationCase c;  // the listing's case: dt 0.0005 s, WAL 0.005 in, its spin torque
   CampbellOptions o;
@@ -287,22 +306,93 @@ TEST(CriticalSpeeds, PeakResponse2XPredictsTheNonlinearSpinUpGpppPeakWithinThree
   const CampbellResult r = campbell(c, o);
   const CriticalSpeed* peak = sampled_gaa_peak_response(r);
   ASSERT_NE(peak, nullptr);
-  // The spin-up, printed every second (about 1 rpm per interval), through the peak.
-  SimulationCase run = c;
-  run.run.rpm_initial = 420.0;
-  run.run.rpm_final = 720.0;
-  run.run.print_interval = 1.0;
-  const SimulationResult spin_up = simulate(run);
-  ASSERT_EQ(spin_up.status, RunStatus::kCompleted);
-  ASSERT_GT(spin_up.rows.size(), 100u);
-  double best = -1.0, best_rpm = 0.0;
-  for (std::size_t i = 10; i < spin_up.rows.size(); ++i)  // past the start's transient
-    if (spin_up.rows[i].gppp > best)
-      best = spin_up.rows[i].gppp, best_rpm = 0.5 * (spin_up.rows[i - 1].rpm + spin_up.rows[i].rpm);
-  ASSERT_GT(best_rpm, run.run.rpm_initial + 20.0);
-  ASSERT_LT(best_rpm, run.run.rpm_final - 20.0);  // a peak inside the run, not at its end
+  const double best_rpm = nonlinear_gppp_peak_rpm(c);
   EXPECT_NEAR(peak->rpm, best_rpm, 0.03 * best_rpm) << "linear " << peak->rpm << " rpm, nonlinear GPPP peak " << best_rpm;
   std::cout << "[ info ] peak-response 2X GAA " << peak->rpm << " rpm; nonlinear GPPP peak " << best_rpm << " rpm\n";
+}
+
+// docs/guide/linearize.md, Critical speeds: in the listing's case (dt 0.0005 s) the sampled
+// model's 2X crossings are at 505 rpm (tilt precession) and 729 rpm (axial translation), the
+// sampled 2X peak response of GAA at 563.8 rpm with amplification factor 1.62, and the
+// nonlinear spin-up's GPPP peak at 562.0 rpm (measured 505.2, 728.7, 563.77, 1.619, 562.0).
+// The sweep covers 300-900 rpm by 10 (the crossings are refined, the half-power points lie
+// inside it).
+TEST(CriticalSpeeds, ListingCaseFiguresOfTheLinearizeGuide) {
+  SimulationCase c;
+  CampbellOptions o;
+  o.rpm_min = 300, o.rpm_max = 900, o.rpm_step = 10;
+  const CampbellResult r = campbell(c, o);
+  std::map<std::string, std::vector<double>> crossings;  // sampled 2X crossings by mode name
+  for (const CriticalSpeed& s : r.critical_speeds)
+    if (s.kind == CriticalSpeedKind::kCrossing && s.model == ModelKind::kSampled && s.order == 2)
+      crossings[s.mode].push_back(s.rpm);
+  ASSERT_EQ(crossings["tilt precession"].size(), 1u);
+  ASSERT_EQ(crossings["axial translation"].size(), 1u);
+  EXPECT_NEAR(crossings["tilt precession"][0], 505.0, 3.0);
+  EXPECT_NEAR(crossings["axial translation"][0], 729.0, 3.0);
+  const CriticalSpeed* peak = sampled_gaa_peak_response(r);
+  ASSERT_NE(peak, nullptr);
+  EXPECT_NEAR(peak->rpm, 563.8, 1.0);
+  ASSERT_TRUE(peak->amplification_factor.has_value());
+  EXPECT_NEAR(*peak->amplification_factor, 1.62, 0.02);
+  EXPECT_NEAR(nonlinear_gppp_peak_rpm(c), 562.0, 2.0);
+}
+
+// docs/validation.md, Known limits ("Tuned axial gains and the listing's integrator"), with the
+// tuned gains of experiments/tuning (KAA 4945.1 A/ft, KAR 120 A*s/ft): the simulation model (AB2
+// at dt) is stable over 0-1000 rpm at dt 0.72 ms and at 0.73 ms loses stability near 929 rpm
+// (tilt nutation, about 313 Hz), while the sampled and continuous loops stay stable (measured:
+// boundary 929.4 rpm, 312.7 Hz). A 50 rpm sweep (the boundary is bisected).
+TEST(Campbell, TunedGainsMakeTheSimulationUnstableFromDt073MsWhileTheSampledLoopStaysStable) {
+  SimulationCase c;
+  c.controller.axial_position_gain = 4945.1;
+  c.controller.axial_rate_gain = 120.0;
+  CampbellOptions o;
+  o.rpm_min = 0, o.rpm_max = 1000, o.rpm_step = 50;
+  o.transmissibility = false;
+  o.critical_speeds = false;
+  o.keep_points = false;
+  c.run.time_step = 0.00072;
+  const CampbellResult stable = campbell(c, o);
+  for (int k = 0; k < 3; ++k) EXPECT_FALSE(stable.first_unstable_rpm[k].has_value()) << model_name(kAllModels[k]);
+  c.run.time_step = 0.00073;
+  const CampbellResult r = campbell(c, o);
+  const int simulation = static_cast<int>(ModelKind::kSimulation);
+  ASSERT_TRUE(r.boundary_rpm[simulation].has_value());
+  EXPECT_NEAR(*r.boundary_rpm[simulation], 929.0, 3.0);
+  EXPECT_EQ(r.first_unstable_mode[simulation], "tilt nutation");
+  EXPECT_NEAR(r.first_unstable_frequency_hz[simulation], 313.0, 1.5);
+  EXPECT_FALSE(r.first_unstable_rpm[static_cast<int>(ModelKind::kSampled)].has_value());
+  EXPECT_FALSE(r.first_unstable_rpm[static_cast<int>(ModelKind::kContinuous)].has_value());
+}
+
+// docs/guide/linearize.md at dt 0.002 s (golden g4's): the real sampled loop stays stable to
+// 2465 rpm (its boundary over 0-3000 rpm, measured 2465.45), the simulation's to 1015.04 rpm,
+// and the simulation model's "tilt nutation" line (the line that trades character with the AB2
+// integrator's parasitic mode) starts at 115 Hz at 0 rpm (measured 115.14 Hz). A 25 rpm sweep:
+// the boundaries are bisected, and the line keeps its name as in the 5 rpm sweep.
+TEST(Campbell, AtDt2MsTheSampledLoopIsStableTo2465RpmAndTheSimulationsNutationStartsAt115Hz) {
+  SimulationCase c;
+  c.run.time_step = 0.002;
+  CampbellOptions o;
+  o.rpm_min = 0, o.rpm_max = 3000, o.rpm_step = 25;
+  o.transmissibility = false;
+  o.critical_speeds = false;
+  const CampbellResult r = campbell(c, o);
+  const auto& sampled = r.boundary_rpm[static_cast<int>(ModelKind::kSampled)];
+  ASSERT_TRUE(sampled.has_value());
+  EXPECT_NEAR(*sampled, 2465.0, 5.0);
+  ASSERT_TRUE(r.boundary_rpm[static_cast<int>(ModelKind::kSimulation)].has_value());
+  EXPECT_NEAR(*r.boundary_rpm[static_cast<int>(ModelKind::kSimulation)], 1015.04, 0.01);
+  EXPECT_FALSE(r.first_unstable_rpm[static_cast<int>(ModelKind::kContinuous)].has_value());
+  ASSERT_EQ(r.points.front().rpm, 0.0);
+  int nutation_lines = 0;
+  for (const Mode& m : r.points.front().models[static_cast<int>(ModelKind::kSimulation)].modes)
+    if (m.label == "tilt nutation" && m.s.imag() > 0.0) {
+      EXPECT_NEAR(m.frequency_hz, 115.0, 1.0);
+      ++nutation_lines;
+    }
+  EXPECT_EQ(nutation_lines, 1);
 }
 
 TEST(Campbell, RpmGridIncludesTheEnds) {

@@ -449,9 +449,12 @@ namespace {
 
 // The single-station Routh bound (controller_blocks.hpp) is an estimate for the whole rim: on the
 // full six-degree-of-freedom model at rest, with the stiffnesses at the zero-power gap (0.0465 in,
-// not the listing's PD gap 0.025 in), the continuous loop turns at the bound (the tilt pair), the
-// sampled loop at dt = 0.5 ms near 0.81 of it, the simulator's own step near 0.89 of it, and the
-// nonlinear run at rest holds at 0.84 of it and touches down at 0.95 of it.
+// not the listing's equilibrium gap 0.0167 in), the continuous loop turns just below the bound
+// (the tilt pair), the sampled loop at dt = 0.5 ms near 0.81 of it, the simulator's own step near
+// 0.89 of it, and the nonlinear run at rest holds at 0.84 of it and touches down at 0.95 of it.
+// The fractions are docs/guide/controller-blocks.md's table (stable at / unstable at): continuous
+// 0.97 / 1.0, sampled 0.79 / 0.82, the simulator's AB2 step 0.85 / 0.91 (measured: first unstable
+// at 0.975, 0.815 and 0.89 in steps of 0.005).
 TEST(ControllerBlocksLinear, ZeroPowerLimitsOfTheFullRimAtRest) {
   const SimulationCase base = zero_power_case(0.012 / 12.0);
   const LinearModels m = linearize(base, 0.0);
@@ -467,11 +470,11 @@ TEST(ControllerBlocksLinear, ZeroPowerLimitsOfTheFullRimAtRest) {
     return analyse(model_matrix(linearize(k, 0.0), kind), k).unstable;
   };
   EXPECT_FALSE(unstable(0.97, ModelKind::kContinuous));
-  EXPECT_TRUE(unstable(1.01, ModelKind::kContinuous));
+  EXPECT_TRUE(unstable(1.0, ModelKind::kContinuous));
   EXPECT_FALSE(unstable(0.79, ModelKind::kSampled));
-  EXPECT_TRUE(unstable(0.83, ModelKind::kSampled));
+  EXPECT_TRUE(unstable(0.82, ModelKind::kSampled));
   EXPECT_FALSE(unstable(0.85, ModelKind::kSimulation));
-  EXPECT_TRUE(unstable(0.93, ModelKind::kSimulation));
+  EXPECT_TRUE(unstable(0.91, ModelKind::kSimulation));
   auto at_rest = [&](double fraction) {
     SimulationCase k = zero_power_case(fraction * limit);
     k.plant.spin_torque = 0.0;

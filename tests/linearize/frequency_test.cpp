@@ -2,6 +2,7 @@
 // transmissibility and a set-point step against the nonlinear simulator.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "amcd/linearize/frequency.hpp"
@@ -241,7 +242,11 @@ TEST(Frequency, WarpTransmissibilityPredictsTheSimulatorsPeakToPeakGap) {
   }
 }
 
-TEST(Frequency, SetPointStepMatchesTheNonlinearSimulatorWithinOnePercentOfTheStep) {
+// The largest difference between station A's gap in the nonlinear simulator and in the linear
+// (sampled) model after a set-point step of `step_in` on station A, as a fraction of the step:
+// 600 rpm, no warp, constant speed, 0.3 s, the simulator with RK4 and 8 substeps (near the
+// exact hold the sampled model assumes).
+double set_point_step_difference(double step_in) {
   SimulationCase c;
   c.plant.warp.axial_amplitude = c.plant.warp.radial_amplitude = 0.0;
   c.plant.spin_torque = 0.0;
@@ -250,9 +255,7 @@ TEST(Frequency, SetPointStepMatchesTheNonlinearSimulatorWithinOnePercentOfTheSte
   c.run.print_interval = 0.1;
   c.run.integrator = Integrator::kRungeKutta4;
   c.run.substeps = 8;
-  // ft on station A's set point. The linear model's error grows in proportion to the step (the
-  // force law's curvature): 0.3% of the step at 0.0002 in, 0.7% at 0.0005 in, 1.5% at 0.001 in.
-  const double step = 0.0002 / kInchesPerFoot;
+  const double step = step_in / kInchesPerFoot;  // ft on station A's set point
   c.run.set_point_step = {step, 0.0, 0.0};
   GapRecorder recorder;
   simulate(c, &recorder);
@@ -271,11 +274,49 @@ TEST(Frequency, SetPointStepMatchesTheNonlinearSimulatorWithinOnePercentOfTheSte
     memory = e;
     x = m.Ad * x + m.Bd * u;
   }
-  EXPECT_LT(worst, 0.01 * step * kInchesPerFoot) << "worst difference " << worst << " in";
   // A real response, not a null one: station A's gap moved by more than the step.
   double moved = 0.0;
   for (double g : recorder.gap) moved = std::max(moved, std::abs(g - recorder.gap.front()));
-  EXPECT_GT(moved, step * kInchesPerFoot);
+  EXPECT_GT(moved, step_in) << step_in << " in";
+  return worst / step_in;
+}
+
+// docs/guide/linearize.md, Set-point steps: the linear (sampled) model's response to a 0.0002 in
+// step matches the nonlinear simulator's within 0.3% of the step (measured 0.295%), and the
+// difference grows in proportion to the step (the force law's curvature): 1.5% at 0.001 in
+// (measured 1.48%).
+TEST(Frequency, SetPointStepMatchesTheNonlinearSimulatorWithinAFewTenthsOfAPercentOfTheStep) {
+  EXPECT_LT(set_point_step_difference(0.0002), 0.004);
+  const double large = set_point_step_difference(0.001);
+  EXPECT_LT(large, 0.02);
+  EXPECT_GT(large, 0.01);  // it does grow with the step
+}
+
+// docs/validation.md, Known limits ("The listing's radial loops sit in ISO 14839-3 zone D"): with
+// the listing's gains and radial force resolution, radial C's sampled-loop sensitivity peaks at
+// 5.38 (14.6 dB), zone D, the largest of the six loops, at every spin rate from 0 rpm: the radial
+// loops do not depend on the spin (checked at 0, 560 and 1000 rpm; 300 grid points find the same
+// peak as the default 1200, refined between them).
+TEST(Frequency, ListingsRadialCLoopIsInIsoZoneDAtEverySpinRate) {
+  SimulationCase c;
+  std::array<double, 3> at_rest{};  // radial A, B, C peaks at 0 rpm
+  for (double rpm : {0.0, 560.0, 1000.0}) {
+    const std::vector<LoopResponse> loops = loop_responses(linearize(c, rpm), ModelKind::kSampled, 300);
+    ASSERT_EQ(loops.size(), 6u);
+    for (int j = 3; j < 6; ++j) {
+      if (rpm == 0.0) at_rest[j - 3] = loops[j].peak;
+      EXPECT_NEAR(loops[j].peak, at_rest[j - 3], 1e-9 * at_rest[j - 3]) << loops[j].loop << " at " << rpm << " rpm";
+    }
+    const LoopResponse& radial_c = loops[5];
+    ASSERT_EQ(radial_c.loop, "radial C");
+    EXPECT_NEAR(radial_c.peak, 5.38, 0.01) << rpm << " rpm";
+    EXPECT_NEAR(20.0 * std::log10(radial_c.peak), 14.6, 0.05) << rpm << " rpm";
+    EXPECT_EQ(radial_c.zone, 'D') << rpm << " rpm";
+    for (int j = 0; j < 5; ++j) {
+      EXPECT_LT(loops[j].peak, radial_c.peak) << loops[j].loop << " at " << rpm << " rpm";
+      EXPECT_NE(loops[j].zone, 'D') << loops[j].loop << " at " << rpm << " rpm";
+    }
+  }
 }
 
 }  // namespace

@@ -65,6 +65,23 @@ TEST(Modes, StationStiffnessesAreTheClosedFormDerivativesOfEquation42) {
   EXPECT_NEAR(s.radial[0].closed_loop_stiffness, b.radial_current_gain * c.controller.radial_position_gain - b.radial_stiffness, 1e-9);
 }
 
+// docs/guide/linearize.md, Stiffnesses: at the listing's operating point (its equilibrium gap
+// 0.0167 in, at rest and spinning) kx = 387.9 lb/in, ki = 2.927 lb/A and the closed-loop
+// stiffness ki*KAA - kx = 1066.8 lb/in per station (measured 387.93, 2.9265, 1066.80).
+TEST(Modes, StationStiffnessesAtTheListingsOperatingPointAreTheGuidesFigures) {
+  SimulationCase c;
+  for (double rpm : {0.0, 500.0}) {
+    const LinearModels m = linearize(c, rpm);
+    EXPECT_NEAR(m.point.equilibrium_gap[0] * kInchesPerFoot, 0.0167, 0.00005) << rpm << " rpm";
+    const BearingStiffness s = bearing_stiffness(c, m.point);
+    for (int st = 0; st < 3; ++st) {
+      EXPECT_NEAR(s.axial[st].position_stiffness / kInchesPerFoot, 387.9, 0.1) << "station " << st << ", " << rpm << " rpm";
+      EXPECT_NEAR(s.axial[st].current_gain, 2.927, 0.001) << "station " << st << ", " << rpm << " rpm";
+      EXPECT_NEAR(s.axial[st].closed_loop_stiffness / kInchesPerFoot, 1066.8, 0.1) << "station " << st << ", " << rpm << " rpm";
+    }
+  }
+}
+
 TEST(Modes, GyroscopicSplitOfTheTiltModeMatchesTheClosedForm) {
   SimulationCase c;
   c.controller.axial_rate_gain = 0.0;  // undamped tilt: I1 w^2 -+ I3 OMG3 w - k = 0

@@ -125,6 +125,34 @@ TEST(WarpFit, TwoIntervalRunsAreFittedTogetherTheSameOnAnyThreadCount) {
   for (const auto& p : {a, b}) std::remove(p.c_str());
 }
 
+// docs/validation.md, Known limits ("The warp fit is only as good as the model"), and
+// experiments/warp_fit's model-mismatch table: data made with RK4 and fitted with the default
+// AB2 give the axial warp about 11% high (measured +11.46%, residual RMS 2.89 against the
+// noise model's 1), and fitted with RK4 they give it back (+0.11%, RMS 1.04). The experiment's
+// interval case: dt 0.001 s, 300 -> 700 rpm printed every 2 s, axial warp 0.005 in, 2% relative
+// noise (seed 1), GPPP and GPRMS fitted with the noise given. About 2 s, most of it the RK4 fit.
+TEST(WarpFit, Rk4DataFittedWithAb2GiveTheAxialWarpAboutElevenPercentHigh) {
+  const std::string path = temp_path("intervals_rk4.csv");
+  SimulationCase truth = spin_up(0.005);
+  truth.run.integrator = Integrator::kRungeKutta4;
+  SynthOptions s;
+  s.noise_relative = 0.02;
+  s.seed = 1;
+  write_synthetic_data(truth, s, path);
+  const MeasuredRun data = read_measured(path, {"GPPP", "GPRMS"});
+  WarpFitOptions o;
+  o.noise_relative = 0.02;
+  const WarpFitResult ab2 = fit_warp(spin_up(0.005), {data}, o);  // the default integrator
+  const double ab2_error = parameter(ab2, "axial_warp").value / 0.005 - 1.0;
+  EXPECT_GE(ab2_error, 0.08);
+  EXPECT_LE(ab2_error, 0.15);
+  EXPECT_NEAR(ab2.residual_rms, 2.89, 0.3);  // the mismatch shows in the residuals
+  const WarpFitResult rk4 = fit_warp(truth, {data}, o);
+  EXPECT_NEAR(parameter(rk4, "axial_warp").value, 0.005, 0.03 * 0.005);
+  EXPECT_NEAR(rk4.residual_rms, 1.0, 0.3);
+  std::remove(path.c_str());
+}
+
 TEST(WarpFit, EstimatedNoiseGivesAnHonestStandardDeviation) {
   const std::string path = temp_path("intervals_estimated.csv");
   SynthOptions s;
