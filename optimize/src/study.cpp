@@ -354,7 +354,10 @@ std::vector<CaseResult> run_study_cases(const StudySpec& spec, const std::vector
     std::vector<SimulationCase> batch;
     for (std::size_t i : valid) batch.push_back(cases[i]);
     BatchOptions options;
+    // Fewer cases than lanes: the fewest lanes that hold them (a power of two), none idle.
     options.lanes = lanes;
+    while (options.lanes > 1 && static_cast<std::size_t>(options.lanes / 2) >= batch.size()) options.lanes /= 2;
+    options.threads = 1;
     const std::vector<BatchCaseResult> runs = simulate_batch(batch, options);
     for (std::size_t j = 0; j < valid.size(); ++j)
       finish_case(spec, cases[valid[j]], &runs[j].result, runs[j].error, results[valid[j]]);
@@ -406,11 +409,14 @@ int worker_threads(const StudyRunOptions& options, std::size_t cases) {
 }
 
 /// Cases a worker takes at a time, to run in lock-step batches of `lanes`: two batches' worth,
-/// fewer when that would leave a thread without work at the end (about four chunks a thread).
+/// fewer for about four chunks a thread, but a full batch at least (a chunk smaller than the
+/// lanes leaves lanes idle); when there are fewer cases than lanes x threads, an even share
+/// per thread (run on the fewest lanes that hold it).
 std::size_t cases_per_chunk(int lanes, std::size_t cases, int threads) {
-  return lanes == 1 ? 1
-                    : std::max<std::size_t>(1, std::min<std::size_t>(2 * static_cast<std::size_t>(lanes),
-                                                                     cases / (4 * static_cast<std::size_t>(threads))));
+  if (lanes == 1) return 1;
+  const std::size_t batch = static_cast<std::size_t>(lanes), workers = static_cast<std::size_t>(threads);
+  if (cases < batch * workers) return std::max<std::size_t>(1, (cases + workers - 1) / workers);
+  return std::max(batch, std::min(2 * batch, cases / (4 * workers)));
 }
 
 /// What the workers share: the cases to hand out, and the finished cases the calling thread
