@@ -86,11 +86,11 @@ struct CampbellOutputs {
 /// The outputs opened, and the eigenvalue and transmissibility tables' headers written.
 CampbellOutputs open_outputs(const CampbellCommandOptions& o, const SimulationCase& c) {
   CampbellOutputs out;
-  if (!o.csv_file.empty()) out.csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
-  if (!o.json_file.empty()) out.js = std::make_unique<OutputFile>(o.json_file, "--json");
-  if (!o.transmissibility_file.empty()) out.tr = std::make_unique<OutputFile>(o.transmissibility_file, "--transmissibility");
-  if (!o.critical_speeds_file.empty()) out.cs = std::make_unique<OutputFile>(o.critical_speeds_file, "--critical-speeds");
-  if (!o.plot_script_file.empty()) out.script_out = std::make_unique<OutputFile>(o.plot_script_file, "--plot-script");
+  out.csv = open_if_named(o.csv_file, "--csv");
+  out.js = open_if_named(o.json_file, "--json");
+  out.tr = open_if_named(o.transmissibility_file, "--transmissibility");
+  out.cs = open_if_named(o.critical_speeds_file, "--critical-speeds");
+  out.script_out = open_if_named(o.plot_script_file, "--plot-script");
   if (out.csv) {
     std::fprintf(out.csv->get(), "# amcd campbell: dt %g s, integrator %s x%d; s in 1/s and rad/s, z for the discrete models;"
                                  " neutral spin states left out; mode: the tracked mode, label: its name (its whirl: the JSON's modes)\n",

@@ -161,8 +161,8 @@ int run_fit(const FitOptions& o) {
   const opt::WarpFitOptions w = fit_options(o, request);
   check_outputs(o);
   std::unique_ptr<OutputFile> js, csv;
-  if (!o.json_file.empty()) js = std::make_unique<OutputFile>(o.json_file, "--json");
-  if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
+  js = open_if_named(o.json_file, "--json");
+  csv = open_if_named(o.csv_file, "--csv");
 
   std::vector<opt::MeasuredRun> runs;
   const opt::WarpFitResult r = fit_runs(o, base, w, &runs);

@@ -105,9 +105,9 @@ struct LinearizeOutputs {
 
 LinearizeOutputs open_outputs(const LinearizeOptions& o) {
   LinearizeOutputs out;
-  if (!o.json_file.empty()) out.json_out = std::make_unique<OutputFile>(o.json_file, "--json");
-  if (!o.sensitivity_file.empty()) out.sens_out = std::make_unique<OutputFile>(o.sensitivity_file, "--sensitivity");
-  if (!o.matlab_file.empty()) out.matlab_out = std::make_unique<OutputFile>(o.matlab_file, "--matlab");
+  out.json_out = open_if_named(o.json_file, "--json");
+  out.sens_out = open_if_named(o.sensitivity_file, "--sensitivity");
+  out.matlab_out = open_if_named(o.matlab_file, "--matlab");
   return out;
 }
 

@@ -237,6 +237,11 @@ void check_output_path(const std::pair<std::string, std::string>& output,
                        " are the same file: give the output another name (nothing was written)");
 }
 
+std::unique_ptr<OutputFile> open_if_named(const std::string& path, const std::string& option) {
+  if (path.empty()) return nullptr;
+  return std::make_unique<OutputFile>(path, option);
+}
+
 std::string format_number(double v) {
   if (!std::isfinite(v)) return "";  // an empty cell: a diverged run's partial row (never text in a number column)
   if (v == 0.0) v = 0.0;  // no "-0"

@@ -142,8 +142,8 @@ int run_simulate(const SimulateOptions& o) {
   check_output_path({"--history", o.history_file}, {{"--config", o.case_options.config_file}, {"--plot", o.plot_file}});
   check_output_path({"--plot", o.plot_file}, {{"--config", o.case_options.config_file}});
   std::unique_ptr<OutputFile> csv, history;
-  if (!o.csv_file.empty()) csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
-  if (!o.history_file.empty()) history = std::make_unique<OutputFile>(o.history_file, "--history");
+  csv = open_if_named(o.csv_file, "--csv");
+  history = open_if_named(o.history_file, "--history");
 
   Writer writer(o, c, csv.get(), history.get());
   const auto start = std::chrono::steady_clock::now();

@@ -83,9 +83,9 @@ struct TuneOutputs {
 
 TuneOutputs open_outputs(const TuneCommandOptions& o) {
   TuneOutputs out;
-  if (!o.json_file.empty()) out.js = std::make_unique<OutputFile>(o.json_file, "--json");
-  if (!o.csv_file.empty()) out.csv = std::make_unique<OutputFile>(o.csv_file, "--csv");
-  if (!o.intervals_file.empty()) out.intervals = std::make_unique<OutputFile>(o.intervals_file, "--intervals");
+  out.js = open_if_named(o.json_file, "--json");
+  out.csv = open_if_named(o.csv_file, "--csv");
+  out.intervals = open_if_named(o.intervals_file, "--intervals");
   return out;
 }
 

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -75,6 +76,9 @@ class OutputFile {
   bool in_place_ = false, committed_ = false, keep_partial_ = false;
   int error_ = 0;  // first errno of a failed write; 0: none
 };
+
+/// An OutputFile for `path` when the option named one, else null (the option left out).
+std::unique_ptr<OutputFile> open_if_named(const std::string& path, const std::string& option);
 
 /// An advisory lock, flock(LOCK_EX | LOCK_NB) on `<path>.lock` beside the output, held while
 /// the object lives (the lock file itself stays: removing it would race with a second run).

@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "amcd/model/pack.hpp"   // sin_cos
 #include "amcd/model/state.hpp"  // AMCD_PHYSICS
 
 /// The controller blocks: pd, pid, lead_lag, low_pass, notch, synchronous, zero_power. It holds
@@ -443,27 +444,18 @@ AMCD_PHYSICS T pid_step(const PidParameters& p, double dt, BlockState<T>& s, con
   return limited;
 }
 
-/// sin and cos of x by the C library (the synchronous blocks'; trig.hpp's polynomials were
-/// measured slower here: in a single run their longer dependency chain sits on the sample's
-/// path, 34 ns a call against the library's 19).
-template <class T>
-AMCD_PHYSICS void block_sin_cos(const T& x, T& sine, T& cosine) {
-  using std::cos;
-  using std::sin;
-  cosine = cos(x);
-  sine = sin(x);
-}
-
-/// The synchronous block's regressor and phase rotation at this sample (SynchronousShared).
+/// The synchronous block's regressor and phase rotation at this sample (SynchronousShared), by
+/// the C library's sin and cos (trig.hpp's polynomials were measured slower here: in a single
+/// run their longer dependency chain sits on the sample's path, 34 ns a call against 19).
 template <class T>
 AMCD_PHYSICS void synchronous_terms(const SynchronousParameters& p, const BlockInputs<T>& in, const T& frequency,
                                     SynchronousShared<T>& t) {
   t.harmonic = p.harmonic;
   t.phase = p.phase;
   t.phase_slope = p.phase_slope;
-  block_sin_cos(T(p.harmonic * in.rim_angle), t.sine, t.cosine);
+  sin_cos(T(p.harmonic * in.rim_angle), t.sine, t.cosine);  // the C library's (pack.hpp)
   if (p.phase_slope != 0.0) {
-    block_sin_cos(T(p.phase + p.phase_slope * frequency), t.phase_sine, t.phase_cosine);
+    sin_cos(T(p.phase + p.phase_slope * frequency), t.phase_sine, t.phase_cosine);
   } else {
     t.phase_cosine = T(std::cos(p.phase));
     t.phase_sine = T(std::sin(p.phase));
