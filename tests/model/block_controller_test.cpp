@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <set>
 #include <utility>
 
@@ -157,8 +158,8 @@ TEST(BlockController, BatchRunsACaseWithBlocksAsSimulateDoes) {
 }
 
 // Cases with controller blocks share the batch's lanes: every block kind, several structures
-// and parameters in one stream, PD cases beside them, runs of different lengths, touchdowns
-// and a refused case among them; each case equals its simulate() run bit for bit, for every
+// and parameters in one stream, PD cases beside them, runs of different lengths, touchdowns,
+// divergence and a refused case among them; each case equals its simulate() run bit for bit, for every
 // lane count and on two threads.
 TEST(BlockController, BlockCasesShareTheLanesAndEachEqualsItsSingleRunBitForBit) {
   auto with = [](SimulationCase c, std::initializer_list<BlockDescription> axial, std::initializer_list<BlockDescription> radial = {}) {
@@ -227,6 +228,9 @@ TEST(BlockController, BlockCasesShareTheLanesAndEachEqualsItsSingleRunBitForBit)
   SimulationCase falls_late = cases[1];
   set_case_parameter(falls_late, "axial.pd.kp", 2500.0);
   cases.push_back(falls_late);
+  SimulationCase diverges = with(short_case(), {synchronous});
+  diverges.plant.spin_torque = 1e300;  // the spin overflows: the state turns non-finite
+  cases.push_back(diverges);
 
   std::vector<SimulationResult> single(cases.size());
   std::vector<bool> throws(cases.size(), false);
@@ -240,8 +244,9 @@ TEST(BlockController, BlockCasesShareTheLanesAndEachEqualsItsSingleRunBitForBit)
     }
   }
   EXPECT_TRUE(throws[7]);
-  EXPECT_TRUE(statuses.count(RunStatus::kCompleted) && statuses.count(RunStatus::kTouchdown))
-      << "the cases should both complete and touch down";
+  EXPECT_TRUE(statuses.count(RunStatus::kCompleted) && statuses.count(RunStatus::kTouchdown) &&
+              statuses.count(RunStatus::kDiverged))
+      << "the cases should complete, touch down and diverge";
   for (const auto& [lanes, threads] : {std::pair{1, 1}, std::pair{2, 1}, std::pair{4, 1}, std::pair{8, 1}, std::pair{4, 2}}) {
     BatchOptions options;
     options.lanes = lanes;
@@ -255,7 +260,15 @@ TEST(BlockController, BlockCasesShareTheLanesAndEachEqualsItsSingleRunBitForBit)
         continue;
       }
       ASSERT_FALSE(batch[i].error);
-      expect_same_rows(batch[i].result, single[i]);
+      const SimulationResult& b = batch[i].result;
+      ASSERT_EQ(b.rows.size(), single[i].rows.size());
+      EXPECT_EQ(b.status, single[i].status);
+      EXPECT_EQ(b.samples, single[i].samples);
+      for (std::size_t k = 0; k < b.rows.size(); ++k) {  // bit for bit, a diverged run's NaN included
+        const auto x = interval_values(b.rows[k]), y = interval_values(single[i].rows[k]);
+        ASSERT_EQ(x.size(), y.size());
+        EXPECT_EQ(std::memcmp(x.data(), y.data(), x.size() * sizeof(double)), 0) << "row " << k;
+      }
       EXPECT_EQ(batch[i].result.equilibrium_gap, single[i].equilibrium_gap);
       EXPECT_EQ(batch[i].result.touchdown.time, single[i].touchdown.time);
       EXPECT_EQ(batch[i].result.touchdown.station, single[i].touchdown.station);
