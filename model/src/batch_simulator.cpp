@@ -95,21 +95,25 @@ class Engine {
   };
   struct LaneCommands {
     Engine* e;
-    AMCD_PHYSICS BasicControllerOutput<P> operator()(const Gaps<P>& gaps, const StateVector<P>& x) const {
-      return e->lane_commands(gaps, x);
+    AMCD_PHYSICS BasicControllerOutput<P> operator()(const Gaps<P>& gaps, const StateVector<P>& x,
+                                                     const WarpPhase<P>& phase) const {
+      return e->lane_commands(gaps, x, phase);
     }
   };
   // Block 3000 lane by lane: each lane's controller on its gaps, spin rate and rim angle, in the
   // very double operations simulate() does, so every lane keeps its single run's bits.
-  [[gnu::noinline]] BasicControllerOutput<P> lane_commands(const Gaps<P>& gaps, const StateVector<P>& x) {
+  [[gnu::noinline]] BasicControllerOutput<P> lane_commands(const Gaps<P>& gaps, const StateVector<P>& x,
+                                                           const WarpPhase<P>& phase) {
     BasicControllerOutput<P> out;
     const P spin_rate = x[kH3] / plant_.rim.inertia_polar;  // OMG3, rad/s, as controller_step computes it
     for (int l = 0; l < N; ++l) {
       LaneController& lane = lane_controllers_[l];
       Gaps<double> g{};
       for (int i = 0; i < kStations; ++i) g.axial[i] = gaps.axial[i][l], g.radial[i] = gaps.radial[i][l];
+      const blocks::TwoPerRev<double> two_per_rev{phase.sin2[l], phase.cos2[l]};
       const ControllerOutput o =
-          lane.blocks ? block_command(lane.parameters, *lane.blocks, g, spin_rate[l], x[kTH3][l], lane.block_memory)
+          lane.blocks ? block_command(lane.parameters, *lane.blocks, g, spin_rate[l], x[kTH3][l], lane.block_memory,
+                                      lanes_[l].plant.warp.axial_phase == 0.0 ? &two_per_rev : nullptr)
                       : controller_sample(lane.parameters, run_.time_step, g, lane.memory);
       for (int k = 0; k < blocks::kLoops; ++k) out.current[k].set(l, o.current[k]);
       out.supply_current.set(l, o.supply_current);

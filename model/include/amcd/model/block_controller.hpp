@@ -40,11 +40,13 @@ AMCD_PHYSICS T loop_set_point(const blocks::DiscreteLoop& loop, const blocks::Lo
 
 /// One sample of the block controller at the gaps (ft), the measured spin rate OMG3 (rad/s) and
 /// the rim angle TH3 (rad): the six currents after the limits (A); updates `memory`.
+/// `two_per_rev`: the warp's sin, cos(2*TH3) of this sample, for 2/rev synchronous blocks.
 template <class T, class S>
 AMCD_PHYSICS BasicControllerOutput<T> block_controller_sample(const BasicControllerParameters<S>& c,
                                                               const blocks::DiscreteController& controller,
                                                               const Gaps<T>& gaps, const T& spin_rate,
-                                                              const T& rim_angle, BlockControllerMemory<T>& memory) {
+                                                              const T& rim_angle, BlockControllerMemory<T>& memory,
+                                                              const blocks::TwoPerRev<T>* two_per_rev = nullptr) {
   using std::abs;
   BasicControllerOutput<T> out;
   T previous_total = T(0.0);
@@ -60,6 +62,7 @@ AMCD_PHYSICS BasicControllerOutput<T> block_controller_sample(const BasicControl
     in.spin_rate = spin_rate;
     in.rim_angle = rim_angle;
     in.shared = &shared;
+    in.two_per_rev = two_per_rev;
     // The supply's headroom for this loop: CRLIM less the other commands (previous sample).
     const T headroom = T(c.supply_current_limit) - (previous_total - abs(memory.previous_current[k]));
     const T bound = blocks::max_of(headroom, T(0.0));

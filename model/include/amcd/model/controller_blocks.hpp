@@ -347,6 +347,14 @@ struct SynchronousShared {
   T phase_sine{};             ///< sin of the phase in effect
 };
 
+/// sin and cos of 2*TH3 as the warp computed them in this sample (the case's trigonometry): the
+/// 2/rev synchronous blocks' regressor, so it is not computed twice.
+template <class T>
+struct TwoPerRev {
+  T sine{};    ///< sin(2*TH3)
+  T cosine{};  ///< cos(2*TH3)
+};
+
 /// The signals a block may need beside its input.
 template <class T>
 struct BlockInputs {
@@ -355,6 +363,7 @@ struct BlockInputs {
   T command_min = T(-std::numeric_limits<double>::infinity());  ///< A: NILIM, or the supply's headroom
   T command_max = T(std::numeric_limits<double>::infinity());   ///< A: PILIM, or the supply's headroom
   SynchronousShared<T>* shared = nullptr;  ///< this sample's shared terms (nullptr: each block its own)
+  const TwoPerRev<T>* two_per_rev = nullptr;  ///< the warp's sin, cos(2*TH3) (nullptr: computed here)
 };
 
 /// Tustin with prewarping at `prewarp` (rad/s) of (n0 s^2 + n1 s + n2)/(m0 s^2 + m1 s + m2)
@@ -444,16 +453,23 @@ AMCD_PHYSICS T pid_step(const PidParameters& p, double dt, BlockState<T>& s, con
   return limited;
 }
 
-/// The synchronous block's regressor and phase rotation at this sample (SynchronousShared), by
-/// the C library's sin and cos (trig.hpp's polynomials were measured slower here: in a single
-/// run their longer dependency chain sits on the sample's path, 34 ns a call against 19).
+/// The synchronous block's regressor and phase rotation at this sample (SynchronousShared): a
+/// 2/rev regressor is the warp's sin and cos of 2*TH3 when given (the case's trigonometry),
+/// others and the phase by the C library's (trig.hpp's polynomials were measured slower here:
+/// in a single run their longer dependency chain sits on the sample's path, 34 ns a call
+/// against 19).
 template <class T>
 AMCD_PHYSICS void synchronous_terms(const SynchronousParameters& p, const BlockInputs<T>& in, const T& frequency,
                                     SynchronousShared<T>& t) {
   t.harmonic = p.harmonic;
   t.phase = p.phase;
   t.phase_slope = p.phase_slope;
-  sin_cos(T(p.harmonic * in.rim_angle), t.sine, t.cosine);  // the C library's (pack.hpp)
+  if (p.harmonic == 2.0 && in.two_per_rev) {  // the warp's own 2/rev, the same argument 2*TH3
+    t.sine = in.two_per_rev->sine;
+    t.cosine = in.two_per_rev->cosine;
+  } else {
+    sin_cos(T(p.harmonic * in.rim_angle), t.sine, t.cosine);  // the C library's (pack.hpp)
+  }
   if (p.phase_slope != 0.0) {
     sin_cos(T(p.phase + p.phase_slope * frequency), t.phase_sine, t.phase_cosine);
   } else {

@@ -65,8 +65,9 @@ template <class T, class S>
 [[gnu::noinline]] BasicControllerOutput<T> block_command(const BasicControllerParameters<S>& controller,
                                                          const blocks::DiscreteController& block_controller,
                                                          const Gaps<T>& gaps, const T& spin_rate, const T& rim_angle,
-                                                         BlockControllerMemory<T>& memory) {
-  return block_controller_sample(controller, block_controller, gaps, spin_rate, rim_angle, memory);
+                                                         BlockControllerMemory<T>& memory,
+                                                         const blocks::TwoPerRev<T>* two_per_rev) {
+  return block_controller_sample(controller, block_controller, gaps, spin_rate, rim_angle, memory, two_per_rev);
 }
 
 /// For a batch's packs: no command of its own (controller_step runs the listing's PD on the packs).
@@ -78,7 +79,7 @@ struct PackedPd {};
 /// `controller` carries the set points in effect (a run's set-point step already added).
 /// `block_controller`: the case's controller blocks in place of the listing's PD (nullptr: the
 /// listing's PD; double and Jet only, not a batch's Pack).
-/// `lane_command(gaps, state)`: a batch's command in place of the packed PD (its lanes' own
+/// `lane_command(gaps, state, warp phase)`: a batch's command in place of the packed PD (its lanes' own
 /// controllers, each in double; PackedPd: the listing's PD on the packs).
 /// S: the parameters' scalar (double; a Pack like T for a batch, one case per lane, where
 /// `gaps_ok` returns false only once no lane is left).
@@ -92,20 +93,23 @@ AMCD_PHYSICS StepOutcome controller_step(const BasicPlantParameters<S>& plant, c
   StateVector<T>& x = s.state;
   // Block 2000: warp and gaps.
   SampleOutputs<T> out;
-  out.gaps = bearing_gaps(plant, x);
+  const WarpPhase<T> phase = warp_phase(plant.warp, x[kTH3]);
+  out.gaps = bearing_gaps(plant, x, phase);
   if (!gaps_ok(x, out.gaps)) return StepOutcome::kGapsRejected;
   // Block 3000: controller and limits.
   if constexpr (std::is_same_v<mask_t<T>, bool>) {
     if (block_controller) {
       const T spin_rate = x[kH3] / plant.rim.inertia_polar;  // OMG3, rad/s, the measured speed
-      out.command = block_command(controller, *block_controller, out.gaps, spin_rate, x[kTH3], s.block_memory);
+      const blocks::TwoPerRev<T> two_per_rev{phase.sin2, phase.cos2};  // of 2*TH3 when no axial warp phase
+      out.command = block_command(controller, *block_controller, out.gaps, spin_rate, x[kTH3], s.block_memory,
+                                  plant.warp.axial_phase == 0.0 ? &two_per_rev : nullptr);
     } else {
       out.command = controller_sample(controller, run.time_step, out.gaps, s.memory);
     }
   } else if constexpr (std::is_same_v<std::decay_t<LaneCommand>, PackedPd>) {
     out.command = controller_sample(controller, run.time_step, out.gaps, s.memory);
   } else {
-    out.command = lane_command(static_cast<const Gaps<T>&>(out.gaps), static_cast<const StateVector<T>&>(x));
+    out.command = lane_command(static_cast<const Gaps<T>&>(out.gaps), static_cast<const StateVector<T>&>(x), phase);
   }
   const CurrentVector<T>& held = out.command.current;
   // Blocks 4000, 5000: forces and derivatives.
