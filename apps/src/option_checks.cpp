@@ -22,9 +22,31 @@ std::string finite_number(std::string& text) {
   return "";
 }
 
-/// A decimal whole number within the 64-bit range; normalized to digits without leading zeros
-/// (with a '-' for a negative one) so that CLI11's base-detecting conversion reads it as decimal.
-std::string whole_number(std::string& text, bool is_signed) {
+void add_checks(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    if (option->get_type_size() == 0) continue;  // a flag
+    const std::string type = option->get_type_name();
+    if (type.rfind("FLOAT", 0) == 0) {
+      option->transform(CLI::Validator([](std::string& s) { return finite_number(s); }, ""));
+    } else if (type.rfind("UINT", 0) == 0) {
+      option->transform(CLI::Validator([](std::string& s) { return whole_number_problem(s, false); }, ""));
+    } else if (type.rfind("INT", 0) == 0) {
+      option->transform(CLI::Validator([](std::string& s) { return whole_number_problem(s, true); }, ""));
+    } else if (type.rfind("TEXT", 0) == 0) {
+      option->check(CLI::Validator(
+          [](std::string& s) {
+            return s.empty() ? std::string("an empty value (give a value, or leave the option out)") : std::string();
+          },
+          ""));
+    }
+  }
+  for (CLI::App* sub : app.get_subcommands({})) add_checks(*sub);
+}
+
+}  // namespace
+
+// Normalized so that CLI11's base-detecting conversion reads it as decimal.
+std::string whole_number_problem(std::string& text, bool is_signed) {
   std::size_t at = 0;
   bool negative = false;
   if (at < text.size() && (text[at] == '+' || (is_signed && text[at] == '-'))) negative = text[at++] == '-';
@@ -45,28 +67,6 @@ std::string whole_number(std::string& text, bool is_signed) {
   return "";
 }
 
-void add_checks(CLI::App& app) {
-  for (CLI::Option* option : app.get_options()) {
-    if (option->get_type_size() == 0) continue;  // a flag
-    const std::string type = option->get_type_name();
-    if (type.rfind("FLOAT", 0) == 0) {
-      option->transform(CLI::Validator([](std::string& s) { return finite_number(s); }, ""));
-    } else if (type.rfind("UINT", 0) == 0) {
-      option->transform(CLI::Validator([](std::string& s) { return whole_number(s, false); }, ""));
-    } else if (type.rfind("INT", 0) == 0) {
-      option->transform(CLI::Validator([](std::string& s) { return whole_number(s, true); }, ""));
-    } else if (type.rfind("TEXT", 0) == 0) {
-      option->check(CLI::Validator(
-          [](std::string& s) {
-            return s.empty() ? std::string("an empty value (give a value, or leave the option out)") : std::string();
-          },
-          ""));
-    }
-  }
-  for (CLI::App* sub : app.get_subcommands({})) add_checks(*sub);
-}
-
-}  // namespace
 
 void add_option_checks(CLI::App& app) { add_checks(app); }
 

@@ -357,7 +357,6 @@ std::vector<CaseResult> run_study_cases(const StudySpec& spec, const std::vector
     // Fewer cases than lanes: the fewest lanes that hold them (a power of two), none idle.
     options.lanes = lanes;
     while (options.lanes > 1 && static_cast<std::size_t>(options.lanes / 2) >= batch.size()) options.lanes /= 2;
-    options.threads = 1;
     const std::vector<BatchCaseResult> runs = simulate_batch(batch, options);
     for (std::size_t j = 0; j < valid.size(); ++j)
       finish_case(spec, cases[valid[j]], &runs[j].result, runs[j].error, results[valid[j]]);

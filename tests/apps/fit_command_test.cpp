@@ -56,6 +56,15 @@ TEST(FitWarpCommand, EveryFitRequestFieldIsAnOption) {
   const auto bad = run_amcd("fit-warp --data x.csv --harmonics 1,x");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--harmonics: 'x' is not a whole number"), std::string::npos) << bad.err;
+  // List items follow the whole-number options' rule: decimal digits only, within range.
+  for (const char* item : {"0x3", "3.0"}) {
+    const auto r = run_amcd(std::string("fit-warp --data x.csv --harmonics ") + item);
+    EXPECT_EQ(r.status, 2) << item;
+    EXPECT_NE(r.err.find("is not a whole number (decimal digits only)"), std::string::npos) << r.err;
+  }
+  const auto huge = run_amcd("fit-warp --data x.csv --harmonics 99999999999");
+  EXPECT_EQ(huge.status, 2);
+  EXPECT_NE(huge.err.find("--harmonics: '99999999999' does not fit"), std::string::npos) << huge.err;
 }
 
 TEST(FitWarpCommand, FitPhaseFlagFreesThePhases) {

@@ -23,6 +23,13 @@ struct GoldenCase {
   bool overrides;  // g5: KAA 8000, KAR 40, KRA 4500, KRR 20, set point 0.03, radial warp 0.001, fix-radial
 };
 
+// The five golden files and their cases (the table of tests/data/README.md).
+const GoldenCase kAllGoldens[] = {{"g1_short_spinup.csv", 0.001, 1, 0, 10, 0.005, false},
+                                  {"g2_critical_speed.csv", 0.0005, 10, 0, 1000, 0.005, false},
+                                  {"g3_current_limits.csv", 0.0005, 10, 0, 1000, 0.01, false},
+                                  {"g4_discrete_instability.csv", 0.002, 2, 900, 1100, 0.005, false},
+                                  {"g5_overrides_fixed_radial.csv", 0.001, 5, 100, 400, 0.004, true}};
+
 SimulationCase make_case(const GoldenCase& g) {
   SimulationCase c;
   c.run.time_step = g.dt;
@@ -103,11 +110,7 @@ INSTANTIATE_TEST_SUITE_P(
 // (g1 and g3 twice, other gains beside them): every row equals simulate()'s bit for bit, so it
 // is within the golden bound (checked again here for the four cases matched throughout).
 TEST(GoldenBatched, EveryGoldenCaseThroughTheBatchEqualsItsSingleRun) {
-  const GoldenCase goldens[] = {{"g1_short_spinup.csv", 0.001, 1, 0, 10, 0.005, false},
-                                {"g2_critical_speed.csv", 0.0005, 10, 0, 1000, 0.005, false},
-                                {"g3_current_limits.csv", 0.0005, 10, 0, 1000, 0.01, false},
-                                {"g4_discrete_instability.csv", 0.002, 2, 900, 1100, 0.005, false},
-                                {"g5_overrides_fixed_radial.csv", 0.001, 5, 100, 400, 0.004, true}};
+  const auto& goldens = kAllGoldens;
   std::vector<SimulationCase> cases;
   for (const GoldenCase& g : goldens) cases.push_back(make_case(g));
   cases.push_back(make_case(goldens[0]));
@@ -180,11 +183,7 @@ TEST(GoldenG4, MatchesToTheStabilityBoundaryAndJumpsInTheSameInterval) {
 // printed as the golden files are, %.15E, and read back equal).
 // The default, the polynomial sin/cos, is held to the golden bound by the tests above.
 TEST(GoldenLibraryTrig, ReproducesEveryPrintedDigitOfAllFiveFiles) {
-  const GoldenCase goldens[] = {{"g1_short_spinup.csv", 0.001, 1, 0, 10, 0.005, false},
-                                {"g2_critical_speed.csv", 0.0005, 10, 0, 1000, 0.005, false},
-                                {"g3_current_limits.csv", 0.0005, 10, 0, 1000, 0.01, false},
-                                {"g4_discrete_instability.csv", 0.002, 2, 900, 1100, 0.005, false},
-                                {"g5_overrides_fixed_radial.csv", 0.001, 5, 100, 400, 0.004, true}};
+  const auto& goldens = kAllGoldens;
   auto printed = [](double v) {
     char text[64];
     std::snprintf(text, sizeof text, "%.15E", v);

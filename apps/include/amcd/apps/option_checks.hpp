@@ -18,6 +18,11 @@ namespace amcd::apps {
 /// option's own type); TEXT options refuse "".
 void add_option_checks(CLI::App& app);
 
+/// Why `text` is not a decimal whole number within the 64-bit range (signed or not), or "" when
+/// it is; then `text` is normalized to its digits without leading zeros (a '-' for a negative).
+/// The rule add_option_checks applies to INT and UINT options.
+std::string whole_number_problem(std::string& text, bool is_signed);
+
 /// `text` with every control character (and DEL) written as \n, \t, \r or \xNN, and bytes
 /// that are not UTF-8 as \xNN: one line, safe on a terminal.
 std::string printable(const std::string& text);

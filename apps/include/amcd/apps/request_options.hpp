@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -16,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "amcd/apps/case_options.hpp"
+#include "amcd/apps/option_checks.hpp"
 #include "amcd/optimize/request_fields.hpp"
 
 namespace amcd::apps {
@@ -69,17 +71,15 @@ class RequestOptions {
   const std::vector<std::string>& keywords() const { return keywords_; }
 
  private:
-  static int whole_number(const optimize::RequestField& field, const std::string& item) {
-    std::size_t used = 0;
-    int n = 0;
-    try {
-      n = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || used == 0)
-      throw InputError(optimize::option_of(field) + ": '" + item + "' is not a whole number (" + field.help + ")");
-    return n;
+  // A list item as a whole number, by the rule of the whole-number options (option_checks).
+  static int whole_number(const optimize::RequestField& field, std::string item) {
+    std::string problem = whole_number_problem(item, true);
+    const long long n = problem.empty() ? std::stoll(item) : 0;
+    if (problem.empty() && (n < std::numeric_limits<int>::min() || n > std::numeric_limits<int>::max()))
+      problem = "'" + item + "' does not fit: the range is " + std::to_string(std::numeric_limits<int>::min()) + ".." +
+                std::to_string(std::numeric_limits<int>::max());
+    if (!problem.empty()) throw InputError(optimize::option_of(field) + ": " + problem + " (" + field.help + ")");
+    return static_cast<int>(n);
   }
 
   static std::string describe(const std::string& s) { return s; }
