@@ -58,12 +58,14 @@ message(STATUS "amcd Python module: building for ${Python_EXECUTABLE} (Python ${
 
 pybind11_add_module(_amcd MODULE NO_EXTRAS
   src/module.cpp
+  src/case_state.cpp
   src/json_to_python.cpp)
 target_link_libraries(_amcd PRIVATE amcd_files amcd_linearize amcd_optimize amcd_model nlohmann_json::nlohmann_json)
 target_compile_definitions(_amcd PRIVATE AMCD_VERSION="${PROJECT_VERSION}")
 # build/python is the package root: build/python/amcd/{__init__.py,_amcd*.so}.
 set_target_properties(_amcd PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/amcd")
-foreach(source IN ITEMS __init__.py _requests.py)
+set(_amcd_python_sources __init__.py __init__.pyi py.typed _requests.py _table.py plot.py)
+foreach(source IN LISTS _amcd_python_sources)
   configure_file(amcd/${source} "${CMAKE_CURRENT_BINARY_DIR}/amcd/${source}" COPYONLY)
 endforeach()
 
@@ -76,7 +78,8 @@ else()
 endif()
 set(AMCD_PYTHON_INSTALL_DIR "${_amcd_python_dir}" CACHE STRING "Where the amcd Python package goes, relative to the prefix")
 install(TARGETS _amcd LIBRARY DESTINATION "${AMCD_PYTHON_INSTALL_DIR}/amcd" COMPONENT python)
-install(FILES amcd/__init__.py amcd/_requests.py DESTINATION "${AMCD_PYTHON_INSTALL_DIR}/amcd" COMPONENT python)
+list(TRANSFORM _amcd_python_sources PREPEND amcd/)
+install(FILES ${_amcd_python_sources} DESTINATION "${AMCD_PYTHON_INSTALL_DIR}/amcd" COMPONENT python)
 
 # pytest, run by ctest with the same interpreter, the module from this build and the amcd
 # executable it is compared with.

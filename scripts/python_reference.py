@@ -39,6 +39,8 @@ def page():
         obj = getattr(amcd, name)
         if callable(obj):
             lines += section(name, obj)
+    for name in amcd.plot.__all__:  # the pictures (matplotlib imported by each, not by amcd)
+        lines += section("plot." + name, getattr(amcd.plot, name))
     return "\n".join(lines) + "\n"
 
 

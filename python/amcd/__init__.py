@@ -4,13 +4,17 @@
     case = amcd.Case(axial_warp=0.005, kaa=5965, integrator="rk4")  # case-file keys, file units
     r = amcd.simulate(case)              # r.status, r.intervals["GPPP"] (numpy), r.history
     lin = amcd.linearize(case, rpm=500)  # the `amcd linearize --json` document, matrices as numpy
-    cam = amcd.campbell(case, rpm_max=3000, rpm_step=10)
+    cam = amcd.campbell(case, rpm_max=3000, rpm_step=10)  # cam["table"]: the --csv rows
+    fig, axes = amcd.plot.campbell(cam)  # matplotlib, imported only by amcd.plot's functions
 
-Long calls release the GIL and stop on Ctrl-C (KeyboardInterrupt).
+Long calls release the GIL and stop on Ctrl-C (KeyboardInterrupt). Cases and results pickle
+(process pools work); the types are in the stubs shipped beside the module (__init__.pyi).
 """
 
 from ._amcd import *  # noqa: F401,F403
 from ._amcd import __version__  # noqa: F401
 from ._requests import fit_warp, tune  # noqa: F401
+from ._table import Table  # noqa: F401
+from . import plot  # noqa: F401  (matplotlib is imported by its functions, not here)
 
 __all__ = [name for name in dir() if not name.startswith("_")]

@@ -14,6 +14,18 @@ _TYPES = {"bool": "bool", "float": "float", "int": "int", "str": "str", "list[st
 _REQUIRED = inspect.Parameter.empty
 
 
+# The stubs' annotations (scripts/python_stubs.py writes them from the signatures).
+_LEADING = {"case": "Case", "data": "list[str]", "columns": "list[str]"}
+
+
+def _annotation(field):
+    if field["keyword"] == "bounds":
+        return "str | dict[str, tuple[float, float]]"
+    if field["type"] == "float" and field["default"] is None:
+        return "float | None"
+    return field["type"]
+
+
 def _parameter_doc(field):
     kind = "str or dict" if field["keyword"] == "bounds" else _TYPES[field["type"]]
     default = "" if field["required"] else ", default %r" % (field["default"],)
@@ -30,14 +42,14 @@ def _wrap(name, call, leading):
     their Parameters text is the first section of call's docstring after its summary.
     """
     fields = _amcd._request_fields(name)
-    positional = inspect.Parameter.POSITIONAL_OR_KEYWORD
-    params = [inspect.Parameter(a, positional) for a, d in leading if d is _REQUIRED]
-    params += [inspect.Parameter(f["keyword"], positional) for f in fields if f["required"]]
-    params += [inspect.Parameter(a, inspect.Parameter.KEYWORD_ONLY, default=d) for a, d in leading
+    positional, keyword = inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY
+    params = [inspect.Parameter(a, positional, annotation=_LEADING[a]) for a, d in leading if d is _REQUIRED]
+    params += [inspect.Parameter(f["keyword"], positional, annotation=_annotation(f)) for f in fields if f["required"]]
+    params += [inspect.Parameter(a, keyword, default=d, annotation=_LEADING[a]) for a, d in leading
                if d is not _REQUIRED]
-    params += [inspect.Parameter(f["keyword"], inspect.Parameter.KEYWORD_ONLY, default=f["default"])
+    params += [inspect.Parameter(f["keyword"], keyword, default=f["default"], annotation=_annotation(f))
                for f in fields if not f["required"]]
-    signature = inspect.Signature(params)
+    signature = inspect.Signature(params, return_annotation="dict[str, Any]")
 
     def function(*args, **kwargs):
         given = dict(signature.bind(*args, **kwargs).arguments)  # TypeError: missing or unknown

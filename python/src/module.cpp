@@ -9,6 +9,7 @@
 //   sweep      amcd::files::read_study + optimize::run_study + summarize + to_json (`sweep`'s summary),
 //              plus the case table (study_columns/study_values) as numpy columns
 // Long calls release the GIL and stop on Ctrl-C (interruptible.hpp).
+#include <pybind11/complex.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -39,6 +40,7 @@
 #include "amcd/optimize/measured_data.hpp"
 #include "amcd/optimize/study.hpp"
 #include "amcd/optimize/tune_report.hpp"
+#include "case_state.hpp"
 #include "interruptible.hpp"
 #include "json_to_python.hpp"
 
@@ -78,6 +80,10 @@ double number(py::handle value, const std::string& key) {
 }
 
 py::object get_value(const SimulationCase& c, const std::string& key) {
+  if (key == "controller") {  // the controller blocks as case-file TOML text, None without them
+    if (!c.controller_blocks) return py::none();
+    return py::str(controller_toml(c));
+  }
   if (key == "integrator") return py::str(integrator_name(c.run.integrator));
   if (key == "substeps") return py::int_(c.run.substeps);
   if (key == "trig") return py::str(trigonometry_name(c.plant.warp.trigonometry));
@@ -102,9 +108,26 @@ py::object get_value(const SimulationCase& c, const std::string& key) {
   return py::float_(get_case_parameter(c, key));
 }
 
+/// The controller blocks from case-file TOML text ([controller.axial] / [controller.radial]
+/// tables); None or "" is the listing's PD. Blocks that leave kp/kd out follow the case's gains.
+void set_controller(SimulationCase& c, py::handle value) {
+  if (value.is_none() || (py::isinstance<py::str>(value) && value.cast<std::string>().empty())) {
+    c.controller_blocks.reset();
+    return;
+  }
+  if (!py::isinstance<py::str>(value))
+    throw py::value_error("controller: must be TOML text with [controller.axial] / [controller.radial] tables, or None "
+                          "(given " + python_repr(value) + ")");
+  std::optional<blocks::ControllerDescription> d = files::read_controller_text(value.cast<std::string>(), "controller", c);
+  if (!d) throw py::value_error("controller: the text has no [controller.axial] or [controller.radial] table");
+  c.controller_blocks = std::move(d);
+}
+
 /// Sets one case key from a Python value; on any error `c` is unchanged.
 void set_value(SimulationCase& c, const std::string& key, py::handle value) {
-  if (key == "integrator") {
+  if (key == "controller") {
+    set_controller(c, value);
+  } else if (key == "integrator") {
     if (!py::isinstance<py::str>(value))
       throw py::value_error("integrator: must be a string, \"ab2\" or \"rk4\" (given " + python_repr(value) + ")");
     set_integrator(c, value.cast<std::string>(), "integrator");
@@ -139,14 +162,24 @@ void set_value(SimulationCase& c, const std::string& key, py::handle value) {
   }
 }
 
-/// Applies keyword arguments in the case files' order rule: the general set point before the
-/// per-station ones, whatever order they are given in.
+/// Applies keyword arguments in the case files' order rule, whatever order they are given in:
+/// the general set point before the per-station ones, the controller blocks last (they are
+/// checked against the case's dt and spin range).
 void set_values(SimulationCase& c, const py::kwargs& values) {
-  for (int pass = 0; pass < 2; ++pass)
+  auto pass_of = [](const std::string& key) { return key == "set_point" ? 0 : key == "controller" ? 2 : 1; };
+  for (int pass = 0; pass < 3; ++pass)
     for (auto item : values) {
       const std::string key = py::str(item.first);
-      if ((pass == 0) == (key == "set_point")) set_value(c, key, item.second);
+      if (pass_of(key) == pass) set_value(c, key, item.second);
     }
+}
+
+/// Every key and its value (file units) in amcd.case_keys() order, then "controller".
+py::dict case_dict(const SimulationCase& c) {
+  py::dict d;
+  for (const auto& k : case_keys()) d[py::str(k)] = get_value(c, k);
+  d["controller"] = get_value(c, "controller");
+  return d;
 }
 
 SimulationCase make_case(const py::object& config, const py::kwargs& values) {
@@ -166,6 +199,7 @@ std::string case_repr(const SimulationCase& c) {
     if (py::isinstance<py::float_>(value)) shown = describe_value(value.cast<double>());
     text += (text.empty() ? "" : ", ") + key + "=" + shown;
   }
+  if (c.controller_blocks) text += (text.empty() ? "" : ", ") + std::string("controller=") + python_repr(get_value(c, "controller"));
   return "amcd.Case(" + text + ")";
 }
 
@@ -287,6 +321,63 @@ PySimulationResult to_python_result(const SimulationResult& r, const HistoryColl
   return out;
 }
 
+/// Two arrays with the same dtype, shape and bytes (NaN equal to the same NaN).
+bool same_array(py::handle a, py::handle b) {
+  if (!py::isinstance<py::array>(a) || !py::isinstance<py::array>(b)) return a.equal(b);
+  const py::array x = py::reinterpret_borrow<py::array>(a), y = py::reinterpret_borrow<py::array>(b);
+  if (!x.dtype().is(y.dtype()) && !x.dtype().equal(y.dtype())) return false;
+  if (x.ndim() != y.ndim() || x.size() != y.size()) return false;
+  for (py::ssize_t i = 0; i < x.ndim(); ++i)
+    if (x.shape(i) != y.shape(i)) return false;
+  return x.attr("tobytes")().equal(y.attr("tobytes")());
+}
+
+/// Two dicts of the same keys whose values are the same arrays (same_array) or equal.
+bool same_columns(const py::dict& a, const py::dict& b) {
+  if (py::len(a) != py::len(b)) return false;
+  for (auto item : a) {
+    if (!b.contains(item.first) || !same_array(item.second, b[item.first])) return false;
+  }
+  return true;
+}
+
+bool same_result(const PySimulationResult& a, const PySimulationResult& b) {
+  return a.status == b.status && a.equilibrium_gap_in == b.equilibrium_gap_in && a.last_row_partial == b.last_row_partial &&
+         a.samples == b.samples && same_columns(a.intervals, b.intervals) && same_columns(a.history, b.history) &&
+         a.touchdown.equal(b.touchdown);
+}
+
+py::tuple result_state(const PySimulationResult& r) {
+  return py::make_tuple(r.status, r.intervals, r.history, r.touchdown, r.equilibrium_gap_in, r.last_row_partial, r.samples);
+}
+
+PySimulationResult result_from_state(const py::tuple& t) {
+  if (t.size() != 7) throw py::value_error("SimulationResult state: a 7-tuple expected");
+  PySimulationResult r;
+  r.status = t[0].cast<std::string>();
+  r.intervals = t[1].cast<py::dict>();
+  r.history = t[2].cast<py::dict>();
+  r.touchdown = t[3].cast<py::dict>();
+  r.equilibrium_gap_in = t[4].cast<std::array<double, 3>>();
+  r.last_row_partial = t[5].cast<bool>();
+  r.samples = t[6].cast<long>();
+  return r;
+}
+
+/// result.intervals or result.history as a pandas DataFrame (pandas imported here).
+py::object result_frame(const PySimulationResult& r, const std::string& table) {
+  if (table != "intervals" && table != "history")
+    throw py::value_error("table: must be \"intervals\" or \"history\" (given \"" + table + "\")");
+  py::object pandas;
+  try {
+    pandas = py::module_::import("pandas");
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_ImportError)) throw;
+    throw py::import_error("SimulationResult.to_pandas needs pandas (Debian: python3-pandas)");
+  }
+  return pandas.attr("DataFrame")(table == "intervals" ? r.intervals : r.history);
+}
+
 py::list columns_list(const std::vector<Column>& columns) {
   py::list out;
   for (const Column& c : columns) out.append(py::make_tuple(c.name, c.unit, c.description));
@@ -295,7 +386,27 @@ py::list columns_list(const std::vector<Column>& columns) {
 
 // ------------------------------------------------------------------ linearize, campbell
 
-py::object linearize_case(const SimulationCase& c, double rpm, int points, double iso_ab, double iso_bc,
+/// Each loop's frequency response ("axial A" -> amcd.Table): frequency_hz (Hz), L and S
+/// (complex128, S = 1/(1 + L)), sensitivity |S|, loop_gain |L|, loop_phase_deg (deg).
+py::dict loop_tables(const std::vector<linearize::LoopResponse>& loops) {
+  const py::object table = py::module_::import("amcd._table").attr("Table");
+  py::dict out;
+  for (const linearize::LoopResponse& l : loops) {
+    py::dict t;
+    auto real = [](const std::vector<double>& v) { return py::array_t<double>(v.size(), v.data()); };
+    auto complex = [](const std::vector<std::complex<double>>& v) { return py::array_t<std::complex<double>>(v.size(), v.data()); };
+    t["frequency_hz"] = real(l.frequency_hz);
+    t["L"] = complex(l.loop_response);
+    t["S"] = complex(l.sensitivity_response);
+    t["sensitivity"] = real(l.sensitivity);
+    t["loop_gain"] = real(l.loop_gain);
+    t["loop_phase_deg"] = real(l.loop_phase_deg);
+    out[py::str(l.loop)] = table(t);
+  }
+  return out;
+}
+
+py::dict linearize_case(const SimulationCase& c, double rpm, int points, double iso_ab, double iso_bc,
                           double iso_cd) {
   linearize::AnalysisOptions options;
   options.rpm = rpm;
@@ -303,11 +414,57 @@ py::object linearize_case(const SimulationCase& c, double rpm, int points, doubl
   options.zones = {iso_ab, iso_bc, iso_cd};
   if (std::string why; !options.IsValid(&why)) throw py::value_error(why);
   const SimulationCase run_case = c;
-  const nlohmann::json j = run_interruptible([&] { return linearize::to_json(linearize::analyse(run_case, options)); });
-  return to_python(j);
+  linearize::LinearizationReport r;
+  const nlohmann::json j = run_interruptible([&] {
+    r = linearize::analyse(run_case, options);
+    return linearize::to_json(r);
+  });
+  py::dict out = to_python(j).cast<py::dict>();
+  out["responses"] = py::dict(py::arg("sampled") = loop_tables(r.loops_sampled),
+                              py::arg("continuous") = loop_tables(r.loops_continuous));
+  return out;
 }
 
-py::object campbell_case(const SimulationCase& c, double rpm_min, double rpm_max, double rpm_step, int threads,
+/// The eigenvalue table of `amcd campbell --csv`, a row per model and mode at each rpm (z NaN
+/// for the continuous model), as an amcd.Table of numpy columns.
+py::object campbell_table(const linearize::CampbellResult& r) {
+  std::vector<double> rpm, s_real, s_imag, z_real, z_imag, z_abs, frequency, natural, damping;
+  std::vector<std::int64_t> mode, unstable;
+  py::list model, label;
+  for (const linearize::CampbellPoint& p : r.points)
+    for (int k = 0; k < 3; ++k) {
+      const bool discrete = linearize::kAllModels[k] != linearize::ModelKind::kContinuous;
+      for (const linearize::Mode& m : p.models[k].modes) {
+        model.append(linearize::model_name(linearize::kAllModels[k]));
+        label.append(m.label);
+        rpm.push_back(p.rpm);
+        mode.push_back(m.id);
+        s_real.push_back(m.s.real());
+        s_imag.push_back(m.s.imag());
+        z_real.push_back(discrete ? m.z.real() : NAN);
+        z_imag.push_back(discrete ? m.z.imag() : NAN);
+        z_abs.push_back(discrete ? std::abs(m.z) : NAN);
+        frequency.push_back(m.frequency_hz);
+        natural.push_back(m.natural_frequency_hz);
+        damping.push_back(m.damping_ratio);
+        unstable.push_back(m.unstable ? 1 : 0);
+      }
+    }
+  const py::object asarray = py::module_::import("numpy").attr("asarray");
+  py::dict t;
+  t["model"] = asarray(model, py::arg("dtype") = "U");
+  t["rpm"] = py::array_t<double>(rpm.size(), rpm.data());
+  t["mode"] = py::array_t<std::int64_t>(mode.size(), mode.data());
+  t["label"] = asarray(label, py::arg("dtype") = "U");
+  const std::pair<const char*, const std::vector<double>*> columns[] = {
+      {"s_real", &s_real}, {"s_imag", &s_imag}, {"z_real", &z_real}, {"z_imag", &z_imag}, {"z_abs", &z_abs},
+      {"frequency_hz", &frequency}, {"natural_frequency_hz", &natural}, {"damping_ratio", &damping}};
+  for (const auto& [name, v] : columns) t[name] = py::array_t<double>(v->size(), v->data());
+  t["unstable"] = py::array_t<std::int64_t>(unstable.size(), unstable.data());
+  return py::module_::import("amcd._table").attr("Table")(t);
+}
+
+py::dict campbell_case(const SimulationCase& c, double rpm_min, double rpm_max, double rpm_step, int threads,
                          bool refine, bool transmissibility, double max_memory_mb) {
   linearize::CampbellOptions options;
   options.max_memory_mb = max_memory_mb;
@@ -319,8 +476,14 @@ py::object campbell_case(const SimulationCase& c, double rpm_min, double rpm_max
   options.transmissibility = transmissibility;
   if (std::string why; !linearize::IsValid(options, &why)) throw py::value_error(why);
   const SimulationCase run_case = c;
-  const nlohmann::json j = run_interruptible([&] { return linearize::to_json(linearize::campbell(run_case, options)); });
-  return to_python(j);
+  linearize::CampbellResult r;
+  const nlohmann::json j = run_interruptible([&] {
+    r = linearize::campbell(run_case, options);
+    return linearize::to_json(r);
+  });
+  py::dict out = to_python(j).cast<py::dict>();
+  out["table"] = campbell_table(r);
+  return out;
 }
 
 // ------------------------------------------------------------------ tune, fit_warp, sweep
@@ -439,7 +602,7 @@ py::list fields_list() {
   return out;
 }
 
-py::object tune_case(const SimulationCase& c, const py::dict& options) {
+py::dict tune_case(const SimulationCase& c, const py::dict& options) {
   const optimize::TuneRequest request = request_from<optimize::TuneRequest>(options, "tune");
   const SimulationCase base = c;
   const optimize::TuneOptions tune_options = optimize::make_tune_options(base, request);
@@ -448,10 +611,29 @@ py::object tune_case(const SimulationCase& c, const py::dict& options) {
     check_interrupt();  // a stopped tuning ends with every candidate failed: not a result
     return optimize::to_json(result, tune_options, request);
   });
-  return to_python(j);
+  return to_python(j).cast<py::dict>();
 }
 
-py::object fit_warp_case(const SimulationCase& c, const std::vector<std::string>& data,
+/// One run's rows as fitted (an amcd.Table, shape (n_rows,) each): TIME (s), RPM (rev/min; the
+/// model's where the file has none), then per fitted column COL (in or A) the measured value,
+/// COL_fitted (the model at the estimate, NaN where its run did not reach the row) and
+/// COL_residual = fitted - measured.
+py::object fit_series(const optimize::MeasuredRun& d, const optimize::RunFit& r) {
+  auto array = [](const std::vector<double>& v) { return py::array_t<double>(v.size(), v.data()); };
+  py::dict t;
+  t["TIME"] = array(d.time);
+  t["RPM"] = array(d.rpm.empty() ? r.model_rpm : d.rpm);
+  for (std::size_t c = 0; c < d.columns.size() && c < r.fitted.size(); ++c) {
+    std::vector<double> residual(d.values[c].size());
+    for (std::size_t i = 0; i < residual.size(); ++i) residual[i] = r.fitted[c][i] - d.values[c][i];
+    t[py::str(d.columns[c])] = array(d.values[c]);
+    t[py::str(d.columns[c] + "_fitted")] = array(r.fitted[c]);
+    t[py::str(d.columns[c] + "_residual")] = array(residual);
+  }
+  return py::module_::import("amcd._table").attr("Table")(t);
+}
+
+py::dict fit_warp_case(const SimulationCase& c, const std::vector<std::string>& data,
                          const std::vector<std::string>& columns, const py::dict& options) {
   if (data.empty()) throw py::value_error("data: give at least one measured-data file");
   const optimize::FitRequest request = request_from<optimize::FitRequest>(options, "fit_warp");
@@ -459,15 +641,20 @@ py::object fit_warp_case(const SimulationCase& c, const std::vector<std::string>
   const SimulationCase& base = c;  // fit_warp takes each run's spin schedule from its data
   std::vector<optimize::MeasuredRun> runs;
   for (const std::string& path : data) runs.push_back(optimize::read_measured(path, columns));
+  optimize::WarpFitResult result;
   const nlohmann::json j = run_interruptible([&] {
-    const optimize::WarpFitResult result = optimize::fit_warp(base, runs, fit_options);
+    result = optimize::fit_warp(base, runs, fit_options);
     check_interrupt();
     return optimize::to_json(result, request);
   });
-  return to_python(j);
+  py::dict out = to_python(j).cast<py::dict>();
+  py::list run_list = out["runs"].cast<py::list>();
+  for (std::size_t k = 0; k < runs.size() && k < result.runs.size(); ++k)
+    run_list[k].cast<py::dict>()["series"] = fit_series(runs[k], result.runs[k]);
+  return out;
 }
 
-py::object sweep_study(const std::string& path, int threads) {
+py::dict sweep_study(const std::string& path, int threads) {
   const files::Study study = files::read_study(path);
   optimize::StudyRunOptions run;
   run.threads = threads;
@@ -521,7 +708,12 @@ void bind_case(py::module_& m) {
 A simulation case: the listing's defaults, then an optional case file (config=), then keyword
 arguments. Keys are the case-file keys (amcd.case_keys()) in file units: inches for lengths,
 degrees for phases, the listing's units otherwise. Every key is also an attribute:
-case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.)doc")
+case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.
+The key controller is the controller blocks as case-file TOML text ([controller.axial] /
+[controller.radial] tables, docs/guide/controller-blocks.md; None: the listing's PD), set after
+the other keys. Cases compare with == (every key and the blocks), amcd.Case(**case.to_dict())
+== case, repr(case) shows every key that differs from the listing's and the blocks, and cases
+pickle exactly (the same build of amcd), so they go to process pools.)doc")
       .def(py::init(&make_case), py::arg("config") = py::none())
       .def("__getattr__", [](const SimulationCase& c, const std::string& key) { return get_value(c, key); })
       .def("__setattr__", [](SimulationCase& c, const std::string& key, py::handle value) { set_value(c, key, value); })
@@ -529,6 +721,7 @@ case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.
            [](py::object self) {
              py::list names = py::module_::import("builtins").attr("object").attr("__dir__")(self);
              for (const auto& k : case_keys()) names.append(k);
+             names.append("controller");
              return names;
            })
       .def("__repr__", &case_repr)
@@ -537,14 +730,9 @@ case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.
       .def(
           "update", [](SimulationCase& c, const py::kwargs& values) { set_values(c, values); },
           "Sets several keys: case.update(kaa=6000, kar=30).")
-      .def(
-          "to_dict",
-          [](const SimulationCase& c) {
-            py::dict d;
-            for (const auto& k : case_keys()) d[py::str(k)] = get_value(c, k);
-            return d;
-          },
-          "Every key and its value, in amcd.case_keys() order.")
+      .def("to_dict", &case_dict,
+           "Every key and its value (file units), in amcd.case_keys() order, then \"controller\": the controller "
+           "blocks as case-file TOML text (None without them); amcd.Case(**case.to_dict()) == case.")
       .def(
           "set_controller",
           [](SimulationCase& c, const std::string& text) {
@@ -565,6 +753,14 @@ case.kar = 30.0. An unknown key or a bad value raises ValueError naming the key.
           },
           "The controller blocks' fields by name (axial.notch.frequency, ...), for get/set and tuning; empty "
           "without blocks.")
+      .def(
+          "__eq__",
+          [](const SimulationCase& a, py::object b) -> py::object {
+            if (!py::isinstance<SimulationCase>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+            return py::bool_(case_dict(a).equal(case_dict(b.cast<const SimulationCase&>())));
+          },
+          py::is_operator(), "Equal when every key and the controller blocks are (to_dict() equal).")
+      .def(py::pickle(&case_state, &case_from_state))
       .def("copy", [](const SimulationCase& c) { return c; })
       .def("__copy__", [](const SimulationCase& c) { return c; })
       .def("__deepcopy__", [](const SimulationCase& c, py::object) { return c; })
@@ -594,10 +790,27 @@ void bind_case_tables(py::module_& m) {
       "(name, unit, description) of each history column (the --history header).");
 }
 
+/// SimulationResult's ==, pickling and to_pandas.
+void bind_result_protocols(py::class_<PySimulationResult>& result) {
+  result
+      .def(
+          "__eq__",
+          [](const PySimulationResult& a, py::object b) -> py::object {
+            if (!py::isinstance<PySimulationResult>(b)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+            return py::bool_(same_result(a, b.cast<const PySimulationResult&>()));
+          },
+          py::is_operator(), "Equal when every field is, arrays bit for bit (dtype, shape and bytes).")
+      .def(py::pickle(&result_state, &result_from_state))
+      .def("to_pandas", &result_frame, py::arg("table") = "intervals", R"doc(
+The interval table (table="intervals", one row per print interval) or the history
+(table="history", one row per kept sample) as a pandas DataFrame, columns named and in the
+units of result.intervals / result.history. Needs pandas (ImportError naming it otherwise).)doc");
+}
+
 /// amcd.SimulationResult, amcd.simulate and amcd.simulate_batch.
 void bind_simulation(py::module_& m) {
-  py::class_<PySimulationResult>(m, "SimulationResult", "What amcd.simulate returns.")
-      .def_readonly("status", &PySimulationResult::status, "\"completed\", \"touchdown\" or \"diverged\"")
+  py::class_<PySimulationResult> result(m, "SimulationResult", "What amcd.simulate returns.");
+  result.def_readonly("status", &PySimulationResult::status, "\"completed\", \"touchdown\" or \"diverged\"")
       .def_readonly("intervals", &PySimulationResult::intervals,
                     "dict: --csv column name -> numpy array, one entry per print interval (report units)")
       .def_readonly("history", &PySimulationResult::history,
@@ -613,6 +826,7 @@ void bind_simulation(py::module_& m) {
         return "<amcd.SimulationResult " + r.status + ", " + std::to_string(py::len(r.intervals["TIME"])) +
                " intervals, " + std::to_string(r.samples) + " samples>";
       });
+  bind_result_protocols(result);
 
   m.def("simulate", &simulate_case, py::arg("case"), py::arg("history_every") = 0, R"doc(
 Runs the nonlinear simulation (as `amcd simulate`). Releases the GIL; Ctrl-C stops it.
@@ -677,7 +891,12 @@ dict
     the listing's PD: lin["continuous"]: A (12, 12), B (12, 6), C (6, 12), D (6, 6), E (12, 3),
     F (6, 3), Kp and Kd (6, 6); lin["sampled"]: A = Phi (18, 18), B (18, 6), C (6, 18), Ad
     (12, 12), Bd (12, 6); lin["simulation"]: A = Phi (30, 30), B (30, 6), C (6, 30) (more
-    states with controller blocks). lin["sensitivity"]: the loops' peaks, zones and margins.)doc");
+    states with controller blocks). lin["sensitivity"]: the loops' peaks, zones and margins.
+    Also (not in the --json document) lin["responses"]["sampled"|"continuous"]["axial A"|...|
+    "radial C"]: each station loop's frequency response as an amcd.Table of shape (points,)
+    columns: frequency_hz (Hz), L and S (complex128, the loop gain L and S = 1/(1 + L)),
+    sensitivity |S|, loop_gain |L| (ratios) and loop_phase_deg (deg), for amcd.plot.bode,
+    nyquist and sensitivity.)doc");
 
   const linearize::CampbellOptions campbell_defaults;
   m.def("campbell", &campbell_case, py::arg("case"), py::arg("rpm_min") = campbell_defaults.rpm_min,
@@ -708,7 +927,13 @@ Returns
 dict
     The keys of `amcd campbell --json`: first_unstable_rpm and stability_boundary_rpm per model
     (rev/min, None when stable), first_unstable_mode, critical_speeds (a list of dicts: rpm,
-    order, mode, whirl, frequency_hz, separation margin, ...), modes, and the sweep's settings.)doc");
+    order, mode, whirl, frequency_hz, separation margin, ...), modes (per model the tracked
+    lines: id, name, whirl), and the sweep's settings. Also cam["table"]: the eigenvalue table
+    of `amcd campbell --csv` as an amcd.Table, one row per model, rpm and mode (n_rows =
+    points x modes of the three models), columns model and label (str), rpm (rev/min), mode (the
+    tracked line's id, int64), s_real (1/s), s_imag (rad/s), z_real, z_imag, z_abs (the discrete
+    models' z; NaN for the continuous one), frequency_hz, natural_frequency_hz (Hz),
+    damping_ratio, unstable (0 or 1); cam["table"].to_pandas() is a DataFrame.)doc");
 }
 
 /// amcd._tune, amcd._fit_warp and amcd._request_fields (wrapped by amcd/__init__.py).
@@ -740,7 +965,11 @@ Returns
 dict
     The keys of `amcd fit-warp --json`: the estimates (axial_warp in in, its _stddev, phases in
     deg, ...), residual_rms (normalized by the noise), the covariance note, the runs and request
-    (every argument).)doc");
+    (every argument). Each of fit["runs"] also has "series" (not in the --json document): an
+    amcd.Table of the run's rows, each column of shape (n_rows,): TIME (s), RPM (rev/min), and
+    per fitted column COL (in, or A for CRBAR) the measured COL, COL_fitted (the model at the
+    estimate, NaN where its run stopped short) and COL_residual (fitted - measured), for
+    amcd.plot.fit.)doc");
 
   m.def(
       "_request_fields",

@@ -39,7 +39,7 @@ def test_linearize_equals_cli_json(run_cli, tmp_path):
     run_cli("linearize", "--rpm", 500, "--kar", 25, "--json", out, check_status=0)
     cli = json.loads(out.read_text())
     lin = amcd.linearize(amcd.Case(kar=25), rpm=500)
-    assert set(lin) == set(cli)
+    assert set(lin) == set(cli) | {"responses"}  # the loops' frequency responses beside the document
     same(lin, cli)
     # The eigenvalues, one by one, and the continuous model as numpy matrices.
     for model in ("open_loop", "continuous", "sampled", "simulation"):
@@ -68,7 +68,7 @@ def test_campbell_equals_cli_json(run_cli, tmp_path):
     run_cli("campbell", *args, "--json", out, check_status=0)
     cli = json.loads(out.read_text())
     cam = amcd.campbell(amcd.Case(dt=0.002), rpm_min=0, rpm_max=2000, rpm_step=100)
-    assert set(cam) == set(cli)
+    assert set(cam) == set(cli) | {"table"}  # the --csv eigenvalue table beside the summary
     same(cam, cli, skip=("seconds",))
     assert cam["points"] == 21
     with pytest.raises(ValueError, match="rpm_step"):

@@ -22,7 +22,7 @@ def test_keywords_and_attributes_use_case_file_keys(run_cli):
     for key in amcd.case_keys():
         if key != "warp_harmonics":
             assert "--" + key.replace("_", "-") in help_text, key
-    assert set(amcd.case_keys()) == set(case.to_dict())
+    assert set(amcd.case_keys()) | {"controller"} == set(case.to_dict())
     assert "kar=30" in repr(case)
 
 
