@@ -121,6 +121,7 @@ def annotation_text(annotation):
 
 
 def function_stub(name, obj, indent="", method=False):
+    obj = getattr(obj, "__wrapped__", obj)  # amcd's picklable wrappers of the extension's functions
     if inspect.isbuiltin(obj) or type(obj).__name__ == "instancemethod":
         return ["%sdef %s%s: ..." % (indent, name, pybind_signature(obj, name, method))]
     return ["%sdef %s%s: ..." % (indent, name, python_signature(obj))]

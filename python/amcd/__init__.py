@@ -11,8 +11,29 @@ Long calls release the GIL and stop on Ctrl-C (KeyboardInterrupt). Cases and res
 (process pools work); the types are in the stubs shipped beside the module (__init__.pyi).
 """
 
+import functools as _functools
+
+from . import _amcd
 from ._amcd import *  # noqa: F401,F403
 from ._amcd import __version__  # noqa: F401
+
+
+def _picklable(function):
+    """The extension's function behind a Python one named amcd.NAME: pickle (and so a process
+    pool's map) takes functions by that name, which pybind11's own functions do not give."""
+
+    @_functools.wraps(function)
+    def call(*args, **kwargs):
+        return function(*args, **kwargs)
+
+    call.__module__, call.__qualname__ = __name__, function.__name__
+    return call
+
+
+for _name in ("simulate", "simulate_batch", "linearize", "campbell", "sweep", "case_keys", "case_parameters",
+              "interval_columns", "history_columns"):
+    globals()[_name] = _picklable(getattr(_amcd, _name))
+del _name
 from ._requests import fit_warp, tune  # noqa: F401
 from ._table import Table  # noqa: F401
 from . import plot  # noqa: F401  (matplotlib is imported by its functions, not here)
