@@ -13,6 +13,7 @@ call fig.savefig(...) or plt.show().
 from __future__ import annotations
 
 import math
+import os
 from typing import Any, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
@@ -203,6 +204,10 @@ def bode(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[Sequenc
         axes[0].semilogx(t["frequency_hz"], 20.0 * np.log10(t["loop_gain"]), color=colour, label=name)
         axes[1].semilogx(t["frequency_hz"], t["loop_phase_deg"], color=colour, label=name)
     axes[0].axhline(0.0, color="black", lw=0.8)
+    # The sampled loop's gain dives at the Nyquist frequency: the scale stops 100 dB under the top.
+    gains = np.concatenate([20.0 * np.log10(t["loop_gain"]) for _, t, _ in chosen])
+    top = float(np.nanmax(gains[np.isfinite(gains)], initial=0.0))
+    axes[0].set_ylim(max(float(np.nanmin(gains[np.isfinite(gains)], initial=-100.0)), top - 100.0) - 5.0, top + 10.0)
     axes[0].set_ylabel("|L| (dB)")
     axes[1].set_ylabel("arg L (deg)")
     axes[1].set_yticks(np.arange(-180, 181, 90))
@@ -230,7 +235,7 @@ def nyquist(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[Sequ
     """
     chosen = _loops(lin, model, loops)
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(8, 8))
+    fig, ax = plt.subplots(figsize=(10.5, 7.5))
     for name, t, colour in chosen:
         L = np.asarray(t["L"])
         ax.plot(L.real, L.imag, color=colour, label=name)
@@ -247,7 +252,7 @@ def nyquist(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[Sequ
     ax.set_xlabel("Re L (1)")
     ax.set_ylabel("Im L (1)")
     ax.grid(True, alpha=0.4)
-    ax.legend(fontsize=8, loc="upper right")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     ax.set_title(_title(lin, "Loop gain L (Nyquist)", model))
     fig.tight_layout()
     return fig, ax
@@ -314,7 +319,7 @@ def spinup(result: Any, crlim: Optional[float] = None):
             ax.axvline(result.touchdown["rpm"], color="black", ls=":", label="%s at %.0f rpm" % (result.status, result.touchdown["rpm"]))
     for ax in axes:
         ax.grid(True, alpha=0.4)
-        ax.legend(fontsize=8, loc="upper left")
+        ax.legend(fontsize=8, loc="best")
     fig.suptitle("Spin-up: %s, %d print intervals" % (result.status, len(rpm)))
     fig.tight_layout()
     return fig, axes
@@ -324,11 +329,11 @@ def fit(result: Mapping[str, Any], run: int = 0):
     """A warp fit of amcd.fit_warp(...): per fitted column of run `run` (panels side by side)
     the measured values (points) and the model at the estimate (line) versus the spin rate
     (rev/min; time, s, for a history), above their residuals fitted - measured; units in or A
-    (CRBAR). The estimates are in the title.
+    (CRBAR). The estimates (+- their standard deviations) are in the title.
 
     Returns (figure, axes), axes of shape (2, n_columns).
     """
-    _need(result, ("runs", "estimates"), "result", "an amcd.fit_warp result")
+    _need(result, ("runs", "start", "residual_rms"), "result", "an amcd.fit_warp result")
     if not isinstance(run, int) or not 0 <= run < len(result["runs"]):
         raise ValueError("run: must be an index 0..%d of result['runs'] (given %r)" % (len(result["runs"]) - 1, run))
     r = result["runs"][run]
@@ -338,8 +343,19 @@ def fit(result: Mapping[str, Any], run: int = 0):
     x = t["RPM"] if intervals else t["TIME"]
     rows = slice(1, None) if intervals else slice(None)  # an interval table's TIME = 0 row is not fitted
     plt = _pyplot()
-    fig, axes = plt.subplots(2, len(columns), figsize=(6 * len(columns), 7), sharex=True, squeeze=False,
-                             gridspec_kw={"height_ratios": [3, 1]})
+    per_row = min(3, len(columns))
+    rows_of_panels = (len(columns) + per_row - 1) // per_row
+    fig, grid = plt.subplots(2 * rows_of_panels, per_row, figsize=(5.5 * per_row, 5 * rows_of_panels), squeeze=False,
+                             gridspec_kw={"height_ratios": [3, 1] * rows_of_panels})
+    axes = np.empty((2, len(columns)), dtype=object)  # (measured and fitted, residual) per column
+    for k in range(rows_of_panels * per_row):
+        row, place = divmod(k, per_row)
+        if k < len(columns):
+            axes[0, k], axes[1, k] = grid[2 * row, place], grid[2 * row + 1, place]
+            axes[1, k].sharex(axes[0, k])
+        else:
+            grid[2 * row, place].set_visible(False)
+            grid[2 * row + 1, place].set_visible(False)
     for k, col in enumerate(columns):
         unit = "A" if col == "CRBAR" else "in"
         top, bottom = axes[0, k], axes[1, k]
@@ -353,18 +369,19 @@ def fit(result: Mapping[str, Any], run: int = 0):
         for ax in (top, bottom):
             ax.grid(True, alpha=0.4)
             ax.legend(fontsize=8)
-    fig.suptitle("Warp fit of %s: %s; residual RMS %.3g" % (r["file"], _estimates(result), result.get("residual_rms", float("nan"))))
+    fig.suptitle("Warp fit of %s: %s; residual RMS %.3g (in noise units)"
+                 % (os.path.basename(r["file"]), _estimates(result), result["residual_rms"]))
     fig.tight_layout()
     return fig, axes
 
 
 def _estimates(result: Mapping[str, Any]) -> str:
+    """The estimates (the parameters of result["start"]) with their standard deviations."""
     parts = []
-    for name, value in result["estimates"].items():
-        if name.endswith("_stddev") or not isinstance(value, (int, float)):
-            continue
-        std = result["estimates"].get(name + "_stddev")
-        parts.append("%s %.4g" % (name, value) + (" +- %.2g" % std if isinstance(std, (int, float)) else ""))
+    for name in result["start"]:
+        std = result.get(name + "_stddev")
+        unit = " deg" if "phase" in name else " in"
+        parts.append("%s %.4g%s" % (name, result[name], " +- %.2g" % std if std is not None else "") + unit)
     return ", ".join(parts)
 
 
