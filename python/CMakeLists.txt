@@ -93,8 +93,21 @@ if(AMCD_BUILD_TESTS)
     set_tests_properties(python.pytest PROPERTIES
       ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;AMCD_BINARY=$<TARGET_FILE:amcd>;AMCD_TEST_DATA_DIR=${PROJECT_SOURCE_DIR}/tests/data"
       TIMEOUT 300)
+    # `pip install .` into a virtual environment (this build's module reused), the suite again.
+    execute_process(COMMAND "${Python_EXECUTABLE}" -c "import venv, ensurepip, setuptools, wheel"
+                    RESULT_VARIABLE _amcd_pip_status OUTPUT_QUIET ERROR_QUIET)
+    if(_amcd_pip_status EQUAL 0)
+      add_test(NAME python.pip_install
+               COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh" "${Python_EXECUTABLE}" "${PROJECT_SOURCE_DIR}"
+                       "${CMAKE_CURRENT_BINARY_DIR}/pip" "$<TARGET_FILE:_amcd>")
+      set_tests_properties(python.pip_install PROPERTIES
+        ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;AMCD_BINARY=$<TARGET_FILE:amcd>;AMCD_TEST_DATA_DIR=${PROJECT_SOURCE_DIR}/tests/data"
+        TIMEOUT 600)
+    else()
+      message(STATUS "amcd Python module: ${Python_EXECUTABLE} lacks venv/ensurepip, setuptools or wheel; python.pip_install not registered (install python3-venv python3-setuptools python3-wheel)")
+    endif()
   else()
-    message(STATUS "amcd Python module: ${Python_EXECUTABLE} has no pytest; python.pytest not registered (install python3-pytest)")
+    message(STATUS "amcd Python module: ${Python_EXECUTABLE} has no pytest; python.pip_install and python.pytest not registered (install python3-pytest)")
   endif()
   # The Python reference page is the module's docstrings (scripts/python_reference.py rewrites it).
   add_test(NAME docs.python_reference
