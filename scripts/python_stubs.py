@@ -57,7 +57,7 @@ def split_top(text):
 def stub_parameter(text, method):
     name, _, rest = text.partition(":")
     if name.startswith("*") or not rest:  # *args, **kwargs
-        return name.strip() + ("" if name.startswith("*") else ": Any")
+        return name.strip() + ": Any"
     annotation, has_default, _ = rest.partition("=")
     if method and name.strip() == "self":
         return "self"

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import os
-from typing import Any, Mapping, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -31,10 +31,10 @@ _LOOP_COLOURS = ("#d62728", "#ff7f0e", "#8c564b", "#1f77b4", "#17becf", "#2ca02c
 _ZONES = (("ab", "A/B", "#2ca02c"), ("bc", "B/C", "#bcbd22"), ("cd", "C/D", "#7f0000"))
 
 
-def _pyplot():
+def _pyplot() -> Any:
     try:
-        import matplotlib
-        import matplotlib.pyplot as plt
+        import matplotlib  # type: ignore[import]  # (3.6 ships no type information)
+        import matplotlib.pyplot as plt  # type: ignore[import]
     except ImportError as error:  # an optional dependency
         raise ImportError("amcd.plot needs matplotlib (Debian: python3-matplotlib)") from error
     del matplotlib
@@ -58,7 +58,7 @@ def _model_argument(model: str, choices: Sequence[str]) -> str:
 # ------------------------------------------------------------------ Campbell
 
 
-def _mode_lines(table: Mapping[str, np.ndarray], model: str, rpm_step: float):
+def _mode_lines(table: Mapping[str, Any], model: str, rpm_step: float) -> Dict[int, Tuple[Any, Any, Any]]:
     """{mode id: (rpm, frequency_hz, damping_ratio)} of the drawn lines of one model: complex
     poles in the upper half plane, not memory modes or overdamped ones (damping >= 0.99); a
     line breaks (NaN) where it skips more than 1.5 sweep steps."""
@@ -67,25 +67,26 @@ def _mode_lines(table: Mapping[str, np.ndarray], model: str, rpm_step: float):
     imag = table["z_imag"] if discrete else table["s_imag"]
     memory = np.char.find(table["label"].astype(str), "memory") >= 0
     keep = rows & ~memory & (imag != 0.0) & (table["damping_ratio"] < 0.99) & (table["s_imag"] > 0.0)
-    lines = {}
+    lines: Dict[int, Tuple[Any, Any, Any]] = {}
     for mode in np.unique(table["mode"][keep]):
         pick = keep & (table["mode"] == mode)
         rpm, f, d = table["rpm"][pick], table["frequency_hz"][pick], table["damping_ratio"][pick]
         order = np.argsort(rpm, kind="stable")
         rpm, f, d = rpm[order], f[order], d[order]
         gaps = np.nonzero(np.diff(rpm) > 1.5 * rpm_step)[0] + 1
-        lines[int(mode)] = tuple(np.insert(np.asarray(a, float), gaps, np.nan) for a in (rpm, f, d))
+        broken = [np.insert(np.asarray(a, float), gaps, np.nan) for a in (rpm, f, d)]
+        lines[int(mode)] = (broken[0], broken[1], broken[2])
     return lines
 
 
-def _campbell_panels(axes, result: Mapping[str, Any], model: str, column: int) -> float:
+def _campbell_panels(axes: Any, result: Mapping[str, Any], model: str, column: int) -> float:
     """Draws one model's two panels; returns the highest mode frequency drawn, Hz."""
     top, bottom = axes[0, column], axes[1, column]
     table = result["table"]
     tracks = {t["id"]: t for t in result["modes"][model]}
     lines = _mode_lines(table, model, float(result["rpm_step"]))
     counts = {"forward": 0, "backward": 0, "none": 0}
-    seen: dict = {}
+    seen: Dict[str, int] = {}
     every = max(1, len(np.unique(table["rpm"])) // 12)
     f_max = 0.0
     for mode, (rpm, f, d) in lines.items():
@@ -106,7 +107,7 @@ def _campbell_panels(axes, result: Mapping[str, Any], model: str, column: int) -
     return f_max
 
 
-def _campbell_marks(top, bottom, result: Mapping[str, Any], model: str) -> None:
+def _campbell_marks(top: Any, bottom: Any, result: Mapping[str, Any], model: str) -> None:
     """n x rev lines, peak responses and crossings (critical speeds) on a model's two panels."""
     rpm = np.linspace(float(result["rpm_min"]), float(result["rpm_max"]), 200)
     for e in result["excitation_orders"]:
@@ -128,7 +129,7 @@ def _campbell_marks(top, bottom, result: Mapping[str, Any], model: str) -> None:
                          xycoords=("data", "axes fraction"), rotation=90, ha="right", va="top", fontsize=8, color="#6a3d9a")
 
 
-def campbell(result: Mapping[str, Any], models: Sequence[str] = MODELS):
+def campbell(result: Mapping[str, Any], models: Sequence[str] = MODELS) -> Tuple[Any, Any]:
     """The Campbell diagram of an amcd.campbell(...) result, as `amcd campbell --plot` draws it.
 
     Per model (columns; the three by default) the damped natural frequency |Im s|/2 pi (Hz,
@@ -174,7 +175,7 @@ def campbell(result: Mapping[str, Any], models: Sequence[str] = MODELS):
 # ------------------------------------------------------------------ loops: Bode, Nyquist, |S|
 
 
-def _loops(lin: Mapping[str, Any], model: str, loops: Optional[Sequence[str]]):
+def _loops(lin: Mapping[str, Any], model: str, loops: Optional[Sequence[str]]) -> List[Tuple[str, Any, Optional[str]]]:
     _need(lin, ("responses", "sensitivity"), "lin", "an amcd.linearize result")
     _model_argument(model, ("sampled", "continuous"))
     responses = lin["responses"][model]
@@ -189,7 +190,7 @@ def _title(lin: Mapping[str, Any], what: str, model: str) -> str:
     return "%s, %s model, %g rpm, dt %g s" % (what, model, lin.get("rpm", float("nan")), lin.get("dt_s", float("nan")))
 
 
-def bode(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[Sequence[str]] = None):
+def bode(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[Sequence[str]] = None) -> Tuple[Any, Any]:
     """Bode plot of each station loop's gain L (the loop broken at its coil current, the others
     closed) from an amcd.linearize(...) result: |L| in dB (top) and arg L in degrees (bottom)
     versus frequency (Hz, log scale, 0.01 Hz to Nyquist), model "sampled" or "continuous",
@@ -220,12 +221,12 @@ def bode(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[Sequenc
     return fig, axes
 
 
-def _zone_limits(lin: Mapping[str, Any]):
+def _zone_limits(lin: Mapping[str, Any]) -> List[Tuple[float, str, str]]:
     z = lin["sensitivity"]["iso_14839_3_zone_limits"]
     return [(float(z[key]), name, colour) for key, name, colour in _ZONES]
 
 
-def nyquist(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[Sequence[str]] = None):
+def nyquist(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[Sequence[str]] = None) -> Tuple[Any, Any]:
     """Nyquist plot of each station loop's gain L (Re L, Im L; frequencies 0.01 Hz to Nyquist,
     and their mirror images dotted) from an amcd.linearize(...) result, with the critical point
     -1 and the circles |1 + L| = 1/limit around it where the peak sensitivity |S| reaches the
@@ -258,7 +259,7 @@ def nyquist(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[Sequ
     return fig, ax
 
 
-def sensitivity(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[Sequence[str]] = None):
+def sensitivity(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[Sequence[str]] = None) -> Tuple[Any, Any]:
     """Each station loop's sensitivity |S| = |1/(1 + L)| in dB versus frequency (Hz, log scale)
     from an amcd.linearize(...) result, with the ISO 14839-3 zone boundaries A/B, B/C and C/D
     of the peak |S| as horizontal lines (as `amcd linearize --sensitivity-plot` draws them),
@@ -292,7 +293,7 @@ def sensitivity(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[
 # ------------------------------------------------------------------ runs and fits
 
 
-def spinup(result: Any, crlim: Optional[float] = None):
+def spinup(result: Any, crlim: Optional[float] = None) -> Tuple[Any, Any]:
     """A spin-up of amcd.simulate(...) as `amcd simulate --plot` draws it: station A's axial gap
     peak to peak (GPPP) and RMS (GPRMS), in, versus the spin rate (top), and the supply
     current's mean (CRBAR) and largest (CRU), A (bottom), with the supply limit crlim (A, a
@@ -300,7 +301,7 @@ def spinup(result: Any, crlim: Optional[float] = None):
 
     Returns (figure, axes), axes of shape (2,).
     """
-    intervals = getattr(result, "intervals", None)
+    intervals: Any = getattr(result, "intervals", None)
     _need(intervals, ("RPM", "GPPP", "GPRMS", "CRBAR", "CRU"), "result", "an amcd.SimulationResult")
     plt = _pyplot()
     fig, axes = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
@@ -325,7 +326,7 @@ def spinup(result: Any, crlim: Optional[float] = None):
     return fig, axes
 
 
-def fit(result: Mapping[str, Any], run: int = 0):
+def fit(result: Mapping[str, Any], run: int = 0) -> Tuple[Any, Any]:
     """A warp fit of amcd.fit_warp(...): per fitted column of run `run` (panels side by side)
     the measured values (points) and the model at the estimate (line) versus the spin rate
     (rev/min; time, s, for a history), above their residuals fitted - measured; units in or A
@@ -388,7 +389,7 @@ def _estimates(result: Mapping[str, Any]) -> str:
 # ------------------------------------------------------------------ design fronts
 
 
-def pareto(design: Mapping[str, Any], objectives: Optional[Tuple[str, str]] = None, structure: str = "structure"):
+def pareto(design: Mapping[str, Any], objectives: Optional[Tuple[str, str]] = None, structure: str = "structure") -> Tuple[Any, Any]:
     """A design search's Pareto front: each candidate as a point of two objectives (columns of
     `design`; both minimized), coloured by its controller structure, the non-dominated ones of
     each structure joined as its front and the overall front drawn as a black step line.
@@ -444,7 +445,7 @@ def pareto(design: Mapping[str, Any], objectives: Optional[Tuple[str, str]] = No
     return fig, ax
 
 
-def _front(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+def _front(x: Any, y: Any) -> Any:
     """Indices of the non-dominated points (x and y minimized), in increasing x."""
     order = np.lexsort((y, x))
     front, best = [], math.inf
