@@ -812,13 +812,16 @@ void bind_simulation(py::module_& m) {
   py::class_<PySimulationResult> result(m, "SimulationResult", "What amcd.simulate returns.");
   result.def_readonly("status", &PySimulationResult::status, "\"completed\", \"touchdown\" or \"diverged\"")
       .def_readonly("intervals", &PySimulationResult::intervals,
-                    "dict: --csv column name -> numpy array, one entry per print interval (report units)")
+                    "dict: --csv column name -> 1-D numpy array of shape (n_intervals,), one entry per print interval, "
+                    "in report units (s, rev/min, in, A, percent; NP an int64 count; amcd.interval_columns() names each unit)")
       .def_readonly("history", &PySimulationResult::history,
-                    "dict: --history column name -> numpy array, every history_every-th sample (empty if 0)")
+                    "dict: --history column name -> 1-D float64 array of shape (n_kept_samples,), every history_every-th "
+                    "sample (s, rev/min, in, A; amcd.history_columns()); empty if history_every was 0")
       .def_readonly("touchdown", &PySimulationResult::touchdown,
-                    "time, rpm (and station, point, gap_in, description) of a touchdown or divergence; empty if completed")
+                    "dict: time (s), rpm (rev/min) (and station, point, gap_in (in), description) of a touchdown or "
+                    "divergence; empty if completed")
       .def_readonly("equilibrium_gap_in", &PySimulationResult::equilibrium_gap_in,
-                    "X30 of stations A, B, C, in")
+                    "X30, the equilibrium axial gaps of stations A, B, C: 3 floats, in")
       .def_readonly("last_row_partial", &PySimulationResult::last_row_partial,
                     "the last interval row is a partial one (the run stopped inside it)")
       .def_readonly("samples", &PySimulationResult::samples, "controller samples taken")
