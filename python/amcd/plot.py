@@ -146,30 +146,47 @@ def campbell(result: Mapping[str, Any], models: Sequence[str] = MODELS) -> Tuple
     for m in models:
         _model_argument(m, MODELS)
     plt = _pyplot()
-    fig, axes = plt.subplots(2, len(models), figsize=(6 * len(models), 9), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(2, len(models), figsize=(6 * len(models), 11), sharex=True, squeeze=False,
+                             constrained_layout=True)
     f_max = 1.0
     for column, model in enumerate(models):
         f_max = max(f_max, _campbell_panels(axes, result, model, column))
-    blocks = " (controller blocks)" if result.get("controller_blocks") else ""
+    lows, highs = zip(*(axes[1, column].get_ylim() for column in range(len(models))))
+    low, high = min(min(lows), -0.05), max(highs)  # one damping scale for every model
+    x_min = float(result["rpm_min"])
+    x_max = max(float(result["rpm_max"]), x_min + 1.0)
+    titles = _CAMPBELL_BLOCK_TITLES if result.get("controller_blocks") else _CAMPBELL_TITLES
     for column, model in enumerate(models):
         top, bottom = axes[0, column], axes[1, column]
-        top.set_title("%s model%s" % (model, blocks))
+        top.set_title(titles[model])
         top.set_ylim(0.0, 1.1 * f_max)
         top.set_ylabel("damped natural frequency |Im s|/2$\\pi$ (Hz)")
-        low, high = bottom.get_ylim()
-        bottom.axhspan(min(low, -0.05), 0.0, color="#ffdddd", zorder=0)
+        for e in result["excitation_orders"]:  # "nX" where the line leaves the panel
+            x_end = min(x_max, 1.1 * f_max * 60.0 / e["order"])
+            top.text(0.97 * x_end, 0.97 * x_end * e["order"] / 60.0, " %dX" % e["order"], color="#555555",
+                     ha="left", va="center", fontsize=8)
+        bottom.axhspan(low, 0.0, color="#ffdddd", zorder=0)
         bottom.axhline(0.0, color="#aa0000", lw=1)
-        bottom.set_ylim(min(low, -0.05), high)
+        bottom.set_ylim(low, high)
+        bottom.set_title(titles[model])
         bottom.set_ylabel("damping ratio $-$Re s/|s| (unstable below 0)")
         bottom.set_xlabel("spin rate (rev/min)")
-        bottom.set_xlim(float(result["rpm_min"]), max(float(result["rpm_max"]), float(result["rpm_min"]) + 1.0))
+        bottom.set_xlim(x_min, x_max)
         for ax in (top, bottom):
             ax.grid(True, alpha=0.4)
-        top.legend(fontsize=7, loc="upper left", ncol=1)
+        # The key below the panels (as the CLI's): the modes, the n x rev lines, the crossings.
+        handles, labels = top.get_legend_handles_labels()
+        bottom.legend(handles, labels, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2)
     fig.suptitle("Campbell diagram: damped natural frequencies and damping versus spin rate, dt %g s, %s x%d"
                  % (result.get("dt_s", float("nan")), result.get("integrator", "?"), result.get("substeps", 1)))
-    fig.tight_layout()
     return fig, axes
+
+
+_CAMPBELL_TITLES = {"continuous": "continuous (ideal analog PD)", "sampled": "sampled (ZOH plant, listing PD)",
+                    "simulation": "simulation (listing integrator at dt)"}
+_CAMPBELL_BLOCK_TITLES = {"continuous": "continuous (analog prototypes of the blocks)",
+                          "sampled": "sampled (ZOH plant, controller blocks)",
+                          "simulation": "simulation (integrator and controller blocks at dt)"}
 
 
 # ------------------------------------------------------------------ loops: Bode, Nyquist, |S|

@@ -483,6 +483,7 @@ py::dict campbell_case(const SimulationCase& c, double rpm_min, double rpm_max, 
   });
   py::dict out = to_python(j).cast<py::dict>();
   out["table"] = campbell_table(r);
+  out["controller_blocks"] = r.controller_blocks;  // the case's blocks, not the listing's PD
   return out;
 }
 
@@ -936,7 +937,8 @@ dict
     points x modes of the three models), columns model and label (str), rpm (rev/min), mode (the
     tracked line's id, int64), s_real (1/s), s_imag (rad/s), z_real, z_imag, z_abs (the discrete
     models' z; NaN for the continuous one), frequency_hz, natural_frequency_hz (Hz),
-    damping_ratio, unstable (0 or 1); cam["table"].to_pandas() is a DataFrame.)doc");
+    damping_ratio, unstable (0 or 1); cam["table"].to_pandas() is a DataFrame.
+    cam["controller_blocks"]: the case has controller blocks (not the listing's PD).)doc");
 }
 
 /// amcd._tune, amcd._fit_warp and amcd._request_fields (wrapped by amcd/__init__.py).

@@ -68,7 +68,7 @@ def test_campbell_equals_cli_json(run_cli, tmp_path):
     run_cli("campbell", *args, "--json", out, check_status=0)
     cli = json.loads(out.read_text())
     cam = amcd.campbell(amcd.Case(dt=0.002), rpm_min=0, rpm_max=2000, rpm_step=100)
-    assert set(cam) == set(cli) | {"table"}  # the --csv eigenvalue table beside the summary
+    assert set(cam) == set(cli) | {"table", "controller_blocks"}  # the --csv eigenvalue table beside the summary
     same(cam, cli, skip=("seconds",))
     assert cam["points"] == 21
     with pytest.raises(ValueError, match="rpm_step"):

@@ -52,9 +52,11 @@ def test_campbell(cam, png):
     assert isinstance(fig, Figure) and axes.shape == (2, 3)
     assert "(Hz)" in axes[0, 0].get_ylabel() and "rev/min" in axes[1, 0].get_xlabel()
     assert "damping ratio" in axes[1, 2].get_ylabel()
-    names = legend_texts(axes[0, 1])
+    names = legend_texts(axes[1, 1])  # the key below the panels
     assert any(n.endswith("forward whirl") for n in names) and any(n.endswith("backward whirl") for n in names)
     assert "2X (axial warp (WAL))" in names and "crossing (critical speed)" in names
+    assert axes[0, 1].get_title() == "sampled (ZOH plant, listing PD)"
+    assert axes[1, 0].get_ylim() == axes[1, 2].get_ylim()  # one damping scale
     # The crossings drawn are the result's critical speeds.
     crossings = [c for c in cam["critical_speeds"] if c["kind"] == "crossing" and c["model"] == "sampled"]
     marks = [line for line in axes[0, 1].get_lines() if line.get_label() == "crossing (critical speed)"][0]
