@@ -64,10 +64,17 @@ target_link_libraries(_amcd PRIVATE amcd_files amcd_linearize amcd_optimize amcd
 target_compile_definitions(_amcd PRIVATE AMCD_VERSION="${PROJECT_VERSION}")
 # build/python is the package root: build/python/amcd/{__init__.py,_amcd*.so}.
 set_target_properties(_amcd PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/amcd")
+# The package's Python files beside it, copied again at every build that follows their change.
 set(_amcd_python_sources __init__.py __init__.pyi py.typed _requests.py _table.py plot.py)
+set(_amcd_python_copies "")
 foreach(source IN LISTS _amcd_python_sources)
-  configure_file(amcd/${source} "${CMAKE_CURRENT_BINARY_DIR}/amcd/${source}" COPYONLY)
+  add_custom_command(OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/amcd/${source}"
+    COMMAND "${CMAKE_COMMAND}" -E copy "${CMAKE_CURRENT_SOURCE_DIR}/amcd/${source}" "${CMAKE_CURRENT_BINARY_DIR}/amcd/${source}"
+    DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/amcd/${source}" VERBATIM)
+  list(APPEND _amcd_python_copies "${CMAKE_CURRENT_BINARY_DIR}/amcd/${source}")
 endforeach()
+add_custom_target(amcd_python_files ALL DEPENDS ${_amcd_python_copies})
+add_dependencies(_amcd amcd_python_files)
 
 # Installed into the prefix's Python path: lib/python3/dist-packages on Debian-style
 # interpreters, lib/pythonX.Y/site-packages otherwise.
