@@ -146,7 +146,7 @@ def campbell(result: Mapping[str, Any], models: Sequence[str] = MODELS) -> Tuple
     for m in models:
         _model_argument(m, MODELS)
     plt = _pyplot()
-    fig, axes = plt.subplots(2, len(models), figsize=(6 * len(models), 11), sharex=True, squeeze=False,
+    fig, axes = plt.subplots(2, len(models), figsize=(max(6 * len(models), 8), 11), sharex=True, squeeze=False,
                              constrained_layout=True)
     f_max = 1.0
     for column, model in enumerate(models):
@@ -177,8 +177,9 @@ def campbell(result: Mapping[str, Any], models: Sequence[str] = MODELS) -> Tuple
         # The key below the panels (as the CLI's): the modes, the n x rev lines, the crossings.
         handles, labels = top.get_legend_handles_labels()
         bottom.legend(handles, labels, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2)
-    fig.suptitle("Campbell diagram: damped natural frequencies and damping versus spin rate, dt %g s, %s x%d"
-                 % (result.get("dt_s", float("nan")), result.get("integrator", "?"), result.get("substeps", 1)))
+    fig.suptitle("Campbell diagram: damped natural frequencies and damping versus spin rate,%sdt %g s, %s x%d"
+                 % ("\n" if len(models) < 3 else " ", result.get("dt_s", float("nan")), result.get("integrator", "?"),
+                    result.get("substeps", 1)))
     return fig, axes
 
 
