@@ -200,6 +200,29 @@ double growth_of(const ModelMatrix& m, const SimulationCase& c) {
   return g;
 }
 
+ModelMatrix moving_states(const ModelMatrix& m, std::vector<std::string>* held) {
+  const int n = static_cast<int>(m.matrix.rows());
+  std::vector<int> kept;
+  for (int i = 0; i < n; ++i) {
+    bool still = true;
+    for (int j = 0; j < n && still; ++j) still = m.matrix(i, j) == (m.discrete && i == j ? 1.0 : 0.0);
+    if (!still)
+      kept.push_back(i);
+    else if (held)
+      held->push_back(m.names[i]);
+  }
+  if (static_cast<int>(kept.size()) == n) return m;
+  ModelMatrix out = m;
+  out.matrix.resize(static_cast<Eigen::Index>(kept.size()), static_cast<Eigen::Index>(kept.size()));
+  out.names.clear(), out.units.clear();
+  for (std::size_t a = 0; a < kept.size(); ++a) {
+    for (std::size_t b = 0; b < kept.size(); ++b) out.matrix(a, b) = m.matrix(kept[a], kept[b]);
+    out.names.push_back(m.names[kept[a]]);
+    out.units.push_back(kept[a] < static_cast<int>(m.units.size()) ? m.units[kept[a]] : "");
+  }
+  return out;
+}
+
 std::vector<int> assign(const Eigen::MatrixXd& cost) {
   // Hungarian method with potentials, O(n^3); rows and columns 1-based inside.
   const int n = static_cast<int>(cost.rows());

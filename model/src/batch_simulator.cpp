@@ -140,8 +140,7 @@ class Engine {
     // Block 6000 and the print check of simulate(), every lane at once.
     AMCD_PHYSICS void operator()(const SampleOutputs<P>& o) const {
       e->observed_ = true;
-      e->stats_.collect(o.gaps.axial[0], o.command.supply_current, o.gaps.axial[1], o.gaps.axial[2],
-                        o.command.station_a_negative_limit, o.command.station_a_positive_limit);
+      e->stats_.collect(o.gaps, o.command);
       const M prints = e->time_ >= e->time_print_ && e->alive_;
       if (any(prints)) e->print_lanes(prints, o.derivative[kTH3]);
     }

@@ -259,6 +259,8 @@ RunStart start_run(const SimulationCase& c) {
                                   station_controller[2].axial_position_gain * std::abs(e[2])
                    : station_controller[0].axial_position_gain * (std::abs(e[0]) + std::abs(e[1]) + std::abs(e[2]));
     stats.reset(start.equilibrium_gap[0], supply_estimate, (e[0] + e[1] + e[2]) / 3.0);
+    const Gaps<double> g0 = bearing_gaps(plant, x);
+    stats.reset_stations({g0.axial[0], g0.axial[1], g0.axial[2], g0.radial[0], g0.radial[1], g0.radial[2]});
   }
 
   // The optional set-point step takes effect from the first sample on.
@@ -377,8 +379,7 @@ SimulationResult simulate(const SimulationCase& c, SimulationObserver* observer)
     auto collect = [&](const SampleOutputs<double>& o) {
       const ControllerOutput& command = o.command;
       const Gaps<double>& gaps = o.gaps;
-      stats.collect(gaps.axial[0], command.supply_current, gaps.axial[1], gaps.axial[2],
-                    command.station_a_negative_limit, command.station_a_positive_limit);
+      stats.collect(gaps, command);
       if (history_every > 0 && sample % history_every == 0) observer->on_sample(detail::sample_record(time, state, o));
       if (time >= time_print) {
         time_print = time_print + run.print_interval;

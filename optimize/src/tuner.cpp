@@ -50,37 +50,69 @@ std::vector<double> linear_rpms(const SimulationCase& c, int points) {
 bool monotone_objective(const Objective& objective) {
   if (objective.terms.empty()) return false;
   for (const auto& [name, weight] : objective.terms)
-    if (!(name == "gprms" || name == "gppp" || name == "cru") || !(weight >= 0.0)) return false;
+    if (!parse_metric(name).monotone() || !(weight >= 0.0)) return false;
   return true;
+}
+
+std::vector<MetricSpec> tuned_metrics(const TuneOptions& options) {
+  std::vector<std::string> names;
+  for (const auto& term : options.objective.terms) names.push_back(term.first);
+  for (const Requirement& r : options.constraints.requirements) names.push_back(r.metric.name);
+  return station_metrics_of(names);
 }
 
 namespace {
 
-// Follows a run's rows: the objective over the intervals so far (the maxima metrics_of takes,
-// row 0 at TIME = 0 left out as there), and asks for a stop once it exceeds the bound.
+// Follows a run's rows (row 0 at TIME = 0 left out, as metrics_of does): the objective over
+// the intervals so far, and asks for a stop once it exceeds the bound (a beaten candidate) or
+// once a requirement that can only grow is exceeded (an infeasible one).
 class EarlyStop : public SimulationObserver {
  public:
-  /// beaten_above: the bound, read at every row (a batch lowers it as its cases finish).
-  EarlyStop(const Objective& objective, const double* beaten_above) : objective_(&objective), beaten_above_(beaten_above) {}
+  /// beaten_above: the bound, read at every row (a batch lowers it as its cases finish);
+  /// by_bound: whether the bound may stop the run (a monotone objective, early stop on).
+  EarlyStop(const TuneOptions& o, const double* beaten_above, bool by_bound)
+      : objective_(&o.objective), requirements_(&o.constraints.requirements), beaten_above_(beaten_above),
+        by_bound_(by_bound) {
+    for (const auto& term : o.objective.terms) terms_.emplace_back(parse_metric(term.first));
+    for (const Requirement& r : o.constraints.requirements) required_.emplace_back(r.metric);
+  }
   void on_interval(const IntervalRow& r) override {
     if (rows_++ == 0) return;
-    running_.gprms = std::max(running_.gprms, r.gprms);
-    running_.gppp = std::max(running_.gppp, r.gppp);
-    running_.cru = std::max(running_.cru, r.cru);
+    for (MetricTracker& t : terms_) t.add(r);
+    for (MetricTracker& t : required_) t.add(r);
   }
   bool keep_running() override {
-    if (rows_ > 1 && objective_->evaluate(running_) > *beaten_above_) stopped_ = true, bound_at_stop_ = *beaten_above_;
-    return !stopped_;
+    if (rows_ <= 1 || stopped()) return !stopped();
+    for (std::size_t i = 0; i < required_.size(); ++i) {
+      const std::optional<double> v = required_[i].value();
+      if (required_[i].spec().monotone() && v && *v > (*requirements_)[i].limit) {
+        violated_ = static_cast<int>(i);
+        return false;
+      }
+    }
+    if (by_bound_) {
+      double running = 0.0;
+      for (std::size_t i = 0; i < terms_.size(); ++i)
+        running += objective_->terms[i].second * terms_[i].value().value_or(0.0);
+      if (running > *beaten_above_) beaten_ = true, bound_at_stop_ = *beaten_above_;
+    }
+    return !stopped();
   }
-  bool stopped() const { return stopped_; }
+  bool stopped() const { return beaten_ || violated_ >= 0; }
+  bool beaten() const { return beaten_; }
   double bound_at_stop() const { return bound_at_stop_; }
+  /// The requirement whose excess stopped the run, or -1.
+  int violated() const { return violated_; }
 
  private:
   const Objective* objective_;
+  const std::vector<Requirement>* requirements_;
   const double* beaten_above_;
-  Metrics running_;
+  bool by_bound_;
+  std::vector<MetricTracker> terms_, required_;
   long rows_ = 0;
-  bool stopped_ = false;
+  bool beaten_ = false;
+  int violated_ = -1;
   double bound_at_stop_ = 0.0;
 };
 
@@ -137,7 +169,9 @@ Candidate linear_stage(const SimulationCase& base, const TuneOptions& o, const s
   try {
     for (double rpm : linear_rpms(k.c, con.linear_points)) {
       const lin::LinearModels m = lin::linearize(k.c, rpm);
-      k.max_abs_z = std::max(k.max_abs_z, lin::growth_of(lin::model_matrix(m, lin::ModelKind::kSampled), k.c));
+      // The states the loop cannot move (held weights) are no modes of it, as for campbell.
+      k.max_abs_z = std::max(k.max_abs_z,
+                             lin::growth_of(lin::moving_states(lin::model_matrix(m, lin::ModelKind::kSampled)), k.c));
       if (con.iso_zone) {
         // Only the loops the tuned variables act on.
         const std::array<bool, 6> which{axial, axial, axial, radial, radial, radial};
@@ -165,10 +199,19 @@ Candidate nonlinear_stage(Candidate k, const TuneOptions& o, SimulationResult ru
   auto infeasible = [&](const std::string& why, double violation) { return infeasible_candidate(k, why, violation, start); };
   const TuneConstraints& con = o.constraints;
   k.simulated = true;
-  k.metrics = metrics_of(run);
+  k.metrics = metrics_of(run, tuned_metrics(o));
   k.rows = std::move(run.rows);
   k.objective = o.objective.terms.empty() ? 0.0 : o.objective.evaluate(k.metrics);
-  if (early_stop.stopped()) {  // beaten: its objective can only grow from here
+  if (early_stop.violated() >= 0) {  // a requirement that can only grow is already exceeded
+    const Requirement& r = con.requirements[static_cast<std::size_t>(early_stop.violated())];
+    const double v = k.metrics.value(r.metric.name);
+    k.stopped_early = true;
+    k.samples_saved = std::max(0L, static_cast<long>(full_run_samples(k.c)) - run.samples);
+    return infeasible("requirement " + r.describe() + " exceeded: " + std::to_string(v) + " " + r.metric.unit +
+                          " by TIME " + std::to_string(k.rows.back().time) + " s (run stopped early)",
+                      0.05 + (v - r.limit) / std::max(std::abs(r.limit), 1e-300));
+  }
+  if (early_stop.beaten()) {  // beaten: its objective can only grow from here
     k.stopped_early = true;
     k.samples_saved = std::max(0L, static_cast<long>(full_run_samples(k.c)) - run.samples);
     k.feasible = false;
@@ -189,6 +232,13 @@ Candidate nonlinear_stage(Candidate k, const TuneOptions& o, SimulationResult ru
     return infeasible("CRU " + std::to_string(k.metrics.cru) + " A reaches CRLIM", 0.1 + (k.metrics.cru - crlim) / crlim);
   if (con.no_saturation && k.metrics.saturation_pct > 0.0)
     return infeasible("driver saturation " + std::to_string(k.metrics.saturation_pct) + " %", 0.01 + k.metrics.saturation_pct / 100.0);
+  for (const Requirement& r : con.requirements) {
+    const double v = k.metrics.value(r.metric.name);
+    if (std::isnan(v)) return infeasible("requirement " + r.describe() + ": no print interval in its speed band", 0.05);
+    if (!(v <= r.limit))
+      return infeasible("requirement " + r.describe() + " not met: " + std::to_string(v) + " " + r.metric.unit,
+                        0.05 + (v - r.limit) / std::max(std::abs(r.limit), 1e-300));
+  }
   k.feasible = true;
   k.score = k.objective;
   k.seconds = seconds_since(start);
@@ -197,6 +247,12 @@ Candidate nonlinear_stage(Candidate k, const TuneOptions& o, SimulationResult ru
 
 bool may_stop_early(const TuneOptions& o, double beaten_above) {
   return o.early_stop && std::isfinite(beaten_above) && monotone_objective(o.objective);
+}
+
+// Whether a run needs an EarlyStop observer: a bound that may beat it, or a requirement that
+// may be exceeded.
+bool needs_observer(const TuneOptions& o, double beaten_above) {
+  return may_stop_early(o, beaten_above) || !o.constraints.requirements.empty();
 }
 
 }  // namespace
@@ -208,9 +264,9 @@ Candidate evaluate_candidate(const SimulationCase& base, const TuneOptions& o, c
   if (!k.linear_ok) return k;
   // The nonlinear run: the only judge of the metrics.
   SimulationResult run;
-  EarlyStop early_stop(o.objective, &beaten_above);
+  EarlyStop early_stop(o, &beaten_above, may_stop_early(o, beaten_above));
   try {
-    run = simulate(k.c, may_stop_early(o, beaten_above) ? &early_stop : nullptr);
+    run = simulate(k.c, needs_observer(o, beaten_above) ? &early_stop : nullptr);
   } catch (const std::exception& e) {
     return infeasible_candidate(k, std::string("simulation refused: ") + e.what(), 1e3, start);
   }
@@ -239,10 +295,11 @@ std::vector<Candidate> evaluate_candidates(const SimulationCase& base, const Tun
     else if (on_done) on_done(out.size() - 1, out.back());
   }
   if (cases.empty()) return out;
-  const bool may_stop = o.early_stop && monotone_objective(o.objective);
+  const bool by_bound = o.early_stop && monotone_objective(o.objective);
+  const bool may_stop = by_bound || !o.constraints.requirements.empty();
   std::vector<EarlyStop> stops;
   stops.reserve(cases.size());
-  for (std::size_t i = 0; i < cases.size(); ++i) stops.emplace_back(o.objective, beaten_above);
+  for (std::size_t i = 0; i < cases.size(); ++i) stops.emplace_back(o, beaten_above, by_bound);
   BatchOptions batch;
   batch.lanes = o.batch;  // 0: the natural width, or fewer lanes for a smaller batch
   std::vector<bool> timed_out(cases.size(), false);

@@ -10,7 +10,7 @@ import amcd
 
 def read_numpy(path):
     # docs/python.md's numpy line: comment lines dropped, the header names the fields.
-    return np.genfromtxt((l for l in open(path) if not l.startswith("#")), delimiter=",", names=True, dtype=None, encoding="utf-8")
+    return np.genfromtxt((l for l in open(path) if not l.startswith("#")), delimiter=",", names=True, dtype=None, encoding="utf-8", deletechars="")
 
 
 def read_pandas(pd, path):

@@ -91,6 +91,13 @@ ModalAnalysis analyse(const ModelMatrix& m, const SimulationCase& c);
 /// Only the stability figure (no eigenvectors): max Re s or max |z|.
 double growth_of(const ModelMatrix& m, const SimulationCase& c);
 
+/// The model without the states the loop cannot move: a state whose row is the identity's
+/// (discrete: x_i(k+1) = x_i(k)) or zero (continuous: dx_i/dt = 0), such as a synchronous
+/// block's weights held below its min_frequency. Such a row makes the matrix block triangular,
+/// so the other eigenvalues are exactly those of the matrix without it; the held state's own
+/// (z = 1, s = 0) is no mode of the loop. `held` (if given) receives the removed names.
+ModelMatrix moving_states(const ModelMatrix& m, std::vector<std::string>* held = nullptr);
+
 /// Assigns `current` modes the ids of the `previous` ones they continue (min-cost matching
 /// on eigenvalue distance and eigenvector correlation); the first call numbers them.
 void track(const std::vector<Mode>& previous, std::vector<Mode>& current, bool discrete);

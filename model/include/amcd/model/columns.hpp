@@ -8,6 +8,8 @@
 
 #include <array>
 #include <cstddef>
+#include <deque>
+#include <string>
 #include <vector>
 
 #include "amcd/model/simulator.hpp"
@@ -23,13 +25,17 @@ struct Column {
   bool count = false;       ///< a whole number (printed as an integer), else a real number
 };
 
-inline constexpr std::size_t kIntervalColumnCount = 16;  ///< columns of the interval table (IntervalRow)
+inline constexpr std::size_t kListingIntervalColumnCount = 16;  ///< the listing's columns, TIME .. NP
+/// Station columns: 6 gaps x (mean, rms, min, max, pp), 7 currents x (rms, peak).
+inline constexpr std::size_t kStationColumnCount = 6 * 5 + 7 * 2;
+/// Columns of the interval table (IntervalRow): the listing's, then the stations'.
+inline constexpr std::size_t kIntervalColumnCount = kListingIntervalColumnCount + kStationColumnCount;
 inline constexpr std::size_t kHistoryColumnCount = 18;   ///< columns of the time history (SampleRecord)
 
-/// The interval table's kIntervalColumnCount columns: TIME, RPM, GPBAR, GPRMS, GPL, GPU, GPPP,
-/// CRBAR, CRL, CRU, CNG, CPS, RBL, RBU, RBBAR, NP.
-inline const std::vector<Column>& interval_columns() {
-  static const std::vector<Column> columns = {
+namespace detail {
+/// The listing's 16 interval columns, TIME .. NP.
+inline std::vector<Column> listing_interval_columns() {
+  return {
       {"TIME", "s", "time at the end of the print interval"},
       {"RPM", "rev/min", "spin speed"},
       {"GPBAR", "in", "mean axial gap of station A (centre)"},
@@ -47,13 +53,63 @@ inline const std::vector<Column>& interval_columns() {
       {"RBBAR", "in", "mean RB"},
       {"NP", "", "controller samples in the interval", true},
   };
+}
+}  // namespace detail
+
+/// The interval table's kIntervalColumnCount columns: the listing's TIME, RPM, GPBAR, GPRMS,
+/// GPL, GPU, GPPP, CRBAR, CRL, CRU, CNG, CPS, RBL, RBU, RBBAR, NP, then every station's:
+/// gap.axial.A.mean, .rms, .min, .max, .pp, the same for B, C and gap.radial.A..C, then
+/// current.axial.A.rms, .peak, ..., current.radial.C.rms, .peak, current.supply.rms, .peak.
+inline const std::vector<Column>& interval_columns() {
+  static const std::vector<Column> columns = [] {
+    std::vector<Column> c = detail::listing_interval_columns();
+    // Static storage for the composed names and descriptions (the Column holds pointers; a
+    // deque never moves its elements).
+    static std::deque<std::string> text;
+    auto add = [&](const std::string& name, const char* unit, const std::string& description) {
+      text.push_back(name);
+      const char* n = text.back().c_str();
+      text.push_back(description);
+      c.push_back({n, unit, text.back().c_str()});
+    };
+    const char* const stations[3] = {"A", "B", "C"};
+    const char* const gap_statistics[5][2] = {{"mean", "mean"},
+                                              {"rms", "RMS about the mean"},
+                                              {"min", "smallest"},
+                                              {"max", "largest"},
+                                              {"pp", "peak to peak (max - min)"}};
+    for (const char* axis : {"axial", "radial"})
+      for (const char* st : stations)
+        for (const auto& stat : gap_statistics)
+          add(std::string("gap.") + axis + "." + st + "." + stat[0], "in",
+              std::string(stat[1]) + " of station " + st + "'s " + axis + " gap in the interval");
+    for (const char* axis : {"axial", "radial"})
+      for (const char* st : stations) {
+        add(std::string("current.") + axis + "." + st + ".rms", "A",
+            std::string("RMS of station ") + st + "'s " + axis + " control current in the interval");
+        add(std::string("current.") + axis + "." + st + ".peak", "A",
+            std::string("largest |current| of station ") + st + "'s " + axis + " coil in the interval");
+      }
+    add("current.supply.rms", "A", "RMS of the supply current in the interval");
+    add("current.supply.peak", "A", "largest supply current in the interval (CRU restarts from CRBAR; this does not)");
+    return c;
+  }();
   return columns;
 }
 
 /// One interval row's values in interval_columns() order (NP as a double: exact below 2^53).
 inline std::array<double, kIntervalColumnCount> interval_values(const IntervalRow& r) {
-  return {r.time, r.rpm, r.gpbar, r.gprms, r.gpl,   r.gpu,   r.gppp,  r.crbar,
-          r.crl,  r.cru, r.cng,   r.cps,   r.rbl,   r.rbu,   r.rbbar, static_cast<double>(r.samples)};
+  std::array<double, kIntervalColumnCount> v{r.time, r.rpm, r.gpbar, r.gprms, r.gpl,   r.gpu,   r.gppp,  r.crbar,
+                                             r.crl,  r.cru, r.cng,   r.cps,   r.rbl,   r.rbu,   r.rbbar,
+                                             static_cast<double>(r.samples)};
+  std::size_t k = kListingIntervalColumnCount;
+  for (const auto* gaps : {&r.stations.axial_gap, &r.stations.radial_gap})
+    for (const GapStatistics& g : *gaps) {
+      v[k++] = g.mean, v[k++] = g.rms, v[k++] = g.min, v[k++] = g.max, v[k++] = g.pp;
+    }
+  for (const CurrentStatistics& c : r.stations.coil_current) v[k++] = c.rms, v[k++] = c.peak;
+  v[k++] = r.stations.supply_current.rms, v[k++] = r.stations.supply_current.peak;
+  return v;
 }
 
 /// The time history's kHistoryColumnCount columns: TIME, RPM, GAA, GAB, GAC, GRA, GRB, GRC,

@@ -33,6 +33,10 @@ struct TuneConstraints {
   linearize::IsoZoneLimits zone_limits;  ///< the zones' limits
   int linear_points = 5;          ///< rpm points from rpm-initial to rpm-final for the linear checks
   int frequency_points = 300;     ///< frequency grid of the sensitivity check
+  /// Requirements on the nonlinear run's metrics (--require "gap.radial.*.pp<=0.006"): a
+  /// candidate above one is infeasible; one that can only grow (a largest-over-intervals
+  /// metric) stops the run as soon as it is exceeded.
+  std::vector<Requirement> requirements;
 };
 
 /// The mode placement's targets (TuneOptions::placement).
@@ -112,9 +116,12 @@ std::vector<Candidate> evaluate_candidates(
     const SimulationCase& base, const TuneOptions& options, const std::vector<std::vector<double>>& values,
     double* beaten_above, const std::function<void(std::size_t, const Candidate&)>& on_done = {},
     std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt);
-/// True if the objective can only grow as a run goes on: a non-empty sum of gprms, gppp and
-/// cru (maxima over the print intervals) with weights >= 0.
+/// True if the objective can only grow as a run goes on: a non-empty sum, with weights >= 0,
+/// of metrics that are maxima over the print intervals (gprms, gppp, cru, and the station
+/// metrics rms, pp, peak, max).
 bool monotone_objective(const Objective& objective);
+/// The station metrics a tuning's runs must compute: its objective's and its requirements'.
+std::vector<MetricSpec> tuned_metrics(const TuneOptions& options);
 
 /// How near a bound a tuned value counts as on it, a fraction of the unit box (VariableOnBound).
 inline constexpr double kOnBoundTolerance = 1e-3;  // fraction of the unit box
