@@ -9,6 +9,7 @@ add_executable(amcd_tests
   model/controller_test.cpp
   model/controller_blocks_test.cpp
   model/block_controller_test.cpp
+  model/modal_controller_test.cpp
   model/statistics_test.cpp
   model/warp_test.cpp
   model/batch_simulator_test.cpp
@@ -20,6 +21,7 @@ add_executable(amcd_tests
   linearize/campbell_test.cpp
   linearize/report_test.cpp
   linearize/controller_blocks_linear_test.cpp
+  linearize/modal_linear_test.cpp
   optimize/minimizer_test.cpp
   optimize/tuner_test.cpp
   optimize/warp_fit_test.cpp

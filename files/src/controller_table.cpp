@@ -61,9 +61,55 @@ struct Reader {
     if (!f)
       throw FileError(where(source, node, at) + ": unknown key for a " + blocks::block_kind_name(b.kind) +
                        " block (known keys: " + known_fields(b.kind) + ")");
+    if (const toml::table* t = node.as_table()) {
+      const toml::node* points = t->get("schedule");
+      if (!points || t->size() != 1)
+        throw FileError(where(source, node, at) + ": a table here is a speed schedule, { schedule = [[rpm, value], ...] }");
+      b.schedules.erase(std::remove_if(b.schedules.begin(), b.schedules.end(),
+                                       [&](const blocks::FieldSchedule& q) { return q.field == key; }),
+                        b.schedules.end());
+      b.schedules.push_back(schedule(key, *points, at + ".schedule", f->unit));
+      f->set(b, b.schedules.back().at(std::abs(c.run.rpm_initial)));  // the value a run starts with
+      return;
+    }
     const std::optional<double> v = number_of(node);
-    if (!v) throw FileError(where(source, node, at) + ": must be a number, " + f->unit);
+    if (!v) throw FileError(where(source, node, at) + ": must be a number, " + f->unit + " (or { schedule = [[rpm, value], ...] })");
     f->set(b, *v);
+    b.schedules.erase(std::remove_if(b.schedules.begin(), b.schedules.end(),
+                                     [&](const blocks::FieldSchedule& q) { return q.field == key; }),
+                      b.schedules.end());
+  }
+
+  /// A field's speed schedule [[rpm, value], ...]: finite pairs, rpm strictly rising, covering the
+  /// run's speeds |rpm_initial| .. |rpm_final|.
+  blocks::FieldSchedule schedule(const std::string& field, const toml::node& node, const std::string& at,
+                                 const char* unit) const {
+    const auto* list = node.as_array();
+    if (!list || list->empty() || list->size() > static_cast<std::size_t>(blocks::kMaxSchedulePoints))
+      throw FileError(where(source, node, at) + ": must be an array of 1 to " + std::to_string(blocks::kMaxSchedulePoints) +
+                       " [rpm, value] pairs (value in " + unit + ")");
+    blocks::FieldSchedule q;
+    q.field = field;
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const std::string item_at = at + "[" + std::to_string(i + 1) + "]";
+      const auto* pair = (*list)[i].as_array();
+      std::optional<double> rpm, value;
+      if (pair && pair->size() == 2) rpm = number_of((*pair)[0]), value = number_of((*pair)[1]);
+      if (!rpm || !value) throw FileError(where(source, (*list)[i], item_at) + ": must be a pair [rpm, value]");
+      if (!std::isfinite(*rpm) || !std::isfinite(*value))
+        throw FileError(where(source, (*list)[i], item_at) + ": rpm and value must be finite");
+      if (!q.points.empty() && !(*rpm > q.points.back()[0]))
+        throw FileError(where(source, (*list)[i], item_at) + ": rpm must rise strictly (" +
+                         (std::ostringstream() << q.points.back()[0] << " then " << *rpm).str() + ")");
+      q.points.push_back({*rpm, *value});
+    }
+    const double low = std::min(std::abs(c.run.rpm_initial), std::abs(c.run.rpm_final));
+    const double high = std::max(std::abs(c.run.rpm_initial), std::abs(c.run.rpm_final));
+    if (q.points.front()[0] > low || q.points.back()[0] < high)
+      throw FileError(where(source, node, at) + ": covers " +
+                       (std::ostringstream() << q.points.front()[0] << " to " << q.points.back()[0]).str() +
+                       " rpm, not the run's speeds " + (std::ostringstream() << low << " to " << high).str() + " rpm");
+    return q;
   }
 
   /// The block's kind, from its type key.
@@ -245,6 +291,118 @@ const char* const kStations[3] = {"A", "B", "C"};
 
 }  // namespace
 
+namespace {
+
+/// A loop's table ([controller.GROUP.A] or a modal chain's): a new block list, or field overrides
+/// BLOCK = { FIELD = value } of the blocks it has.
+void read_loop_table(const Reader& r, const toml::table& loop_table, const std::string& at, int group,
+                     LoopDescription& loop) {
+  const std::string& source = r.source;
+  if (const toml::node* list = loop_table.get("block")) loop.blocks = r.block_list(*list, at + ".block", group);
+  for (auto&& [name_view, fields] : loop_table) {
+    const std::string name(name_view.str());
+    if (name == "block") continue;
+    const std::string name_at = at + "." + name;
+    auto found = std::find_if(loop.blocks.begin(), loop.blocks.end(),
+                              [&](const BlockDescription& b) { return b.display_name() == name; });
+    if (found == loop.blocks.end()) {
+      std::string names;
+      for (const BlockDescription& b : loop.blocks) names += (names.empty() ? "" : ", ") + b.display_name();
+      throw FileError(where(source, fields, name_at) + ": no block of that name in this loop (blocks: " + names +
+                       "; a new list is [[" + at + ".block]])");
+    }
+    const toml::table* ft = fields.as_table();
+    if (!ft) throw FileError(where(source, fields, name_at) + ": must be a table of the block's fields");
+    for (auto&& [field_view, value] : *ft)
+      r.set_number(*found, std::string(field_view.str()), value, name_at + "." + std::string(field_view.str()));
+    r.validate(*found, *ft, name_at);
+  }
+  r.check_loop(loop, loop_table, at);
+}
+
+/// The modal cross feedback's table: gain (A*s^2/ft), sign (+1 or -1).
+blocks::CrossFeedbackParameters read_cross_feedback(const Reader& r, const toml::node& node, const std::string& at) {
+  const toml::table* t = node.as_table();
+  if (!t) throw FileError(where(r.source, node, at) + ": must be a table (gain = A*s^2/ft, sign = +1 or -1)");
+  blocks::CrossFeedbackParameters q;
+  if (!t->get("gain")) throw FileError(where(r.source, node, at) + ": needs gain = ... (A*s^2/ft)");
+  for (auto&& [key_view, value] : *t) {
+    const std::string key(key_view.str());
+    const std::optional<double> v = number_of(value);
+    if (key != "gain" && key != "sign")
+      throw FileError(where(r.source, value, at + "." + key) + ": unknown key (known keys: gain, sign)");
+    if (!v) throw FileError(where(r.source, value, at + "." + key) + ": must be a number");
+    if (key == "gain" && !(std::isfinite(*v) && *v >= 0.0))
+      throw FileError(where(r.source, value, at + "." + key) + ": must be a finite number >= 0 A*s^2/ft");
+    if (key == "sign" && *v != 1.0 && *v != -1.0)
+      throw FileError(where(r.source, value, at + "." + key) + ": must be +1 or -1");
+    (key == "gain" ? q.gain : q.sign) = *v;
+  }
+  return q;
+}
+
+/// [controller.axial.modal]: a block list for every chain, each chain's table, the cross feedback.
+void read_modal(const Reader& r, const toml::node& node, const std::string& at, ControllerDescription& out) {
+  const toml::table* t = node.as_table();
+  if (!t) throw FileError(where(r.source, node, at) + ": must be a table (translation, tilt_x, tilt_y, cross_feedback)");
+  out.axial_modal = true;
+  std::vector<BlockDescription> every = out.loops[0].blocks;
+  if (const toml::node* list = t->get("block")) every = r.block_list(*list, at + ".block", 0);
+  for (int m = 0; m < blocks::kModes; ++m) out.loops[m].blocks = every;
+  for (auto&& [key_view, sub] : *t) {
+    const std::string key(key_view.str());
+    if (key == "block") continue;
+    if (key == "cross_feedback") {
+      out.cross_feedback = read_cross_feedback(r, sub, at + "." + key);
+      continue;
+    }
+    int mode = -1;
+    for (int m = 0; m < blocks::kModes; ++m)
+      if (key == blocks::mode_name(m)) mode = m;
+    if (mode < 0)
+      throw FileError(where(r.source, sub, at + "." + key) +
+                       ": unknown key (known keys: block, translation, tilt_x, tilt_y, cross_feedback)");
+    const toml::table* chain = sub.as_table();
+    if (!chain) throw FileError(where(r.source, sub, at + "." + key) + ": must be a table (one mode's chain)");
+    read_loop_table(r, *chain, at + "." + key, 0, out.loops[mode]);
+  }
+  for (int m = 0; m < blocks::kModes; ++m) r.check_loop(out.loops[m], node, at + "." + blocks::mode_name(m));
+}
+
+/// [controller.axial] or [controller.radial]: the group's list, its stations' tables (or modal).
+void read_group(const Reader& r, const toml::table& t, const toml::node& node, const std::string& at, int group,
+                ControllerDescription& out) {
+  std::vector<BlockDescription> group_blocks = out.loops[group * 3].blocks;
+  if (const toml::node* list = t.get("block")) group_blocks = r.block_list(*list, at + ".block", group);
+  for (int st = 0; st < 3; ++st) out.loops[group * 3 + st].blocks = group_blocks;
+  const toml::node* modal = t.get("modal");
+  if (modal && group != 0)
+    throw FileError(where(r.source, *modal, at + ".modal") + ": modal control is of the axial loops");
+  if (modal && t.get("block"))
+    throw FileError(where(r.source, *modal, at + ".modal") +
+                     ": give the axial loops either station blocks ([[" + at + ".block]]) or modal chains, not both");
+  for (auto&& [sub_view, sub] : t) {
+    const std::string sub_key(sub_view.str());
+    if (sub_key == "block" || sub_key == "modal") continue;
+    const std::string sub_at = at + "." + sub_key;
+    int station = -1;
+    for (int st = 0; st < 3; ++st)
+      if (sub_key == kStations[st]) station = st;
+    if (station < 0)
+      throw FileError(where(r.source, sub, sub_at) + ": unknown key (known keys: block, A, B, C" +
+                       (group == 0 ? ", modal)" : ")"));
+    if (modal) throw FileError(where(r.source, sub, sub_at) + ": a modal controller has no station loops");
+    const toml::table* loop_table = sub.as_table();
+    if (!loop_table) throw FileError(where(r.source, sub, sub_at) + ": must be a table (one station's loop)");
+    read_loop_table(r, *loop_table, sub_at, group, out.loops[group * 3 + station]);
+  }
+  if (modal) read_modal(r, *modal, at + ".modal", out);
+  else
+    for (int st = 0; st < 3; ++st) r.check_loop(out.loops[group * 3 + st], node, at);
+}
+
+}  // namespace
+
 std::optional<ControllerDescription> read_controller_table(const toml::table& case_table, const std::string& source,
                                                            const SimulationCase& c) {
   const toml::node* root = case_table.get("controller");
@@ -267,44 +425,7 @@ std::optional<ControllerDescription> read_controller_table(const toml::table& ca
       throw FileError(where(source, node, at) + ": unknown key (known keys: axial, radial)");
     const toml::table* t = node.as_table();
     if (!t) throw FileError(where(source, node, at) + ": must be a table");
-    // The group's block list, for every loop of the group.
-    std::vector<BlockDescription> group_blocks = out.loops[group * 3].blocks;
-    if (const toml::node* list = t->get("block")) group_blocks = r.block_list(*list, at + ".block", group);
-    for (int st = 0; st < 3; ++st) out.loops[group * 3 + st].blocks = group_blocks;
-    for (auto&& [sub_view, sub] : *t) {
-      const std::string sub_key(sub_view.str());
-      if (sub_key == "block") continue;
-      const std::string sub_at = at + "." + sub_key;
-      int station = -1;
-      for (int st = 0; st < 3; ++st)
-        if (sub_key == kStations[st]) station = st;
-      if (station < 0)
-        throw FileError(where(source, sub, sub_at) + ": unknown key (known keys: block, A, B, C)");
-      const toml::table* loop_table = sub.as_table();
-      if (!loop_table) throw FileError(where(source, sub, sub_at) + ": must be a table (one station's loop)");
-      LoopDescription& loop = out.loops[group * 3 + station];
-      if (const toml::node* list = loop_table->get("block")) loop.blocks = r.block_list(*list, sub_at + ".block", group);
-      // BLOCK = { FIELD = value } overrides one field of the group's block for this station.
-      for (auto&& [name_view, fields] : *loop_table) {
-        const std::string name(name_view.str());
-        if (name == "block") continue;
-        const std::string name_at = sub_at + "." + name;
-        auto found = std::find_if(loop.blocks.begin(), loop.blocks.end(),
-                                  [&](const BlockDescription& b) { return b.display_name() == name; });
-        if (found == loop.blocks.end()) {
-          std::string names;
-          for (const BlockDescription& b : loop.blocks) names += (names.empty() ? "" : ", ") + b.display_name();
-          throw FileError(where(source, fields, name_at) + ": no block of that name in this loop (blocks: " + names +
-                           "; a new list is [[" + sub_at + ".block]])");
-        }
-        const toml::table* ft = fields.as_table();
-        if (!ft) throw FileError(where(source, fields, name_at) + ": must be a table of the block's fields");
-        for (auto&& [field_view, value] : *ft) r.set_number(*found, std::string(field_view.str()), value, name_at + "." + std::string(field_view.str()));
-        r.validate(*found, *ft, name_at);
-      }
-      r.check_loop(loop, sub, sub_at);
-    }
-    for (int st = 0; st < 3; ++st) r.check_loop(out.loops[group * 3 + st], node, at);
+    read_group(r, *t, node, at, group, out);
   }
   std::string why;
   if (!out.IsValid(r.check, &why)) throw FileError(where(source, *root, "controller") + ": " + why);

@@ -117,6 +117,10 @@ using blocks::BlockKind;
 using blocks::SisoStateSpace;
 
 std::string loop_prefix(int k) { return std::string(k < kStations ? "axial." : "radial.") + "ABC"[k % 3] + "."; }
+/// The states' prefix of loop k: its station's, or its modal chain's when the axial loops run modal.
+std::string loop_prefix(const blocks::ControllerDescription& d, int k) {
+  return d.runs_modal() && k < kStations ? d.loop_name(k) + "." : loop_prefix(k);
+}
 
 std::vector<const BlockDescription*> path_blocks(const blocks::LoopDescription& loop) {
   std::vector<const BlockDescription*> out;
@@ -226,7 +230,7 @@ void controller_states(const blocks::ControllerDescription& d, bool discrete, do
           u = discrete ? std::vector<std::string>{in, in} : std::vector<std::string>{in, in + "/s"};
       }
       for (int i = 0; i < count; ++i) {
-        names.push_back(loop_prefix(k) + b->display_name() + ".x" + std::to_string(i));
+        names.push_back(loop_prefix(d, k) + b->display_name() + ".x" + std::to_string(i));
         units.push_back(i < static_cast<int>(u.size()) ? u[i] : in);
       }
       if (!(b->parallel && !first)) group_input = in, signal = out;
@@ -237,6 +241,11 @@ void controller_states(const blocks::ControllerDescription& d, bool discrete, do
       units.push_back("ft");
     }
   }
+  if (discrete && d.axial_modal && d.cross_feedback)  // the previous tilt errors q_x, q_y (the step's rates)
+    for (const char* q : {"qx_prev", "qy_prev"}) {
+      names.push_back(std::string("axial.modal.cross_feedback.") + q);
+      units.push_back("ft");
+    }
 }
 
 /// The block controller's memory <-> z's controller part (synchronous weights to and from the
@@ -261,6 +270,7 @@ void unpack_blocks(const blocks::DiscreteController& bc, const T* z, const T& ri
     }
     if (loop.has_zero_power) s.zero_power.x[0] = z[i++];
   }
+  if (bc.cross_feedback) m.tilt_previous = {z[i], z[i + 1]};
 }
 template <class T>
 void pack_blocks(const blocks::DiscreteController& bc, const BlockControllerMemory<T>& m, const T& rim_angle, T* z) {
@@ -283,12 +293,13 @@ void pack_blocks(const blocks::DiscreteController& bc, const BlockControllerMemo
     }
     if (loop.has_zero_power) z[i++] = s.zero_power.x[0];
   }
+  if (bc.cross_feedback) z[i] = m.tilt_previous[0], z[i + 1] = m.tilt_previous[1];
 }
 
 int controller_state_count(const blocks::DiscreteController& bc) {
   int n = 0;
   for (const blocks::DiscreteLoop& loop : bc.loops) n += blocks::state_count(loop) + (loop.has_zero_power ? 1 : 0);
-  return n;
+  return n + (bc.cross_feedback ? 2 : 0);
 }
 
 /// One simulator step with the blocks on z = (x, [f_prev], controller states); the PID's supply
@@ -360,6 +371,9 @@ struct LoopsAtRest {
   std::array<Rest, 6> rest{};
   std::array<double, 6> gain{};  // the starting DC gain, A/ft (the listing's PD: -KAA)
   std::vector<int> integral;     // axial loops whose current is an unknown
+  bool modal = false;            // the axial commands are the modal chains' (mode_gain)
+  std::array<double, 3> mode_gain{};  // the modal chains' starting DC gains, A/ft
+  std::array<std::array<double, 3>, 3> to_station{};  // modal command -> station current
 };
 
 LoopsAtRest loops_at_rest(const blocks::ControllerDescription& desc, const blocks::DiscreteController& bc) {
@@ -368,6 +382,16 @@ LoopsAtRest loops_at_rest(const blocks::ControllerDescription& desc, const block
     l.gain[k] = blocks::starting_dc_gain(bc.loops[k]);
     l.rest[k] = has_integral(desc.loops[k]) ? Rest::kIntegral : Rest::kProportional;
   }
+  l.modal = bc.modal;
+  l.to_station = bc.to_station;
+  if (!bc.modal) return l;
+  for (int m = 0; m < 3; ++m) {
+    if (l.rest[m] == Rest::kIntegral)
+      throw LinearizationError("the linear models of a modal controller take chains without integral action (" +
+                               desc.loop_name(m) + " has a pid with ki > 0)");
+    l.mode_gain[m] = l.gain[m];
+  }
+  for (int st = 0; st < 3; ++st) l.gain[st] = l.mode_gain[0];  // the secant's start: a level rim
   return l;
 }
 
@@ -413,6 +437,14 @@ BasicControllerOutput<RestJet> commands_at_rest(const LoopsAtRest& l, const std:
     out.current[st] = l.rest[st] == Rest::kZeroPower ? J(0.0)
                       : l.rest[st] == Rest::kIntegral ? i[st]
                                                       : l.gain[st] * (g.axial[st] - set_point[st]);
+  if (l.modal) {  // i = M diag(mode_gain) q, q the modal errors
+    const std::array<J, 3> q = blocks::modal_errors<J>(
+        {g.axial[0] - set_point[0], g.axial[1] - set_point[1], g.axial[2] - set_point[2]}, geometry().sqrt3);
+    for (int st = 0; st < kStations; ++st) {
+      out.current[st] = J(0.0);
+      for (int m = 0; m < 3; ++m) out.current[st] = out.current[st] + (l.mode_gain[m] * q[m]) * l.to_station[st][m];
+    }
+  }
   for (int r = 0; r < kStations; ++r)
     out.current[3 + r] = l.rest[3 + r] == Rest::kIntegral ? J(0.0) : l.gain[3 + r] * g.radial[r];
   return out;
@@ -534,7 +566,7 @@ std::vector<double> loop_states_at_rest(const blocks::LoopDescription& loop, con
 
 /// The operating point with controller blocks (see the header). `p` has rpm and spin_rate.
 OperatingPoint operating_point_with_blocks(const SimulationCase& c, OperatingPoint p) {
-  const blocks::ControllerDescription& desc = *c.controller_blocks;
+  const blocks::ControllerDescription desc = c.controller_blocks->at_speed(p.rpm);  // schedules at this speed
   const double dt = c.run.time_step;
   const blocks::DiscreteController bc = blocks::discretize(desc, dt);
   LoopsAtRest l = loops_at_rest(desc, bc);
@@ -549,13 +581,18 @@ OperatingPoint operating_point_with_blocks(const SimulationCase& c, OperatingPoi
   p.state = x;
   const Gaps<double> gaps = equilibrium_gaps(c, x);
   commands_at_equilibrium(c, l, gaps, current, p);
+  const std::array<double, 3> q = blocks::modal_errors<double>(
+      {gaps.axial[0] - p.set_point[0], gaps.axial[1] - p.set_point[1], gaps.axial[2] - p.set_point[2]}, geometry().sqrt3);
   for (int k = 0; k < 6; ++k) {
-    const double error = k < kStations ? gaps.axial[k] - p.set_point[k] : gaps.radial[k - kStations];
+    double error = k < kStations ? gaps.axial[k] - p.set_point[k] : gaps.radial[k - kStations];
+    double command = p.command[k];
+    if (l.modal && k < kStations) error = q[k], command = l.mode_gain[k] * q[k];  // the chain's own signals
     const std::vector<double> states =
-        loop_states_at_rest(desc.loops[k], bc.loops[k], l.rest[k], error, p.command[k], dt, p.spin_rate);
+        loop_states_at_rest(desc.loops[k], bc.loops[k], l.rest[k], error, command, dt, p.spin_rate);
     p.controller_state.insert(p.controller_state.end(), states.begin(), states.end());
     if (bc.loops[k].has_zero_power) p.controller_state.push_back(p.set_point[k]);
   }
+  if (bc.cross_feedback) p.controller_state.insert(p.controller_state.end(), {q[1], q[2]});
   finish_operating_point(c, x, gaps, p.command, p);
   return p;
 }
@@ -714,27 +751,57 @@ struct GapRates {
   Eigen::MatrixXd CA, CB, CE;
 };
 
-/// Loop k's rows of f, its nk states at `at` (then its set point sp, with a zero_power block z):
-/// e = C_k x - sp + F_k d;  states' = A s + B e;  command = C s + D e (+ E e', continuous).
+/// How a chain sees the loops: its error is in*e (e the six loops' errors) and its command adds
+/// out*u to the six commands (a station loop k: unit vectors; a modal chain: its row of the
+/// modal map and its column of the modal command -> current map).
+struct ChainWeights {
+  Eigen::RowVectorXd in = Eigen::RowVectorXd::Zero(6);
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(6);
+};
+
+/// The modal chain k's weights, whether or not the chains run modal (the cross feedback's map).
+ChainWeights chain_weights_modal(int k, bool modal = true) {
+  ChainWeights w;
+  if (!(modal && k < kStations)) {
+    w.in[k] = 1.0, w.out[k] = 1.0;
+    return w;
+  }
+  const Geometry& g = geometry();
+  const double rows[3][3] = {{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}, {1.0 / g.sqrt3, -1.0 / g.sqrt3, 0.0},
+                             {-1.0 / 3.0, -1.0 / 3.0, 2.0 / 3.0}};
+  for (int st = 0; st < kStations; ++st) {
+    w.in[st] = rows[k][st];
+    w.out[st] = k == 0 ? 1.0 : k == 1 ? g.centres.tilt_a[st] : g.centres.tilt_b[st];
+  }
+  return w;
+}
+
+ChainWeights chain_weights(const blocks::ControllerDescription& desc, int k) {
+  return chain_weights_modal(k, desc.runs_modal());
+}
+
+/// Chain k's rows of f, its nk states at `at` (then its set point sp, with a zero_power block z):
+/// e = in*(C x - sp + F d);  states' = A s + B e;  commands += out*(C s + D e (+ E e', continuous)).
 void add_loop_rows(const LinearModels& m, const SisoMatrices& g, const BlockDescription* z, int k, int at,
-                   bool discrete, const GapRates& rates, ControllerLoopForm& f) {
+                   bool discrete, const GapRates& rates, const ChainWeights& w, ControllerLoopForm& f) {
   const OperatingPoint& p = m.point;
   const double dt = m.dt;
   const int nk = static_cast<int>(g.A.rows());
   const int sp = z ? at + nk : -1;
-  f.F.block(at, 0, nk, 12) = g.B * m.C.row(k);
+  const Eigen::RowVectorXd c_in = w.in * m.C, f_in = w.in * m.F;
+  f.F.block(at, 0, nk, 12) = g.B * c_in;
   f.F.block(at, at, nk, nk) = g.A;
-  f.Fd.block(at, 0, nk, 3) = g.B * m.F.row(k);
-  f.H.block(k, 0, 1, 12) = g.D * m.C.row(k);
-  f.H.block(k, at, 1, nk) = g.C;
-  f.Hd.row(k) = g.D * m.F.row(k);
+  f.Fd.block(at, 0, nk, 3) = g.B * f_in;
+  f.H.block(0, 0, 6, 12) += w.out * (g.D * c_in);
+  f.H.block(0, at, 6, nk) += w.out * g.C;
+  f.Hd += w.out * (g.D * f_in);
   if (!discrete) {  // e' = (C A) x + (C B) u - sp' + (C E) d + F d'
-    f.H.block(k, 0, 1, 12) += g.E * rates.CA.row(k);
-    f.J.row(k) = g.E * rates.CB.row(k);
-    f.Hd.row(k) += g.E * rates.CE.row(k);
-    f.Hd_rate.row(k) = g.E * m.F.row(k);
+    f.H.block(0, 0, 6, 12) += w.out * (g.E * (w.in * rates.CA));
+    f.J += w.out * (g.E * (w.in * rates.CB));
+    f.Hd += w.out * (g.E * (w.in * rates.CE));
+    f.Hd_rate += w.out * (g.E * f_in);
   }
-  if (z) {
+  if (z) {  // a station loop (no zero_power in a modal chain): k is its station
     f.F.block(at, sp, nk, 1) = -g.B;
     f.H(k, sp) = -g.D;
     if (!set_point_clamped(*z, dt, p.set_point[k], p.current[k])) {
@@ -743,6 +810,39 @@ void add_loop_rows(const LinearModels& m, const SisoMatrices& g, const BlockDesc
       f.G(sp, k) = z->zero_power.gain * (discrete ? dt : 1.0);
       if (!discrete) f.J(k, k) -= g.E * z->zero_power.gain;
     }
+  }
+}
+
+/// The cross feedback's rows, its states (q_x, q_y previous, discrete) at `at`:
+///   u_x += k*OMG3*q_y',  u_y -= k*OMG3*q_x'  (k = gain*sign; q' = (q - q_prev)/dt discrete,
+/// the modal rows of e' = (C A) x + (C B) u + (C E) d + F d' continuous), through the tilt columns.
+void add_cross_rows(const blocks::ControllerDescription& desc, const LinearModels& m, int at, bool discrete,
+                    const GapRates& rates, ControllerLoopForm& f) {
+  const ChainWeights wx = chain_weights_modal(1), wy = chain_weights_modal(2);
+  const double k = desc.cross_feedback->gain * desc.cross_feedback->sign * m.point.spin_rate;  // A*s/ft
+  // u_x from q_y (+k), u_y from q_x (-k).
+  const std::array<std::pair<const ChainWeights*, const ChainWeights*>, 2> pairs{{{&wx, &wy}, {&wy, &wx}}};
+  for (int i = 0; i < 2; ++i) {
+    const ChainWeights& to = *pairs[i].first;
+    const ChainWeights& from = *pairs[i].second;
+    const double ki = i == 0 ? k : -k;
+    const int prev = at + (i == 0 ? 1 : 0);  // the state of `from`'s previous error
+    if (discrete) {
+      f.H.block(0, 0, 6, 12) += to.out * ((ki / m.dt) * (from.in * m.C));
+      f.H.col(prev) += to.out * (-ki / m.dt);
+      f.Hd += to.out * ((ki / m.dt) * (from.in * m.F));
+    } else {
+      f.H.block(0, 0, 6, 12) += to.out * (ki * (from.in * rates.CA));
+      f.J += to.out * (ki * (from.in * rates.CB));
+      f.Hd += to.out * (ki * (from.in * rates.CE));
+      f.Hd_rate += to.out * (ki * (from.in * m.F));
+    }
+  }
+  if (!discrete) return;
+  for (int i = 0; i < 2; ++i) {  // q_prev+ = q = in*(C x + F d)
+    const ChainWeights& w = i == 0 ? wx : wy;
+    f.F.block(at + i, 0, 1, 12) = w.in * m.C;
+    f.Fd.block(at + i, 0, 1, 3) = w.in * m.F;
   }
 }
 
@@ -756,6 +856,8 @@ ControllerLoopForm block_loop_form(const blocks::ControllerDescription& desc, co
     forms.push_back(matrices(loop_form(desc.loops[k], discrete ? m.dt : 0.0, m.point.spin_rate)));
     n += static_cast<int>(forms.back().A.rows()) + (zero_power_block(desc.loops[k]) ? 1 : 0);
   }
+  const bool cross = desc.axial_modal && desc.cross_feedback.has_value();
+  if (cross && discrete) n += 2;
   ControllerLoopForm f;
   f.F = Eigen::MatrixXd::Zero(n, n);
   f.G = Eigen::MatrixXd::Zero(n, 6);
@@ -770,9 +872,10 @@ ControllerLoopForm block_loop_form(const blocks::ControllerDescription& desc, co
   int at = 12;
   for (int k = 0; k < 6; ++k) {
     const BlockDescription* z = zero_power_block(desc.loops[k]);
-    add_loop_rows(m, forms[k], z, k, at, discrete, rates, f);
+    add_loop_rows(m, forms[k], z, k, at, discrete, rates, chain_weights(desc, k), f);
     at += static_cast<int>(forms[k].A.rows()) + (z ? 1 : 0);
   }
+  if (cross) add_cross_rows(desc, m, at, discrete, rates, f);
   return f;
 }
 
@@ -816,7 +919,7 @@ StateLayout block_simulation_layout(const SimulationCase& c, const blocks::Contr
 /// That block must be in the loop's last group (its output is the command, no filter after it).
 void simulation_command_inputs(const blocks::ControllerDescription& desc, double dt, LinearModels& m) {
   const std::vector<std::string>& names = m.simulation_layout.names;
-  for (int k = 0; k < blocks::kLoops; ++k) {
+  for (int k = desc.runs_modal() ? kStations : 0; k < blocks::kLoops; ++k) {  // a modal chain's e_prev is no station's
     const std::vector<const BlockDescription*> path = path_blocks(desc.loops[k]);
     std::size_t group = path.size();
     while (group > 0 && path[group - 1]->parallel) --group;
@@ -839,8 +942,8 @@ void simulation_command_inputs(const blocks::ControllerDescription& desc, double
 /// The three models with the controller blocks (plant Jacobians already in m).
 void block_models(const SimulationCase& c, LinearModels& m) {
   m.controller_blocks = true;
-  const blocks::ControllerDescription& desc = *c.controller_blocks;
   const OperatingPoint& p = m.point;
+  const blocks::ControllerDescription desc = c.controller_blocks->at_speed(p.rpm);  // schedules at this speed
   const double dt = m.dt, spin = p.spin_rate;
   const blocks::DiscreteController bc = blocks::discretize(desc, dt);
   zero_order_hold(m);

@@ -300,7 +300,68 @@ std::optional<BlockKind> block_kind_from_name(const std::string& name) {
   return std::nullopt;
 }
 
+namespace {
+bool valid_fixed(const BlockDescription& block, const BlockCheckContext& cx, std::string* why);
+
+const BlockField* field_named(BlockKind kind, const std::string& field) {
+  for (const BlockField& f : block_fields(kind))
+    if (field == f.name) return &f;
+  return nullptr;
+}
+
+/// A schedule's shape: a known field, 1..kMaxSchedulePoints finite points, rpm strictly rising.
+bool valid_schedule(const BlockDescription& block, const FieldSchedule& q, std::string* why) {
+  const std::string n = block.display_name() + "." + q.field;
+  if (!field_named(block.kind, q.field)) return fail(why, n + ": a " + block_kind_name(block.kind) + " block has no such field to schedule");
+  if (q.points.empty() || q.points.size() > static_cast<std::size_t>(kMaxSchedulePoints))
+    return fail(why, n + ": a schedule needs 1 to " + std::to_string(kMaxSchedulePoints) + " [rpm, value] points");
+  for (std::size_t i = 0; i < q.points.size(); ++i) {
+    if (!std::isfinite(q.points[i][0]) || !std::isfinite(q.points[i][1]))
+      return fail(why, n + ": schedule point " + std::to_string(i + 1) + " is not finite");
+    if (i > 0 && !(q.points[i][0] > q.points[i - 1][0]))
+      return fail(why, n + ": schedule rpm must rise strictly (" + number(q.points[i - 1][0]) + " then " +
+                           number(q.points[i][0]) + ")");
+  }
+  return true;
+}
+}  // namespace
+
+double FieldSchedule::at(double rpm) const {
+  if (points.empty()) return 0.0;
+  if (!(rpm > points.front()[0])) return points.front()[1];
+  for (std::size_t i = 1; i < points.size(); ++i)
+    if (rpm <= points[i][0]) {
+      const auto& p0 = points[i - 1];
+      const auto& p1 = points[i];
+      return p0[1] + (p1[1] - p0[1]) * ((rpm - p0[0]) / (p1[0] - p0[0]));
+    }
+  return points.back()[1];
+}
+
 bool IsValid(const BlockDescription& block, const BlockCheckContext& cx, std::string* why) {
+  if (block.schedules.size() > static_cast<std::size_t>(kMaxSchedules))
+    return fail(why, block.display_name() + ": at most " + std::to_string(kMaxSchedules) + " scheduled fields");
+  for (std::size_t i = 0; i < block.schedules.size(); ++i) {
+    if (!valid_schedule(block, block.schedules[i], why)) return false;
+    for (std::size_t j = 0; j < i; ++j)
+      if (block.schedules[j].field == block.schedules[i].field)
+        return fail(why, block.display_name() + "." + block.schedules[i].field + ": scheduled twice");
+  }
+  if (!valid_fixed(block, cx, why)) return false;
+  // The block at each point of its schedules (the ranges hold between points, linear in rpm).
+  for (const FieldSchedule& q : block.schedules)
+    for (const auto& point : q.points) {
+      BlockDescription b = block;
+      for (const FieldSchedule& r : block.schedules) field_named(b.kind, r.field)->set(b, r.at(point[0]));
+      b.schedules.clear();
+      std::string inner;
+      if (!valid_fixed(b, cx, &inner)) return fail(why, inner + " (scheduled, at " + number(point[0]) + " rpm)");
+    }
+  return true;
+}
+
+namespace {
+bool valid_fixed(const BlockDescription& block, const BlockCheckContext& cx, std::string* why) {
   const std::string n = block.display_name() + ".";
   if (!(cx.sample_period > 0.0) || !std::isfinite(cx.sample_period))
     return fail(why, "sample period dt = " + number(cx.sample_period) + ": must be a finite number > 0 s");
@@ -316,6 +377,7 @@ bool IsValid(const BlockDescription& block, const BlockCheckContext& cx, std::st
   }
   return fail(why, n + ": unknown block kind");
 }
+}  // namespace
 
 bool LoopDescription::IsValid(const BlockCheckContext& cx, std::string* why) const {
   int path = 0, zero_power = 0, gain_blocks = 0;
@@ -372,18 +434,67 @@ const char* const kStationNames[3] = {"A", "B", "C"};
 const char* group_name(int loop) { return loop < 3 ? "axial" : "radial"; }
 }  // namespace
 
+std::string ControllerDescription::loop_name(int k) const {
+  if (axial_modal && k < 3) return std::string("axial.modal.") + mode_name(k);
+  return std::string(group_name(k)) + "." + kStationNames[k % 3];
+}
+
 bool ControllerDescription::IsValid(const BlockCheckContext& cx, std::string* why) const {
   for (int k = 0; k < kLoops; ++k) {
     std::string inner;
-    if (!loops[k].IsValid(cx, &inner))
-      return fail(why, std::string(group_name(k)) + "." + kStationNames[k % 3] + "." + inner);
-    if (k >= 3)
+    if (!loops[k].IsValid(cx, &inner)) return fail(why, loop_name(k) + "." + inner);
+    if (k >= 3 || axial_modal)
       for (const BlockDescription& b : loops[k].blocks)
         if (b.kind == BlockKind::kZeroPower)
-          return fail(why, std::string("radial.") + kStationNames[k % 3] +
-                               ".zero_power: only axial loops have a set point to move");
+          return fail(why, loop_name(k) + ".zero_power: " +
+                               (k >= 3 ? "only axial loops have a set point to move"
+                                       : "a modal chain has no station set point to move"));
+  }
+  if (cross_feedback) {
+    if (!axial_modal) return fail(why, "axial.modal.cross_feedback: needs the modal axial controller");
+    if (!(std::isfinite(cross_feedback->gain) && cross_feedback->gain >= 0.0))
+      return fail(why, "axial.modal.cross_feedback.gain = " + number(cross_feedback->gain) +
+                           ": must be a finite number >= 0 A*s^2/ft");
+    if (cross_feedback->sign != 1.0 && cross_feedback->sign != -1.0)
+      return fail(why, "axial.modal.cross_feedback.sign = " + number(cross_feedback->sign) + ": must be +1 or -1");
   }
   return true;
+}
+
+namespace {
+/// Whether two blocks are the same kind, join the same way and have the same fields.
+bool same_block(const BlockDescription& a, const BlockDescription& b) {
+  if (a.kind != b.kind || a.parallel != b.parallel || a.display_name() != b.display_name()) return false;
+  for (const BlockField& f : block_fields(a.kind))
+    if (!(f.get(a) == f.get(b))) return false;
+  if (a.pid.anti_windup != b.pid.anti_windup || a.low_pass.order != b.low_pass.order ||
+      a.synchronous.target != b.synchronous.target || a.notch.centre != b.notch.centre ||
+      a.schedules.size() != b.schedules.size())
+    return false;
+  for (std::size_t i = 0; i < a.schedules.size(); ++i)
+    if (a.schedules[i].field != b.schedules[i].field || a.schedules[i].points != b.schedules[i].points) return false;
+  return true;
+}
+}  // namespace
+
+bool ControllerDescription::modes_identical() const {
+  for (int m = 1; m < kModes; ++m) {
+    if (loops[m].blocks.size() != loops[0].blocks.size()) return false;
+    for (std::size_t i = 0; i < loops[0].blocks.size(); ++i)
+      if (!same_block(loops[m].blocks[i], loops[0].blocks[i])) return false;
+  }
+  return true;
+}
+
+ControllerDescription ControllerDescription::at_speed(double rpm) const {
+  ControllerDescription out = *this;
+  for (LoopDescription& loop : out.loops)
+    for (BlockDescription& b : loop.blocks) {
+      for (const FieldSchedule& q : b.schedules)
+        if (const BlockField* f = field_named(b.kind, q.field)) f->set(b, q.at(std::abs(rpm)));
+      b.schedules.clear();
+    }
+  return out;
 }
 
 const std::vector<BlockField>& block_fields(BlockKind kind) {
@@ -455,10 +566,12 @@ namespace {
 
 struct ParsedName {
   int first_loop = 0, last_loop = -1;  // loops addressed
+  bool modal = false;                  // GROUP.modal.MODE...: a modal chain
+  bool cross_feedback = false;         // axial.modal.cross_feedback.FIELD
   std::string block, field;
 };
 
-std::optional<ParsedName> parse_name(const std::string& name) {
+std::vector<std::string> split_name(const std::string& name) {
   std::vector<std::string> parts;
   std::size_t start = 0;
   for (std::size_t at = name.find('.'); ; at = name.find('.', start)) {
@@ -466,7 +579,32 @@ std::optional<ParsedName> parse_name(const std::string& name) {
     if (at == std::string::npos) break;
     start = at + 1;
   }
-  if (parts.size() != 3 && parts.size() != 4) return std::nullopt;
+  return parts;
+}
+
+/// The loop named by parts[1] (A|B|C) or parts[1..2] (modal MODE) into p; false when unknown.
+bool parse_loop(const std::vector<std::string>& parts, int base, ParsedName& p) {
+  if (parts[1] == "modal") {
+    if (base != 0) return false;
+    p.modal = true;
+    if (parts.size() == 4 && parts[2] == "cross_feedback") {
+      p.cross_feedback = true;
+      return true;
+    }
+    if (parts.size() != 5) return false;
+    for (int m = 0; m < kModes; ++m)
+      if (parts[2] == mode_name(m)) p.first_loop = p.last_loop = m;
+    return p.first_loop == p.last_loop;
+  }
+  if (parts.size() != 4) return false;
+  for (int s = 0; s < 3; ++s)
+    if (parts[1] == kStationNames[s]) p.first_loop = p.last_loop = base + s;
+  return p.first_loop == p.last_loop;
+}
+
+std::optional<ParsedName> parse_name(const std::string& name) {
+  const std::vector<std::string> parts = split_name(name);
+  if (parts.size() < 3 || parts.size() > 5) return std::nullopt;
   ParsedName p;
   int base;
   if (parts[0] == "axial")
@@ -477,19 +615,23 @@ std::optional<ParsedName> parse_name(const std::string& name) {
     return std::nullopt;
   p.first_loop = base;
   p.last_loop = base + 2;
-  if (parts.size() == 4) {
-    int station = -1;
-    for (int s = 0; s < 3; ++s)
-      if (parts[1] == kStationNames[s]) station = s;
-    if (station < 0) return std::nullopt;
-    p.first_loop = p.last_loop = base + station;
-  }
+  if (parts.size() > 3 && !parse_loop(parts, base, p)) return std::nullopt;
   p.block = parts[parts.size() - 2];
   p.field = parts.back();
   // The listing's symbols for a pd/pid block's gains: KAA, KAR (axial), KRA, KRR (radial).
   if (p.field == (base == 0 ? "kaa" : "kra")) p.field = "kp";
   if (p.field == (base == 0 ? "kar" : "krr")) p.field = "kd";
   return p;
+}
+
+/// Whether the parsed name's loop form fits the controller (modal names for modal chains only).
+bool fits(const ParsedName& p, bool axial_modal) {
+  if (p.first_loop == p.last_loop && p.first_loop < 3) return p.modal == axial_modal;
+  return true;
+}
+
+double* cross_field(CrossFeedbackParameters& q, const std::string& field) {
+  return field == "gain" ? &q.gain : field == "sign" ? &q.sign : nullptr;
 }
 
 const BlockField* find_field(BlockKind kind, const std::string& field) {
@@ -513,14 +655,21 @@ std::vector<std::string> ControllerDescription::parameter_names() const {
         add(std::string(group_name(k)) + "." + b.display_name() + "." + f.name);
   for (int k = 0; k < kLoops; ++k)
     for (const BlockDescription& b : loops[k].blocks)
-      for (const BlockField& f : block_fields(b.kind))
-        add(std::string(group_name(k)) + "." + kStationNames[k % 3] + "." + b.display_name() + "." + f.name);
+      for (const BlockField& f : block_fields(b.kind)) add(loop_name(k) + "." + b.display_name() + "." + f.name);
+  if (cross_feedback)
+    for (const char* f : {"gain", "sign"}) add(std::string("axial.modal.cross_feedback.") + f);
   return names;
 }
 
 std::optional<double> ControllerDescription::get(const std::string& name) const {
   const std::optional<ParsedName> p = parse_name(name);
-  if (!p) return std::nullopt;
+  if (!p || !fits(*p, axial_modal)) return std::nullopt;
+  if (p->cross_feedback) {
+    if (!cross_feedback) return std::nullopt;
+    CrossFeedbackParameters q = *cross_feedback;
+    if (const double* v = cross_field(q, p->field)) return *v;
+    return std::nullopt;
+  }
   for (int k = p->first_loop; k <= p->last_loop; ++k)
     for (const BlockDescription& b : loops[k].blocks)
       if (b.display_name() == p->block)
@@ -530,7 +679,11 @@ std::optional<double> ControllerDescription::get(const std::string& name) const 
 
 std::optional<std::string> ControllerDescription::unit(const std::string& name) const {
   const std::optional<ParsedName> p = parse_name(name);
-  if (!p) return std::nullopt;
+  if (!p || !fits(*p, axial_modal)) return std::nullopt;
+  if (p->cross_feedback) {
+    if (!cross_feedback || (p->field != "gain" && p->field != "sign")) return std::nullopt;
+    return std::string(p->field == "gain" ? "A*s^2/ft" : "");
+  }
   for (int k = p->first_loop; k <= p->last_loop; ++k)
     for (const BlockDescription& b : loops[k].blocks)
       if (b.display_name() == p->block)
@@ -542,19 +695,42 @@ bool ControllerDescription::set(const std::string& name, double value, std::stri
   const std::optional<ParsedName> p = parse_name(name);
   if (!p)
     return fail(why, "controller parameter '" + name +
-                         "': expected GROUP.BLOCK.FIELD or GROUP.STATION.BLOCK.FIELD (GROUP axial|radial, STATION A|B|C)");
+                         "': expected GROUP.BLOCK.FIELD, GROUP.STATION.BLOCK.FIELD or axial.modal.MODE.BLOCK.FIELD "
+                         "(GROUP axial|radial, STATION A|B|C, MODE translation|tilt_x|tilt_y)");
   bool found = false;
-  for (int k = p->first_loop; k <= p->last_loop; ++k)
-    for (BlockDescription& b : loops[k].blocks)
-      if (b.display_name() == p->block)
-        if (const BlockField* f = find_field(b.kind, p->field)) {
-          f->set(b, value);
-          found = true;
-        }
+  if (p->cross_feedback && cross_feedback) {
+    if (double* v = cross_field(*cross_feedback, p->field)) *v = value, found = true;
+  } else if (fits(*p, axial_modal) && !p->cross_feedback) {
+    for (int k = p->first_loop; k <= p->last_loop; ++k)
+      for (BlockDescription& b : loops[k].blocks)
+        if (b.display_name() == p->block)
+          if (const BlockField* f = find_field(b.kind, p->field)) {
+            f->set(b, value);  // a fixed value: the field's schedule, if any, goes
+            b.schedules.erase(std::remove_if(b.schedules.begin(), b.schedules.end(),
+                                             [&](const FieldSchedule& q) { return q.field == p->field; }),
+                              b.schedules.end());
+            found = true;
+          }
+  }
   if (found) return true;
   std::string known;
   for (const std::string& n : parameter_names()) known += (known.empty() ? "" : ", ") + n;
   return fail(why, "controller parameter '" + name + "': no such block field (known: " + known + ")");
+}
+
+DiscreteBlock at_speed(const DiscreteBlock& d, double rpm) {
+  BlockDescription b;
+  b.kind = d.kind;
+  b.parallel = d.parallel;
+  b.pd = d.pd, b.pid = d.pid, b.lead_lag = d.lead_lag, b.low_pass = d.low_pass, b.notch = d.notch;
+  b.synchronous = d.synchronous, b.zero_power = d.zero_power;
+  for (int i = 0; i < d.schedule_count; ++i) {
+    const DiscreteBlock::Schedule& q = d.schedules[i];
+    FieldSchedule f;
+    for (int j = 0; j < q.points; ++j) f.points.push_back({q.rpm[j], q.value[j]});
+    q.field->set(b, f.at(rpm));
+  }
+  return discretize(b, d.sample_period);
 }
 
 DiscreteBlock discretize(const BlockDescription& block, double dt) {
@@ -564,7 +740,17 @@ DiscreteBlock discretize(const BlockDescription& block, double dt) {
   d.sample_period = dt;
   d.pd = block.pd;
   d.pid = block.pid;
+  d.lead_lag = block.lead_lag;
+  d.low_pass = block.low_pass;
   d.notch = block.notch;
+  for (const FieldSchedule& q : block.schedules) {
+    if (d.schedule_count >= kMaxSchedules) break;
+    DiscreteBlock::Schedule& r = d.schedules[d.schedule_count++];
+    r.field = field_named(block.kind, q.field);
+    for (const auto& point : q.points)
+      if (r.points < kMaxSchedulePoints) r.rpm[r.points] = point[0], r.value[r.points++] = point[1];
+    if (!r.field) --d.schedule_count;
+  }
   d.synchronous = block.synchronous;
   d.zero_power = block.zero_power;
   switch (block.kind) {
@@ -593,6 +779,11 @@ DiscreteLoop discretize(const LoopDescription& loop, double dt) {
 DiscreteController discretize(const ControllerDescription& controller, double dt) {
   DiscreteController out;
   for (int k = 0; k < kLoops; ++k) out.loops[k] = discretize(controller.loops[k], dt);
+  out.modal = controller.runs_modal();
+  out.cross_feedback = controller.axial_modal && controller.cross_feedback.has_value();
+  if (out.cross_feedback) out.cross = *controller.cross_feedback;
+  const Geometry& g = geometry();
+  for (int st = 0; st < kStations; ++st) out.to_station[st] = {1.0, g.centres.tilt_a[st], g.centres.tilt_b[st]};
   return out;
 }
 

@@ -197,6 +197,25 @@ StateVector<double> initial_state(const SimulationCase& c, const std::array<doub
   return x;
 }
 
+void start_blocks_at_rest(const blocks::DiscreteController& bc, const std::array<double, 6>& error,
+                          const std::array<double, 3>& set_point, BlockControllerMemory<double>& bm) {
+  for (int k = 0; k < blocks::kLoops; ++k) {
+    const double sp = k < kStations ? set_point[k] : 0.0;
+    blocks::start_at_rest(bc.loops[k], bm.loops.loops[k], error[k], sp);
+    bm.previous_current[k] = blocks::starting_dc_gain(bc.loops[k]) * error[k];
+  }
+  const std::array<double, blocks::kModes> q = blocks::modal_errors<double>({error[0], error[1], error[2]}, geometry().sqrt3);
+  bm.tilt_previous = {q[1], q[2]};
+  if (!bc.modal) return;
+  std::array<double, blocks::kModes> u{};
+  for (int m = 0; m < blocks::kModes; ++m) {
+    blocks::start_at_rest(bc.loops[m], bm.loops.loops[m], q[m], 0.0);
+    u[m] = blocks::starting_dc_gain(bc.loops[m]) * q[m];
+  }
+  for (int st = 0; st < kStations; ++st)
+    bm.previous_current[st] = u[0] * bc.to_station[st][0] + u[1] * bc.to_station[st][1] + u[2] * bc.to_station[st][2];
+}
+
 namespace detail {
 
 RunStart start_run(const SimulationCase& c) {
@@ -214,8 +233,10 @@ RunStart start_run(const SimulationCase& c) {
   std::array<ControllerParameters, 3> station_controller{controller, controller, controller};
   if (c.controller_blocks) {
     block_controller = blocks::discretize(running_controller_blocks(c), run.time_step);  // gains that follow KAA..KRR
+    // Modal chains: every station at the translation chain's gain (exact for a level rim).
     for (int st = 0; st < kStations; ++st)
-      station_controller[st].axial_position_gain = -blocks::starting_dc_gain(block_controller->loops[st]);
+      station_controller[st].axial_position_gain =
+          -blocks::starting_dc_gain(block_controller->loops[block_controller->modal ? 0 : st]);
   }
   for (int st = 0; st < kStations; ++st) {
     if (c.controller_blocks) {
@@ -271,12 +292,8 @@ RunStart start_run(const SimulationCase& c) {
   if (block_controller) {
     // Each loop at rest on its starting error (the PD's memory above); the previous currents
     // the loops' at-rest commands.
-    BlockControllerMemory<double>& bm = start.step.block_memory;
-    for (int k = 0; k < blocks::kLoops; ++k) {
-      const double set_point = k < kStations ? start.stepped_controller.set_point[k] : 0.0;
-      blocks::start_at_rest(block_controller->loops[k], bm.loops.loops[k], memory.previous_error[k], set_point);
-      bm.previous_current[k] = blocks::starting_dc_gain(block_controller->loops[k]) * memory.previous_error[k];
-    }
+    start_blocks_at_rest(*block_controller, memory.previous_error, start.stepped_controller.set_point,
+                         start.step.block_memory);
     start.block_controller = std::move(block_controller);
   }
   start.warp_limit = warp_bound(plant.warp);

@@ -199,5 +199,87 @@ TEST(ControllerTable, BadKeysAndTypes) {
                "2: key 'controller.axial.block[1]'", "adaptation gain");
 }
 
+
+TEST(ControllerTable, ModalChainsAndCrossFeedback) {
+  const std::string text = R"(
+[controller.axial.modal]
+[[controller.axial.modal.block]]
+type = "pd"
+[[controller.axial.modal.tilt_x.block]]
+type = "pd"
+kp = 7000.0
+[[controller.axial.modal.tilt_x.block]]
+type = "low_pass"
+frequency = 300.0
+[controller.axial.modal.tilt_y]
+pd = { kd = 25.0 }
+[controller.axial.modal.cross_feedback]
+gain = 0.08
+sign = -1
+)";
+  const std::optional<blocks::ControllerDescription> d = read(text);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_TRUE(d->axial_modal);
+  EXPECT_TRUE(d->runs_modal());
+  ASSERT_EQ(d->loops[0].blocks.size(), 1u);  // translation: the modal block list
+  EXPECT_EQ(d->loops[0].blocks[0].pd.kp, SimulationCase{}.controller.axial_position_gain);
+  ASSERT_EQ(d->loops[1].blocks.size(), 2u);
+  EXPECT_EQ(d->loops[1].blocks[0].pd.kp, 7000.0);
+  EXPECT_EQ(d->loops[2].blocks[0].pd.kd, 25.0);
+  ASSERT_TRUE(d->cross_feedback.has_value());
+  EXPECT_EQ(d->cross_feedback->gain, 0.08);
+  EXPECT_EQ(d->cross_feedback->sign, -1.0);
+  EXPECT_EQ(d->get("axial.modal.tilt_x.low_pass.frequency"), 300.0);
+}
+
+TEST(ControllerTable, ModalErrors) {
+  expect_error("[controller.axial.modal.wobble]\nx = 1\n", "1: key 'controller.axial.modal.wobble'", "unknown key");
+  expect_error("[controller.radial.modal]\n", "1: key 'controller.radial.modal'", "axial");
+  expect_error("[controller.axial]\n[[controller.axial.block]]\ntype = \"pd\"\n[controller.axial.modal]\n",
+               "4: key 'controller.axial.modal'", "not both");
+  expect_error("[controller.axial.modal]\n[controller.axial.A]\npd = { kp = 1.0 }\n", "2: key 'controller.axial.A'",
+               "no station loops");
+  expect_error("[controller.axial.modal.cross_feedback]\ngain = 0.1\nsign = 2\n",
+               "3: key 'controller.axial.modal.cross_feedback.sign'", "+1 or -1");
+  expect_error("[controller.axial.modal.cross_feedback]\ngain = -0.1\n",
+               "2: key 'controller.axial.modal.cross_feedback.gain'", ">= 0");
+  expect_error("[controller.axial.modal.cross_feedback]\nsign = 1\n", "1: key 'controller.axial.modal.cross_feedback'",
+               "needs gain");
+  expect_error("[controller.axial.modal]\n[[controller.axial.modal.tilt_y.block]]\ntype = \"pd\"\n"
+               "[[controller.axial.modal.tilt_y.block]]\ntype = \"zero_power\"\n",
+               "", "axial.modal.tilt_y.zero_power: a modal chain has no station set point");
+}
+
+TEST(ControllerTable, SpeedSchedules) {
+  const std::optional<blocks::ControllerDescription> d =
+      read("[controller.axial]\n[[controller.axial.block]]\ntype = \"pd\"\n"
+           "kp = { schedule = [[0, 5965.0], [500, 7000.0], [1000, 8000.0]] }\n");
+  ASSERT_TRUE(d.has_value());
+  const blocks::BlockDescription& b = d->loops[0].blocks[0];
+  ASSERT_EQ(b.schedules.size(), 1u);
+  EXPECT_EQ(b.schedules[0].field, "kp");
+  EXPECT_EQ(b.pd.kp, 5965.0);  // the value at rpm_initial (0)
+  EXPECT_EQ(b.schedules[0].at(750.0), 7500.0);
+  EXPECT_EQ(d->at_speed(250.0).loops[1].blocks[0].pd.kp, 0.5 * (5965.0 + 7000.0));
+}
+
+TEST(ControllerTable, SpeedScheduleErrors) {
+  const std::string head = "[controller.axial]\n[[controller.axial.block]]\ntype = \"pd\"\n";
+  expect_error(head + "kp = { schedule = [[0, 1.0], [600, 2.0]] }\n",
+               "4: key 'controller.axial.block[1].kp.schedule'", "not the run's speeds 0 to 1000 rpm");
+  expect_error(head + "kp = { schedule = [[0, 1.0], [1200, 2.0], [1100, 3.0]] }\n",
+               "4: key 'controller.axial.block[1].kp.schedule[3]'", "rise strictly");
+  expect_error(head + "kp = { schedule = [[0, 1.0], [1000, nan]] }\n",
+               "4: key 'controller.axial.block[1].kp.schedule[2]'", "finite");
+  expect_error(head + "kp = { schedule = [[0, 1.0, 3.0]] }\n",
+               "4: key 'controller.axial.block[1].kp.schedule[1]'", "pair");
+  expect_error(head + "kp = { schedule = 3 }\n", "4: key 'controller.axial.block[1].kp.schedule'", "array");
+  expect_error(head + "kp = { table = [[0, 1.0]] }\n", "4: key 'controller.axial.block[1].kp'", "speed schedule");
+  expect_error(head + "kp = { schedule = [[0, 1.0], [1000, -5.0]] }\n", "4: key 'controller.axial.block[1].kp'", ">= 0");
+  expect_error(head + "[[controller.axial.block]]\ntype = \"notch\"\n"
+                      "frequency = { schedule = [[0, 100.0], [1000, 1500.0]] }\n",
+               "6: key 'controller.axial.block[2].frequency'", "Nyquist");
+}
+
 }  // namespace
 }  // namespace amcd::apps

@@ -36,6 +36,7 @@
 #include <string>
 #include <vector>
 
+#include "amcd/model/geometry.hpp"  // kStations
 #include "amcd/model/pack.hpp"   // sin_cos
 #include "amcd/model/state.hpp"  // AMCD_PHYSICS
 
@@ -217,6 +218,18 @@ const char* block_kind_name(BlockKind kind);
 /// The kind named so (block_kind_name's words), or nullopt.
 std::optional<BlockKind> block_kind_from_name(const std::string& name);
 
+/// A field of a block scheduled with the measured speed: (rpm, value) points in rising rpm, the
+/// value (file units) interpolated linearly at |OMG3| in rpm and held at the end values outside.
+struct FieldSchedule {
+  std::string field;  ///< the field's by-name key ("kp", "frequency", ...)
+  std::vector<std::array<double, 2>> points;  ///< (rpm, value in file units), rpm strictly rising
+  /// The value at `rpm` (linear between points, the end values beyond them).
+  double at(double rpm) const;
+};
+
+inline constexpr int kMaxSchedules = 4;        ///< most scheduled fields of one block
+inline constexpr int kMaxSchedulePoints = 16;  ///< most points of one schedule
+
 /// One block of a loop: its kind, its parameters (only the kind's own struct is used) and how it
 /// joins the loop.
 struct BlockDescription {
@@ -235,6 +248,9 @@ struct BlockDescription {
   /// kp_from_case: kp follows KAA/KRA.
   bool kp_from_case = false;
   bool kd_from_case = false;  ///< kd follows KAR/KRR (as kp_from_case)
+  /// Fields scheduled with the speed (at most kMaxSchedules). The field's own value is the
+  /// schedule's at the run's rpm_initial (the value a run starts at rest with).
+  std::vector<FieldSchedule> schedules;
   /// The block's name in messages and by-name fields: `name`, or the kind's name when empty.
   std::string display_name() const { return name.empty() ? block_kind_name(kind) : name; }
 };
@@ -262,9 +278,44 @@ struct LoopDescription {
 inline constexpr int kMaxBlocksPerLoop = 8;  ///< most blocks on a loop's path (zero_power not counted)
 inline constexpr int kLoops = 6;  ///< loops: axial A, B, C, radial A, B, C (CurrentIndex order)
 
+/// The gyroscopic cross feedback of the modal tilts (q_x = RM*TH1, q_y = RM*TH2, ft), at the
+/// measured spin OMG3 (rad/s), the rates by backward difference over dt:
+///   u_x += gain*sign*OMG3*dq_y/dt,   u_y -= gain*sign*OMG3*dq_x/dt      (A)
+/// sign = +1 adds the torques T1 = +Ip*OMG3*dTH2/dt, T2 = -Ip*OMG3*dTH1/dt that cancel the rim's
+/// gyroscopic terms (dynamics.hpp: H1DT = T1 - OMG2*H3, H2DT = T2 + OMG1*H3) at
+/// gain = Ip/(beta*RM), beta = dT1/du_x (lb*ft/A per modal ampere).
+struct CrossFeedbackParameters {
+  double gain = 0.0;  ///< A*s^2/ft: A per (ft/s of tilt rate at the rim) per (rad/s of spin), >= 0
+  double sign = 1.0;  ///< +1 (cancels the gyroscopic coupling) or -1 (adds to it)
+};
+
+/// The modal coordinates of the axial loops, from the station errors e_A, e_B, e_C (ft) with the
+/// sensors' direction cosines (a_s, b_s) of geometry.hpp (e_s = q_t + a_s*q_x + b_s*q_y):
+///   q_t = (e_A + e_B + e_C)/3 (X3),  q_x = (e_A - e_B)/sqrt(3) (RM*TH1),  q_y = (2 e_C - e_A - e_B)/3 (RM*TH2)
+/// (initial_state's inverse), and the modal commands u (A) back to the currents i_s = u_t + a_s*u_x + b_s*u_y,
+/// so identical chains on every mode give the station controller (M C M^-1 = C).
+inline constexpr int kModes = 3;  ///< modal chains: translation, tilt_x, tilt_y
+/// "translation", "tilt_x", "tilt_y".
+inline const char* mode_name(int mode) {
+  return mode == 0 ? "translation" : mode == 1 ? "tilt_x" : "tilt_y";
+}
+
 /// The six station loops, in CurrentIndex order (IAA, IAB, IAC, IRA, IRB, IRC).
 struct ControllerDescription {
   std::array<LoopDescription, kLoops> loops;  ///< axial A, B, C, radial A, B, C
+  /// loops[0..2] are the modal chains translation, tilt_x, tilt_y (not stations A, B, C).
+  bool axial_modal = false;
+  /// The modal tilts' cross feedback (axial_modal only).
+  std::optional<CrossFeedbackParameters> cross_feedback;
+  /// Whether the three modal chains are the same blocks with the same fields: then the modal
+  /// controller is the station controller (M C M^-1 = C) and runs per station, bit for bit.
+  bool modes_identical() const;
+  /// Whether loops[0..2] run on modal coordinates (axial_modal and not modes_identical()).
+  bool runs_modal() const { return axial_modal && !modes_identical(); }
+  /// A copy with every schedule evaluated at `rpm` and removed (the linear models' controller).
+  ControllerDescription at_speed(double rpm) const;
+  /// The loop's by-name prefix: "axial.A", "radial.C", or "axial.modal.tilt_x" (modal chains).
+  std::string loop_name(int loop) const;
 
   /// The listing's PD on every loop (axial kp, kd; radial kp, kd), its gains following the case's.
   static ControllerDescription listing(double axial_kp, double axial_kd, double radial_kp, double radial_kd);
@@ -283,6 +334,8 @@ struct ControllerDescription {
   /// GROUP = axial|radial, STATION = A|B|C, BLOCK = the block's name, FIELD per kind, such as
   /// "axial.notch.frequency", "radial.pid.ki", "axial.B.zero_power.gain".
   std::vector<std::string> parameter_names() const;
+  /// Modal chains: GROUP.modal.MODE.BLOCK.FIELD (MODE translation|tilt_x|tilt_y) and
+  /// axial.modal.cross_feedback.gain|sign.
   /// The value (of loop A of the group for a group name); nullopt for an unknown name.
   std::optional<double> get(const std::string& name) const;
   /// The unit of a field by name ("Hz", "A/ft", "" for a number without one); nullopt if no block has it.
@@ -319,10 +372,33 @@ struct DiscreteBlock {
   std::array<double, 2> a{};      ///< denominator a1, a2 in z^-1 (a0 = 1)
   PdParameters pd;                ///< kind kPd
   PidParameters pid;              ///< kind kPid
+  LeadLagParameters lead_lag;     ///< kind kLeadLag (rebuilds a scheduled block)
+  LowPassParameters low_pass;     ///< kind kLowPass (rebuilds a scheduled block)
   NotchParameters notch;          ///< a scheduled notch recomputes b, a every sample
   SynchronousParameters synchronous;  ///< kind kSynchronous
   ZeroPowerParameters zero_power;     ///< kind kZeroPower
+  /// A schedule ready to run: the field and its points (rpm rising, value in file units).
+  struct Schedule {
+    const BlockField* field = nullptr;  ///< the scheduled field
+    int points = 0;                     ///< points in use
+    std::array<double, kMaxSchedulePoints> rpm{};    ///< rpm, rising
+    std::array<double, kMaxSchedulePoints> value{};  ///< values, file units
+  };
+  int schedule_count = 0;                          ///< scheduled fields (0: a fixed block)
+  std::array<Schedule, kMaxSchedules> schedules{};  ///< the scheduled fields
 };
+
+/// The block `d` with its scheduled fields at `rpm` (|measured speed|), discretized again at its dt.
+DiscreteBlock at_speed(const DiscreteBlock& d, double rpm);
+
+/// The number a scalar carries (a ceres::Jet's value part): scheduled fields are evaluated in
+/// double, frozen in derivatives.
+inline double scalar_part(double x) { return x; }
+/// The value part of a dual number.
+template <class T>
+double scalar_part(const T& x) {
+  return x.a;
+}
 
 /// A block's memory. x[0], x[1] per kind:
 ///   pd: e_prev (ft), unused;  pid: e_prev (ft), x_i (A);  filters: DF2T states (x[0] = y - b0*u);
@@ -511,9 +587,13 @@ AMCD_PHYSICS T zero_power_step(const ZeroPowerParameters& p, double dt, BlockSta
   return s.x[0];
 }
 
+template <class T>
+T scheduled_block_step(const DiscreteBlock& d, BlockState<T>& s, const T& u, const BlockInputs<T>& in);
+
 /// One sample of any block on the error->command path (not zero_power).
 template <class T>
 AMCD_PHYSICS T block_step(const DiscreteBlock& d, BlockState<T>& s, const T& u, const BlockInputs<T>& in) {
+  if (d.schedule_count > 0) return scheduled_block_step(d, s, u, in);
   switch (d.kind) {
     case BlockKind::kPd:
       return pd_step(d.pd, d.sample_period, s, u);
@@ -539,6 +619,14 @@ AMCD_PHYSICS T block_step(const DiscreteBlock& d, BlockState<T>& s, const T& u, 
       break;
   }
   return u;  // zero_power is not on the path
+}
+
+/// A scheduled block's sample: its fields at the measured speed |OMG3| (rpm), then its step.
+template <class T>
+T scheduled_block_step(const DiscreteBlock& d, BlockState<T>& s, const T& u, const BlockInputs<T>& in) {
+  const double rpm = std::abs(scalar_part(in.spin_rate)) * 60.0 / (2.0 * kPi);
+  const DiscreteBlock now = at_speed(d, rpm);
+  return block_step(now, s, u, in);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -602,8 +690,19 @@ AMCD_PHYSICS T loop_step(const DiscreteLoop& loop, LoopState<T>& s, const T& err
 
 /// The six loops ready to run at dt (CurrentIndex order).
 struct DiscreteController {
-  std::array<DiscreteLoop, kLoops> loops{};  ///< axial A, B, C, radial A, B, C
+  std::array<DiscreteLoop, kLoops> loops{};  ///< axial A, B, C, radial A, B, C (or the modal chains)
+  bool modal = false;  ///< loops[0..2] run on the modal errors (ControllerDescription::runs_modal)
+  bool cross_feedback = false;   ///< the modal tilts' cross feedback is on
+  CrossFeedbackParameters cross;  ///< its gain and sign
+  /// Modal command -> station current: i_s = sum_m to_station[s][m]*u_m (1, a_s, b_s).
+  std::array<std::array<double, kModes>, kStations> to_station{};
 };
+
+/// The modal errors (q_t, q_x, q_y, ft) of the station errors e (ft): ControllerDescription's map.
+template <class T>
+AMCD_PHYSICS std::array<T, kModes> modal_errors(const std::array<T, kStations>& e, double sqrt3) {
+  return {(e[0] + e[1] + e[2]) / 3.0, (e[0] - e[1]) / sqrt3, (2.0 * e[2] - (e[0] + e[1])) / 3.0};
+}
 /// Prepares a described controller for dt (no validation: call IsValid first).
 DiscreteController discretize(const ControllerDescription& controller, double sample_period);
 
