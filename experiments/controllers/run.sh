@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Controllers beyond the listing's PD, side by side on the g2 spin-up (dt 0.5 ms, 0 -> 1000 rpm,
 # axial warp 0.005 in): listing PD, tuned PD (experiments/tuning (a)), PD + 80 Hz notch, PID,
-# zero-power, PD + 2/rev synchronous compensation; plus zero-power at rest (60 s, no spin).
+# zero-power, PD + 2/rev synchronous compensation, modal PD with gyroscopic cross feedback,
+# speed-scheduled PD; plus zero-power at rest (60 s, no spin).
 # Usage (from anywhere): bash experiments/controllers/run.sh
 # Writes, next to this script: out/<case>.csv (amcd simulate's interval rows), summary.csv (peak
 # GPPP, GPRMS, CRBAR, CRU over the run and over the critical-speed band), zero_power_rest.csv,
@@ -18,8 +19,8 @@ source "$here/../../scripts/experiment_env.sh"
 out="$here/out"
 mkdir -p "$out"
 cd "$here"
-cases=(listing_pd tuned_pd pd_notch pid zero_power synchronous)
-titles="listing-PD tuned-PD PD+80Hz-notch PID zero-power PD+2/rev-synchronous"  # the legend, in cases' order
+cases=(listing_pd tuned_pd pd_notch pid zero_power synchronous modal_cross scheduled_pd)
+titles="listing-PD tuned-PD PD+80Hz-notch PID zero-power PD+2/rev-synchronous modal+cross-feedback speed-scheduled-PD"  # the legend, in cases' order
 for c in "${cases[@]}"; do
   "$amcd" simulate --config "$c.toml" --csv "$out/$c.csv" --report none
 done
@@ -51,7 +52,7 @@ set datafile separator ","
 set termoption noenhanced
 files = "${cases[*]}"
 titles = "$titles"
-set multiplot layout 2,1 title "g2 spin-up 0 → 1000 rpm, axial warp 0.005 in, dt 0.5 ms: six axial controllers"
+set multiplot layout 2,1 title "g2 spin-up 0 → 1000 rpm, axial warp 0.005 in, dt 0.5 ms: eight axial controllers"
 set grid
 set key outside right top
 set logscale y
