@@ -92,6 +92,10 @@ std::string row_of(const StudySpec& s, const std::string& key, const CaseResult&
     for (const auto& f : linear.first_unstable_rpm) row += "," + cell(f);
     row += "," + cell(linear.sensitivity_peak);
   }
+  for (const optimize::MetricSpec& m : s.computed_metrics())
+    row += "," + (r.metrics ? cell(r.metrics->value(m.name)) : std::string());
+  if (!s.requirements.empty())
+    row += "," + std::string(r.requirements_met ? (*r.requirements_met ? "1" : "0") : "");
   row += "," + std::string(optimize::to_string(r.status));
   return row + "," + row_check(key, row);
 }
@@ -143,6 +147,10 @@ std::string consistency(CaseStatus status, const std::vector<std::optional<doubl
     case CaseStatus::kOk:
       if (touchdown != "0") return "status ok with touchdown '" + touchdown + "' (an ok run has touchdown 0)";
       if (!all(metrics)) return "status ok with an empty metric cell (an ok run has every metric)";
+      return "";
+    case CaseStatus::kExceeded:
+      if (touchdown != "0") return "status exceeded with touchdown '" + touchdown + "' (such a run has touchdown 0)";
+      if (!all(metrics)) return "status exceeded with an empty metric cell (such a run has its metrics so far)";
       return "";
     case CaseStatus::kTouchdown:
     case CaseStatus::kDiverged:
@@ -199,7 +207,8 @@ std::string check_row(const StudySpec& s, const std::string& key, const std::str
   const std::string& status_text = c[c.size() - 2];
   const auto status = optimize::case_status_from_string(status_text);
   if (!status)
-    return "the status '" + status_text + "' is not one of ok, invalid, touchdown, diverged, no_equilibrium, linear_failed";
+    return "the status '" + status_text +
+           "' is not one of ok, invalid, touchdown, diverged, no_equilibrium, linear_failed, exceeded";
   r->status = *status;
   const std::vector<std::string> all = optimize::study_columns(s);
   std::vector<std::optional<double>> numbers(c.size());
@@ -225,7 +234,15 @@ std::string check_row(const StudySpec& s, const std::string& key, const std::str
     metrics.crbar = numbers[m + 3].value_or(NAN);
     metrics.cru = numbers[m + 4].value_or(NAN);
     metrics.touchdown = c[m + 5] == "1";
+    std::size_t k = m + 6 + (s.linear ? 4 : 0);  // the station metrics' cells
+    for (const optimize::MetricSpec& spec : s.computed_metrics()) metrics.named.emplace_back(spec.name, numbers[k++].value_or(NAN));
     r->metrics = metrics;
+  }
+  r->requirements_met.reset();
+  if (!s.requirements.empty()) {
+    const std::string& met = c[c.size() - 3];
+    if (met != "" && met != "0" && met != "1") return "requirements_met is '" + met + "', not 0, 1 or empty";
+    if (!met.empty()) r->requirements_met = met == "1";
   }
   r->linear.reset();
   if (s.linear) {
@@ -311,7 +328,37 @@ struct SweepOptions {
   double max_memory_mb = optimize::StudyRunOptions{}.max_memory_mb;
   bool resume = false, no_plot = false, quiet = false;
   std::string mpi = "auto";  // MpiMode: auto, on, off
+  std::string metrics, require;  // added to the study's [metrics] columns and require
+  bool stop_early = false;       // [metrics] stop_early
 };
+
+/// The study file with the command line's --metrics and --require added to its [metrics].
+Study study_with_options(const SweepOptions& o) {
+  Study study = read_study(o.study);
+  optimize::StudySpec& s = study.spec;
+  try {
+    std::stringstream in(o.metrics);
+    for (std::string name; std::getline(in, name, ',');) {
+      name.erase(std::remove(name.begin(), name.end(), ' '), name.end());
+      if (name.empty()) continue;
+      const optimize::MetricSpec m = optimize::parse_metric(name);
+      if (std::none_of(s.metrics.begin(), s.metrics.end(), [&](const auto& x) { return x.name == m.name; }))
+        s.metrics.push_back(m);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--metrics: ") + e.what());
+  }
+  try {
+    for (optimize::Requirement& r : optimize::parse_requirements(o.require)) s.requirements.push_back(r);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--require: ") + e.what());
+  }
+  if (o.stop_early) {
+    if (s.requirements.empty()) throw InputError("--stop-early needs requirements: --require or [metrics] require");
+    s.stop_early = true;
+  }
+  return study;
+}
 
 void report(const Study& study, const std::string& summary_path, const std::string& plot_file,
             const std::vector<CaseResult>& rows, bool plot) {
@@ -327,10 +374,13 @@ void report(const Study& study, const std::string& summary_path, const std::stri
               s.monte_carlo ? "Monte Carlo" : "grid", summary_path.c_str());
   const double n = static_cast<double>(summary.cases);
   if (s.monte_carlo) {
-    char stable_text[96] = "";
+    char stable_text[160] = "";
     if (s.linear)
       std::snprintf(stable_text, sizeof stable_text, ", stable (sampled loop) %.1f%%, simulation stable %.1f%%",
                     100 * (1 - summary.unstable / n), 100 * (1 - summary.simulation_unstable / n));
+    if (!s.requirements.empty())
+      std::snprintf(stable_text + std::strlen(stable_text), sizeof stable_text - std::strlen(stable_text),
+                    ", requirements met %.1f%%", 100 * (1 - summary.requirements_failed / n));
     std::printf("   yield: no touchdown %.1f%%, no saturation %.1f%%%s, all %.1f%%\n", 100 * (1 - summary.touchdown / n),
                 100 * (1 - summary.saturated / n), stable_text, 100 * summary.good / n);
     for (const auto& [name, v] : summary.spread)
@@ -585,7 +635,7 @@ void timing_notes(const SweepOptions& o, const StudySpec& s, long written, doubl
 int run_sweep(const SweepOptions& o) {
   const MpiSession mpi(mpi_mode(o.mpi, "--mpi"));  // MPI only under an MPI launcher, or when asked
   const int rank = mpi.rank(), size = mpi.size();
-  const Study study = read_study(o.study);
+  const Study study = study_with_options(o);
   const StudySpec& s = study.spec;
   const std::string out = checked_output(o, study);
   const std::string header = header_of(s), key = study_key(s);
@@ -631,6 +681,16 @@ std::function<int()> add_sweep_command(CLI::App& app) {
   sub->add_option("--plot", o->plot_file,
                   "PNG of the heat maps (grid) or histograms (Monte Carlo) [default: OUT without .csv + _heatmaps.png, "
                   "_histograms.png or _metrics.png]");
+  sub->add_option("--metrics", o->metrics,
+                  "station metrics as extra columns, added to [metrics] columns: gap.axial|radial.A|B|C|*.mean|rms|"
+                  "min|max|pp (in), current.axial|radial.A|B|C|*.rms|peak, current.supply.rms|peak (A), each "
+                  "optionally @RPM_LOW:RPM_HIGH; e.g. gap.radial.*.pp,current.supply.peak");
+  sub->add_option("--require", o->require,
+                  "requirements every case is judged by, added to [metrics] require: METRIC<=VALUE,... (the value in "
+                  "the metric's unit); requirements_met per case, and the yield counts them");
+  sub->add_flag("--stop-early", o->stop_early,
+                "stop a case once it exceeds a requirement that can only grow (rms, pp, peak, max): status exceeded, "
+                "its metrics those of the run so far ([metrics] stop_early = true)");
   sub->add_option("--threads", o->threads, "worker threads per rank [default 0: all cores]");
   sub->add_option("--batch", o->batch,
                   "cases simulated in lock-step per thread (the batch simulator's lanes): 0 the CPU's natural width,\n"

@@ -36,7 +36,16 @@ std::string metric_label(const std::string& column) {
       {"first_unstable_simulation", "first unstable rpm, simulation (rev/min)"},
   };
   const auto it = labels.find(column);
-  return it != labels.end() ? it->second : column;
+  if (it != labels.end()) return it->second;
+  try {  // a station metric: its name, how the intervals reduce, its unit
+    const optimize::MetricSpec m = optimize::parse_metric(column);
+    const char* over = m.over_intervals == optimize::Reduction::kMean       ? "mean"
+                       : m.over_intervals == optimize::Reduction::kSmallest ? "smallest"
+                                                                             : "largest";
+    return column + ", " + over + " (" + m.unit + ")";
+  } catch (const std::invalid_argument&) {
+    return column;
+  }
 }
 
 // A study parameter with its unit, "kaa (A/ft)", "axial.notch.frequency (Hz)".
@@ -61,10 +70,16 @@ std::vector<std::pair<std::string, std::size_t>> shown_metrics(const StudySpec& 
     if (c == "gprms" || c == "gppp" || c == "saturation_pct" || c == "crbar" || c == "cru" || c == "sensitivity_peak")
       out.emplace_back(c, k);
   }
+  for (const optimize::MetricSpec& m : s.computed_metrics())  // the station metrics, after them
+    for (std::size_t k = 0; k < columns.size(); ++k)
+      if (columns[k] == m.name) out.emplace_back(m.name, k);
   return out;
 }
 
+// A case's value in a column; NaN where the cell is empty, and for a case a requirement stopped
+// (status exceeded: its metrics are of the run's first part, not to be drawn beside full runs).
 double value_of(const StudySpec& s, const CaseResult& r, std::size_t column) {
+  if (r.status == CaseStatus::kExceeded) return NAN;
   const auto values = optimize::study_values(s, r);
   if (column >= values.size()) return NAN;
   const double* v = std::get_if<double>(&values[column]);
@@ -117,10 +132,16 @@ std::string tick_format(double lo, double hi) {
 
 using ShownMetric = std::pair<std::string, std::size_t>;  // a metric's column name and index
 
-// The script's opening: a 1500x950 PNG, UTF-8 text, enhanced text off.
-std::string script_start(const std::string& file) {
-  return "set terminal pngcairo size 1500,950 font ',10'\nset output " + gp_text(file) +
-         "\nset encoding utf8\nset termoption noenhanced\n";
+// Rows of three panels that hold `panels`: at least two.
+std::size_t panel_rows(std::size_t panels) { return std::max<std::size_t>(2, (panels + 2) / 3); }
+// "set multiplot layout R,3": the rows that hold `panels`.
+std::string layout(std::size_t panels) { return "set multiplot layout " + std::to_string(panel_rows(panels)) + ",3"; }
+
+// The script's opening: a PNG 1500 wide and 475 high per row of panels (950 for two), UTF-8
+// text, enhanced text off.
+std::string script_start(const std::string& file, std::size_t panels) {
+  return "set terminal pngcairo size 1500," + std::to_string(475 * panel_rows(panels)) + " font ',10'\nset output " +
+         gp_text(file) + "\nset encoding utf8\nset termoption noenhanced\n";
 }
 
 // A panel: its title recorded for the tests and set for gnuplot.
@@ -202,11 +223,11 @@ std::string heat_map_block(const StudySpec& s, const std::vector<const CaseResul
 
 // The heat maps' layout and axes: cells of equal size centred on the nodes, ticks at the
 // nodes' values, a key only for the failed cases' marks.
-std::string heat_map_axes(const StudySpec& s, const std::string& title, bool any_failed) {
+std::string heat_map_axes(const StudySpec& s, const std::string& title, bool any_failed, std::size_t panels) {
   const auto& ax = s.grid[0];
   const auto& ay = s.grid[1];
   const std::size_t nx = ax.values.size(), ny = ay.values.size();
-  std::string g = "set multiplot layout 2,3 title " + gp_text(title) + " margins 0.05,0.93,0.07,0.91 spacing 0.13,0.13\n";
+  std::string g = layout(panels) + " title " + gp_text(title) + " margins 0.05,0.93,0.07,0.91 spacing 0.13,0.13\n";
   g += "set xlabel " + gp_text(parameter_label(s, ax.name)) + "\nset ylabel " + gp_text(parameter_label(s, ay.name)) + "\n";
   g += "set xrange [-0.5:" + std::to_string(nx - 0.5) + "]\nset yrange [-0.5:" + std::to_string(ny - 0.5) + "]\n";
   g += "set xtics " + tick_list(ax.values, 8) + "\nset ytics " + tick_list(ay.values, 10) + "\n";
@@ -254,7 +275,7 @@ void heat_maps(SweepPlot& plot, const StudySpec& s, const std::string& heading, 
   std::string& g = plot.script;
   g += failed;
   for (std::size_t m = 0; m < metrics.size(); ++m) g += heat_map_block(s, cell, nx, ny, m, metrics[m].second);
-  g += heat_map_axes(s, heading + (fixed.empty() ? "" : "; " + fixed), any_failed);
+  g += heat_map_axes(s, heading + (fixed.empty() ? "" : "; " + fixed), any_failed, metrics.size());
   for (std::size_t m = 0; m < metrics.size(); ++m) heat_map_panel(plot, s, cell, metrics[m], m, any_failed);
   g += "unset multiplot\n";
 }
@@ -294,7 +315,7 @@ void metric_line_panel(SweepPlot& plot, const StudySpec& s, const std::vector<Ca
 void metric_lines(SweepPlot& plot, const StudySpec& s, const std::string& heading, const std::vector<CaseResult>& rows,
                   const std::vector<ShownMetric>& metrics) {
   std::string& g = plot.script;
-  g += "set multiplot layout 2,3 title " + gp_text(heading) + " margins 0.07,0.98,0.08,0.91 spacing 0.09,0.13\nset grid\nset xlabel " +
+  g += layout(metrics.size()) + " title " + gp_text(heading) + " margins 0.07,0.98,0.08,0.91 spacing 0.09,0.13\nset grid\nset xlabel " +
        gp_text(parameter_label(s, s.grid[0].name)) + "\n";
   for (std::size_t m = 0; m < metrics.size(); ++m) metric_line_panel(plot, s, rows, metrics[m], m);
   g += "unset multiplot\n";
@@ -407,7 +428,8 @@ void yield_panel(SweepPlot& plot, const optimize::StudySummary& summary, std::si
 void histograms(SweepPlot& plot, const StudySpec& s, const std::string& heading, const std::vector<CaseResult>& rows,
                 const optimize::StudySummary& summary, const std::vector<ShownMetric>& metrics) {
   std::string& g = plot.script;
-  g += "set multiplot layout 2,3 title " + gp_text(heading) + " margins 0.05,0.98,0.1,0.91 spacing 0.07,0.16\nset grid ytics\nset style fill solid 0.6 border -1\n";
+  g += layout(metrics.size() + 1) + " title " + gp_text(heading) +
+       " margins 0.05,0.98,0.1,0.91 spacing 0.07,0.16\nset grid ytics\nset style fill solid 0.6 border -1\n";
   g += "set ylabel 'cases'\nset format x '%.3g'\nset key top right opaque box\nset xtics rotate by 30 right\n";
   const double crlim = get_case_parameter(s.base, "crlim");  // A
   bool crlim_varied = false;
@@ -441,7 +463,7 @@ SweepPlot sweep_plot(const files::Study& study, const std::string& file, const s
   SweepPlot plot;
   plot.file = file;
   const std::vector<ShownMetric> metrics = shown_metrics(s);
-  plot.script = script_start(file);
+  plot.script = script_start(file, metrics.size() + (s.monte_carlo ? 1 : 0));
   const std::string kind = s.monte_carlo ? "Monte Carlo" : "grid";
   const std::string heading = "amcd sweep: " + study.path + " (" + kind + ", " + std::to_string(summary.cases) + " cases)";
   if (!s.monte_carlo && s.grid.size() >= 2) heat_maps(plot, s, heading, rows, metrics);

@@ -37,7 +37,15 @@ std::string describe_metrics(const opt::Candidate& k) {
   std::snprintf(b, sizeof b, "GPRMS %.4E in  GPPP %.4E in  saturation %.3f %%  CRBAR %.3f A  CRU %.3f A%s",
                 k.metrics.gprms, k.metrics.gppp, k.metrics.saturation_pct, k.metrics.crbar, k.metrics.cru,
                 k.metrics.touchdown ? "  TOUCHDOWN" : "");
-  return b;
+  std::string text = b;
+  for (const auto& [name, value] : k.metrics.named) {  // the station metrics the objective and requirements name
+    if (std::isfinite(value))
+      std::snprintf(b, sizeof b, "\n           %s %.4E", name.c_str(), value);
+    else
+      std::snprintf(b, sizeof b, "\n           %s: no print interval in its speed band", name.c_str());
+    text += b;
+  }
+  return text;
 }
 
 struct RowsObserver : SimulationObserver {
@@ -105,7 +113,9 @@ void write_history_header(OutputFile& csv, const opt::TuneOptions& t, const std:
   for (const auto& name : opt::reported_variables()) std::fprintf(csv.get(), ",%s", name.c_str());
   for (const auto& name : block_variables) std::fprintf(csv.get(), ",%s", name.c_str());
   std::fprintf(csv.get(), ",feasible,objective,score,gprms,gppp,saturation_pct,crbar,cru,touchdown,max_abs_z,"
-                          "worst_sensitivity_peak,seconds,reason,elapsed_s\n");
+                          "worst_sensitivity_peak,seconds,reason,elapsed_s");
+  for (const opt::MetricSpec& m : opt::tuned_metrics(t)) std::fprintf(csv.get(), ",%s", m.name.c_str());
+  std::fprintf(csv.get(), "\n");
   csv.flush();
 }
 
@@ -113,7 +123,8 @@ void write_history_header(OutputFile& csv, const opt::TuneOptions& t, const std:
 /// metrics (empty cells where not simulated), checks, reason (commas and newlines as ';') and
 /// the seconds since `start`.
 void write_candidate_row(OutputFile& csv, const opt::Candidate& k, int thread, const char* stage, int done,
-                         const std::vector<std::string>& block_variables, std::chrono::steady_clock::time_point start) {
+                         const std::vector<std::string>& block_variables, const std::vector<opt::MetricSpec>& named_metrics,
+                         std::chrono::steady_clock::time_point start) {
   std::FILE* f = csv.get();
   std::fprintf(f, "%d,%d,%s", done, thread, stage);
   for (const auto& name : opt::reported_variables()) std::fprintf(f, ",%s", format_number(opt::get_variable(k.c, name)).c_str());
@@ -129,8 +140,13 @@ void write_candidate_row(OutputFile& csv, const opt::Candidate& k, int thread, c
   std::string reason = k.reason;
   for (char& ch : reason) if (ch == ',' || ch == '\n') ch = ';';
   const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::fprintf(f, ",%s,%s,%s,%s,%s\n", num(k.max_abs_z).c_str(), num(k.worst_peak).c_str(), num(k.seconds).c_str(),
+  std::fprintf(f, ",%s,%s,%s,%s,%s", num(k.max_abs_z).c_str(), num(k.worst_peak).c_str(), num(k.seconds).c_str(),
                reason.c_str(), num(elapsed_s).c_str());
+  for (const auto& named : named_metrics) {
+    const double v = k.simulated ? k.metrics.value(named.name) : NAN;
+    std::fprintf(f, ",%s", num(v).c_str());
+  }
+  std::fprintf(f, "\n");
   csv.flush();  // readable as it grows (in the temporary file); errors are checked after the search
   csv.keep_partial();
 }
@@ -182,9 +198,35 @@ void print_outcome(const opt::TuneResult& r, const opt::TuneOptions& t) {
   if (r.tuned.simulated && r.baseline.simulated && !t.placement)
     std::printf(" objective %s: baseline %.6g, tuned %.6g (ratio %.4f)\n", t.objective.describe().c_str(),
                 r.baseline.objective, r.tuned.objective, r.baseline.objective != 0 ? r.tuned.objective / r.baseline.objective : 0.0);
-  std::printf(" tuned candidate %s (sampled loop max |z| %.6f, worst sensitivity peak %.3f %s)\n",
+  char sensitivity[96];
+  if (t.constraints.iso_zone)
+    std::snprintf(sensitivity, sizeof sensitivity, "worst sensitivity peak %.3f %s", r.tuned.worst_peak,
+                  r.tuned.worst_loop.c_str());
+  else
+    std::snprintf(sensitivity, sizeof sensitivity, "sensitivity not checked: --iso-zone none");
+  std::printf(" tuned candidate %s (sampled loop max |z| %.6f, %s)\n",
               r.tuned.feasible ? "feasible, re-simulated from scratch" : ("INFEASIBLE: " + r.tuned.reason).c_str(),
-              r.tuned.max_abs_z, r.tuned.worst_peak, r.tuned.worst_loop.c_str());
+              r.tuned.max_abs_z, sensitivity);
+  for (const opt::Requirement& q : t.constraints.requirements) {
+    const double v = r.tuned.simulated ? r.tuned.metrics.value(q.metric.name) : NAN;
+    if (std::isfinite(v))
+      std::printf(" requirement %s: tuned %.4E %s, %s\n", q.describe().c_str(), v, q.metric.unit.c_str(),
+                  r.tuned.stopped_early ? "NOT known (the run stopped early; the value is its part's)"
+                  : v <= q.limit        ? "met"
+                                        : "NOT met");
+    else
+      std::printf(" requirement %s: NOT met (%s)\n", q.describe().c_str(),
+                  r.tuned.simulated ? "no print interval in its speed band" : "not simulated");
+  }
+}
+
+/// The tuned variables no objective or requirement depends on, said before the search's figures.
+void print_independent(const opt::TuneResult& r, const opt::TuneOptions& t) {
+  for (const opt::IndependentVariable& v : r.independent)
+    std::printf(" %s: the objective (%s)%s does not depend on it: the baseline with %s alone moved from %g to %g "
+                "gave the same %s bit for bit (the search still moves it; the linear checks may depend on it)\n",
+                v.name.c_str(), objective_text(t).c_str(), t.constraints.requirements.empty() ? "" : " and the requirements",
+                v.name.c_str(), v.baseline, v.probe, t.constraints.requirements.empty() ? "value" : "values");
 }
 
 /// A candidate's per-interval rows: its own run's; one the linear checks rejected is simulated
@@ -221,6 +263,7 @@ int run_tune(const TuneCommandOptions& o) {
   check_outputs(o);
   TuneOutputs out = open_outputs(o);
   const std::vector<std::string> block_variables = block_variables_of(t);
+  const std::vector<opt::MetricSpec> named_metrics = opt::tuned_metrics(t);
   if (out.csv) write_history_header(*out.csv, t, block_variables);
   const auto start = std::chrono::steady_clock::now();
   auto last_progress = start;
@@ -228,7 +271,7 @@ int run_tune(const TuneCommandOptions& o) {
   bool best_feasible = false;
   auto on_candidate = [&](const opt::Candidate& k, int thread, const char* stage, int done) {
     if (k.score < best) best = k.score, best_feasible = k.feasible;
-    if (out.csv) write_candidate_row(*out.csv, k, thread, stage, done, block_variables, start);
+    if (out.csv) write_candidate_row(*out.csv, k, thread, stage, done, block_variables, named_metrics, start);
     const auto now = std::chrono::steady_clock::now();
     if (o.quiet) return;
     if (std::chrono::duration<double>(now - last_progress).count() >= 1.0 || done == request.max_evaluations) {
@@ -246,6 +289,7 @@ int run_tune(const TuneCommandOptions& o) {
 
   // Report: the answer first.
   print_variables(r, t, block_variables);
+  print_independent(r, t);
   print_outcome(r, t);
   std::fflush(stdout);
 

@@ -197,8 +197,30 @@ void read_metrics(const toml::table& metrics, const std::string& path, optimize:
       const auto v = number_of(*node);
       if (!v || !(*v > 0.0) || !std::isfinite(*v)) throw FileError(at + ": must be a number > 0");
       s.linear_rpm_step = *v;
+    } else if (key == "stop_early") {
+      const auto* b = node->as_boolean();
+      if (!b) throw FileError(at + ": must be true or false");
+      s.stop_early = b->get();
+    } else if (key == "columns" || key == "require") {
+      const auto* list = node->as_array();
+      if (!list) throw FileError(at + ": must be a list of strings, e.g. [\"gap.radial.*.pp\"]");
+      for (const auto& item : *list) {
+        const auto* text = item.as_string();
+        if (!text) throw FileError(where(path, item, "[metrics] " + key) + ": must be a string");
+        try {
+          if (key == "columns") {
+            const optimize::MetricSpec m = optimize::parse_metric(text->get());
+            if (std::none_of(s.metrics.begin(), s.metrics.end(), [&](const auto& x) { return x.name == m.name; }))
+              s.metrics.push_back(m);
+          } else {
+            for (optimize::Requirement& r : optimize::parse_requirements(text->get())) s.requirements.push_back(r);
+          }
+        } catch (const std::invalid_argument& e) {
+          throw FileError(where(path, item, "[metrics] " + key) + ": " + e.what());
+        }
+      }
     } else {
-      throw FileError(at + ": unknown key (known: linear, linear_rpm_step)");
+      throw FileError(at + ": unknown key (known: linear, linear_rpm_step, columns, require, stop_early)");
     }
   }
 }

@@ -215,6 +215,28 @@ std::string Objective::describe() const {
   return out.str();
 }
 
+RequirementWatch::RequirementWatch(const std::vector<Requirement>& requirements) : requirements_(&requirements) {
+  for (const Requirement& r : requirements) trackers_.emplace_back(r.metric);
+}
+
+void RequirementWatch::add(const IntervalRow& row) {
+  if (rows_++ == 0 || exceeded_ >= 0) return;
+  for (std::size_t i = 0; i < trackers_.size(); ++i) {
+    trackers_[i].add(row);
+    const std::optional<double> v = trackers_[i].value();
+    if (exceeded_ < 0 && trackers_[i].spec().monotone() && v && *v > (*requirements_)[i].limit)
+      exceeded_ = static_cast<int>(i);
+  }
+}
+
+std::string band_problem(const MetricSpec& metric, double rpm_low, double rpm_high) {
+  if (!metric.band || (metric.band->second >= rpm_low && metric.band->first <= rpm_high)) return "";
+  std::ostringstream out;
+  out << "metric '" << metric.name << "': its speed band " << metric.band->first << ".." << metric.band->second
+      << " rev/min lies outside the run's " << rpm_low << ".." << rpm_high << " rev/min, so no interval would count";
+  return out.str();
+}
+
 std::vector<MetricSpec> station_metrics_of(const std::vector<std::string>& names) {
   std::vector<MetricSpec> specs;
   for (const std::string& n : names) {

@@ -257,13 +257,14 @@ const char* to_string(CaseStatus status) {
     case CaseStatus::kDiverged: return "diverged";
     case CaseStatus::kNoEquilibrium: return "no_equilibrium";
     case CaseStatus::kLinearFailed: return "linear_failed";
+    case CaseStatus::kExceeded: return "exceeded";
   }
   return "invalid";
 }
 
 std::optional<CaseStatus> case_status_from_string(std::string_view word) {
   for (CaseStatus s : {CaseStatus::kOk, CaseStatus::kInvalid, CaseStatus::kTouchdown, CaseStatus::kDiverged,
-                       CaseStatus::kNoEquilibrium, CaseStatus::kLinearFailed})
+                       CaseStatus::kNoEquilibrium, CaseStatus::kLinearFailed, CaseStatus::kExceeded})
     if (word == to_string(s)) return s;
   return std::nullopt;
 }
@@ -291,13 +292,32 @@ CaseResult prepare_case(const StudySpec& spec, const std::vector<std::string>& n
   return result;
 }
 
-// The run's outcome into the result (a simulation error becomes its status), then the linear results.
+// Whether the metrics meet every requirement (a band without intervals does not).
+bool meets(const std::vector<Requirement>& requirements, const Metrics& m) {
+  for (const Requirement& r : requirements)
+    if (!(m.value(r.metric.name) <= r.limit)) return false;
+  return true;
+}
+
+// Follows a run's rows for the study's requirements (simulate()'s path; the batch's asks the
+// same watch through keep_running).
+struct WatchObserver : SimulationObserver {
+  explicit WatchObserver(const std::vector<Requirement>& requirements) : watch(requirements) {}
+  void on_interval(const IntervalRow& r) override { watch.add(r); }
+  bool keep_running() override { return watch.exceeded() < 0; }
+  RequirementWatch watch;
+};
+
+// The run's outcome into the result (a simulation error becomes its status), then the linear
+// results. `exceeded`: a requirement stopped the run.
 void finish_case(const StudySpec& spec, const SimulationCase& c, const SimulationResult* run, std::exception_ptr error,
-                 CaseResult& result) {
+                 bool exceeded, CaseResult& result) {
   if (result.status == CaseStatus::kOk) {
     try {
       if (error) std::rethrow_exception(error);
-      result.metrics = metrics_of(*run);
+      result.metrics = metrics_of(*run, spec.computed_metrics());
+      if (!spec.requirements.empty()) result.requirements_met = !exceeded && meets(spec.requirements, *result.metrics);
+      if (exceeded) result.status = CaseStatus::kExceeded;
       if (run->status == RunStatus::kTouchdown) result.status = CaseStatus::kTouchdown;
       if (run->status == RunStatus::kDiverged) result.status = CaseStatus::kDiverged;
     } catch (const Interrupted&) {
@@ -337,18 +357,20 @@ std::vector<CaseResult> run_study_cases(const StudySpec& spec, const std::vector
     cases.push_back(c);
     if (results.back().status == CaseStatus::kOk) valid.push_back(results.size() - 1);
   }
+  const bool watched = !spec.requirements.empty() && spec.stop_early;
   if (lanes == 1) {
     for (std::size_t i : valid) {
       SimulationResult run;
       std::exception_ptr error;
+      WatchObserver observer(spec.requirements);
       try {
-        run = simulate(cases[i]);
+        run = simulate(cases[i], watched ? &observer : nullptr);
       } catch (const Interrupted&) {
         throw;
       } catch (...) {
         error = std::current_exception();
       }
-      finish_case(spec, cases[i], &run, error, results[i]);
+      finish_case(spec, cases[i], &run, error, observer.watch.exceeded() >= 0, results[i]);
     }
   } else {
     std::vector<SimulationCase> batch;
@@ -357,9 +379,15 @@ std::vector<CaseResult> run_study_cases(const StudySpec& spec, const std::vector
     // Fewer cases than lanes: the fewest lanes that hold them (a power of two), none idle.
     options.lanes = lanes;
     while (options.lanes > 1 && static_cast<std::size_t>(options.lanes / 2) >= batch.size()) options.lanes /= 2;
+    std::vector<RequirementWatch> watches(batch.size(), RequirementWatch(spec.requirements));
+    if (watched)
+      options.keep_running = [&](std::size_t j, const IntervalRow& row) {
+        watches[j].add(row);
+        return watches[j].exceeded() < 0;
+      };
     const std::vector<BatchCaseResult> runs = simulate_batch(batch, options);
     for (std::size_t j = 0; j < valid.size(); ++j)
-      finish_case(spec, cases[valid[j]], &runs[j].result, runs[j].error, results[valid[j]]);
+      finish_case(spec, cases[valid[j]], &runs[j].result, runs[j].error, watches[j].exceeded() >= 0, results[valid[j]]);
   }
   for (std::size_t i = 0; i < results.size(); ++i)
     if (results[i].status == CaseStatus::kInvalid && spec.linear && !results[i].linear) results[i].linear.emplace();
@@ -549,6 +577,12 @@ std::string study_identity(const StudySpec& spec) {
     }
   t += "linear:" + std::to_string(spec.linear) + ",";
   number(spec.linear_rpm_step);
+  for (const MetricSpec& m : spec.metrics) t += "metric:" + m.name + ",";
+  t += "stop_early:" + std::to_string(spec.stop_early) + ",";
+  for (const Requirement& r : spec.requirements) {
+    t += "require:" + r.metric.name + "<=";
+    number(r.limit);
+  }
   return t;
 }
 
@@ -558,8 +592,19 @@ std::vector<std::string> study_columns(const StudySpec& spec) {
   for (const char* m : kMetricColumns) columns.push_back(m);
   if (spec.linear)
     for (const char* m : kLinearColumns) columns.push_back(m);
+  for (const MetricSpec& m : spec.computed_metrics()) columns.push_back(m.name);
+  if (!spec.requirements.empty()) columns.push_back("requirements_met");
   columns.push_back("status");
   return columns;
+}
+
+std::vector<MetricSpec> StudySpec::computed_metrics() const {
+  std::vector<MetricSpec> out = metrics;
+  for (const Requirement& r : requirements)
+    if (std::none_of(out.begin(), out.end(), [&](const MetricSpec& m) { return m.name == r.metric.name; }) &&
+        std::find(metric_names().begin(), metric_names().end(), r.metric.name) == metric_names().end())
+      out.push_back(r.metric);
+  return out;
 }
 
 std::vector<std::variant<double, std::string>> study_values(const StudySpec& spec, const CaseResult& r) {
@@ -579,6 +624,10 @@ std::vector<std::variant<double, std::string>> study_values(const StudySpec& spe
     for (const auto& f : linear.first_unstable_rpm) values.emplace_back(value_or_nan(f));
     values.emplace_back(value_or_nan(linear.sensitivity_peak));
   }
+  for (const MetricSpec& m : spec.computed_metrics())
+    values.emplace_back(r.metrics ? finite_or_nan(r.metrics->value(m.name)) : kNaN);
+  if (!spec.requirements.empty())
+    values.emplace_back(r.requirements_met ? (*r.requirements_met ? 1.0 : 0.0) : kNaN);
   values.emplace_back(std::string(to_string(r.status)));
   return values;
 }
@@ -616,11 +665,16 @@ StudySummary summarize(const StudySpec& spec, const std::vector<CaseResult>& res
     s.saturated += saturated;
     s.unstable += unstable;
     s.simulation_unstable += spec.linear && (linear_failed || !std::isnan(value_or_nan(linear.first_unstable_rpm[2])));
-    s.good += ok && !touchdown && !saturated && !unstable;
+    const bool requirements_failed = !spec.requirements.empty() && !r.requirements_met.value_or(false);
+    s.requirements_failed += requirements_failed;
+    s.good += ok && !touchdown && !saturated && !unstable && !requirements_failed;
     const auto row = study_values(spec, r);
     for (std::size_t k = first_metric; k + 1 < columns.size(); ++k) {
       const double x = std::get<double>(row[k]);
-      if (std::isnan(x) || columns[k] == "touchdown") continue;
+      // A case a requirement stopped has the metrics of its run's first part: left out of the spreads.
+      if (std::isnan(x) || columns[k] == "touchdown" || columns[k] == "requirements_met" ||
+          r.status == CaseStatus::kExceeded)
+        continue;
       values[columns[k]].push_back(x);
       if (!ok || touchdown) continue;
       candidates[columns[k]].push_back(x);
@@ -640,6 +694,7 @@ StudySummary summarize(const StudySpec& spec, const std::vector<CaseResult>& res
     s.yield.stable = 1.0 - s.unstable / n;
     s.yield.simulation_stable = 1.0 - s.simulation_unstable / n;
   }
+  if (!spec.requirements.empty()) s.yield.requirements = 1.0 - s.requirements_failed / n;
   s.yield.all = s.good / n;
   for (auto& [name, v] : values) {
     std::sort(v.begin(), v.end());
@@ -664,10 +719,12 @@ nlohmann::json to_json(const StudySummary& s) {
                   {"no_saturation", s.yield.no_saturation},
                   {"stable", s.yield.stable ? json(*s.yield.stable) : json(nullptr)},
                   {"simulation_stable", s.yield.simulation_stable ? json(*s.yield.simulation_stable) : json(nullptr)},
+                  {"requirements", s.yield.requirements ? json(*s.yield.requirements) : json(nullptr)},
                   {"all", s.yield.all}};
     j["yield_definitions"] = "stable: the sampled closed loop (the hardware) over the case's rpm range; "
                              "simulation_stable: the simulation's own integration (AB2 at dt); "
-                             "all: no touchdown, no saturation and stable";
+                             "requirements: every [metrics] require met; "
+                             "all: no touchdown, no saturation, stable and the requirements met";
     json percentiles;  // null when no metric has a value
     for (const auto& [name, spread] : s.spread)
       percentiles[name] = {{"p05", spread.p05}, {"p50", spread.p50}, {"p95", spread.p95}};

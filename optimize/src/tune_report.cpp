@@ -2,6 +2,7 @@
 
 #include "amcd/model/errors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -12,6 +13,17 @@
 namespace amcd::optimize {
 
 using nlohmann::json;
+
+namespace {
+
+// A metric's speed band must meet the case's rpm range (a constant-speed run: its rpm).
+void check_band(const MetricSpec& m, const SimulationCase& c, const char* option) {
+  const double a = c.run.rpm_initial, b = c.run.duration > 0 ? c.run.rpm_initial : c.run.rpm_final;
+  if (std::string why = band_problem(m, std::min(a, b), std::max(a, b)); !why.empty())
+    throw InputError(std::string(option) + ": " + why);
+}
+
+}  // namespace
 
 TuneOptions make_tune_options(const SimulationCase& base, const TuneRequest& q) {
   TuneOptions t;
@@ -61,6 +73,9 @@ TuneOptions make_tune_options(const SimulationCase& base, const TuneRequest& q) 
   t.minimizer.seed = q.seed;
   t.minimizer.threads = q.threads;
   t.minimizer.global_fraction = q.global_fraction;
+  t.constraints.requirements = parse_requirements(q.require);
+  for (const Requirement& r : t.constraints.requirements) check_band(r.metric, base, "require");
+  for (const MetricSpec& m : t.objective.station_metrics()) check_band(m, base, "objective");
   t.constraints.no_saturation = q.no_saturation;
   t.constraints.cru_below_crlim = !q.allow_supply_limit;
   t.constraints.z_margin = q.z_margin;
@@ -77,8 +92,28 @@ namespace {
 json metrics_json(const Candidate& k) {
   if (!k.simulated) return json(nullptr);
   const Metrics& m = k.metrics;
-  return {{"gprms", m.gprms}, {"gppp", m.gppp}, {"saturation_pct", m.saturation_pct}, {"crbar", m.crbar},
-          {"cru", m.cru}, {"touchdown", m.touchdown}};
+  json j = {{"gprms", m.gprms}, {"gppp", m.gppp}, {"saturation_pct", m.saturation_pct}, {"crbar", m.crbar},
+            {"cru", m.cru}, {"touchdown", m.touchdown}};
+  for (const auto& [name, value] : m.named) j[name] = std::isfinite(value) ? json(value) : json(nullptr);
+  return j;
+}
+
+// Each requirement with the baseline's and the tuned candidate's values and verdicts.
+json requirements_json(const TuneResult& r, const TuneOptions& t) {
+  json out = json::array();
+  auto value = [](const Candidate& k, const Requirement& q) {
+    if (!k.simulated) return json(nullptr);
+    const double v = k.metrics.value(q.metric.name);
+    return std::isfinite(v) ? json(v) : json(nullptr);
+  };
+  auto met = [](const Candidate& k, const Requirement& q) {
+    return k.simulated && !k.stopped_early && k.metrics.value(q.metric.name) <= q.limit;
+  };
+  for (const Requirement& q : t.constraints.requirements)
+    out.push_back({{"metric", q.metric.name}, {"limit", q.limit}, {"unit", q.metric.unit},
+                   {"baseline", value(r.baseline, q)}, {"tuned", value(r.tuned, q)},
+                   {"met", {{"baseline", met(r.baseline, q)}, {"tuned", met(r.tuned, q)}}}});
+  return out;
 }
 
 json values_json(const SimulationCase& c, const std::vector<DesignVariable>& tuned) {
@@ -125,6 +160,12 @@ json to_json(const TuneResult& r, const TuneOptions& t, const TuneRequest& q) {
   for (const VariableOnBound& b : r.on_bound)
     on_bound.push_back({{"name", b.name}, {"bound", b.bound}, {"value", b.value}, {"limit", b.limit}});
   j["on_bound"] = on_bound;
+  // Tuned variables the objective and the requirements did not depend on (the probe's runs).
+  json independent = json::array();
+  for (const IndependentVariable& v : r.independent)
+    independent.push_back({{"name", v.name}, {"baseline", v.baseline}, {"probe", v.probe}});
+  j["independent_variables"] = independent;
+  j["probe_runs"] = r.probe_runs;
   j["algorithm"] = r.method;
   j["evaluations"] = r.evaluations;
   j["nonlinear_runs"] = r.nonlinear_runs;
@@ -142,7 +183,8 @@ json to_json(const TuneResult& r, const TuneOptions& t, const TuneRequest& q) {
                       {"cru_below_crlim", t.constraints.cru_below_crlim},
                       {"z_margin", t.constraints.z_margin},
                       {"iso_zone", q.iso_zone},
-                      {"linear_points", t.constraints.linear_points}};
+                      {"linear_points", t.constraints.linear_points},
+                      {"requirements", requirements_json(r, t)}};
   j["request"] = request_json(q);
   if (t.placement) j["placement_targets"] = {{"damping", t.targets.damping}, {"frequency_hz", t.targets.frequency_hz}};
   return j;

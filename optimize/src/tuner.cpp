@@ -71,25 +71,17 @@ class EarlyStop : public SimulationObserver {
   /// beaten_above: the bound, read at every row (a batch lowers it as its cases finish);
   /// by_bound: whether the bound may stop the run (a monotone objective, early stop on).
   EarlyStop(const TuneOptions& o, const double* beaten_above, bool by_bound)
-      : objective_(&o.objective), requirements_(&o.constraints.requirements), beaten_above_(beaten_above),
-        by_bound_(by_bound) {
+      : objective_(&o.objective), watch_(o.constraints.requirements), beaten_above_(beaten_above), by_bound_(by_bound) {
     for (const auto& term : o.objective.terms) terms_.emplace_back(parse_metric(term.first));
-    for (const Requirement& r : o.constraints.requirements) required_.emplace_back(r.metric);
   }
   void on_interval(const IntervalRow& r) override {
+    watch_.add(r);
     if (rows_++ == 0) return;
     for (MetricTracker& t : terms_) t.add(r);
-    for (MetricTracker& t : required_) t.add(r);
   }
   bool keep_running() override {
     if (rows_ <= 1 || stopped()) return !stopped();
-    for (std::size_t i = 0; i < required_.size(); ++i) {
-      const std::optional<double> v = required_[i].value();
-      if (required_[i].spec().monotone() && v && *v > (*requirements_)[i].limit) {
-        violated_ = static_cast<int>(i);
-        return false;
-      }
-    }
+    if (watch_.exceeded() >= 0) return false;
     if (by_bound_) {
       double running = 0.0;
       for (std::size_t i = 0; i < terms_.size(); ++i)
@@ -98,21 +90,20 @@ class EarlyStop : public SimulationObserver {
     }
     return !stopped();
   }
-  bool stopped() const { return beaten_ || violated_ >= 0; }
+  bool stopped() const { return beaten_ || watch_.exceeded() >= 0; }
   bool beaten() const { return beaten_; }
   double bound_at_stop() const { return bound_at_stop_; }
   /// The requirement whose excess stopped the run, or -1.
-  int violated() const { return violated_; }
+  int violated() const { return watch_.exceeded(); }
 
  private:
   const Objective* objective_;
-  const std::vector<Requirement>* requirements_;
+  RequirementWatch watch_;
   const double* beaten_above_;
   bool by_bound_;
-  std::vector<MetricTracker> terms_, required_;
+  std::vector<MetricTracker> terms_;
   long rows_ = 0;
   bool beaten_ = false;
-  int violated_ = -1;
   double bound_at_stop_ = 0.0;
 };
 
@@ -479,6 +470,51 @@ std::vector<double> search(const SimulationCase& base, const TuneOptions& o, con
 
 }  // namespace
 
+std::vector<IndependentVariable> independent_variables(const SimulationCase& base, const TuneOptions& o, int* runs) {
+  if (runs) *runs = 0;
+  TuneOptions probe = o;  // full runs: no bound, no requirement stops them; only the stability check
+  probe.early_stop = false;
+  probe.constraints.requirements.clear();
+  probe.constraints.iso_zone = 0;
+  probe.constraints.z_margin = 0.0;
+  probe.constraints.linear_points = 1;
+  const std::size_t n = o.variables.size();
+  std::vector<std::vector<double>> values(n + 1);
+  for (const auto& v : o.variables) values[0].push_back(get_variable(base, v.name));
+  for (std::size_t i = 0; i < n; ++i) {
+    values[i + 1] = values[0];
+    const double unit = to_unit(o.variables[i], values[0][i]);
+    values[i + 1][i] = from_unit(o.variables[i], std::abs(unit - 0.5) > 0.1 ? 0.5 : 0.75);
+  }
+  double unbounded = std::numeric_limits<double>::infinity();
+  const std::vector<Candidate> k = evaluate_candidates(base, probe, values, &unbounded);
+  if (runs) *runs = static_cast<int>(std::count_if(k.begin(), k.end(), [](const Candidate& c) { return c.simulated; }));
+  if (!k[0].simulated || k[0].stopped_early) return {};
+  std::vector<std::string> names;
+  for (const auto& term : o.objective.terms) names.push_back(term.first);
+  for (const Requirement& r : o.constraints.requirements) names.push_back(r.metric.name);
+  const std::vector<MetricSpec> specs = station_metrics_of(names);
+  auto metrics = [&](const Candidate& c) {
+    SimulationResult run;
+    run.rows = c.rows;
+    run.status = c.metrics.touchdown ? RunStatus::kTouchdown : RunStatus::kCompleted;
+    return metrics_of(run, specs);
+  };
+  const Metrics reference = metrics(k[0]);
+  std::vector<IndependentVariable> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!k[i + 1].simulated) continue;  // no run: no evidence either way
+    const Metrics m = metrics(k[i + 1]);
+    bool same = m.touchdown == reference.touchdown;
+    for (const std::string& name : names) {
+      const double a = m.value(name), b = reference.value(name);
+      same = same && (a == b || (std::isnan(a) && std::isnan(b)));
+    }
+    if (same) out.push_back({o.variables[i].name, values[0][i], values[i + 1][i]});
+  }
+  return out;
+}
+
 TuneResult tune(const SimulationCase& base, const TuneOptions& o, const CandidateCallback& on_candidate) {
   if (std::string why; !o.IsValid(&why)) throw InputError(why);
   const auto start = std::chrono::steady_clock::now();
@@ -486,6 +522,7 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
   std::vector<double> baseline_values;
   for (const auto& v : o.variables) baseline_values.push_back(get_variable(base, v.name));
   r.baseline = evaluate_candidate(base, o, baseline_values);
+  if (!o.placement) r.independent = independent_variables(base, o, &r.probe_runs);
   std::vector<double> best_values;
   if (o.placement) {
     best_values = place_modes(base, o);

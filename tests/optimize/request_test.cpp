@@ -141,7 +141,7 @@ void expect_complete_field_list(const std::vector<std::string>& expected) {
 TEST(RequestFields, ListEveryFieldOnce) {
   expect_complete_field_list<TuneRequest>({"tune", "objective", "bounds", "algorithm", "max_evaluations", "max_time",
                                            "seed", "threads", "global_fraction", "no_saturation", "allow_supply_limit",
-                                           "z_margin", "iso_zone", "iso_ab", "iso_bc", "iso_cd", "linear_points",
+                                           "require", "z_margin", "iso_zone", "iso_ab", "iso_bc", "iso_cd", "linear_points",
                                            "target_damping", "target_frequency", "batch", "search_trig", "early_stop"});
   expect_complete_field_list<FitRequest>({"fit", "fit_phase", "harmonics", "noise", "noise_current", "noise_relative",
                                           "rpm_initial_given", "threads", "max_iterations"});
@@ -168,7 +168,7 @@ TEST(RequestFields, JsonHasEveryFieldWithNanAsNull) {
   q.tune = {"kaa"};
   q.seed = 7;
   const nlohmann::json j = request_json(q);
-  EXPECT_EQ(j.size(), 22u);
+  EXPECT_EQ(j.size(), 23u);
   EXPECT_EQ(j["seed"], 7);
   EXPECT_EQ(j["tune"], nlohmann::json::array({"kaa"}));
   EXPECT_TRUE(j["target_damping"].is_null());

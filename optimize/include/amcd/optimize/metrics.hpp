@@ -122,6 +122,29 @@ struct Requirement {
 /// bad item.
 std::vector<Requirement> parse_requirements(const std::string& spec);
 
+/// Follows a run's rows for its requirements: which one, if any, is already exceeded for good
+/// (a metric that can only grow above its limit). The first row (TIME = 0) is left out, as
+/// metrics_of does.
+class RequirementWatch {
+ public:
+  /// Follows `requirements` (kept by reference: they must outlive the watch).
+  explicit RequirementWatch(const std::vector<Requirement>& requirements);
+  /// Adds the run's next printed row.
+  void add(const IntervalRow& row);
+  /// The index of the first requirement exceeded for good, or -1.
+  int exceeded() const { return exceeded_; }
+
+ private:
+  const std::vector<Requirement>* requirements_;
+  std::vector<MetricTracker> trackers_;
+  long rows_ = 0;
+  int exceeded_ = -1;
+};
+
+/// "" if the metric's speed band (if any) overlaps the run's rpm range [rpm_low, rpm_high], else
+/// why not, naming the metric and the range.
+std::string band_problem(const MetricSpec& metric, double rpm_low, double rpm_high);
+
 /// The station metrics (not the listing's) among names, each once, parsed.
 std::vector<MetricSpec> station_metrics_of(const std::vector<std::string>& names);
 

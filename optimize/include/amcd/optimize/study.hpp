@@ -61,6 +61,16 @@ struct StudySpec {
 
   bool linear = false;            ///< also the first unstable rpm per linear model and the sensitivity peak
   double linear_rpm_step = 50.0;  ///< rev/min between the linear sweep's points
+  /// Station metrics as extra columns ([metrics] columns = ["gap.radial.*.pp", ...]).
+  std::vector<MetricSpec> metrics;
+  /// Requirements every case is judged by ([metrics] require = ["gap.radial.*.pp<=0.006"]): the
+  /// column requirements_met says whether a case met them all, and the yield counts it.
+  std::vector<Requirement> requirements;
+  /// Requirements as early-stop bounds ([metrics] stop_early = true): a case that exceeds one
+  /// that can only grow is stopped there (status exceeded, its metrics those of the run so far).
+  bool stop_early = false;
+  /// The station metrics a case computes: `metrics`, then the requirements' not among them.
+  std::vector<MetricSpec> computed_metrics() const;
 
   /// Number of cases: the product of the axis sizes (saturated at the largest long if that
   /// overflows; IsValid refuses more than 1e8), or count.
@@ -84,8 +94,9 @@ enum class CaseStatus {
   kNoEquilibrium,  ///< no equilibrium gap for these parameters: the rim cannot be held
   kLinearFailed,   ///< simulated to the end, but the linear check could not be made over the whole rpm range
                    ///< (no equilibrium at some rpm, or the sweep refused): its cells are empty, never "stable"
+  kExceeded,       ///< a requirement that can only grow was exceeded: the run stopped there (metrics so far)
 };
-/// "ok", "invalid", "touchdown", "diverged", "no_equilibrium", "linear_failed" (the CSV's status words).
+/// "ok", "invalid", "touchdown", "diverged", "no_equilibrium", "linear_failed", "exceeded" (the CSV's status words).
 const char* to_string(CaseStatus status);
 /// The status named by its word, or nullopt.
 std::optional<CaseStatus> case_status_from_string(std::string_view word);
@@ -106,6 +117,7 @@ struct CaseResult {
   CaseStatus status = CaseStatus::kOk;      ///< how it ended
   std::optional<Metrics> metrics;           ///< when simulated (ok, touchdown, diverged)
   std::optional<CaseLinearResults> linear;  ///< when the spec asks for linear results
+  std::optional<bool> requirements_met;     ///< with requirements: every one met (absent when not simulated)
   std::string linear_failure;               ///< kLinearFailed: why the linear check could not be made
   /// The touchdown column: the run's touchdown flag, true for no equilibrium, absent for
   /// an invalid case.
@@ -176,7 +188,8 @@ std::uint64_t fnv1a64(std::string_view text);
 
 /// The CSV columns: case, the parameter names, gprms, gppp, saturation_pct, crbar, cru,
 /// touchdown, [first_unstable_continuous, first_unstable_sampled, first_unstable_simulation,
-/// sensitivity_peak when linear], status.
+/// sensitivity_peak when linear], [the station metrics, computed_metrics()], [requirements_met
+/// with requirements], status.
 std::vector<std::string> study_columns(const StudySpec& spec);
 
 /// A case's values in study_columns() order: numbers as double (NaN where the CSV cell is
@@ -201,7 +214,8 @@ struct StudySummary {
   long saturated = 0;                     ///< saturation_pct > 0
   long unstable = 0;                      ///< sampled loop unstable somewhere in the range, or unknown (linear)
   long simulation_unstable = 0;           ///< the simulation's own integration unstable, or unknown (linear)
-  long good = 0;                          ///< ok, no touchdown, no saturation, stable
+  long good = 0;                          ///< ok, no touchdown, no saturation, stable, requirements met
+  long requirements_failed = 0;           ///< with requirements: cases that did not meet them all (or were not simulated)
 
   /// Yields: fractions of the cases, 0..1.
   struct Yield {
@@ -213,6 +227,7 @@ struct StudySummary {
     ///@{
     std::optional<double> stable, simulation_stable;
     ///@}
+    std::optional<double> requirements;  ///< every requirement met (with requirements)
     double all = 0.0;  ///< good cases (ok, no touchdown, no saturation, stable)
   };
   Yield yield;  ///< the yields

@@ -19,7 +19,8 @@ namespace amcd::optimize {
 /// A tuning's options as a user gives them (unchecked; make_tune_options validates).
 struct TuneRequest {
   std::vector<std::string> tune;           ///< design variables: kaa, kar, kra, krr, set_point or set_point_a/_b/_c
-  std::string objective = "gprms";         ///< gprms|gppp|saturation|crbar|cru, "gprms=1,cru=1e-4", or placement
+  std::string objective = "gprms";         ///< gprms|gppp|saturation|crbar|cru, a station metric, "gprms=1,cru=1e-4", or placement
+  std::string require;                     ///< requirements "gap.radial.*.pp<=0.006,current.supply.peak<=16"
   std::string bounds;                      ///< "kaa=3000:12000,kar=10:80" (report units)
   std::string algorithm = "halton+pattern";  ///< GLOBAL+LOCAL, GLOBAL or LOCAL (parse_algorithm)
   int max_evaluations = 200;               ///< 1..1e6, all threads
@@ -56,8 +57,10 @@ void visit_fields(Request& q, Visitor&& visit) {
          "Tuning", "", true, true},
         q.tune);
   visit({"objective",
-         "gprms|gppp|saturation|crbar|cru, a weighted sum such as gprms=1,cru=0.0001 (weights in the metrics' "
-         "units), or placement",
+         "gprms|gppp|saturation|crbar|cru, any station metric (gap.axial|radial.A|B|C|*.mean|rms|min|max|pp in, "
+         "current.axial|radial.A|B|C|*.rms|peak, current.supply.rms|peak A, each optionally @RPM_LOW:RPM_HIGH), a "
+         "weighted sum such as gprms=1,cru=0.0001 or gap.radial.*.pp=1,current.supply.peak=0.0005 (weights in the "
+         "metrics' units), or placement",
          "Tuning"},
         q.objective);
   visit({"bounds", design_bounds_help(), "Tuning"}, q.bounds);
@@ -70,6 +73,12 @@ void visit_fields(Request& q, Visitor&& visit) {
   visit({"no_saturation", "constraint: no driver saturation (CNG + CPS = 0 in every interval)", "Constraints"},
         q.no_saturation);
   visit({"allow_supply_limit", "drop the constraint CRU < CRLIM", "Constraints"}, q.allow_supply_limit);
+  visit({"require",
+         "constraints on the nonlinear run's metrics, METRIC<=VALUE,... (the objective's metrics, the value in the "
+         "metric's unit), e.g. gap.radial.*.pp<=0.006,current.supply.peak@0:300<=16; a run that exceeds one that "
+         "can only grow (rms, pp, peak, max) is stopped there",
+         "Constraints"},
+        q.require);
   visit({"z_margin", "constraint: sampled closed loop max |z| <= 1 - M over the run's rpm range, [0, 1)",
          "Constraints"},
         q.z_margin);

@@ -139,6 +139,23 @@ struct VariableOnBound {
 std::vector<VariableOnBound> variables_on_bound(const std::vector<DesignVariable>& variables,
                                                 const std::vector<double>& values);
 
+/// A tuned variable that neither the objective nor the requirements depend on: the baseline
+/// with it alone moved (to `probe`, report units) gave every metric they name bit for bit as
+/// the baseline did. The search still moves it (the linear checks may depend on it).
+struct IndependentVariable {
+  std::string name;       ///< as in tuned_variables
+  double baseline = 0.0;  ///< its baseline value
+  double probe = 0.0;     ///< the value it was moved to
+};
+
+/// The probe of dependence: the baseline and, per tuned variable, the baseline with that variable
+/// alone moved to the middle of its range (or three quarters of the way up when it is near the
+/// middle), run in full (no early stop) in one batch; the variables whose move left every metric
+/// of the objective and the requirements bit for bit unchanged. `runs` receives the nonlinear
+/// runs made. Empty when the baseline's run could not be made (linear rejection, no equilibrium).
+std::vector<IndependentVariable> independent_variables(const SimulationCase& base, const TuneOptions& options,
+                                                       int* runs = nullptr);
+
 /// A tuning's outcome.
 struct TuneResult {
   /// The case's own values (baseline) and the best candidate, re-simulated from scratch (tuned;
@@ -157,6 +174,8 @@ struct TuneResult {
   int threads = 1;                  ///< threads used
   int batch_lanes = 1;              ///< the batched stages' lanes per thread
   std::string method;               ///< "direct-l+bobyqa", "ceres placement", ...
+  std::vector<IndependentVariable> independent;  ///< tuned variables no objective or requirement depends on
+  int probe_runs = 0;               ///< the dependence probe's nonlinear runs (independent_variables)
   int stopped_early = 0;            ///< candidates whose run the early stop ended (beaten)
   long samples_saved = 0;           ///< controller samples those runs did not take (an estimate)
 };
