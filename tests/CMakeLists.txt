@@ -27,6 +27,7 @@ add_executable(amcd_tests
   optimize/warp_fit_test.cpp
   optimize/request_test.cpp
   optimize/study_test.cpp
+  optimize/metrics_test.cpp
   apps/case_options_test.cpp
   apps/controller_table_test.cpp
   apps/controller_cases_test.cpp
@@ -36,6 +37,7 @@ add_executable(amcd_tests
   apps/linearize_outputs_test.cpp
   apps/linearize_octave_test.cpp
   apps/tune_command_test.cpp
+  apps/station_metrics_command_test.cpp
   apps/fit_command_test.cpp
   apps/sweep_command_test.cpp
   apps/output_files_test.cpp

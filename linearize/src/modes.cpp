@@ -200,25 +200,53 @@ double growth_of(const ModelMatrix& m, const SimulationCase& c) {
   return g;
 }
 
-ModelMatrix moving_states(const ModelMatrix& m, std::vector<std::string>* held) {
+namespace {
+
+bool is_rim_state(const std::string& name) {
+  static const char* const names[] = {"H1", "H2", "H3", "P1", "P2", "P3", "TH1", "TH2", "TH3", "X1", "X2", "X3"};
+  for (const char* n : names)
+    if (name == n) return true;
+  return false;
+}
+
+Eigen::MatrixXd sub_matrix(const Eigen::MatrixXd& a, const std::vector<int>& index) {
+  const auto n = static_cast<Eigen::Index>(index.size());
+  Eigen::MatrixXd out(n, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) out(i, j) = a(index[i], index[j]);
+  return out;
+}
+
+}  // namespace
+
+ModelMatrix moving_states(const ModelMatrix& m, std::vector<std::string>* held, double* held_growth) {
   const int n = static_cast<int>(m.matrix.rows());
-  std::vector<int> kept;
-  for (int i = 0; i < n; ++i) {
-    bool still = true;
-    for (int j = 0; j < n && still; ++j) still = m.matrix(i, j) == (m.discrete && i == j ? 1.0 : 0.0);
-    if (!still)
-      kept.push_back(i);
-    else if (held)
-      held->push_back(m.names[i]);
+  // driven[i]: a rim state reaches state i through the nonzero entries of the rows (i <- j).
+  std::vector<char> driven(n, 0);
+  for (int i = 0; i < n; ++i) driven[i] = is_rim_state(m.names[i]);
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n && !driven[i]; ++j)
+        if (j != i && driven[j] && m.matrix(i, j) != 0.0) driven[i] = 1, grew = true;
   }
-  if (static_cast<int>(kept.size()) == n) return m;
+  std::vector<int> kept, free;
+  for (int i = 0; i < n; ++i) (driven[i] ? kept : free).push_back(i);
+  if (held_growth) *held_growth = -std::numeric_limits<double>::infinity();
+  if (free.empty()) return m;
+  if (held)
+    for (int i : free) held->push_back(m.names[i]);
+  if (held_growth) {
+    const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(sub_matrix(m.matrix, free), false).eigenvalues();
+    for (Eigen::Index k = 0; k < lambda.size(); ++k)
+      *held_growth = std::max(*held_growth, m.discrete ? std::abs(lambda[k]) : lambda[k].real());
+  }
   ModelMatrix out = m;
-  out.matrix.resize(static_cast<Eigen::Index>(kept.size()), static_cast<Eigen::Index>(kept.size()));
+  out.matrix = sub_matrix(m.matrix, kept);
   out.names.clear(), out.units.clear();
-  for (std::size_t a = 0; a < kept.size(); ++a) {
-    for (std::size_t b = 0; b < kept.size(); ++b) out.matrix(a, b) = m.matrix(kept[a], kept[b]);
-    out.names.push_back(m.names[kept[a]]);
-    out.units.push_back(kept[a] < static_cast<int>(m.units.size()) ? m.units[kept[a]] : "");
+  for (int i : kept) {
+    out.names.push_back(m.names[i]);
+    out.units.push_back(i < static_cast<int>(m.units.size()) ? m.units[i] : "");
   }
   return out;
 }

@@ -160,9 +160,15 @@ Candidate linear_stage(const SimulationCase& base, const TuneOptions& o, const s
   try {
     for (double rpm : linear_rpms(k.c, con.linear_points)) {
       const lin::LinearModels m = lin::linearize(k.c, rpm);
-      // The states the loop cannot move (held weights) are no modes of it, as for campbell.
-      k.max_abs_z = std::max(k.max_abs_z,
-                             lin::growth_of(lin::moving_states(lin::model_matrix(m, lin::ModelKind::kSampled)), k.c));
+      // The states the loop cannot move (held or turning weights) are no modes of it: the margin
+      // is the loop's; their own motion need only be stable, as campbell judges it.
+      double free_growth = 0.0;
+      const lin::ModelMatrix loop = lin::moving_states(lin::model_matrix(m, lin::ModelKind::kSampled), nullptr, &free_growth);
+      if (free_growth > 1.0 + lin::kDiscreteTolerance)
+        return infeasible("controller states grow by themselves at " + std::to_string(rpm) + " rpm (|z| " +
+                              std::to_string(free_growth) + ")",
+                          10.0 + 100.0 * (free_growth - 1.0));
+      k.max_abs_z = std::max(k.max_abs_z, lin::growth_of(loop, k.c));
       if (con.iso_zone) {
         // Only the loops the tuned variables act on.
         const std::array<bool, 6> which{axial, axial, axial, radial, radial, radial};

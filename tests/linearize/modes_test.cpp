@@ -113,6 +113,44 @@ TEST(Modes, GyroscopicSplitOfTheTiltModeMatchesTheClosedForm) {
   }
 }
 
+TEST(Modes, StatesNoRimStateDrivesAreLeftOutOfTheLoop) {
+  // X3 and a PD memory state driven by it; two weights that only turn (a rotation by 0.1 rad per
+  // sample, |z| = 1) but drive X3; a third weight driven by the memory state.
+  ModelMatrix m;
+  m.discrete = true;
+  m.names = {"X3", "axial.A.pd.x0", "axial.A.synchronous.x0", "axial.A.synchronous.x1", "axial.A.notch.x0"};
+  m.units = {"ft", "ft", "A", "A", "A"};
+  const double c = std::cos(0.1), s = std::sin(0.1);
+  m.matrix = Eigen::MatrixXd::Zero(5, 5);
+  m.matrix << 0.9, 0.01, 0.02, 0.03, 0.0,  //
+      0.5, 0.0, 0.0, 0.0, 0.0,             //
+      0.0, 0.0, c, s, 0.0,                 //
+      0.0, 0.0, -s, c, 0.0,                //
+      0.0, 0.3, 0.0, 0.0, 0.5;
+  std::vector<std::string> held;
+  double held_growth = 0.0;
+  const ModelMatrix loop = moving_states(m, &held, &held_growth);
+  EXPECT_EQ(held, (std::vector<std::string>{"axial.A.synchronous.x0", "axial.A.synchronous.x1"}));
+  EXPECT_NEAR(held_growth, 1.0, 1e-15);
+  EXPECT_EQ(loop.names, (std::vector<std::string>{"X3", "axial.A.pd.x0", "axial.A.notch.x0"}));
+  // Block triangular: the loop's eigenvalues and the weights' together are the whole matrix's.
+  Eigen::VectorXcd all = Eigen::EigenSolver<Eigen::MatrixXd>(m.matrix, false).eigenvalues();
+  Eigen::VectorXcd kept = Eigen::EigenSolver<Eigen::MatrixXd>(loop.matrix, false).eigenvalues();
+  int matched = 0;
+  for (Eigen::Index i = 0; i < kept.size(); ++i)
+    for (Eigen::Index j = 0; j < all.size(); ++j)
+      if (std::abs(kept[i] - all[j]) < 1e-12) {
+        ++matched;
+        break;
+      }
+  EXPECT_EQ(matched, 3);
+  // Once X3 drives the weights they are the loop's.
+  m.matrix(2, 0) = 1e-6;
+  held.clear();
+  EXPECT_EQ(moving_states(m, &held).names.size(), 5u);
+  EXPECT_TRUE(held.empty());
+}
+
 TEST(Modes, AssignmentIsTheMinimumCostPermutation) {
   std::mt19937 random(7);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);

@@ -91,12 +91,16 @@ ModalAnalysis analyse(const ModelMatrix& m, const SimulationCase& c);
 /// Only the stability figure (no eigenvectors): max Re s or max |z|.
 double growth_of(const ModelMatrix& m, const SimulationCase& c);
 
-/// The model without the states the loop cannot move: a state whose row is the identity's
-/// (discrete: x_i(k+1) = x_i(k)) or zero (continuous: dx_i/dt = 0), such as a synchronous
-/// block's weights held below its min_frequency. Such a row makes the matrix block triangular,
-/// so the other eigenvalues are exactly those of the matrix without it; the held state's own
-/// (z = 1, s = 0) is no mode of the loop. `held` (if given) receives the removed names.
-ModelMatrix moving_states(const ModelMatrix& m, std::vector<std::string>* held = nullptr);
+/// The model without the states the loop cannot move: the controller states that no rim state
+/// drives, directly or through other states (the transitive closure of the nonzero entries of
+/// their rows holds none of H1..X3), such as a synchronous block's weights held below its
+/// min_frequency, or turning there without adapting. Nothing outside such a set drives it, so the
+/// matrix is block triangular and the other eigenvalues are exactly those of the matrix without
+/// it; the set's own (z = 1, |z| = 1) are the controller's free motion, no mode of the loop.
+/// `held` (if given) receives the removed names, `held_growth` (if given) the set's own growth
+/// (max |z| or max Re s; -infinity when none is removed).
+ModelMatrix moving_states(const ModelMatrix& m, std::vector<std::string>* held = nullptr,
+                          double* held_growth = nullptr);
 
 /// Assigns `current` modes the ids of the `previous` ones they continue (min-cost matching
 /// on eigenvalue distance and eigenvector correlation); the first call numbers them.
