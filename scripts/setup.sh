@@ -3,9 +3,10 @@
 # Used by run.sh and test.sh; safe to rerun. Arguments: extra Debian packages to install too.
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-packages=(cmake g++ make libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
+packages=(cmake g++ make pkg-config libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
           libgtest-dev libbenchmark-dev libnlopt-cxx-dev libceres-dev libsuitesparse-dev gnuplot-nox
-          libopenmpi-dev openmpi-bin pybind11-dev python3-dev python3-numpy python3-pytest)
+          libopenmpi-dev openmpi-bin pybind11-dev python3-dev python3-numpy python3-pytest
+          libmatio-dev libhdf5-dev)  # libmatio-dev, libhdf5-dev: fit-warp --data FILE.mat / .h5
 packages+=("$@")  # extra packages named by the caller (scripts/test.sh: the test-only ones)
 missing=()
 for p in "${packages[@]}"; do

@@ -1,12 +1,14 @@
 #include "amcd/optimize/measured_data.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <utility>
 
 #include "amcd/model/input_file.hpp"
+#include "measured_binary.hpp"
 
 namespace amcd::optimize {
 
@@ -17,6 +19,29 @@ const std::vector<std::string>& interval_columns() {
 const std::vector<std::string>& history_columns() {
   static const std::vector<std::string> c{"GAA", "GAB", "GAC", "GRA", "GRB", "GRC"};
   return c;
+}
+
+const std::vector<std::string>& data_variable_names() {
+  static const std::vector<std::string> n = [] {
+    std::vector<std::string> v{"TIME", "RPM"};
+    for (const auto* list : {&interval_columns(), &history_columns()}) v.insert(v.end(), list->begin(), list->end());
+    return v;
+  }();
+  return n;
+}
+
+BinaryFormat binary_format(const std::string& path, const std::string& content) {
+  static const std::string hdf5("\x89HDF\r\n\x1a\n", 8);  // the HDF5 signature
+  if (content.compare(0, 19, "MATLAB 5.0 MAT-file") == 0 || content.compare(0, 19, "MATLAB 7.3 MAT-file") == 0)
+    return BinaryFormat::kMat;
+  if (content.compare(0, 8, hdf5) == 0 || (content.size() >= 520 && content.compare(512, 8, hdf5) == 0))
+    return BinaryFormat::kHdf5;
+  std::string ext = path.substr(std::min(path.size(), path.find_last_of('.')));
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".mat" || ext == ".h5" || ext == ".hdf5")
+    throw DataError(path + ": neither a MAT-file header (MATLAB 5.0 / 7.3) nor an HDF5 signature: save with "
+                    "-v7 or -v7.3 (MATLAB v4 files are not read), or write CSV");
+  return BinaryFormat::kText;
 }
 
 namespace {
@@ -54,12 +79,13 @@ struct DataLayout {
   int header_line = 0;
 };
 
-// The header line `text` (line `line_number`): the file's kind (a per-interval table or a time
-// history) and the columns to fit (all it has of that kind, or `only`).
-DataLayout read_header(const std::string& text, int line_number, const std::vector<std::string>& only,
-                       const std::string& where, MeasuredRun& r) {
+// The column names `names` (the header line `text`, line `line_number`; a binary file's
+// variables): the file's kind (a per-interval table or a time history) and the columns to fit
+// (all it has of that kind, or `only`).
+DataLayout read_names(std::vector<std::string> names, const std::string& text, int line_number,
+                      const std::vector<std::string>& only, const std::string& where, MeasuredRun& r) {
   DataLayout d;
-  d.header = split_cells(text);
+  d.header = std::move(names);
   d.header_line = line_number;
   for (std::size_t i = 0; i < d.header.size(); ++i) {
     if (d.header[i] == "TIME") d.time_col = static_cast<int>(i);
@@ -90,6 +116,22 @@ DataLayout read_header(const std::string& text, int line_number, const std::vect
   return d;
 }
 
+// A value read as `what` ("column GPPP"): finite and within kMaxDataMagnitude.
+double checked_value(double v, const std::string& what, const std::string& cell, const std::string& where) {
+  if (!std::isfinite(v)) throw DataError(where + what + ": value is not finite");
+  if (!(std::abs(v) <= kMaxDataMagnitude))
+    throw DataError(where + what + ": " + cell + " is beyond +-" + cell_text(kMaxDataMagnitude) +
+                    " (gaps in in, currents in A, TIME in s, RPM in rev/min)");
+  return v;
+}
+
+// Appends TIME `t` (increasing) to r.time.
+void push_time(double t, const std::string& where, MeasuredRun& r) {
+  if (!r.time.empty() && !(t > r.time.back()))
+    throw DataError(where + "TIME " + cell_text(t) + " does not increase (previous row " + cell_text(r.time.back()) + ")");
+  r.time.push_back(t);
+}
+
 // One data row `text`: TIME (increasing), RPM and the fitted columns, each a finite number
 // within kMaxDataMagnitude.
 void read_row(const std::string& text, int line_number, const DataLayout& d, const std::string& where, MeasuredRun& r) {
@@ -107,19 +149,47 @@ void read_row(const std::string& text, int line_number, const DataLayout& d, con
     }
     if (cell.empty() || used != cell.size())
       throw DataError(where + "column " + d.header[col] + ": '" + cell + "' is not a number");
-    if (!std::isfinite(v)) throw DataError(where + "column " + d.header[col] + ": value is not finite");
-    if (!(std::abs(v) <= kMaxDataMagnitude))
-      throw DataError(where + "column " + d.header[col] + ": " + cell_text(v) + " is beyond +-" +
-                      cell_text(kMaxDataMagnitude) + " (gaps in in, currents in A, TIME in s, RPM in rev/min)");
-    return v;
+    return checked_value(v, "column " + d.header[col], cell_text(v), where);
   };
-  const double t = number(d.time_col);
-  if (!r.time.empty() && !(t > r.time.back()))
-    throw DataError(where + "TIME " + cell_text(t) + " does not increase (previous row " + cell_text(r.time.back()) + ")");
-  r.time.push_back(t);
+  push_time(number(d.time_col), where, r);
   if (d.rpm_col >= 0) r.rpm.push_back(number(d.rpm_col));
   for (std::size_t k = 0; k < d.value_cols.size(); ++k) r.values[k].push_back(number(d.value_cols[k]));
   r.line.push_back(line_number);
+}
+
+// A MAT-file's or HDF5 file's vectors, checked as the CSV's rows are; `line` is the row's
+// element number (1-based).
+MeasuredRun run_of_vectors(const std::string& path, const std::vector<NamedVector>& vectors,
+                           const std::vector<std::string>& only) {
+  MeasuredRun r;
+  r.path = path;
+  if (std::none_of(vectors.begin(), vectors.end(), [](const NamedVector& v) { return v.name == "TIME"; }))
+    throw DataError(path + ": no variable TIME, at the top level or in a struct (group): name the vectors as the "
+                    "CSV's columns (TIME, RPM, GPPP, ... or TIME, GAA, ...)");
+  std::vector<std::string> names;
+  for (const NamedVector& v : vectors) names.push_back(v.name);
+  std::string text;
+  for (const std::string& n : names) text += (text.empty() ? "" : ",") + n;
+  const DataLayout d = read_names(names, text, 0, only, path + ": ", r);
+  const std::size_t rows = vectors[static_cast<std::size_t>(d.time_col)].values.size();
+  for (const NamedVector& v : vectors)
+    if (v.values.size() != rows)
+      throw DataError(path + ": variable " + v.name + " has " + std::to_string(v.values.size()) + " elements, TIME " +
+                      std::to_string(rows) + ": every vector needs one value per row");
+  auto value = [&](int col, std::size_t i) {
+    const NamedVector& v = vectors[static_cast<std::size_t>(col)];
+    return checked_value(v.values[i], "variable " + v.name + " element " + std::to_string(i + 1), cell_text(v.values[i]),
+                         path + ": ");
+  };
+  for (std::size_t i = 0; i < rows; ++i) {
+    push_time(value(d.time_col, i), path + ": variable TIME element " + std::to_string(i + 1) + ": ", r);
+    if (d.rpm_col >= 0) r.rpm.push_back(value(d.rpm_col, i));
+    for (std::size_t k = 0; k < d.value_cols.size(); ++k) r.values[k].push_back(value(d.value_cols[k], i));
+    r.line.push_back(static_cast<int>(i + 1));
+  }
+  if (r.time.size() < 3)
+    throw DataError(path + ": " + std::to_string(r.time.size()) + " value(s) per variable: a fit needs at least 3");
+  return r;
 }
 
 }  // namespace
@@ -128,6 +198,11 @@ MeasuredRun read_measured(const std::string& path, const std::vector<std::string
   InputFileRead file = read_regular_file(path, kMaxDataFileBytes);
   if (!file.text) throw DataError("--data " + path + ": " + file.error);
   const std::string content = std::move(*file.text);
+  switch (binary_format(path, content)) {
+    case BinaryFormat::kMat: return run_of_vectors(path, read_mat_vectors(path, content), only);
+    case BinaryFormat::kHdf5: return run_of_vectors(path, read_hdf5_vectors(path, content.size()), only);
+    case BinaryFormat::kText: break;
+  }
   MeasuredRun r;
   r.path = path;
   DataLayout layout;
@@ -144,7 +219,7 @@ MeasuredRun read_measured(const std::string& path, const std::vector<std::string
     at = end + 1;
     if (!text.empty() && text.back() == '\r') text.pop_back();
     if (text.empty() || text[0] == '#') continue;
-    if (layout.header.empty()) layout = read_header(text, line_number, only, where(line_number), r);
+    if (layout.header.empty()) layout = read_names(split_cells(text), text, line_number, only, where(line_number), r);
     else read_row(text, line_number, layout, where(line_number), r);
   }
   if (layout.header.empty()) throw DataError(path + ": no header line (the file is empty or only comments)");

@@ -1,0 +1,40 @@
+// Measured data from binary files: MATLAB MAT-files (v5, v7 compressed, v7.3 through matio)
+// and plain HDF5 files (Octave's `save -hdf5` too), each variable one numeric vector named as
+// a CSV column (TIME, RPM, GPPP, GAA, ...), at the top level or as the fields of one struct
+// (HDF5: one group). Internal to measured_data.cpp; errors are DataError naming the file and
+// the variable.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace amcd::optimize {
+
+/// What the file's first bytes say it is.
+enum class BinaryFormat { kText, kMat, kHdf5 };
+
+/// One variable: its name and values (converted to double, in the column's unit).
+struct NamedVector {
+  std::string name;
+  std::vector<double> values;
+};
+
+/// "MATLAB 5.0 MAT-file" / "MATLAB 7.3 MAT-file" at byte 0: kMat; the HDF5 signature at byte
+/// 0 or 512: kHdf5; else a .mat/.h5/.hdf5 name is refused (DataError) and anything else is text.
+BinaryFormat binary_format(const std::string& path, const std::string& content);
+
+/// The variables named TIME, RPM or a fitted column (in data_variable_names() order), checked for
+/// kind and size before any data is read; `content`: the file's bytes (a v5 file's tags are
+/// checked against its size).
+std::vector<NamedVector> read_mat_vectors(const std::string& path, const std::string& content);
+/// The same from a plain HDF5 file: datasets at the root or in one group.
+std::vector<NamedVector> read_hdf5_vectors(const std::string& path, std::size_t file_bytes);
+
+/// The names read_*_vectors look for: TIME, RPM and every fitted column.
+const std::vector<std::string>& data_variable_names();
+/// Largest number of values read from one binary file, all vectors together (the CSV's 256 MiB
+/// as doubles).
+inline constexpr std::size_t kMaxBinaryValues = (std::size_t{256} << 20) / sizeof(double);
+
+}  // namespace amcd::optimize
