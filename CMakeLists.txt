@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(amcd VERSION 0.1.0 LANGUAGES CXX)
+project(amcd VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5's test of the HDF5 C library
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -32,6 +32,11 @@ if(TARGET NLopt::nlopt_cxx)
 else()
   set(AMCD_NLOPT_TARGET NLopt::nlopt)
 endif()
+# MAT-files (matio: v5, v7, v7.3) and HDF5 files as fit-warp's measured data, and the tests'
+# writers of them: Debian's libmatio-dev (through pkg-config) and libhdf5-dev.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_subdirectory(model)
 add_subdirectory(linearize)

@@ -36,7 +36,12 @@ set(AMCD_DEPENDENCY_OpenMP "find_dependency(OpenMP COMPONENTS CXX)")
 set(AMCD_DEPENDENCY_TBB "find_dependency(TBB)")
 # amcd::optimize reads MAT-files (matio, through pkg-config) and HDF5 files.
 set(AMCD_DEPENDENCY_PkgConfig "find_dependency(PkgConfig)\npkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)")
-set(AMCD_DEPENDENCY_HDF5 "find_dependency(HDF5 COMPONENTS C)")
+# FindHDF5 compiles a C test: C is enabled in a C++-only consumer first.
+set(AMCD_DEPENDENCY_HDF5 [=[get_property(_amcd_languages GLOBAL PROPERTY ENABLED_LANGUAGES)
+if(NOT "C" IN_LIST _amcd_languages)
+  enable_language(C)
+endif()
+find_dependency(HDF5 COMPONENTS C)]=])
 set(amcd_packages "")
 foreach(target IN LISTS AMCD_PACKAGE_TARGETS)
   get_target_property(links ${target} INTERFACE_LINK_LIBRARIES)

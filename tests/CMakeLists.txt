@@ -61,6 +61,18 @@ include(GoogleTest)
 # NO_PRETTY_VALUES keeps an instance without a name at its index, never its value's bytes.
 gtest_discover_tests(amcd_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
+# Measured data from MAT-files and HDF5 files: its own executable, since its writers (matio, the
+# HDF5 C API) bring their include paths and definitions, which the rest of the suite needs not.
+add_executable(amcd_measured_binary_tests optimize/measured_binary_test.cpp)
+target_include_directories(amcd_measured_binary_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(amcd_measured_binary_tests PRIVATE amcd_optimize nlohmann_json::nlohmann_json GTest::gtest_main
+  PkgConfig::MATIO HDF5::HDF5)
+target_compile_definitions(amcd_measured_binary_tests PRIVATE
+  AMCD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  AMCD_BINARY="$<TARGET_FILE:amcd>")
+add_dependencies(amcd_measured_binary_tests amcd)
+gtest_discover_tests(amcd_measured_binary_tests DISCOVERY_TIMEOUT 60)
+
 # Every `amcd ...` command of the sh blocks of README.md and every *.md under docs/, run as shown; every
 # relative link of them checked (tests/apps/readme_commands_test.sh; docs/ is found beside README.md).
 add_test(NAME apps.readme_commands

@@ -22,11 +22,10 @@ const std::vector<std::string>& history_columns() {
 }
 
 const std::vector<std::string>& data_variable_names() {
-  static const std::vector<std::string> n = [] {
-    std::vector<std::string> v{"TIME", "RPM"};
-    for (const auto* list : {&interval_columns(), &history_columns()}) v.insert(v.end(), list->begin(), list->end());
-    return v;
-  }();
+  // The order `simulate --csv` and `--history` write them: a binary file's columns are put in
+  // it, so its fit is that CSV's bit for bit (the residual sums run in column order).
+  static const std::vector<std::string> n{"TIME", "RPM", "GPBAR", "GPRMS", "GPL", "GPU", "GPPP", "CRBAR",
+                                          "GAA",  "GAB", "GAC",   "GRA",   "GRB", "GRC"};
   return n;
 }
 
@@ -157,10 +156,13 @@ void read_row(const std::string& text, int line_number, const DataLayout& d, con
   r.line.push_back(line_number);
 }
 
-// A MAT-file's or HDF5 file's vectors, checked as the CSV's rows are; `line` is the row's
-// element number (1-based).
-MeasuredRun run_of_vectors(const std::string& path, const std::vector<NamedVector>& vectors,
-                           const std::vector<std::string>& only) {
+// A MAT-file's or HDF5 file's vectors, checked as the CSV's rows are, in data_variable_names()
+// order; `line` is the row's element number (1-based).
+MeasuredRun run_of_vectors(const std::string& path, std::vector<NamedVector> vectors, const std::vector<std::string>& only) {
+  auto rank = [](const NamedVector& v) {
+    return std::find(data_variable_names().begin(), data_variable_names().end(), v.name) - data_variable_names().begin();
+  };
+  std::stable_sort(vectors.begin(), vectors.end(), [&](const NamedVector& a, const NamedVector& b) { return rank(a) < rank(b); });
   MeasuredRun r;
   r.path = path;
   if (std::none_of(vectors.begin(), vectors.end(), [](const NamedVector& v) { return v.name == "TIME"; }))
@@ -174,15 +176,15 @@ MeasuredRun run_of_vectors(const std::string& path, const std::vector<NamedVecto
   const std::size_t rows = vectors[static_cast<std::size_t>(d.time_col)].values.size();
   for (const NamedVector& v : vectors)
     if (v.values.size() != rows)
-      throw DataError(path + ": variable " + v.name + " has " + std::to_string(v.values.size()) + " elements, TIME " +
+      throw DataError(path + ": variable " + v.label + " has " + std::to_string(v.values.size()) + " elements, TIME " +
                       std::to_string(rows) + ": every vector needs one value per row");
   auto value = [&](int col, std::size_t i) {
     const NamedVector& v = vectors[static_cast<std::size_t>(col)];
-    return checked_value(v.values[i], "variable " + v.name + " element " + std::to_string(i + 1), cell_text(v.values[i]),
+    return checked_value(v.values[i], "variable " + v.label + " element " + std::to_string(i + 1), cell_text(v.values[i]),
                          path + ": ");
   };
   for (std::size_t i = 0; i < rows; ++i) {
-    push_time(value(d.time_col, i), path + ": variable TIME element " + std::to_string(i + 1) + ": ", r);
+    push_time(value(d.time_col, i), path + ": variable " + vectors[d.time_col].label + " element " + std::to_string(i + 1) + ": ", r);
     if (d.rpm_col >= 0) r.rpm.push_back(value(d.rpm_col, i));
     for (std::size_t k = 0; k < d.value_cols.size(); ++k) r.values[k].push_back(value(d.value_cols[k], i));
     r.line.push_back(static_cast<int>(i + 1));

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstring>
 #include <utility>
+#include <vector>
 
 #include <hdf5.h>
 
@@ -54,6 +55,15 @@ std::string octave_type(hid_t group) {
   return text.substr(0, std::strlen(text.c_str()));
 }
 
+// Octave types read: real matrices and scalars (double, single, integers) and scalar structs.
+bool octave_numeric(const std::string& type) {
+  static const std::vector<std::string> ok{"matrix", "scalar", "float matrix", "float scalar", "scalar struct"};
+  if (std::find(ok.begin(), ok.end(), type) != ok.end()) return true;
+  for (const char* i : {"int8 ", "int16 ", "int32 ", "int64 ", "uint8 ", "uint16 ", "uint32 ", "uint64 "})
+    if (type == std::string(i) + "matrix" || type == std::string(i) + "scalar") return true;
+  return false;
+}
+
 // The object `name` in `parent`, Octave's wrapper groups unwrapped: a dataset (a numeric
 // vector) or a group (a struct).
 Hid open_variable(hid_t parent, const std::string& name, const std::string& where) {
@@ -63,7 +73,9 @@ Hid open_variable(hid_t parent, const std::string& name, const std::string& wher
                       has_link(obj.get(), "value");
        ++depth) {
     const std::string type = octave_type(obj.get());
-    if (type != "matrix" && type != "scalar" && type != "scalar struct")
+    if (type.find("range") != std::string::npos)
+      throw DataError(where + " is an Octave range (a:b:c): save it as a matrix, e.g. x = x(:)");
+    if (!octave_numeric(type))
       throw DataError(where + " is an Octave " + (type.empty() ? "value of unknown type" : "'" + type + "'") +
                       ", not a real numeric matrix, scalar or scalar struct");
     Hid value(H5Oopen(obj.get(), "value", H5P_DEFAULT), H5Oclose);
@@ -110,22 +122,31 @@ std::vector<double> read_vector(hid_t obj, const std::string& where, std::size_t
   return v;
 }
 
-// The wanted variables of `group` (`where`: the message's start, "FILE: variable "), in data_variable_names() order.
-std::vector<NamedVector> read_group(hid_t group, const std::string& where, std::size_t file_bytes) {
-  std::vector<NamedVector> out;
-  std::size_t total = 0;
-  for (const std::string& name : data_variable_names()) {
-    if (!has_link(group, name.c_str())) continue;
-    const Hid v = open_variable(group, name, where + name);
-    out.push_back({name, read_vector(v.get(), where + name, file_bytes, total)});
-  }
-  return out;
-}
-
 herr_t collect_name(hid_t, const char* name, const H5L_info_t*, void* data) {
   auto* names = static_cast<std::vector<std::string>*>(data);
   names->push_back(name);
   return names->size() < 10000 ? 0 : 1;  // enough: stop
+}
+
+// The names in `group` (by name; at most 10000).
+std::vector<std::string> link_names(hid_t group) {
+  std::vector<std::string> names;
+  H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name, &names);
+  return names;
+}
+
+// The wanted variables of `group` (`where`: the message's start, "FILE: variable " and the
+// struct's "NAME." if any; `prefix`: that "NAME.").
+std::vector<NamedVector> read_group(hid_t group, const std::string& where, const std::string& prefix,
+                                    std::size_t file_bytes) {
+  std::vector<NamedVector> out;
+  std::size_t total = 0;
+  for (const std::string& name : link_names(group)) {
+    if (std::find(data_variable_names().begin(), data_variable_names().end(), name) == data_variable_names().end()) continue;
+    const Hid v = open_variable(group, name, where + name);
+    out.push_back({name, read_vector(v.get(), where + name, file_bytes, total), prefix + name});
+  }
+  return out;
 }
 
 }  // namespace
@@ -138,11 +159,9 @@ std::vector<NamedVector> read_hdf5_vectors(const std::string& path, std::size_t 
   if (!file.ok()) throw DataError(path + ": not a readable HDF5 file (truncated or damaged)");
   const Hid root(H5Gopen2(file.get(), "/", H5P_DEFAULT), H5Gclose);
   if (!root.ok()) throw DataError(path + ": not a readable HDF5 file (no root group)");
-  if (has_link(root.get(), "TIME")) return read_group(root.get(), path + ": variable ", file_bytes);
-  std::vector<std::string> names;  // no TIME at the root: the one group (struct) holding one
-  H5Literate(root.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr, collect_name, &names);
-  std::vector<std::string> holders;
-  for (const std::string& name : names) {
+  if (has_link(root.get(), "TIME")) return read_group(root.get(), path + ": variable ", "", file_bytes);
+  std::vector<std::string> holders;  // no TIME at the root: the one group (struct) holding one
+  for (const std::string& name : link_names(root.get())) {
     H5O_info_t info;
     if (H5Oget_info_by_name2(root.get(), name.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0 || info.type != H5O_TYPE_GROUP)
       continue;
@@ -153,7 +172,7 @@ std::vector<NamedVector> read_hdf5_vectors(const std::string& path, std::size_t 
     throw DataError(path + ": groups " + holders[0] + " and " + holders[1] + " both hold TIME: give one struct per file");
   if (holders.empty()) return {};  // run_of_vectors says: no TIME
   const Hid g = open_variable(root.get(), holders[0], path + ": variable " + holders[0]);
-  return read_group(g.get(), path + ": variable " + holders[0] + ".", file_bytes);
+  return read_group(g.get(), path + ": variable " + holders[0] + ".", holders[0] + ".", file_bytes);
 }
 
 }  // namespace amcd::optimize

@@ -115,6 +115,22 @@ std::vector<double> values_of(const matvar_t& v, std::size_t n, const std::strin
   return out;
 }
 
+// A struct's fields (of its first element), none if its field table is missing or short (a
+// damaged file: matio's own lookup would read past it).
+std::vector<matvar_t*> fields(const matvar_t& s) {
+  const unsigned n = Mat_VarGetNumberOfFields(const_cast<matvar_t*>(&s));
+  if (!s.data || n == 0 || s.nbytes < n * sizeof(matvar_t*)) return {};
+  matvar_t* const* f = static_cast<matvar_t* const*>(s.data);
+  return std::vector<matvar_t*>(f, f + n);
+}
+
+// The field `name` of the struct `s`, or null.
+matvar_t* field(const matvar_t& s, const std::string& name) {
+  for (matvar_t* f : fields(s))
+    if (f && f->name && name == f->name) return f;
+  return nullptr;
+}
+
 // What the header pass found: the wanted top-level variables and the structs with a TIME field.
 struct MatIndex {
   std::vector<std::string> top;      // wanted names at the top level, in file order
@@ -131,15 +147,12 @@ MatIndex index_mat(mat_t* mat, const std::string& path, bool v5, std::size_t fil
     const bool raw = v5 && v->compression == MAT_COMPRESSION_NONE;
     if (is_wanted(v->name)) {
       total += check_vector(*v, path + ": variable " + name, raw, file_bytes);
-      x.top.push_back(name);
-    } else if (v->class_type == MAT_C_STRUCT && Mat_VarGetStructFieldByName(v.get(), "TIME", 0)) {
+      if (std::find(x.top.begin(), x.top.end(), name) == x.top.end()) x.top.push_back(name);
+    } else if (v->class_type == MAT_C_STRUCT && field(*v, "TIME")) {
       if (v->rank != 2 || !v->dims || v->dims[0] * v->dims[1] != 1)
         throw DataError(path + ": variable " + name + " is a struct array: give one struct (1x1)");
-      const unsigned fields = Mat_VarGetNumberOfFields(v.get());
-      char* const* names = Mat_VarGetStructFieldnames(v.get());
-      for (unsigned i = 0; i < fields && names; ++i) {
-        matvar_t* f = Mat_VarGetStructFieldByName(v.get(), names[i], 0);
-        if (f && is_wanted(names[i])) total += check_vector(*f, path + ": variable " + name + "." + names[i], raw, file_bytes);
+      for (matvar_t* f : fields(*v)) {
+        if (f && is_wanted(f->name)) total += check_vector(*f, path + ": variable " + name + "." + f->name, raw, file_bytes);
         else if (f && f->dims && f->rank == 2)  // read with the struct: counted, saturating
           total += f->dims[0] > kMaxBinaryValues || f->dims[1] > kMaxBinaryValues ? kMaxBinaryValues + 1 : f->dims[0] * f->dims[1];
       }
@@ -168,21 +181,20 @@ std::vector<NamedVector> read_mat_vectors(const std::string& path, const std::st
     throw DataError(path + ": variables " + x.structs[0] + " and " + x.structs[1] + " are both structs with a TIME field: give one");
   const bool in_struct = x.top.empty() && x.structs.size() == 1;
   if (!in_struct) {
-    for (const std::string& name : data_variable_names()) {  // canonical order, as the HDF5 reader's
-      if (std::find(x.top.begin(), x.top.end(), name) == x.top.end()) continue;
+    for (const std::string& name : x.top) {  // file order, as a CSV's columns
       const VarPtr v(Mat_VarRead(mat.get(), name.c_str()));
       const std::string where = path + ": variable " + name;
       if (!v) throw DataError(where + ": cannot be read (the file is truncated or damaged)" + matio_said());
-      out.push_back({name, values_of(*v, check_vector(*v, where, false, 0), where)});
+      out.push_back({name, values_of(*v, check_vector(*v, where, false, 0), where), name});
     }
     return out;
   }
   const VarPtr s(Mat_VarRead(mat.get(), x.structs[0].c_str()));
   if (!s) throw DataError(path + ": variable " + x.structs[0] + ": cannot be read (the file is truncated or damaged)" + matio_said());
-  for (const std::string& name : data_variable_names()) {
-    matvar_t* f = Mat_VarGetStructFieldByName(s.get(), name.c_str(), 0);
-    const std::string where = path + ": variable " + x.structs[0] + "." + name;
-    if (f) out.push_back({name, values_of(*f, check_vector(*f, where, false, 0), where)});
+  for (matvar_t* f : fields(*s)) {  // the struct's field order
+    if (!f || !is_wanted(f->name) || field(*s, f->name) != f) continue;  // a repeated name: its first field
+    const std::string name = f->name, where = path + ": variable " + x.structs[0] + "." + name;
+    out.push_back({name, values_of(*f, check_vector(*f, where, false, 0), where), x.structs[0] + "." + name});
   }
   return out;
 }
