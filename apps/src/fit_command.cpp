@@ -229,8 +229,9 @@ std::function<int()> add_fit_warp_command(CLI::App& app) {
   add_case_options(*sub, o->case_options);
   for (const auto& [option, why] : kScheduleFromData) sub->get_option(option)->group("");  // not listed (a note if given)
   sub->add_option("--data", o->data,
-                  "measured CSV (repeat for several runs): a per-interval table (TIME, RPM, GPPP, GPRMS, GPBAR, GPL, GPU, "
-                  "CRBAR) or a time history (TIME, GAA..GRC, optional RPM)")
+                  "measured CSV, MAT-file (v5, v7, v7.3) or HDF5 file (repeat for several runs): a per-interval table "
+                  "(TIME, RPM, GPPP, GPRMS, GPBAR, GPL, GPU, CRBAR) or a time history (TIME, GAA..GRC, optional RPM); "
+                  "a binary file holds one vector per column, named so, or one struct of them")
       ->required()
       ->group("Fit");
   o->request_options.add(*sub, o->request);

@@ -6,6 +6,12 @@
 ///    GRB, GRC (in), optionally RPM.
 ///
 /// Lines starting with '#' are comments; other columns are ignored.
+///
+/// Or from a MATLAB MAT-file (v5, v7, v7.3; through matio) or an HDF5 file (Octave's
+/// `save -hdf5` too), told by the first bytes: one real numeric vector per column, named as the
+/// CSV's header would name it, at the top level or as the fields of one struct (HDF5: group).
+/// The same units, limits and checks; the columns in the order `simulate --csv` writes them, so
+/// the run equals that CSV's; MeasuredRun::line holds the element number.
 #pragma once
 
 #include <cstddef>
@@ -36,7 +42,7 @@ struct MeasuredRun {
   std::vector<double> time;                 ///< TIME per row, s
   std::vector<double> rpm;                  ///< RPM per row, rev/min (empty: a history without RPM)
   std::vector<std::vector<double>> values;  ///< [column][row], in or A
-  std::vector<int> line;                    ///< file line of each row (1-based)
+  std::vector<int> line;                    ///< file line of each row (1-based; a binary file: element)
 };
 
 /// The columns an interval table's fit can use: GPPP, GPRMS, GPBAR, GPL, GPU, CRBAR.
@@ -45,13 +51,15 @@ const std::vector<std::string>& interval_columns();
 const std::vector<std::string>& history_columns();
 
 /// Input limits: a regular file of at most 256 MiB, lines of at most 1 MiB, every value read
-/// (TIME s, RPM rev/min, gaps in, currents A) finite and within +-1e6.
+/// (TIME s, RPM rev/min, gaps in, currents A) finite and within +-1e6; a binary file's vectors
+/// at most 256 MiB of doubles in all, checked from their declared sizes before reading.
 inline constexpr std::size_t kMaxDataFileBytes = std::size_t{256} << 20;  ///< 256 MiB
 inline constexpr std::size_t kMaxDataLineBytes = std::size_t{1} << 20;    ///< 1 MiB
 inline constexpr double kMaxDataMagnitude = 1e6;  ///< largest |value| read, in the column's unit
 
 /// Reads and checks a file; `only` (if not empty) restricts the fitted columns. Throws
-/// DataError naming the file (and line); a FIFO, directory or device is refused at once.
+/// DataError naming the file (and line, or variable); a FIFO, directory or device is refused at
+/// once; a .mat, .h5 or .hdf5 name whose bytes are neither MAT-file nor HDF5 is refused.
 MeasuredRun read_measured(const std::string& path, const std::vector<std::string>& only = {});
 
 }  // namespace amcd::optimize
