@@ -1,6 +1,7 @@
 // Fuzz target: measured data for fit-warp, through read_measured (interval tables and time
-// histories: header, comments, numbers, limits), once with every column and once restricted
-// to GPPP. Expected: DataError. Anything else escapes and fails the run.
+// histories: header, comments, numbers, limits; MAT-files and HDF5 files, told by their first
+// bytes, seeded by Octave's octave_*.mat/.h5), once with every column and once restricted to
+// GPPP. Expected: DataError. Anything else escapes and fails the run.
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
