@@ -16,5 +16,5 @@ target_include_directories(amcd_optimize PUBLIC
 set_target_properties(amcd_optimize PROPERTIES EXPORT_NAME optimize POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(amcd_optimize PUBLIC amcd_linearize amcd_model Ceres::ceres ${AMCD_NLOPT_TARGET} nlohmann_json::nlohmann_json)
 # MAT-files and HDF5 files as measured data (found in the top-level CMakeLists.txt).
-target_sources(amcd_optimize PRIVATE src/measured_mat.cpp src/measured_hdf5.cpp)
+target_sources(amcd_optimize PRIVATE src/measured_mat.cpp src/measured_hdf5.cpp src/measured_isolated.cpp)
 target_link_libraries(amcd_optimize PRIVATE PkgConfig::MATIO HDF5::HDF5)

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,5 +39,12 @@ const std::vector<std::string>& data_variable_names();
 /// Largest number of values read from one binary file, all vectors together (the CSV's 256 MiB
 /// as doubles).
 inline constexpr std::size_t kMaxBinaryValues = (std::size_t{256} << 20) / sizeof(double);
+
+/// Longest a binary file's reading may take, s (a hung library is stopped).
+inline constexpr int kBinaryReadSeconds = 120;
+
+/// `read()` run in a child process (fork), its vectors or DataError sent back: a crash or hang
+/// of matio or libhdf5 on a malformed file becomes a DataError naming `path`.
+std::vector<NamedVector> read_isolated(const std::string& path, const std::function<std::vector<NamedVector>()>& read);
 
 }  // namespace amcd::optimize

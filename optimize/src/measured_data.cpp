@@ -201,8 +201,10 @@ MeasuredRun read_measured(const std::string& path, const std::vector<std::string
   if (!file.text) throw DataError("--data " + path + ": " + file.error);
   const std::string content = std::move(*file.text);
   switch (binary_format(path, content)) {
-    case BinaryFormat::kMat: return run_of_vectors(path, read_mat_vectors(path, content), only);
-    case BinaryFormat::kHdf5: return run_of_vectors(path, read_hdf5_vectors(path, content.size()), only);
+    case BinaryFormat::kMat:
+      return run_of_vectors(path, read_isolated(path, [&] { return read_mat_vectors(path, content); }), only);
+    case BinaryFormat::kHdf5:
+      return run_of_vectors(path, read_isolated(path, [&] { return read_hdf5_vectors(path, content.size()); }), only);
     case BinaryFormat::kText: break;
   }
   MeasuredRun r;

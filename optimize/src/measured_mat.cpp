@@ -131,6 +131,15 @@ matvar_t* field(const matvar_t& s, const std::string& name) {
   return nullptr;
 }
 
+// A struct's header as matio read it: 2-D, at most kMaxBinaryValues elements, its field table
+// there if it has fields.
+bool struct_readable(const matvar_t& s) {
+  if (s.rank != 2 || !s.dims || s.dims[0] > kMaxBinaryValues || s.dims[1] > kMaxBinaryValues ||
+      s.dims[0] * s.dims[1] > kMaxBinaryValues)
+    return false;
+  return Mat_VarGetNumberOfFields(const_cast<matvar_t*>(&s)) == 0 || s.dims[0] * s.dims[1] == 0 || !fields(s).empty();
+}
+
 // What the header pass found: the wanted top-level variables and the structs with a TIME field.
 struct MatIndex {
   std::vector<std::string> top;      // wanted names at the top level, in file order
@@ -148,6 +157,9 @@ MatIndex index_mat(mat_t* mat, const std::string& path, bool v5, std::size_t fil
     if (is_wanted(v->name)) {
       total += check_vector(*v, path + ": variable " + name, raw, file_bytes);
       if (std::find(x.top.begin(), x.top.end(), name) == x.top.end()) x.top.push_back(name);
+    } else if (v->class_type == MAT_C_STRUCT && !struct_readable(*v)) {
+      throw DataError(path + ": variable " + name + " is a struct whose size or fields cannot be read (the file is "
+                      "truncated or damaged, or it declares more than " + std::to_string(kMaxBinaryValues) + " elements)");
     } else if (v->class_type == MAT_C_STRUCT && field(*v, "TIME")) {
       if (v->rank != 2 || !v->dims || v->dims[0] * v->dims[1] != 1)
         throw DataError(path + ": variable " + name + " is a struct array: give one struct (1x1)");

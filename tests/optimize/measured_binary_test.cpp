@@ -301,6 +301,18 @@ TEST(MeasuredBinary, HostileHdf5FilesAreRefusedNamingTheVariable) {
   std::remove(p.c_str());
 }
 
+// A file on which the library itself faults (libhdf5 1.10.8: a damaged global heap) is a
+// refusal, not a crash: the readers run in a child process.
+TEST(MeasuredBinary, AFileThatCrashesTheLibraryIsRefused) {
+  const std::string damaged = testing::data_path("measured/damaged_heap_v73.mat");
+  ASSERT_EQ(slurp(damaged).substr(0, 19), "MATLAB 7.3 MAT-file");
+  const auto r = run_amcd("fit-warp --data " + damaged + " --dt 0.002");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(damaged), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_THROW(read_measured(damaged), optimize::DataError);
+}
+
 // GNU Octave is a test-only dependency (Debian: octave); without it this test is skipped.
 bool have_octave() {
   return std::system("command -v octave >/dev/null 2>&1 && octave --no-gui --quiet --eval 'disp(42)' 2>/dev/null | grep -q 42") == 0;
