@@ -193,7 +193,7 @@ std::vector<NamedVector> read_mat_vectors(const std::string& path, const std::st
     throw DataError(path + ": variables " + x.structs[0] + " and " + x.structs[1] + " are both structs with a TIME field: give one");
   const bool in_struct = x.top.empty() && x.structs.size() == 1;
   if (!in_struct) {
-    for (const std::string& name : x.top) {  // file order, as a CSV's columns
+    for (const std::string& name : x.top) {  // file order (run_of_vectors sorts them)
       const VarPtr v(Mat_VarRead(mat.get(), name.c_str()));
       const std::string where = path + ": variable " + name;
       if (!v) throw DataError(where + ": cannot be read (the file is truncated or damaged)" + matio_said());
