@@ -3,6 +3,7 @@ add_library(amcd_cli
   src/case_options.cpp
   src/output_files.cpp
   src/simulate_command.cpp
+  src/simulate_summary.cpp
   src/linearize_command.cpp
   src/campbell_command.cpp
   src/campbell_plot.cpp

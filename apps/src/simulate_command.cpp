@@ -8,6 +8,7 @@
 #include "amcd/apps/output_files.hpp"
 #include "amcd/apps/plot.hpp"
 #include "amcd/apps/simulate_plot.hpp"
+#include "amcd/apps/simulate_summary.hpp"
 #include "amcd/model/simulator.hpp"
 
 namespace amcd::apps {
@@ -16,7 +17,7 @@ namespace {
 
 struct SimulateOptions {
   CaseOptions case_options;
-  std::string csv_file, history_file, plot_file, report = "seed";
+  std::string csv_file, history_file, plot_file, json_file, report = "seed";
   long history_every = 1;
   CLI::Option* history_every_option = nullptr;
 };
@@ -128,6 +129,28 @@ class Writer : public SimulationObserver {
   bool table_header_ = false;
 };
 
+/// The report's end: the largest GPPP and CRU, the saturation, every station's table, the run's figures.
+void print_summary(const SimulationResult& result, double seconds) {
+  const IntervalRow* worst_gppp = nullptr;
+  const IntervalRow* worst_cru = nullptr;
+  double saturation = 0.0;
+  int counted = 0;
+  for (std::size_t i = 1; i < result.rows.size(); ++i) {  // rows after TIME = 0
+    const IntervalRow& r = result.rows[i];
+    if (!worst_gppp || r.gppp > worst_gppp->gppp) worst_gppp = &r;
+    if (!worst_cru || r.cru > worst_cru->cru) worst_cru = &r;
+    saturation += r.cng + r.cps;
+    ++counted;
+  }
+  std::printf(" ---\n");
+  if (worst_gppp)
+    std::printf(" largest GPPP %.4E in at RPM %.1f; largest CRU %.3f A at RPM %.1f; station A driver at its limit %.3f%% of samples\n",
+                worst_gppp->gppp, worst_gppp->rpm, worst_cru->cru, worst_cru->rpm, counted ? saturation / counted : 0.0);
+  print_station_summary(result);
+  std::printf(" %zu print intervals, %ld samples in %.3f s (%.1f M samples/s)\n", result.rows.size(), result.samples,
+              seconds, seconds > 0 ? result.samples / seconds / 1e6 : 0.0);
+}
+
 int run_simulate(const SimulateOptions& o) {
   const SimulationCase c = build_case(o.case_options);
   if (o.history_every < 1) throw InputError("--history-every " + std::to_string(o.history_every) +
@@ -140,10 +163,13 @@ int run_simulate(const SimulateOptions& o) {
   check_output_path({"--csv", o.csv_file},
                     {{"--config", o.case_options.config_file}, {"--history", o.history_file}, {"--plot", o.plot_file}});
   check_output_path({"--history", o.history_file}, {{"--config", o.case_options.config_file}, {"--plot", o.plot_file}});
-  check_output_path({"--plot", o.plot_file}, {{"--config", o.case_options.config_file}});
-  std::unique_ptr<OutputFile> csv, history;
+  check_output_path({"--plot", o.plot_file}, {{"--config", o.case_options.config_file}, {"--json", o.json_file}});
+  check_output_path({"--json", o.json_file}, {{"--config", o.case_options.config_file}, {"--csv", o.csv_file},
+                                              {"--history", o.history_file}});
+  std::unique_ptr<OutputFile> csv, history, js;
   csv = open_if_named(o.csv_file, "--csv");
   history = open_if_named(o.history_file, "--history");
+  js = open_if_named(o.json_file, "--json");
 
   Writer writer(o, c, csv.get(), history.get());
   const auto start = std::chrono::steady_clock::now();
@@ -159,26 +185,12 @@ int run_simulate(const SimulateOptions& o) {
   if (history) history->commit();
 
   // Summary: the answer first.
-  const IntervalRow* worst_gppp = nullptr;
-  const IntervalRow* worst_cru = nullptr;
-  double saturation = 0.0;
-  int counted = 0;
-  for (std::size_t i = 1; i < result.rows.size(); ++i) {  // rows after TIME = 0
-    const IntervalRow& r = result.rows[i];
-    if (!worst_gppp || r.gppp > worst_gppp->gppp) worst_gppp = &r;
-    if (!worst_cru || r.cru > worst_cru->cru) worst_cru = &r;
-    saturation += r.cng + r.cps;
-    ++counted;
-  }
-  if (o.report != "none") {
-    std::printf(" ---\n");
-    if (worst_gppp)
-      std::printf(" largest GPPP %.4E in at RPM %.1f; largest CRU %.3f A at RPM %.1f; station A driver at its limit %.3f%% of samples\n",
-                  worst_gppp->gppp, worst_gppp->rpm, worst_cru->cru, worst_cru->rpm, counted ? saturation / counted : 0.0);
-    std::printf(" %zu print intervals, %ld samples in %.3f s (%.1f M samples/s)\n", result.rows.size(), result.samples,
-                seconds, seconds > 0 ? result.samples / seconds / 1e6 : 0.0);
-  }
+  if (o.report != "none") print_summary(result, seconds);
   std::fflush(stdout);
+  if (js) {
+    js->write(simulation_json(c, result).dump(2) + "\n");
+    js->commit();
+  }
   // The picture after the tables (a failed picture never loses them); a run that touched down
   // is drawn as far as it went.
   if (!o.plot_file.empty()) {
@@ -215,8 +227,9 @@ std::function<int()> add_simulate_command(CLI::App& app) {
       "with print-interval statistics of station A's gap and the supply current");
   add_case_options(*sub, options->case_options);
   sub->add_option("--csv", options->csv_file,
-                  "write one row per print interval: TIME,RPM,GPBAR,GPRMS,GPL,GPU,GPPP,CRBAR,CRL,CRU,CNG,CPS,RBL,RBU,"
-                  "RBBAR,NP (s, rev/min, in, A, percent)")
+                  "write one row per print interval: the listing's TIME,RPM,GPBAR,GPRMS,GPL,GPU,GPPP,CRBAR,CRL,CRU,CNG,"
+                  "CPS,RBL,RBU,RBBAR,NP (s, rev/min, in, A, percent), then every station's gap.axial|radial.A|B|C."
+                  "mean|rms|min|max|pp (in) and current.axial|radial.A|B|C.rms|peak, current.supply.rms|peak (A)")
       ->group("Output");
   sub->add_option("--history", options->history_file,
                   "write per-sample values: TIME,RPM,GAA..GRC (in),IAA..IRC (A),CR (A),X3 (in),TH1,TH2 (rad)")
@@ -226,6 +239,10 @@ std::function<int()> add_simulate_command(CLI::App& app) {
       ->group("Output");
   sub->add_option("--plot", options->plot_file,
                   "PNG of GPPP, GPRMS (in) and CRBAR, CRU (A) per print interval against RPM, with the supply limit CRLIM")
+      ->group("Output");
+  sub->add_option("--json", options->json_file,
+                  "write the run's status and metrics: gprms .. cru and every station's (gap.radial.C.pp, "
+                  "current.supply.peak, ... and the worst-of-stations gap.radial.*.pp ...), over the print intervals")
       ->group("Output");
   sub->add_option("--report", options->report, "stdout report: seed (the listing's printout), table, none [default seed]")
       ->group("Output");

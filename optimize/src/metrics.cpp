@@ -17,6 +17,13 @@ const std::vector<std::string>& metric_names() {
   return names;
 }
 
+std::vector<std::string> station_metric_names() {
+  std::vector<std::string> names;
+  const auto& columns = interval_columns();
+  for (std::size_t i = kListingIntervalColumnCount; i < columns.size(); ++i) names.emplace_back(columns[i].name);
+  return names;
+}
+
 const char* station_metric_grammar() {
   return "gap.axial|radial.A|B|C|*.mean|rms|min|max|pp (in), current.axial|radial.A|B|C|*.rms|peak, "
          "current.supply.rms|peak (A), each optionally @RPM_LOW:RPM_HIGH";

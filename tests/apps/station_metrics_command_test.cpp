@@ -2,7 +2,9 @@
 // synchronous design's baseline; sweep's metric columns, requirements, early stop and resume.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -179,6 +181,72 @@ TEST(StationMetricsCommand, SweepStopsACaseThatExceedsARequirementWhenAsked) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("[metrics] columns"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("bad.toml:9:"), std::string::npos) << r.err;  // its line
+}
+
+TEST(StationMetricsCommand, SimulateJsonAndReportGiveEveryStationOverTheRun) {
+  const std::string js = temp_path("sim.json"), csv = temp_path("sim.csv");
+  const auto r = run_amcd("simulate --dt 0.001 --print-interval 5 --rpm-final 200 --axial-warp 0.005 --report table "
+                          "--json " + js + " --csv " + csv);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(slurp(js));
+  EXPECT_EQ(j["status"], "completed");
+  const auto t = testing::read_csv(csv);
+  EXPECT_EQ(j["intervals"].get<std::size_t>(), t.rows.size());
+  auto largest = [&](const std::string& column) {
+    double v = -1e300;
+    for (std::size_t i = 1; i < t.rows.size(); ++i) v = std::max(v, t.rows[i][t.column(column)]);
+    return v;
+  };
+  for (const char* name : {"gap.radial.C.pp", "gap.axial.B.rms", "current.radial.A.peak", "current.supply.peak"})
+    EXPECT_EQ(j["metrics"][name].get<double>(), largest(name)) << name;
+  EXPECT_EQ(j["metrics"]["gppp"].get<double>(), largest("GPPP"));
+  EXPECT_EQ(j["metrics"]["gap.radial.*.pp"].get<double>(),
+            std::max({largest("gap.radial.A.pp"), largest("gap.radial.B.pp"), largest("gap.radial.C.pp")}));
+  EXPECT_EQ(j["metrics"].size(), 5u + 44u + 7u);  // the listing's, every station's, the worst-of-stations forms
+  EXPECT_NE(r.out.find("radial gap pp, in"), std::string::npos) << r.out;
+  char cell[40];
+  std::snprintf(cell, sizeof cell, "%.4E", largest("gap.radial.C.pp"));
+  EXPECT_NE(r.out.find(cell), std::string::npos) << r.out;
+}
+
+// The figures docs/guide/simulate.md and tune.md state, from their commands.
+TEST(StationMetricsCommand, TheGuidesRadialFiguresReproduce) {
+  const std::string js = temp_path("g2.json"), csv = temp_path("g2.csv");
+  ASSERT_EQ(run_amcd("simulate --report none --csv " + csv + " --json " + js).status, 0);  // g2
+  const auto t = testing::read_csv(csv);
+  auto peak = [&](const std::string& column) {
+    std::size_t at = 1;
+    for (std::size_t i = 1; i < t.rows.size(); ++i)
+      if (t.rows[i][t.column(column)] > t.rows[at][t.column(column)]) at = i;
+    return std::make_pair(t.rows[at][t.column(column)], t.rows[at][t.column("RPM")]);
+  };
+  EXPECT_NEAR(peak("gap.radial.C.pp").first, 0.0139, 0.00005);
+  EXPECT_NEAR(peak("gap.radial.C.pp").second, 178, 0.5);
+  for (const char* st : {"A", "B"}) {
+    EXPECT_NEAR(peak(std::string("gap.radial.") + st + ".pp").first, 0.0100, 0.00005) << st;
+    EXPECT_NEAR(peak(std::string("gap.radial.") + st + ".pp").second, 168, 0.5) << st;
+  }
+  EXPECT_NEAR(peak("current.supply.peak").first, 17.88, 0.005);
+  EXPECT_NEAR(peak("current.supply.peak").second, 168, 0.5);
+  const double listing = peak("gap.radial.C.pp").first;
+  // The radial tuning with the supply requirement, and without it.
+  const std::string tuned = temp_path("radial.json");
+  const std::string command = "tune --rpm-final 700 --tune kra,krr --objective gap.radial.*.pp --bounds krr=3:150 "
+                              "--max-evaluations 60 --threads 2 --quiet --json " + tuned;
+  ASSERT_EQ(run_amcd(command + " --require 'current.supply.peak<=18.5'").status, 0);
+  json j = json::parse(slurp(tuned));
+  EXPECT_NEAR(j["tuned"]["kra"].get<double>(), 2871, 0.5);
+  EXPECT_NEAR(j["tuned"]["krr"].get<double>(), 26.39, 0.005);
+  EXPECT_NEAR(j["metrics"]["tuned"]["gap.radial.*.pp"].get<double>(), 0.00730, 0.000005);
+  EXPECT_NEAR(j["metrics"]["tuned"]["gap.radial.*.pp"].get<double>() / listing, 0.52, 0.005);
+  EXPECT_NEAR(j["linear"]["tuned"]["worst_sensitivity_peak"].get<double>(), 2.83, 0.005);
+  EXPECT_NEAR(j["metrics"]["tuned"]["current.supply.peak"].get<double>(), 18.37, 0.005);
+  ASSERT_EQ(run_amcd(command).status, 0);
+  j = json::parse(slurp(tuned));
+  EXPECT_NEAR(j["tuned"]["krr"].get<double>(), 123.9, 0.05);
+  EXPECT_NEAR(j["metrics"]["tuned"]["gap.radial.*.pp"].get<double>(), 0.00611, 0.000005);
+  EXPECT_NEAR(j["metrics"]["tuned"]["gap.radial.*.pp"].get<double>() / listing, 0.44, 0.005);
+  EXPECT_NEAR(j["metrics"]["tuned"]["cru"].get<double>(), 27.95, 0.005);
 }
 
 }  // namespace

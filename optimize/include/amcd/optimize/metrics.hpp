@@ -90,6 +90,9 @@ struct Metrics {
 
 /// The listing's metrics an objective may name: gprms, gppp, saturation, crbar, cru.
 const std::vector<std::string>& metric_names();
+/// Every station metric of one station each (no *, no band), in the interval table's order:
+/// gap.axial.A.mean .. current.supply.peak.
+std::vector<std::string> station_metric_names();
 /// The grammar of station metrics as one line, for messages.
 const char* station_metric_grammar();
 
