@@ -476,7 +476,8 @@ std::vector<double> search(const SimulationCase& base, const TuneOptions& o, con
 
 }  // namespace
 
-std::vector<IndependentVariable> independent_variables(const SimulationCase& base, const TuneOptions& o, int* runs) {
+std::vector<IndependentVariable> independent_variables(const SimulationCase& base, const TuneOptions& o, int* runs,
+                                                       const Candidate* baseline) {
   if (runs) *runs = 0;
   TuneOptions probe = o;  // full runs: no bound, no requirement stops them; only the stability check
   probe.early_stop = false;
@@ -493,8 +494,13 @@ std::vector<IndependentVariable> independent_variables(const SimulationCase& bas
     values[i + 1][i] = from_unit(o.variables[i], std::abs(unit - 0.5) > 0.1 ? 0.5 : 0.75);
   }
   double unbounded = std::numeric_limits<double>::infinity();
-  const std::vector<Candidate> k = evaluate_candidates(base, probe, values, &unbounded);
+  // A baseline that ran to its end (simulated, not stopped) is the probe's reference run as it is.
+  const bool reuse = baseline && baseline->simulated && !baseline->stopped_early;
+  std::vector<Candidate> k =
+      evaluate_candidates(base, probe, reuse ? std::vector<std::vector<double>>(values.begin() + 1, values.end()) : values,
+                          &unbounded);
   if (runs) *runs = static_cast<int>(std::count_if(k.begin(), k.end(), [](const Candidate& c) { return c.simulated; }));
+  if (reuse) k.insert(k.begin(), *baseline);
   if (!k[0].simulated || k[0].stopped_early) return {};
   std::vector<std::string> names;
   for (const auto& term : o.objective.terms) names.push_back(term.first);
@@ -528,7 +534,7 @@ TuneResult tune(const SimulationCase& base, const TuneOptions& o, const Candidat
   std::vector<double> baseline_values;
   for (const auto& v : o.variables) baseline_values.push_back(get_variable(base, v.name));
   r.baseline = evaluate_candidate(base, o, baseline_values);
-  if (!o.placement) r.independent = independent_variables(base, o, &r.probe_runs);
+  if (!o.placement) r.independent = independent_variables(base, o, &r.probe_runs, &r.baseline);
   std::vector<double> best_values;
   if (o.placement) {
     best_values = place_modes(base, o);

@@ -56,7 +56,7 @@ TEST(StationMetricsCommand, TuneSaysWhichVariablesTheObjectiveDoesNotDependOn) {
   ASSERT_EQ(j["independent_variables"].size(), 1u) << j["independent_variables"].dump();
   EXPECT_EQ(j["independent_variables"][0]["name"], "kra");  // the radial gain moves no axial gap
   EXPECT_NE(j["independent_variables"][0]["probe"], j["independent_variables"][0]["baseline"]);
-  EXPECT_EQ(j["probe_runs"].get<int>(), 3);  // the baseline and one per variable
+  EXPECT_EQ(j["probe_runs"].get<int>(), 2);  // one per variable (the baseline's own run is the reference)
   EXPECT_NE(r.out.find("kra: the objective (gppp) does not depend on it"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("sensitivity not checked: --iso-zone none"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("worst sensitivity peak 0.000"), std::string::npos) << r.out;

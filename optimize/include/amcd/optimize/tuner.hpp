@@ -153,8 +153,10 @@ struct IndependentVariable {
 /// middle), run in full (no early stop) in one batch; the variables whose move left every metric
 /// of the objective and the requirements bit for bit unchanged. `runs` receives the nonlinear
 /// runs made. Empty when the baseline's run could not be made (linear rejection, no equilibrium).
+/// `baseline` (if given, evaluate_candidate's of the case's own values): its run, when it ran
+/// to its end, stands for the probe's first.
 std::vector<IndependentVariable> independent_variables(const SimulationCase& base, const TuneOptions& options,
-                                                       int* runs = nullptr);
+                                                       int* runs = nullptr, const Candidate* baseline = nullptr);
 
 /// A tuning's outcome.
 struct TuneResult {
