@@ -312,27 +312,36 @@ def sensitivity(lin: Mapping[str, Any], model: str = "sampled", loops: Optional[
 
 
 def spinup(result: Any, crlim: Optional[float] = None) -> Tuple[Any, Any]:
-    """A spin-up of amcd.simulate(...) as `amcd simulate --plot` draws it: station A's axial gap
-    peak to peak (GPPP) and RMS (GPRMS), in, versus the spin rate (top), and the supply
+    """A spin-up of amcd.simulate(...): station A's axial gap peak to peak (GPPP) and RMS
+    (GPRMS), in, versus the spin rate (top, as `amcd simulate --plot`); every station's axial
+    and radial gap peak to peak (gap.axial.A.pp .. gap.radial.C.pp), in (middle); the supply
     current's mean (CRBAR) and largest (CRU), A (bottom), with the supply limit crlim (A, a
     case's crlim) if given; the touchdown's rpm marked when the run ended in one.
 
-    Returns (figure, axes), axes of shape (2,).
+    Returns (figure, axes), axes of shape (3,).
     """
     intervals: Any = getattr(result, "intervals", None)
-    _need(intervals, ("RPM", "GPPP", "GPRMS", "CRBAR", "CRU"), "result", "an amcd.SimulationResult")
+    _need(intervals, ("RPM", "GPPP", "GPRMS", "CRBAR", "CRU", "gap.radial.C.pp"), "result",
+          "an amcd.SimulationResult")
     plt = _pyplot()
-    fig, axes = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    fig, axes = plt.subplots(3, 1, figsize=(9, 9.5), sharex=True)
     rpm = intervals["RPM"]
     axes[0].plot(rpm, intervals["GPPP"], lw=2, color="#c0392b", label="GPPP, peak to peak")
     axes[0].plot(rpm, intervals["GPRMS"], lw=2, color="#2c7fb8", label="GPRMS")
     axes[0].set_ylabel("station A axial gap (in)")
-    axes[1].plot(rpm, intervals["CRBAR"], lw=2, color="#238b45", label="CRBAR, mean")
-    axes[1].plot(rpm, intervals["CRU"], lw=1, color="#6a3d9a", label="CRU, largest")
+    colours = {"A": "#1b9e77", "B": "#d95f02", "C": "#7570b3"}
+    for axis, style in (("axial", "-"), ("radial", "--")):
+        for station, colour in colours.items():
+            name = "gap.%s.%s.pp" % (axis, station)
+            axes[1].plot(rpm, intervals[name], ls=style, lw=1.5, color=colour,
+                         label="%s gap, station %s" % (axis, station))
+    axes[1].set_ylabel("gap peak to peak (in)")
+    axes[2].plot(rpm, intervals["CRBAR"], lw=2, color="#238b45", label="CRBAR, mean")
+    axes[2].plot(rpm, intervals["CRU"], lw=1, color="#6a3d9a", label="CRU, largest")
     if crlim is not None:
-        axes[1].axhline(float(crlim), ls="--", lw=2, color="red", label="CRLIM %g A, the supply limit" % crlim)
-    axes[1].set_ylabel("supply current (A)")
-    axes[1].set_xlabel("spin rate RPM (rev/min)")
+        axes[2].axhline(float(crlim), ls="--", lw=2, color="red", label="CRLIM %g A, the supply limit" % crlim)
+    axes[2].set_ylabel("supply current (A)")
+    axes[2].set_xlabel("spin rate RPM (rev/min)")
     if result.status != "completed" and "rpm" in result.touchdown:
         for ax in axes:
             ax.axvline(result.touchdown["rpm"], color="black", ls=":", label="%s at %.0f rpm" % (result.status, result.touchdown["rpm"]))

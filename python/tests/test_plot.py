@@ -109,11 +109,15 @@ def test_spinup(png):
     case = amcd.Case(rpm_final=1000.0)
     result = amcd.simulate(case)
     fig, axes = amcd.plot.spinup(result, crlim=case.crlim)
-    assert axes[0].get_ylabel() == "station A axial gap (in)" and axes[1].get_ylabel() == "supply current (A)"
+    assert axes[0].get_ylabel() == "station A axial gap (in)" and axes[2].get_ylabel() == "supply current (A)"
+    assert axes[1].get_ylabel() == "gap peak to peak (in)"
     assert legend_texts(axes[0]) == ["GPPP, peak to peak", "GPRMS"]
-    assert "CRLIM %g A, the supply limit" % case.crlim in legend_texts(axes[1])
+    assert legend_texts(axes[1]) == ["%s gap, station %s" % (a, s) for a in ("axial", "radial") for s in "ABC"]
+    assert "CRLIM %g A, the supply limit" % case.crlim in legend_texts(axes[2])
     gppp = axes[0].get_lines()[0]
     assert np.array_equal(gppp.get_ydata(), result.intervals["GPPP"])
+    radial_c = axes[1].get_lines()[5]
+    assert np.array_equal(radial_c.get_ydata(), result.intervals["gap.radial.C.pp"])
     png(fig, "spinup.png")
     with pytest.raises(TypeError, match="result"):
         amcd.plot.spinup({"RPM": []})
