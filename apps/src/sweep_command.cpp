@@ -332,30 +332,15 @@ struct SweepOptions {
   bool stop_early = false;       // [metrics] stop_early
 };
 
-/// The study file with the command line's --metrics and --require added to its [metrics].
+/// The study file with the command line's --metrics, --require and --stop-early added to its [metrics].
 Study study_with_options(const SweepOptions& o) {
   Study study = read_study(o.study);
-  optimize::StudySpec& s = study.spec;
   try {
-    std::stringstream in(o.metrics);
-    for (std::string name; std::getline(in, name, ',');) {
-      name.erase(std::remove(name.begin(), name.end(), ' '), name.end());
-      if (name.empty()) continue;
-      const optimize::MetricSpec m = optimize::parse_metric(name);
-      if (std::none_of(s.metrics.begin(), s.metrics.end(), [&](const auto& x) { return x.name == m.name; }))
-        s.metrics.push_back(m);
-    }
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("--metrics: ") + e.what());
-  }
-  try {
-    for (optimize::Requirement& r : optimize::parse_requirements(o.require)) s.requirements.push_back(r);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("--require: ") + e.what());
-  }
-  if (o.stop_early) {
-    if (s.requirements.empty()) throw InputError("--stop-early needs requirements: --require or [metrics] require");
-    s.stop_early = true;
+    optimize::add_metric_options(study.spec, o.metrics, o.require, o.stop_early);
+  } catch (const amcd::InputError& e) {
+    std::string why = e.what();  // "metrics: ...", "require: ...", "stop_early: ...": the option's name
+    if (why.rfind("stop_early", 0) == 0) why.replace(0, 10, "stop-early");
+    throw InputError("--" + why);
   }
   return study;
 }

@@ -1,6 +1,7 @@
 #include "amcd/optimize/study.hpp"
 
 #include <algorithm>
+#include <sstream>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -395,6 +396,30 @@ std::vector<CaseResult> run_study_cases(const StudySpec& spec, const std::vector
 }
 
 }  // namespace
+
+void add_metric_options(StudySpec& s, const std::string& metrics, const std::string& require, bool stop_early) {
+  try {
+    std::stringstream in(metrics);
+    for (std::string name; std::getline(in, name, ',');) {
+      name.erase(std::remove(name.begin(), name.end(), ' '), name.end());
+      if (name.empty()) continue;
+      const MetricSpec m = parse_metric(name);
+      if (std::none_of(s.metrics.begin(), s.metrics.end(), [&](const MetricSpec& x) { return x.name == m.name; }))
+        s.metrics.push_back(m);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("metrics: ") + e.what());
+  }
+  try {
+    for (Requirement& r : parse_requirements(require)) s.requirements.push_back(r);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("require: ") + e.what());
+  }
+  if (stop_early) {
+    if (s.requirements.empty()) throw InputError("stop_early: needs requirements (require, or [metrics] require)");
+    s.stop_early = true;
+  }
+}
 
 CaseResult run_study_case(const StudySpec& spec, long index) {
   (void)spec.parameters(index);  // std::out_of_range for an index outside the study

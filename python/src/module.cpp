@@ -655,8 +655,10 @@ py::dict fit_warp_case(const SimulationCase& c, const std::vector<std::string>& 
   return out;
 }
 
-py::dict sweep_study(const std::string& path, int threads) {
-  const files::Study study = files::read_study(path);
+py::dict sweep_study(const std::string& path, int threads, const std::string& metrics, const std::string& require,
+                     bool stop_early) {
+  files::Study study = files::read_study(path);
+  optimize::add_metric_options(study.spec, metrics, require, stop_early);
   optimize::StudyRunOptions run;
   run.threads = threads;
   const optimize::StudyResult result = run_interruptible([&] { return optimize::run_study(study.spec, run); });
@@ -988,7 +990,8 @@ dict
 
 /// amcd.sweep: a study file's cases and summary.
 void bind_sweep(py::module_& m) {
-  m.def("sweep", &sweep_study, py::arg("study"), py::arg("threads") = 0, R"doc(
+  m.def("sweep", &sweep_study, py::arg("study"), py::arg("threads") = 0, py::arg("metrics") = "",
+        py::arg("require") = "", py::arg("stop_early") = false, R"doc(
 Runs a study file (grid or Monte Carlo), as `amcd sweep --study`. Releases the GIL; Ctrl-C
 stops it.
 
@@ -998,6 +1001,16 @@ study : str
     The study file (docs/guide/studies.md).
 threads : int, >= 0
     Threads; 0 all cores.
+metrics : str
+    Station metrics as more columns, as `--metrics`: "gap.radial.*.pp,current.supply.peak"
+    (gap.axial|radial.A|B|C|*.mean|rms|min|max|pp in, current.axial|radial.A|B|C|*.rms|peak,
+    current.supply.rms|peak A, each optionally @RPM_LOW:RPM_HIGH).
+require : str
+    Requirements, as `--require`: "gap.radial.*.pp<=0.012"; the rows get requirements_met and
+    the yield counts them.
+stop_early : bool
+    As `--stop-early`: a case stops once it exceeds a requirement that can only grow (status
+    "exceeded").
 
 Returns
 -------

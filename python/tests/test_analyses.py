@@ -131,6 +131,28 @@ def test_sweep_equals_cli_summary(run_cli, tmp_path):
         amcd.sweep(str(tmp_path / "missing.toml"))
 
 
+def test_sweep_station_metrics_and_requirements_equal_the_cli(run_cli, tmp_path):
+    study = tmp_path / "radial.toml"
+    study.write_text("[case]\nrpm_final = 200.0\ndt = 0.001\nprint_interval = 5.0\naxial_warp = 0.005\n\n"
+                     "[grid]\nkrr = [8.0, 15.6, 40.0]\n")
+    out = tmp_path / "radial.csv"
+    run_cli("sweep", "--study", study, "--out", out, "--threads", 1, "--no-plot", "--metrics", "gap.radial.*.pp",
+            "--require", "gap.radial.*.pp<=0.012", "--stop-early", check_status=0)
+    cli = json.loads((tmp_path / "radial.csv.summary.json").read_text())
+    s = amcd.sweep(str(study), threads=1, metrics="gap.radial.*.pp", require="gap.radial.*.pp<=0.012",
+                   stop_early=True)
+    same(s, cli, skip=("seconds",))
+    table = np.genfromtxt((l for l in open(out) if not l.startswith("#")), delimiter=",", names=True, dtype=None,
+                          encoding="utf-8", deletechars="")
+    assert np.array_equal(s["rows"]["gap.radial.*.pp"], table["gap.radial.*.pp"])
+    assert list(s["rows"]["status"]) == [str(w) for w in table["status"]]
+    assert "exceeded" in s["rows"]["status"]
+    with pytest.raises(ValueError, match="metrics"):
+        amcd.sweep(str(study), metrics="gap.radial.Q.pp")
+    with pytest.raises(ValueError, match="stop_early"):
+        amcd.sweep(str(study), stop_early=True)
+
+
 def test_tune_and_fit_keywords_are_the_request_fields():
     # One list of fields (the C++ request's) gives the signature, the defaults and the docs.
     for function, name, leading in ((amcd.tune, "tune", ["case"]), (amcd.fit_warp, "fit_warp", ["case", "data"])):

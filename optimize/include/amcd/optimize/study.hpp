@@ -85,6 +85,12 @@ struct StudySpec {
   bool IsValid(std::string* why) const;
 };
 
+/// Adds to a study's [metrics] what a door was given besides the file: `metrics`, station
+/// metrics as columns ("gap.radial.*.pp,current.supply.peak", each once), `require`, more
+/// requirements ("gap.radial.*.pp<=0.006"), and `stop_early`, which needs requirements. Throws
+/// InputError naming the bad item ("metrics: ...", "require: ...", "stop_early: ...").
+void add_metric_options(StudySpec& spec, const std::string& metrics, const std::string& require, bool stop_early);
+
 /// How a study case ended.
 enum class CaseStatus {
   kOk,             ///< simulated to the end
