@@ -22,11 +22,9 @@ const IntervalRow* largest_row(const SimulationResult& result, std::size_t colum
   return best;
 }
 
+// The interval table's column of one station's statistic ("gap.radial.C.pp"), as the metric names it.
 std::size_t column_of(const std::string& name) {
-  const auto& columns = interval_columns();
-  for (std::size_t i = 0; i < columns.size(); ++i)
-    if (name == columns[i].name) return i;
-  return columns.size();
+  return static_cast<std::size_t>(optimize::parse_metric(name).columns.front());
 }
 
 }  // namespace

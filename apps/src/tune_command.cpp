@@ -212,8 +212,8 @@ void print_outcome(const opt::TuneResult& r, const opt::TuneOptions& t) {
     if (std::isfinite(v))
       std::printf(" requirement %s: tuned %.4E %s, %s\n", q.describe().c_str(), v, q.metric.unit.c_str(),
                   r.tuned.stopped_early ? "NOT known (the run stopped early; the value is its part's)"
-                  : v <= q.limit        ? "met"
-                                        : "NOT met");
+                  : q.met(r.tuned.metrics) ? "met"
+                                           : "NOT met");
     else
       std::printf(" requirement %s: NOT met (%s)\n", q.describe().c_str(),
                   r.tuned.simulated ? "no print interval in its speed band" : "not simulated");

@@ -295,9 +295,7 @@ CaseResult prepare_case(const StudySpec& spec, const std::vector<std::string>& n
 
 // Whether the metrics meet every requirement (a band without intervals does not).
 bool meets(const std::vector<Requirement>& requirements, const Metrics& m) {
-  for (const Requirement& r : requirements)
-    if (!(m.value(r.metric.name) <= r.limit)) return false;
-  return true;
+  return std::all_of(requirements.begin(), requirements.end(), [&](const Requirement& r) { return r.met(m); });
 }
 
 // Follows a run's rows for the study's requirements (simulate()'s path; the batch's asks the

@@ -107,7 +107,7 @@ json requirements_json(const TuneResult& r, const TuneOptions& t) {
     return std::isfinite(v) ? json(v) : json(nullptr);
   };
   auto met = [](const Candidate& k, const Requirement& q) {
-    return k.simulated && !k.stopped_early && k.metrics.value(q.metric.name) <= q.limit;
+    return k.simulated && !k.stopped_early && q.met(k.metrics);
   };
   for (const Requirement& q : t.constraints.requirements)
     out.push_back({{"metric", q.metric.name}, {"limit", q.limit}, {"unit", q.metric.unit},

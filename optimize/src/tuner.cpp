@@ -206,7 +206,7 @@ Candidate nonlinear_stage(Candidate k, const TuneOptions& o, SimulationResult ru
     k.samples_saved = std::max(0L, static_cast<long>(full_run_samples(k.c)) - run.samples);
     return infeasible("requirement " + r.describe() + " exceeded: " + std::to_string(v) + " " + r.metric.unit +
                           " by TIME " + std::to_string(k.rows.back().time) + " s (run stopped early)",
-                      0.05 + (v - r.limit) / std::max(std::abs(r.limit), 1e-300));
+                      0.05 + r.excess(v));
   }
   if (early_stop.beaten()) {  // beaten: its objective can only grow from here
     k.stopped_early = true;
@@ -232,9 +232,9 @@ Candidate nonlinear_stage(Candidate k, const TuneOptions& o, SimulationResult ru
   for (const Requirement& r : con.requirements) {
     const double v = k.metrics.value(r.metric.name);
     if (std::isnan(v)) return infeasible("requirement " + r.describe() + ": no print interval in its speed band", 0.05);
-    if (!(v <= r.limit))
+    if (!r.met(k.metrics))
       return infeasible("requirement " + r.describe() + " not met: " + std::to_string(v) + " " + r.metric.unit,
-                        0.05 + (v - r.limit) / std::max(std::abs(r.limit), 1e-300));
+                        0.05 + r.excess(v));
   }
   k.feasible = true;
   k.score = k.objective;

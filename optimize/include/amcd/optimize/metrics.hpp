@@ -21,6 +21,8 @@
 /// only the intervals whose printed RPM lies in [400, 750] rev/min count.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <utility>
@@ -120,6 +122,10 @@ struct Requirement {
   double limit = 0.0;  ///< its largest allowed value, the metric's unit
   /// "gap.radial.*.pp <= 0.006 in".
   std::string describe() const;
+  /// Whether the run's metrics meet it: value <= limit (no value, a band without intervals: not met).
+  bool met(const Metrics& m) const { return m.value(metric.name) <= limit; }
+  /// How far a value lies above the limit, relative to it (the infeasible score's violation).
+  double excess(double value) const { return (value - limit) / std::max(std::abs(limit), 1e-300); }
 };
 /// Parses "gap.radial.*.pp<=0.006" (several separated by commas); throws InputError naming the
 /// bad item.
